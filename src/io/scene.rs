@@ -1,0 +1,1037 @@
+//! Reading and writing scene descriptions in the `penumbra-scene/1` format.
+//!
+//! A scene is a JSON document:
+//!
+//! ```json
+//! {
+//!   "format": "penumbra-scene/1",
+//!   "light": { "q1": [0, 0, 10], "q2": [4, 0, 10] },
+//!   "occluders": [
+//!     { "name": "box",
+//!       "vertices": [[0,0,1],[1,0,1],[1,1,1],[0,1,1],[0,0,2],[1,0,2],[1,1,2],[0,1,2]],
+//!       "faces": [[0,3,2,1],[4,5,6,7],[0,1,5,4],[1,2,6,5],[2,3,7,6],[3,0,4,7]] }
+//!   ],
+//!   "receivers": [
+//!     { "name": "floor", "vertices": [[-10,-10,0],[10,-10,0],[10,10,0],[-10,10,0]] }
+//!   ]
+//! }
+//! ```
+//!
+//! - `format` is optional; if present it must be `"penumbra-scene/1"`.
+//! - `light` (a segment light source from `q1` to `q2`), `occluders` and
+//!   `receivers` are required; the two lists may be empty.
+//! - A point is an array of exactly three coordinates. A coordinate is a JSON
+//!   number, meaning the binary64 value nearest to it (see
+//!   [`from_json_number`]), or a string holding an exact rational such as
+//!   `"0.1"` or `"1/3"` (see [`parse_exact_str`]). Every coordinate must pass
+//!   [`check_range`].
+//! - Face indices are non-negative JSON integers written without fraction or
+//!   exponent, at most `u32::MAX`.
+//! - Names are non-empty strings, unique among the occluders and unique among
+//!   the receivers.
+//! - Unknown fields are errors.
+//!
+//! Only the structure, the numbers and the names are checked here; the
+//! geometry (index ranges, planarity, convexity, ...) is validated elsewhere.
+//! Every error names the JSON path of the offending value, such as
+//! `occluders[0].vertices[3][2]`.
+
+use std::collections::HashMap;
+use std::fmt;
+
+use serde_json::{Map, Value};
+
+use super::number::{
+    check_range, from_json_number, parse_exact_str, to_exact_string, NumberError, Rational,
+};
+
+/// The value of the `format` field.
+pub const FORMAT: &str = "penumbra-scene/1";
+
+/// Largest accepted document, in bytes (64 MiB).
+pub const MAX_DOCUMENT_BYTES: usize = 64 * 1024 * 1024;
+
+/// A point in space with exact coordinates `[x, y, z]`.
+pub type Point = [Rational; 3];
+
+/// A whole scene: one segment light, the occluders and the receivers.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneDesc {
+    /// The light source.
+    pub light: LightDesc,
+    /// The objects that cast shadows.
+    pub occluders: Vec<OccluderDesc>,
+    /// The surfaces on which shadows are computed.
+    pub receivers: Vec<ReceiverDesc>,
+}
+
+/// A segment light source between two points.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LightDesc {
+    /// First end point of the light segment.
+    pub q1: Point,
+    /// Second end point of the light segment.
+    pub q2: Point,
+}
+
+/// An occluding polyhedron given by its vertices and faces.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OccluderDesc {
+    /// The occluder's name, unique among the occluders.
+    pub name: String,
+    /// The vertices.
+    pub vertices: Vec<Point>,
+    /// The faces, each a list of indices into `vertices` (not checked here).
+    pub faces: Vec<Vec<usize>>,
+}
+
+/// A receiving polygon given by its vertices.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReceiverDesc {
+    /// The receiver's name, unique among the receivers.
+    pub name: String,
+    /// The vertices of the polygon, in order.
+    pub vertices: Vec<Point>,
+}
+
+/// An error in a scene document, with the JSON path of the offending value.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{path}: {kind}")]
+pub struct SceneError {
+    /// The JSON path of the offending value, like `occluders[0].vertices[3][2]`,
+    /// or `$` for the whole document.
+    pub path: String,
+    /// What is wrong there.
+    pub kind: SceneErrorKind,
+}
+
+/// What is wrong in a scene document.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum SceneErrorKind {
+    /// The document is larger than [`MAX_DOCUMENT_BYTES`].
+    #[error("the document is {size} bytes long; at most 64 MiB (67108864 bytes) are allowed")]
+    DocumentTooLarge {
+        /// The document's size in bytes.
+        size: usize,
+    },
+    /// The document is not valid JSON.
+    #[error("invalid JSON at line {line} column {column}: {message}")]
+    Syntax {
+        /// The line of the error (1-based).
+        line: usize,
+        /// The column of the error (1-based).
+        column: usize,
+        /// serde_json's description of the error.
+        message: String,
+    },
+    /// A value has the wrong JSON type.
+    #[error("expected {expected}, found {found}")]
+    WrongType {
+        /// What was expected.
+        expected: &'static str,
+        /// The JSON type found.
+        found: &'static str,
+    },
+    /// A required field is missing.
+    #[error("missing required field \"{field}\"")]
+    MissingField {
+        /// The missing field.
+        field: &'static str,
+    },
+    /// An object has a field that the format does not define.
+    #[error("unknown field \"{field}\"; allowed fields are: {}", .allowed.join(", "))]
+    UnknownField {
+        /// The unknown field's name.
+        field: String,
+        /// The fields allowed in this object.
+        allowed: &'static [&'static str],
+    },
+    /// The `format` field is not `"penumbra-scene/1"`.
+    #[error("unsupported format \"{found}\"; expected \"penumbra-scene/1\"")]
+    UnsupportedFormat {
+        /// The (possibly truncated) format found.
+        found: String,
+    },
+    /// A point does not have exactly three coordinates.
+    #[error("a point must have exactly 3 coordinates, found {len}")]
+    PointArity {
+        /// The number of elements found.
+        len: usize,
+    },
+    /// A coordinate is not a valid exact number or is out of range.
+    #[error("invalid coordinate: {0}")]
+    Coordinate(#[source] NumberError),
+    /// A face index is negative.
+    #[error("face index {text} is negative; indices must be non-negative integers")]
+    NegativeIndex {
+        /// The (possibly truncated) literal text.
+        text: String,
+    },
+    /// A face index has a fraction or an exponent.
+    #[error(
+        "face index {text} is not an integer literal; write indices as plain \
+         non-negative integers without fraction or exponent"
+    )]
+    IndexNotInteger {
+        /// The (possibly truncated) literal text.
+        text: String,
+    },
+    /// A face index is larger than `u32::MAX`.
+    #[error("face index {text} is too large; the largest allowed index is 4294967295")]
+    IndexTooLarge {
+        /// The (possibly truncated) literal text.
+        text: String,
+    },
+    /// A name is the empty string.
+    #[error("names must not be empty")]
+    EmptyName,
+    /// Two occluders, or two receivers, have the same name.
+    #[error("duplicate name \"{name}\", already used by {first}")]
+    DuplicateName {
+        /// The (possibly truncated) repeated name.
+        name: String,
+        /// The path of the first object with that name, like `occluders[0]`.
+        first: String,
+    },
+}
+
+/// Number of characters of offending text quoted in error messages.
+const QUOTE_LEN: usize = 40;
+
+/// Quotes at most [`QUOTE_LEN`] characters of `s`, marking a cut with `...`.
+fn quote(s: &str) -> String {
+    let mut chars = s.chars();
+    let head: String = chars.by_ref().take(QUOTE_LEN).collect();
+    if chars.next().is_some() {
+        format!("{head}...")
+    } else {
+        head
+    }
+}
+
+/// A JSON path, built on the stack while walking and rendered only on error.
+#[derive(Clone, Copy)]
+enum Path<'a> {
+    Root,
+    Field(&'a Path<'a>, &'static str),
+    Index(&'a Path<'a>, usize),
+}
+
+impl<'a> Path<'a> {
+    fn field(&'a self, name: &'static str) -> Path<'a> {
+        Path::Field(self, name)
+    }
+
+    fn index(&'a self, i: usize) -> Path<'a> {
+        Path::Index(self, i)
+    }
+
+    fn error(&self, kind: SceneErrorKind) -> SceneError {
+        SceneError {
+            path: self.to_string(),
+            kind,
+        }
+    }
+}
+
+impl fmt::Display for Path<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Path::Root => f.write_str("$"),
+            Path::Field(Path::Root, name) => f.write_str(name),
+            Path::Field(parent, name) => write!(f, "{parent}.{name}"),
+            Path::Index(parent, i) => write!(f, "{parent}[{i}]"),
+        }
+    }
+}
+
+/// The JSON type of a value, for error messages.
+fn type_name(v: &Value) -> &'static str {
+    match v {
+        Value::Null => "null",
+        Value::Bool(_) => "a boolean",
+        Value::Number(_) => "a number",
+        Value::String(_) => "a string",
+        Value::Array(_) => "an array",
+        Value::Object(_) => "an object",
+    }
+}
+
+fn wrong_type(path: &Path<'_>, expected: &'static str, found: &Value) -> SceneError {
+    path.error(SceneErrorKind::WrongType {
+        expected,
+        found: type_name(found),
+    })
+}
+
+/// Checks that `v` is an object with only `allowed` fields.
+fn as_object<'v>(
+    v: &'v Value,
+    path: &Path<'_>,
+    allowed: &'static [&'static str],
+) -> Result<&'v Map<String, Value>, SceneError> {
+    let Value::Object(map) = v else {
+        return Err(wrong_type(path, "an object", v));
+    };
+    if let Some(field) = map.keys().find(|k| !allowed.contains(&k.as_str())) {
+        return Err(path.error(SceneErrorKind::UnknownField {
+            field: quote(field),
+            allowed,
+        }));
+    }
+    Ok(map)
+}
+
+fn required<'v>(
+    map: &'v Map<String, Value>,
+    path: &Path<'_>,
+    field: &'static str,
+) -> Result<&'v Value, SceneError> {
+    map.get(field)
+        .ok_or_else(|| path.error(SceneErrorKind::MissingField { field }))
+}
+
+fn as_array<'v>(v: &'v Value, path: &Path<'_>) -> Result<&'v [Value], SceneError> {
+    match v {
+        Value::Array(items) => Ok(items),
+        _ => Err(wrong_type(path, "an array", v)),
+    }
+}
+
+fn parse_coordinate(v: &Value, path: &Path<'_>) -> Result<Rational, SceneError> {
+    let q = match v {
+        Value::Number(n) => from_json_number(n),
+        Value::String(s) => parse_exact_str(s),
+        _ => return Err(wrong_type(path, "a number or a string", v)),
+    }
+    .map_err(|e| path.error(SceneErrorKind::Coordinate(e)))?;
+    check_range(&q).map_err(|e| path.error(SceneErrorKind::Coordinate(e)))?;
+    Ok(q)
+}
+
+fn parse_point(v: &Value, path: &Path<'_>) -> Result<Point, SceneError> {
+    let items = as_array(v, path)?;
+    let [x, y, z] = items else {
+        return Err(path.error(SceneErrorKind::PointArity { len: items.len() }));
+    };
+    Ok([
+        parse_coordinate(x, &path.index(0))?,
+        parse_coordinate(y, &path.index(1))?,
+        parse_coordinate(z, &path.index(2))?,
+    ])
+}
+
+fn parse_points(v: &Value, path: &Path<'_>) -> Result<Vec<Point>, SceneError> {
+    as_array(v, path)?
+        .iter()
+        .enumerate()
+        .map(|(i, p)| parse_point(p, &path.index(i)))
+        .collect()
+}
+
+fn parse_index(v: &Value, path: &Path<'_>) -> Result<usize, SceneError> {
+    let Value::Number(n) = v else {
+        return Err(wrong_type(path, "a non-negative integer", v));
+    };
+    let text = n.as_str();
+    if text.starts_with('-') {
+        return Err(path.error(SceneErrorKind::NegativeIndex { text: quote(text) }));
+    }
+    if text.is_empty() || !text.bytes().all(|b| b.is_ascii_digit()) {
+        return Err(path.error(SceneErrorKind::IndexNotInteger { text: quote(text) }));
+    }
+    let too_large = || path.error(SceneErrorKind::IndexTooLarge { text: quote(text) });
+    let digits = text.trim_start_matches('0');
+    if digits.len() > 10 {
+        return Err(too_large());
+    }
+    let value: u64 = if digits.is_empty() {
+        0
+    } else {
+        digits.parse().map_err(|_| too_large())?
+    };
+    let value = u32::try_from(value).map_err(|_| too_large())?;
+    usize::try_from(value).map_err(|_| too_large())
+}
+
+fn parse_faces(v: &Value, path: &Path<'_>) -> Result<Vec<Vec<usize>>, SceneError> {
+    as_array(v, path)?
+        .iter()
+        .enumerate()
+        .map(|(i, face)| {
+            let face_path = path.index(i);
+            as_array(face, &face_path)?
+                .iter()
+                .enumerate()
+                .map(|(j, index)| parse_index(index, &face_path.index(j)))
+                .collect()
+        })
+        .collect()
+}
+
+fn parse_name(v: &Value, path: &Path<'_>) -> Result<String, SceneError> {
+    match v {
+        Value::String(s) if s.is_empty() => Err(path.error(SceneErrorKind::EmptyName)),
+        Value::String(s) => Ok(s.clone()),
+        _ => Err(wrong_type(path, "a string", v)),
+    }
+}
+
+/// Parses the elements of a named-object list, checking that names are unique.
+fn parse_named_list<T>(
+    v: &Value,
+    path: &Path<'_>,
+    parse_item: impl Fn(&Value, &Path<'_>) -> Result<T, SceneError>,
+    name_of: impl Fn(&T) -> &str,
+) -> Result<Vec<T>, SceneError> {
+    let items = as_array(v, path)?;
+    let mut seen: HashMap<String, usize> = HashMap::with_capacity(items.len());
+    let mut out = Vec::with_capacity(items.len());
+    for (i, item) in items.iter().enumerate() {
+        let item_path = path.index(i);
+        let parsed = parse_item(item, &item_path)?;
+        let name = name_of(&parsed);
+        if let Some(&first) = seen.get(name) {
+            return Err(item_path
+                .field("name")
+                .error(SceneErrorKind::DuplicateName {
+                    name: quote(name),
+                    first: path.index(first).to_string(),
+                }));
+        }
+        seen.insert(name.to_owned(), i);
+        out.push(parsed);
+    }
+    Ok(out)
+}
+
+const ROOT_FIELDS: &[&str] = &["format", "light", "occluders", "receivers"];
+const LIGHT_FIELDS: &[&str] = &["q1", "q2"];
+const OCCLUDER_FIELDS: &[&str] = &["name", "vertices", "faces"];
+const RECEIVER_FIELDS: &[&str] = &["name", "vertices"];
+
+fn parse_light(v: &Value, path: &Path<'_>) -> Result<LightDesc, SceneError> {
+    let map = as_object(v, path, LIGHT_FIELDS)?;
+    let q1 = parse_point(required(map, path, "q1")?, &path.field("q1"))?;
+    let q2 = parse_point(required(map, path, "q2")?, &path.field("q2"))?;
+    Ok(LightDesc { q1, q2 })
+}
+
+fn parse_occluder(v: &Value, path: &Path<'_>) -> Result<OccluderDesc, SceneError> {
+    let map = as_object(v, path, OCCLUDER_FIELDS)?;
+    let name = parse_name(required(map, path, "name")?, &path.field("name"))?;
+    let vertices = parse_points(required(map, path, "vertices")?, &path.field("vertices"))?;
+    let faces = parse_faces(required(map, path, "faces")?, &path.field("faces"))?;
+    Ok(OccluderDesc {
+        name,
+        vertices,
+        faces,
+    })
+}
+
+fn parse_receiver(v: &Value, path: &Path<'_>) -> Result<ReceiverDesc, SceneError> {
+    let map = as_object(v, path, RECEIVER_FIELDS)?;
+    let name = parse_name(required(map, path, "name")?, &path.field("name"))?;
+    let vertices = parse_points(required(map, path, "vertices")?, &path.field("vertices"))?;
+    Ok(ReceiverDesc { name, vertices })
+}
+
+/// Parses a scene document in the `penumbra-scene/1` format.
+///
+/// The document may be at most [`MAX_DOCUMENT_BYTES`] long. Errors carry the
+/// JSON path of the offending value (`$` for the whole document); JSON syntax
+/// errors carry serde_json's line and column. If a JSON object repeats a key,
+/// serde_json keeps the last value.
+pub fn parse_scene(text: &str) -> Result<SceneDesc, SceneError> {
+    let root = Path::Root;
+    if text.len() > MAX_DOCUMENT_BYTES {
+        return Err(root.error(SceneErrorKind::DocumentTooLarge { size: text.len() }));
+    }
+    let value: Value = serde_json::from_str(text).map_err(|e| {
+        root.error(SceneErrorKind::Syntax {
+            line: e.line(),
+            column: e.column(),
+            message: e.to_string(),
+        })
+    })?;
+    let map = as_object(&value, &root, ROOT_FIELDS)?;
+    if let Some(format) = map.get("format") {
+        let path = root.field("format");
+        match format {
+            Value::String(s) if s == FORMAT => {}
+            Value::String(s) => {
+                return Err(path.error(SceneErrorKind::UnsupportedFormat { found: quote(s) }))
+            }
+            other => return Err(wrong_type(&path, "a string", other)),
+        }
+    }
+    let light = parse_light(required(map, &root, "light")?, &root.field("light"))?;
+    let occluders = parse_named_list(
+        required(map, &root, "occluders")?,
+        &root.field("occluders"),
+        parse_occluder,
+        |o| &o.name,
+    )?;
+    let receivers = parse_named_list(
+        required(map, &root, "receivers")?,
+        &root.field("receivers"),
+        parse_receiver,
+        |r| &r.name,
+    )?;
+    Ok(SceneDesc {
+        light,
+        occluders,
+        receivers,
+    })
+}
+
+fn point_json(p: &Point) -> Value {
+    Value::Array(
+        p.iter()
+            .map(|c| Value::String(to_exact_string(c)))
+            .collect(),
+    )
+}
+
+fn points_json(points: &[Point]) -> Value {
+    Value::Array(points.iter().map(point_json).collect())
+}
+
+impl SceneDesc {
+    /// Writes the scene as a `penumbra-scene/1` document.
+    ///
+    /// Coordinates are written as exact strings (`"1/3"`, `"-2"`), so that
+    /// [`parse_scene`] of the written text gives back the same scene for any
+    /// scene that [`parse_scene`] produced (more generally, for any scene
+    /// whose names are non-empty and unique, whose coordinates pass
+    /// [`check_range`] and whose face indices are at most `u32::MAX`).
+    pub fn to_json(&self) -> Value {
+        let mut light = Map::new();
+        light.insert("q1".to_owned(), point_json(&self.light.q1));
+        light.insert("q2".to_owned(), point_json(&self.light.q2));
+
+        let occluders = self
+            .occluders
+            .iter()
+            .map(|o| {
+                let mut m = Map::new();
+                m.insert("name".to_owned(), Value::String(o.name.clone()));
+                m.insert("vertices".to_owned(), points_json(&o.vertices));
+                let faces = o
+                    .faces
+                    .iter()
+                    .map(|f| Value::Array(f.iter().map(|&i| Value::from(i)).collect()))
+                    .collect();
+                m.insert("faces".to_owned(), Value::Array(faces));
+                Value::Object(m)
+            })
+            .collect();
+
+        let receivers = self
+            .receivers
+            .iter()
+            .map(|r| {
+                let mut m = Map::new();
+                m.insert("name".to_owned(), Value::String(r.name.clone()));
+                m.insert("vertices".to_owned(), points_json(&r.vertices));
+                Value::Object(m)
+            })
+            .collect();
+
+        let mut root = Map::new();
+        root.insert("format".to_owned(), Value::String(FORMAT.to_owned()));
+        root.insert("light".to_owned(), Value::Object(light));
+        root.insert("occluders".to_owned(), Value::Array(occluders));
+        root.insert("receivers".to_owned(), Value::Array(receivers));
+        Value::Object(root)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use num_bigint::BigInt;
+
+    const EXAMPLE: &str = r#"{
+      "format": "penumbra-scene/1",
+      "light": { "q1": [0, 0, 10], "q2": [4, 0, 10] },
+      "occluders": [
+        { "name": "box",
+          "vertices": [[0,0,1],[1,0,1],[1,1,1],[0,1,1],[0,0,2],[1,0,2],[1,1,2],[0,1,2]],
+          "faces": [[0,3,2,1],[4,5,6,7],[0,1,5,4],[1,2,6,5],[2,3,7,6],[3,0,4,7]] }
+      ],
+      "receivers": [
+        { "name": "floor", "vertices": [[-10,-10,0],[10,-10,0],[10,10,0],[-10,10,0]] }
+      ]
+    }"#;
+
+    fn q(n: i64, d: i64) -> Rational {
+        Rational::new(BigInt::from(n), BigInt::from(d))
+    }
+
+    fn int(n: i64) -> Rational {
+        q(n, 1)
+    }
+
+    fn pt(x: i64, y: i64, z: i64) -> Point {
+        [int(x), int(y), int(z)]
+    }
+
+    /// A minimal valid document with `light`, `occluders` and `receivers`
+    /// replaced by the given JSON fragments.
+    fn doc(light: &str, occluders: &str, receivers: &str) -> String {
+        format!(r#"{{"light": {light}, "occluders": {occluders}, "receivers": {receivers}}}"#)
+    }
+
+    const LIGHT: &str = r#"{"q1": [0, 0, 10], "q2": [4, 0, 10]}"#;
+
+    fn with_occluders(occluders: &str) -> String {
+        doc(LIGHT, occluders, "[]")
+    }
+
+    fn with_receivers(receivers: &str) -> String {
+        doc(LIGHT, "[]", receivers)
+    }
+
+    /// Parses `text`, expecting an error at `path` whose message contains
+    /// every string in `words`; returns the error kind.
+    fn expect_err(text: &str, path: &str, words: &[&str]) -> SceneErrorKind {
+        let err = match parse_scene(text) {
+            Ok(scene) => panic!("expected an error at {path}, parsed {scene:?}"),
+            Err(e) => e,
+        };
+        assert_eq!(err.path, path, "{err}");
+        let msg = err.to_string();
+        assert!(msg.starts_with(&format!("{path}: ")), "{msg}");
+        for w in words {
+            assert!(msg.contains(w), "{msg:?} should mention {w:?}");
+        }
+        err.kind
+    }
+
+    fn example_scene() -> SceneDesc {
+        SceneDesc {
+            light: LightDesc {
+                q1: pt(0, 0, 10),
+                q2: pt(4, 0, 10),
+            },
+            occluders: vec![OccluderDesc {
+                name: "box".to_owned(),
+                vertices: vec![
+                    pt(0, 0, 1),
+                    pt(1, 0, 1),
+                    pt(1, 1, 1),
+                    pt(0, 1, 1),
+                    pt(0, 0, 2),
+                    pt(1, 0, 2),
+                    pt(1, 1, 2),
+                    pt(0, 1, 2),
+                ],
+                faces: vec![
+                    vec![0, 3, 2, 1],
+                    vec![4, 5, 6, 7],
+                    vec![0, 1, 5, 4],
+                    vec![1, 2, 6, 5],
+                    vec![2, 3, 7, 6],
+                    vec![3, 0, 4, 7],
+                ],
+            }],
+            receivers: vec![ReceiverDesc {
+                name: "floor".to_owned(),
+                vertices: vec![
+                    pt(-10, -10, 0),
+                    pt(10, -10, 0),
+                    pt(10, 10, 0),
+                    pt(-10, 10, 0),
+                ],
+            }],
+        }
+    }
+
+    #[test]
+    fn parses_example_scene() {
+        assert_eq!(parse_scene(EXAMPLE), Ok(example_scene()));
+    }
+
+    #[test]
+    fn format_is_optional_and_lists_may_be_empty() {
+        let scene = parse_scene(&doc(LIGHT, "[]", "[]")).unwrap();
+        assert!(scene.occluders.is_empty() && scene.receivers.is_empty());
+        assert_eq!(scene.light.q2, pt(4, 0, 10));
+    }
+
+    #[test]
+    fn string_coordinates_are_exact() {
+        let scene = parse_scene(&doc(
+            r#"{"q1": ["0.1", "1/3", "-2.5e-3"], "q2": ["-7/22", "1E5", "12"]}"#,
+            "[]",
+            "[]",
+        ))
+        .unwrap();
+        assert_eq!(scene.light.q1, [q(1, 10), q(1, 3), q(-1, 400)]);
+        assert_eq!(scene.light.q2, [q(-7, 22), int(100_000), int(12)]);
+    }
+
+    #[test]
+    fn number_coordinates_are_binary64_values() {
+        let scene = parse_scene(&doc(
+            r#"{"q1": [0.1, -0, 1e-150], "q2": [123456789012345678901234567890, 2.5, -1]}"#,
+            "[]",
+            "[]",
+        ))
+        .unwrap();
+        let tenth = Rational::new(
+            BigInt::from(3_602_879_701_896_397_i64),
+            BigInt::from(36_028_797_018_963_968_i64),
+        );
+        assert_eq!(scene.light.q1[0], tenth);
+        assert_ne!(scene.light.q1[0], q(1, 10));
+        assert_eq!(scene.light.q1[1], int(0));
+        assert_eq!(
+            Some(scene.light.q1[2].clone()),
+            Rational::from_float(1e-150)
+        );
+        assert_eq!(
+            Some(scene.light.q2[0].clone()),
+            Rational::from_float(123_456_789_012_345_678_901_234_567_890.0)
+        );
+        assert_eq!(scene.light.q2[1], q(5, 2));
+    }
+
+    #[test]
+    fn round_trip() {
+        let mut scene = example_scene();
+        scene.light.q1 = [q(1, 10), q(-1, 3), Rational::from_float(0.1).unwrap()];
+        scene.occluders.push(OccluderDesc {
+            name: "tiny \"quoted\" ünïcode".to_owned(),
+            vertices: vec![[
+                Rational::from_float(1e-150).unwrap(),
+                q(-123_456_789, 1024),
+                Rational::new(BigInt::from(1) << 500usize, BigInt::from(3)),
+            ]],
+            faces: vec![vec![], vec![0, 4_294_967_295]],
+        });
+        scene.receivers.push(ReceiverDesc {
+            name: "box".to_owned(),
+            vertices: vec![],
+        });
+        let text = scene.to_json().to_string();
+        assert_eq!(parse_scene(&text), Ok(scene.clone()));
+        let pretty = serde_json::to_string_pretty(&scene.to_json()).unwrap();
+        assert_eq!(parse_scene(&pretty), Ok(scene.clone()));
+        // The example document round-trips too.
+        let parsed = parse_scene(EXAMPLE).unwrap();
+        assert_eq!(parse_scene(&parsed.to_json().to_string()), Ok(parsed));
+        // Coordinates are written as exact strings.
+        let json = scene.to_json();
+        assert_eq!(json["format"], FORMAT);
+        assert_eq!(json["light"]["q1"][1], "-1/3");
+        assert_eq!(json["light"]["q2"][0], "4");
+        assert_eq!(json["occluders"][0]["faces"][0][1], 3);
+    }
+
+    #[test]
+    fn syntax_errors_have_line_and_column() {
+        let kind = expect_err("{\n  \"light\": [1,,2]\n}", "$", &["line 2", "column"]);
+        assert!(matches!(kind, SceneErrorKind::Syntax { line: 2, .. }));
+        let kind = expect_err("", "$", &["invalid JSON"]);
+        assert!(matches!(kind, SceneErrorKind::Syntax { .. }));
+        expect_err(&format!("{EXAMPLE} x"), "$", &["invalid JSON", "trailing"]);
+    }
+
+    #[test]
+    fn document_size_is_limited() {
+        let big = " ".repeat(MAX_DOCUMENT_BYTES + 1);
+        let kind = expect_err(&big, "$", &["64 MiB"]);
+        assert_eq!(
+            kind,
+            SceneErrorKind::DocumentTooLarge {
+                size: MAX_DOCUMENT_BYTES + 1
+            }
+        );
+    }
+
+    #[test]
+    fn wrong_types_are_reported_with_paths() {
+        let kind = expect_err("[]", "$", &["expected an object", "found an array"]);
+        assert_eq!(
+            kind,
+            SceneErrorKind::WrongType {
+                expected: "an object",
+                found: "an array"
+            }
+        );
+        expect_err(&doc("5", "[]", "[]"), "light", &["an object", "a number"]);
+        expect_err(&doc(LIGHT, "{}", "[]"), "occluders", &["an array"]);
+        expect_err(
+            &doc(LIGHT, "[]", "null"),
+            "receivers",
+            &["an array", "null"],
+        );
+        expect_err(
+            &doc(r#"{"q1": "0,0,0", "q2": [0,0,0]}"#, "[]", "[]"),
+            "light.q1",
+            &["an array", "a string"],
+        );
+        expect_err(
+            &doc(r#"{"q1": [0,0,0], "q2": [0,true,0]}"#, "[]", "[]"),
+            "light.q2[1]",
+            &["a number or a string", "a boolean"],
+        );
+        expect_err(&with_occluders("[3]"), "occluders[0]", &["an object"]);
+        expect_err(
+            &with_occluders(r#"[{"name": 1, "vertices": [], "faces": []}]"#),
+            "occluders[0].name",
+            &["a string", "a number"],
+        );
+        expect_err(
+            &with_occluders(r#"[{"name": "a", "vertices": [], "faces": [1]}]"#),
+            "occluders[0].faces[0]",
+            &["an array"],
+        );
+        expect_err(
+            &with_occluders(r#"[{"name": "a", "vertices": [], "faces": [[0, "1"]]}]"#),
+            "occluders[0].faces[0][1]",
+            &["a non-negative integer", "a string"],
+        );
+        expect_err(
+            &with_receivers(r#"[{"name": "a", "vertices": [[0,0,0], {}]}]"#),
+            "receivers[0].vertices[1]",
+            &["an array", "an object"],
+        );
+        expect_err(
+            &format!(r#"{{"format": 1, "light": {LIGHT}, "occluders": [], "receivers": []}}"#),
+            "format",
+            &["a string"],
+        );
+    }
+
+    #[test]
+    fn missing_fields_are_reported() {
+        let kind = expect_err(
+            r#"{"light": {"q1": [0,0,0], "q2": [0,0,1]}, "receivers": []}"#,
+            "$",
+            &["missing", "\"occluders\""],
+        );
+        assert_eq!(kind, SceneErrorKind::MissingField { field: "occluders" });
+        expect_err(r#"{"occluders": [], "receivers": []}"#, "$", &["\"light\""]);
+        expect_err(
+            r#"{"light": {"q1": [0,0,0], "q2": [0,0,1]}, "occluders": []}"#,
+            "$",
+            &["\"receivers\""],
+        );
+        expect_err(
+            &doc(r#"{"q1": [0,0,0]}"#, "[]", "[]"),
+            "light",
+            &["missing", "\"q2\""],
+        );
+        expect_err(
+            &with_occluders(r#"[{"name": "a", "vertices": []}]"#),
+            "occluders[0]",
+            &["\"faces\""],
+        );
+        expect_err(
+            &with_occluders(r#"[{"vertices": [], "faces": []}]"#),
+            "occluders[0]",
+            &["\"name\""],
+        );
+        expect_err(
+            &with_receivers(r#"[{"name": "a"}]"#),
+            "receivers[0]",
+            &["\"vertices\""],
+        );
+    }
+
+    #[test]
+    fn unknown_fields_are_reported_with_allowed_ones() {
+        let kind = expect_err(
+            &EXAMPLE.replace("\"light\"", "\"lihgt\""),
+            "$",
+            &[
+                "unknown field \"lihgt\"",
+                "format, light, occluders, receivers",
+            ],
+        );
+        assert!(matches!(kind, SceneErrorKind::UnknownField { .. }));
+        expect_err(
+            &doc(
+                r#"{"q1": [0,0,0], "q2": [0,0,1], "q3": [1,1,1]}"#,
+                "[]",
+                "[]",
+            ),
+            "light",
+            &["\"q3\"", "q1, q2"],
+        );
+        expect_err(
+            &EXAMPLE.replace("\"faces\"", "\"faces\": [], \"face\""),
+            "occluders[0]",
+            &["\"face\"", "name, vertices, faces"],
+        );
+        expect_err(
+            &with_receivers(r#"[{"name": "a", "vertices": [], "faces": []}]"#),
+            "receivers[0]",
+            &["\"faces\"", "name, vertices"],
+        );
+    }
+
+    #[test]
+    fn format_must_match() {
+        let kind = expect_err(
+            &EXAMPLE.replace("penumbra-scene/1", "penumbra-scene/2"),
+            "format",
+            &["unsupported format", "penumbra-scene/2"],
+        );
+        assert!(matches!(kind, SceneErrorKind::UnsupportedFormat { .. }));
+    }
+
+    #[test]
+    fn points_need_three_coordinates() {
+        let kind = expect_err(
+            &EXAMPLE.replace("[1,1,2]", "[1,1]"),
+            "occluders[0].vertices[6]",
+            &["exactly 3 coordinates", "found 2"],
+        );
+        assert_eq!(kind, SceneErrorKind::PointArity { len: 2 });
+        expect_err(
+            &doc(r#"{"q1": [0,0,0,0], "q2": [0,0,1]}"#, "[]", "[]"),
+            "light.q1",
+            &["found 4"],
+        );
+        expect_err(
+            &with_receivers(r#"[{"name": "a", "vertices": [[]]}]"#),
+            "receivers[0].vertices[0]",
+            &["found 0"],
+        );
+    }
+
+    #[test]
+    fn bad_coordinates_are_reported() {
+        let kind = expect_err(
+            &EXAMPLE.replace("[0,1,2]", "[0,1,\"abc\"]"),
+            "occluders[0].vertices[7][2]",
+            &["invalid coordinate", "\"abc\""],
+        );
+        assert!(matches!(
+            kind,
+            SceneErrorKind::Coordinate(NumberError::InvalidSyntax { .. })
+        ));
+        expect_err(
+            &doc(r#"{"q1": [0,0,0], "q2": [0,"1/0",0]}"#, "[]", "[]"),
+            "light.q2[1]",
+            &["denominator is zero"],
+        );
+        expect_err(
+            &doc(r#"{"q1": [0,0,0], "q2": [0,0,1e400]}"#, "[]", "[]"),
+            "light.q2[2]",
+            &["1e400", "binary64"],
+        );
+        expect_err(
+            &doc(r#"{"q1": ["1e99999",0,0], "q2": [0,0,1]}"#, "[]", "[]"),
+            "light.q1[0]",
+            &["exponent"],
+        );
+        let long = "1".repeat(2000);
+        expect_err(
+            &doc(
+                &format!(r#"{{"q1": [0,0,0], "q2": [0,0,"{long}"]}}"#),
+                "[]",
+                "[]",
+            ),
+            "light.q2[2]",
+            &["at most 1000 bytes"],
+        );
+        // Range: 1e200 is a valid binary64 value but above 2^512.
+        let kind = expect_err(
+            &with_receivers(r#"[{"name": "a", "vertices": [[0, 1e200, 0]]}]"#),
+            "receivers[0].vertices[0][1]",
+            &["too large", "2^512"],
+        );
+        assert!(matches!(
+            kind,
+            SceneErrorKind::Coordinate(NumberError::TooLarge { .. })
+        ));
+        expect_err(
+            &with_receivers(r#"[{"name": "a", "vertices": [[0, 0, "-1e-200"]]}]"#),
+            "receivers[0].vertices[0][2]",
+            &["too small", "2^-512"],
+        );
+    }
+
+    #[test]
+    fn face_indices_must_be_plain_non_negative_integers() {
+        let face = |f: &str| {
+            with_occluders(&format!(
+                r#"[{{"name": "a", "vertices": [], "faces": [[0, {f}]]}}]"#
+            ))
+        };
+        let kind = expect_err(&face("-1"), "occluders[0].faces[0][1]", &["-1", "negative"]);
+        assert!(matches!(kind, SceneErrorKind::NegativeIndex { .. }));
+        expect_err(&face("-0"), "occluders[0].faces[0][1]", &["negative"]);
+        for bad in ["1.0", "1e2", "1E0", "2.5"] {
+            let kind = expect_err(
+                &face(bad),
+                "occluders[0].faces[0][1]",
+                &["not an integer literal"],
+            );
+            assert!(matches!(kind, SceneErrorKind::IndexNotInteger { .. }));
+        }
+        for big in ["4294967296", "99999999999999999999999999"] {
+            let kind = expect_err(&face(big), "occluders[0].faces[0][1]", &[big, "too large"]);
+            assert!(matches!(kind, SceneErrorKind::IndexTooLarge { .. }));
+        }
+        let scene = parse_scene(&face("4294967295")).unwrap();
+        assert_eq!(scene.occluders[0].faces, vec![vec![0, 4_294_967_295]]);
+    }
+
+    #[test]
+    fn names_must_be_non_empty_and_unique() {
+        let kind = expect_err(
+            &with_receivers(r#"[{"name": "", "vertices": []}]"#),
+            "receivers[0].name",
+            &["empty"],
+        );
+        assert_eq!(kind, SceneErrorKind::EmptyName);
+        let kind = expect_err(
+            &with_occluders(
+                r#"[{"name": "a", "vertices": [], "faces": []},
+                    {"name": "b", "vertices": [], "faces": []},
+                    {"name": "a", "vertices": [], "faces": []}]"#,
+            ),
+            "occluders[2].name",
+            &["duplicate name \"a\"", "occluders[0]"],
+        );
+        assert_eq!(
+            kind,
+            SceneErrorKind::DuplicateName {
+                name: "a".to_owned(),
+                first: "occluders[0]".to_owned()
+            }
+        );
+        expect_err(
+            &with_receivers(r#"[{"name": "f", "vertices": []}, {"name": "f", "vertices": []}]"#),
+            "receivers[1].name",
+            &["duplicate", "receivers[0]"],
+        );
+        // An occluder and a receiver may share a name.
+        let scene = parse_scene(&doc(
+            LIGHT,
+            r#"[{"name": "x", "vertices": [], "faces": []}]"#,
+            r#"[{"name": "x", "vertices": []}]"#,
+        ))
+        .unwrap();
+        assert_eq!(scene.occluders[0].name, scene.receivers[0].name);
+    }
+
+    #[test]
+    fn long_texts_are_truncated_in_messages() {
+        let name = "n".repeat(500);
+        let err = parse_scene(&with_receivers(&format!(
+            r#"[{{"name": "{name}", "vertices": []}}, {{"name": "{name}", "vertices": []}}]"#
+        )))
+        .unwrap_err();
+        let msg = err.to_string();
+        assert!(msg.contains("...") && msg.len() < 200, "{msg}");
+        let err = parse_scene(&format!(r#"{{"{name}": 1}}"#)).unwrap_err();
+        assert!(err.to_string().len() < 200, "{err}");
+    }
+}

@@ -1,0 +1,147 @@
+//! Constructions: planes, central projection, the receiver chart, line
+//! intersections. They build new points; with the exact scalar they are exact.
+
+use super::{Point2, Point3, Scalar, Sign};
+use std::cmp::Ordering;
+
+/// An oriented plane `{ p : normal . p = offset }`; the positive side is the
+/// side `normal` points to.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plane<N> {
+    /// Normal vector (not normalised).
+    pub normal: Point3<N>,
+    /// `normal . p` for points of the plane.
+    pub offset: N,
+}
+
+impl<N: Scalar> Plane<N> {
+    /// The plane through `a`, `b`, `c` with normal `(b - a) x (c - a)`.
+    pub fn through(a: &Point3<N>, b: &Point3<N>, c: &Point3<N>) -> Self {
+        let normal = b.sub(a).cross(&c.sub(a));
+        let offset = normal.dot(a);
+        Plane { normal, offset }
+    }
+
+    /// The plane with the given normal through `p`.
+    pub fn with_normal(normal: Point3<N>, p: &Point3<N>) -> Self {
+        let offset = normal.dot(p);
+        Plane { normal, offset }
+    }
+
+    /// `normal . p - offset`: a signed multiple of the distance of `p`.
+    pub fn eval(&self, p: &Point3<N>) -> N {
+        self.normal.dot(p) - self.offset.clone()
+    }
+
+    /// The side of `p`.
+    pub fn side(&self, p: &Point3<N>) -> Sign {
+        self.eval(p).sign()
+    }
+
+    /// The same plane with the opposite orientation.
+    pub fn flipped(&self) -> Self {
+        Plane {
+            normal: self.normal.scale(&-N::one()),
+            offset: -self.offset.clone(),
+        }
+    }
+}
+
+/// Central projection of `x` from the centre `q` onto `plane`: the point where
+/// the line through `q` and `x` meets the plane. `None` when that line is
+/// parallel to the plane.
+pub fn central_projection<N: Scalar>(
+    plane: &Plane<N>,
+    q: &Point3<N>,
+    x: &Point3<N>,
+) -> Option<Point3<N>> {
+    let dir = x.sub(q);
+    let den = plane.normal.dot(&dir);
+    if den.sign() == Sign::Zero {
+        return None;
+    }
+    let t = (plane.offset.clone() - plane.normal.dot(q)) / den;
+    Some(q.add(&dir.scale(&t)))
+}
+
+/// Where the lines `a b` and `c d` of a chart meet (`None` if parallel).
+pub fn line_intersection<N: Scalar>(
+    a: &Point2<N>,
+    b: &Point2<N>,
+    c: &Point2<N>,
+    d: &Point2<N>,
+) -> Option<Point2<N>> {
+    let r = b.sub(a);
+    let s = d.sub(c);
+    let den = r.cross(&s);
+    if den.sign() == Sign::Zero {
+        return None;
+    }
+    let t = c.sub(a).cross(&s) / den;
+    Some(a.add(&r.scale(&t)))
+}
+
+/// A 2D chart of a plane that keeps orientation: drops the coordinate in which
+/// the plane normal is largest (exact comparison of magnitudes) and swaps the
+/// remaining two when that normal component is negative, so that a polygon
+/// counter-clockwise seen from the positive side of the plane is
+/// counter-clockwise in the chart. Lifting back solves the plane equation for
+/// the dropped coordinate, so chart and lift are exact inverses on the plane.
+#[derive(Debug, Clone)]
+pub struct Chart<N> {
+    plane: Plane<N>,
+    drop: usize,
+    u: usize,
+    v: usize,
+}
+
+impl<N: Scalar> Chart<N> {
+    /// The chart of `plane`, or `None` if its normal is zero.
+    pub fn new(plane: Plane<N>) -> Option<Self> {
+        let n = &plane.normal;
+        if n.is_zero() {
+            return None;
+        }
+        let abs = |v: &N| {
+            if v.sign() == Sign::Negative {
+                -v.clone()
+            } else {
+                v.clone()
+            }
+        };
+        let mut drop = 0;
+        for i in 1..3 {
+            if abs(n.coord(i)).cmp_to(&abs(n.coord(drop))) == Ordering::Greater {
+                drop = i;
+            }
+        }
+        let (mut u, mut v) = ((drop + 1) % 3, (drop + 2) % 3);
+        if n.coord(drop).sign() == Sign::Negative {
+            std::mem::swap(&mut u, &mut v);
+        }
+        Some(Chart { plane, drop, u, v })
+    }
+
+    /// The plane of the chart.
+    pub fn plane(&self) -> &Plane<N> {
+        &self.plane
+    }
+
+    /// Chart coordinates of a point (of the plane).
+    pub fn to_chart(&self, p: &Point3<N>) -> Point2<N> {
+        Point2::new(p.coord(self.u).clone(), p.coord(self.v).clone())
+    }
+
+    /// The point of the plane with the given chart coordinates.
+    pub fn lift(&self, p: &Point2<N>) -> Point3<N> {
+        let n = &self.plane.normal;
+        let rest = n.coord(self.u).clone() * p.x.clone() + n.coord(self.v).clone() * p.y.clone();
+        let w = (self.plane.offset.clone() - rest) / n.coord(self.drop).clone();
+        let mut c = [N::zero(), N::zero(), N::zero()];
+        c[self.u] = p.x.clone();
+        c[self.v] = p.y.clone();
+        c[self.drop] = w;
+        let [x, y, z] = c;
+        Point3::new(x, y, z)
+    }
+}

@@ -1,0 +1,149 @@
+//! Points and vectors in 2D and 3D over a [`Scalar`].
+
+use super::Scalar;
+use std::cmp::Ordering;
+
+/// A point (or vector) in space.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Point3<N> {
+    /// x coordinate.
+    pub x: N,
+    /// y coordinate.
+    pub y: N,
+    /// z coordinate.
+    pub z: N,
+}
+
+/// A point (or vector) in a plane chart.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Point2<N> {
+    /// First chart coordinate.
+    pub x: N,
+    /// Second chart coordinate.
+    pub y: N,
+}
+
+impl<N: Scalar> Point3<N> {
+    /// A point from its coordinates.
+    pub fn new(x: N, y: N, z: N) -> Self {
+        Point3 { x, y, z }
+    }
+
+    /// Coordinate `i` (0, 1 or 2; anything else is z).
+    pub fn coord(&self, i: usize) -> &N {
+        match i {
+            0 => &self.x,
+            1 => &self.y,
+            _ => &self.z,
+        }
+    }
+
+    /// `self - o`.
+    pub fn sub(&self, o: &Self) -> Self {
+        Point3::new(
+            self.x.clone() - o.x.clone(),
+            self.y.clone() - o.y.clone(),
+            self.z.clone() - o.z.clone(),
+        )
+    }
+
+    /// `self + o`.
+    pub fn add(&self, o: &Self) -> Self {
+        Point3::new(
+            self.x.clone() + o.x.clone(),
+            self.y.clone() + o.y.clone(),
+            self.z.clone() + o.z.clone(),
+        )
+    }
+
+    /// `s * self`.
+    pub fn scale(&self, s: &N) -> Self {
+        Point3::new(
+            self.x.clone() * s.clone(),
+            self.y.clone() * s.clone(),
+            self.z.clone() * s.clone(),
+        )
+    }
+
+    /// Dot product.
+    pub fn dot(&self, o: &Self) -> N {
+        self.x.clone() * o.x.clone() + self.y.clone() * o.y.clone() + self.z.clone() * o.z.clone()
+    }
+
+    /// Cross product.
+    pub fn cross(&self, o: &Self) -> Self {
+        Point3::new(
+            self.y.clone() * o.z.clone() - self.z.clone() * o.y.clone(),
+            self.z.clone() * o.x.clone() - self.x.clone() * o.z.clone(),
+            self.x.clone() * o.y.clone() - self.y.clone() * o.x.clone(),
+        )
+    }
+
+    /// True when all three coordinates are zero.
+    pub fn is_zero(&self) -> bool {
+        self.x.sign() == super::Sign::Zero
+            && self.y.sign() == super::Sign::Zero
+            && self.z.sign() == super::Sign::Zero
+    }
+
+    /// Lexicographic (x, y, z) comparison.
+    pub fn lex_cmp(&self, o: &Self) -> Ordering {
+        self.x
+            .cmp_to(&o.x)
+            .then_with(|| self.y.cmp_to(&o.y))
+            .then_with(|| self.z.cmp_to(&o.z))
+    }
+
+    /// Nearest binary64 coordinates.
+    pub fn to_f64(&self) -> [f64; 3] {
+        [self.x.to_f64(), self.y.to_f64(), self.z.to_f64()]
+    }
+
+    /// Converts the coordinates to another scalar through exact rationals.
+    ///
+    /// Returns `None` if a coordinate is not finite.
+    pub fn convert<M: Scalar>(&self) -> Option<Point3<M>> {
+        Some(Point3::new(
+            M::from_rational(&self.x.to_rational()?),
+            M::from_rational(&self.y.to_rational()?),
+            M::from_rational(&self.z.to_rational()?),
+        ))
+    }
+}
+
+impl<N: Scalar> Point2<N> {
+    /// A chart point from its coordinates.
+    pub fn new(x: N, y: N) -> Self {
+        Point2 { x, y }
+    }
+
+    /// `self - o`.
+    pub fn sub(&self, o: &Self) -> Self {
+        Point2::new(self.x.clone() - o.x.clone(), self.y.clone() - o.y.clone())
+    }
+
+    /// `self + o`.
+    pub fn add(&self, o: &Self) -> Self {
+        Point2::new(self.x.clone() + o.x.clone(), self.y.clone() + o.y.clone())
+    }
+
+    /// `s * self`.
+    pub fn scale(&self, s: &N) -> Self {
+        Point2::new(self.x.clone() * s.clone(), self.y.clone() * s.clone())
+    }
+
+    /// The 2D cross product `self.x * o.y - self.y * o.x`.
+    pub fn cross(&self, o: &Self) -> N {
+        self.x.clone() * o.y.clone() - self.y.clone() * o.x.clone()
+    }
+
+    /// Dot product.
+    pub fn dot(&self, o: &Self) -> N {
+        self.x.clone() * o.x.clone() + self.y.clone() * o.y.clone()
+    }
+
+    /// Lexicographic (x, y) comparison.
+    pub fn lex_cmp(&self, o: &Self) -> Ordering {
+        self.x.cmp_to(&o.x).then_with(|| self.y.cmp_to(&o.y))
+    }
+}

@@ -1,0 +1,568 @@
+//! Convex polyhedra: the occluder model and its validation.
+//!
+//! A [`ConvexPolyhedron`] is built from vertices and faces (vertex-index loops,
+//! counter-clockwise seen from outside). Validation is exact and reports the
+//! first broken rule as a [`PolyhedronError`] naming the face, edge or vertex at
+//! fault. The rules, in the order they are checked:
+//!
+//! 1. at least 4 vertices and 4 faces; every coordinate in range
+//!    ([`crate::io::number::MAX_LOG2`]);
+//! 2. every face has at least 3 indices, all in range, none repeated;
+//! 3. no two vertices at the same position, every vertex used by a face;
+//! 4. every undirected edge in exactly two faces, traversed in opposite
+//!    directions (closed, manifold, consistently oriented), Euler's
+//!    `V - E + F = 2`;
+//! 5. not all vertices coplanar (non-zero volume);
+//! 6. every face planar (exact), of non-zero area and convex in its plane;
+//! 7. outward orientation (positive signed volume), and convexity: no vertex
+//!    strictly outside any face plane.
+//!
+//! Valid degenerate input is accepted: adjacent coplanar faces, collinear
+//! vertices on a face (and on its edges), tiny and sliver faces.
+//!
+//! Topology (indices, edges, adjacency) is checked without reading coordinates;
+//! geometry uses only the kernel's `orient3d` and exact plane evaluation.
+
+use crate::kernel::constructions::{Chart, Plane};
+use crate::kernel::{orient2d, orient3d, Point3, Rational, Scalar, Sign};
+use std::collections::HashMap;
+
+/// Why a set of vertices and faces is not a valid convex polyhedron.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum PolyhedronError {
+    /// Fewer than 4 vertices.
+    #[error("a polyhedron needs at least 4 vertices, got {count}")]
+    TooFewVertices {
+        /// Number of vertices given.
+        count: usize,
+    },
+    /// Fewer than 4 faces.
+    #[error("a polyhedron needs at least 4 faces, got {count}")]
+    TooFewFaces {
+        /// Number of faces given.
+        count: usize,
+    },
+    /// A coordinate is outside the accepted range.
+    #[error("vertex {vertex}: coordinate {axis} is out of range (0 or 2^-512 <= |x| <= 2^512)")]
+    CoordinateOutOfRange {
+        /// Vertex index.
+        vertex: usize,
+        /// Axis (0 = x, 1 = y, 2 = z).
+        axis: usize,
+    },
+    /// A coordinate is NaN or infinite.
+    #[error("vertex {vertex}: coordinate {axis} is not finite")]
+    NonFinite {
+        /// Vertex index.
+        vertex: usize,
+        /// Axis (0 = x, 1 = y, 2 = z).
+        axis: usize,
+    },
+    /// A face has fewer than 3 indices.
+    #[error("face {face} has {count} vertices; a face needs at least 3")]
+    FaceTooSmall {
+        /// Face index.
+        face: usize,
+        /// Number of indices.
+        count: usize,
+    },
+    /// A face index points past the vertex list.
+    #[error("face {face}, position {position}: vertex index {index} is out of range (there are {vertex_count} vertices)")]
+    IndexOutOfRange {
+        /// Face index.
+        face: usize,
+        /// Position in the face loop.
+        position: usize,
+        /// The offending index.
+        index: usize,
+        /// Number of vertices.
+        vertex_count: usize,
+    },
+    /// A face lists a vertex twice.
+    #[error("face {face} lists vertex {index} more than once")]
+    RepeatedIndex {
+        /// Face index.
+        face: usize,
+        /// The repeated vertex index.
+        index: usize,
+    },
+    /// Two vertices share a position.
+    #[error("vertices {first} and {second} are at the same position")]
+    DuplicateVertex {
+        /// Lower index.
+        first: usize,
+        /// Higher index.
+        second: usize,
+    },
+    /// A vertex is used by no face.
+    #[error("vertex {vertex} is not used by any face")]
+    UnusedVertex {
+        /// Vertex index.
+        vertex: usize,
+    },
+    /// An edge belongs to only one face.
+    #[error("edge {a}-{b} of face {face} is open: no other face has the edge {b}-{a}")]
+    OpenEdge {
+        /// Edge start (as traversed by `face`).
+        a: usize,
+        /// Edge end.
+        b: usize,
+        /// The only face with this edge.
+        face: usize,
+    },
+    /// An edge belongs to more than two faces.
+    #[error("edge {a}-{b} is shared by {count} faces (first: {first_face}); each edge must be in exactly two")]
+    NonManifoldEdge {
+        /// One end.
+        a: usize,
+        /// Other end.
+        b: usize,
+        /// Number of faces using it.
+        count: usize,
+        /// First face using it.
+        first_face: usize,
+    },
+    /// Two faces traverse an edge in the same direction.
+    #[error("faces {face1} and {face2} both traverse edge {a}-{b} in the same direction: inconsistent orientation")]
+    InconsistentOrientation {
+        /// Edge start.
+        a: usize,
+        /// Edge end.
+        b: usize,
+        /// First face.
+        face1: usize,
+        /// Second face.
+        face2: usize,
+    },
+    /// The surface is not a topological sphere.
+    #[error("Euler characteristic V - E + F = {vertices} - {edges} + {faces} is not 2: the surface is not a single closed sphere-like shell")]
+    EulerCharacteristic {
+        /// Vertex count.
+        vertices: usize,
+        /// Edge count.
+        edges: usize,
+        /// Face count.
+        faces: usize,
+    },
+    /// All vertices are coplanar.
+    #[error("all vertices are coplanar: the polyhedron has zero volume")]
+    ZeroVolume,
+    /// All vertices of a face are collinear.
+    #[error("face {face} has zero area (its vertices are collinear)")]
+    DegenerateFace {
+        /// Face index.
+        face: usize,
+    },
+    /// A face vertex is off the face plane.
+    #[error("face {face} is not planar: vertex {vertex} is off the plane of the others")]
+    NonPlanarFace {
+        /// Face index.
+        face: usize,
+        /// A vertex off the plane.
+        vertex: usize,
+    },
+    /// A face polygon is not convex (or self-intersecting) in its plane.
+    #[error("face {face} is not a convex polygon: vertex {vertex} lies strictly outside its edge {a}-{b}")]
+    NonConvexFace {
+        /// Face index.
+        face: usize,
+        /// A vertex on the wrong side.
+        vertex: usize,
+        /// Edge start.
+        a: usize,
+        /// Edge end.
+        b: usize,
+    },
+    /// The faces are oriented inward.
+    #[error("faces are clockwise seen from outside (the signed volume is negative); reverse every face loop")]
+    InwardOrientation,
+    /// A vertex lies strictly outside a face plane.
+    #[error("not convex: vertex {vertex} lies strictly outside the plane of face {face}")]
+    NonConvex {
+        /// Vertex index.
+        vertex: usize,
+        /// Face index.
+        face: usize,
+    },
+}
+
+/// One face: its vertex loop and its plane.
+#[derive(Debug, Clone)]
+pub struct Face<N> {
+    /// Vertex indices, counter-clockwise seen from outside.
+    pub vertices: Vec<usize>,
+    /// Three consecutive vertices `(a, b, c)` of the loop making a strict left
+    /// turn: `orient3d(a, b, c, p)` is positive exactly when `p` is outside
+    /// the face plane.
+    pub triple: [usize; 3],
+    /// The face plane with outward normal.
+    pub plane: Plane<N>,
+}
+
+/// A validated convex polyhedron over the scalar `N`.
+#[derive(Debug, Clone)]
+pub struct ConvexPolyhedron<N> {
+    vertices: Vec<Point3<N>>,
+    faces: Vec<Face<N>>,
+    /// Directed edge `(a, b)` -> the face whose loop contains `a -> b`.
+    edge_face: HashMap<(usize, usize), usize>,
+}
+
+impl ConvexPolyhedron<Rational> {
+    /// Validates exact vertices and faces (see the module docs for the rules).
+    pub fn new(
+        vertices: Vec<Point3<Rational>>,
+        faces: Vec<Vec<usize>>,
+    ) -> Result<Self, PolyhedronError> {
+        for (i, v) in vertices.iter().enumerate() {
+            for axis in 0..3 {
+                if crate::io::number::check_range(v.coord(axis)).is_err() {
+                    return Err(PolyhedronError::CoordinateOutOfRange { vertex: i, axis });
+                }
+            }
+        }
+        build(vertices, faces)
+    }
+
+    /// Validates binary64 vertices (each taken as its exact value).
+    pub fn from_f64(
+        vertices: &[[f64; 3]],
+        faces: Vec<Vec<usize>>,
+    ) -> Result<Self, PolyhedronError> {
+        let mut exact = Vec::with_capacity(vertices.len());
+        for (i, v) in vertices.iter().enumerate() {
+            let mut c = Vec::with_capacity(3);
+            for (axis, x) in v.iter().enumerate() {
+                match Rational::from_float(*x) {
+                    Some(q) => c.push(q),
+                    None => return Err(PolyhedronError::NonFinite { vertex: i, axis }),
+                }
+            }
+            let [x, y, z]: [Rational; 3] = c
+                .try_into()
+                .map_err(|_| PolyhedronError::NonFinite { vertex: i, axis: 0 })?;
+            exact.push(Point3::new(x, y, z));
+        }
+        Self::new(exact, faces)
+    }
+
+    /// The same polyhedron over another scalar (for the exact scalar, a copy;
+    /// for `f64`, every coordinate rounded to nearest). The topology and the
+    /// face triples are kept; planes are rebuilt in the new scalar.
+    pub fn convert<M: Scalar>(&self) -> ConvexPolyhedron<M> {
+        let vertices: Vec<Point3<M>> = self
+            .vertices
+            .iter()
+            .map(|p| {
+                Point3::new(
+                    M::from_rational(&p.x),
+                    M::from_rational(&p.y),
+                    M::from_rational(&p.z),
+                )
+            })
+            .collect();
+        let faces = self
+            .faces
+            .iter()
+            .map(|f| Face {
+                vertices: f.vertices.clone(),
+                triple: f.triple,
+                plane: Plane::through(
+                    &vertices[f.triple[0]],
+                    &vertices[f.triple[1]],
+                    &vertices[f.triple[2]],
+                ),
+            })
+            .collect();
+        ConvexPolyhedron {
+            vertices,
+            faces,
+            edge_face: self.edge_face.clone(),
+        }
+    }
+}
+
+impl<N: Scalar> ConvexPolyhedron<N> {
+    /// The vertices.
+    pub fn vertices(&self) -> &[Point3<N>] {
+        &self.vertices
+    }
+
+    /// The faces.
+    pub fn faces(&self) -> &[Face<N>] {
+        &self.faces
+    }
+
+    /// The face whose loop traverses the directed edge `a -> b`.
+    pub fn face_of_edge(&self, a: usize, b: usize) -> Option<usize> {
+        self.edge_face.get(&(a, b)).copied()
+    }
+
+    /// Side of `p` against face `f`'s plane: positive outside, zero on it.
+    pub fn face_side(&self, f: usize, p: &Point3<N>) -> Sign {
+        let [a, b, c] = self.faces[f].triple;
+        orient3d(&self.vertices[a], &self.vertices[b], &self.vertices[c], p)
+    }
+
+    /// The parameter interval `{ t : p + t (q - p) in V }` of the whole line
+    /// through `p` and `q` (not only the segment), or `None` if the line misses
+    /// the closed polyhedron. Bounds are `None` when unbounded (only possible if
+    /// `p == q`). Exact for the exact scalar.
+    pub fn line_interval(&self, p: &Point3<N>, q: &Point3<N>) -> Option<(Option<N>, Option<N>)> {
+        let mut lo: Option<N> = None;
+        let mut hi: Option<N> = None;
+        for f in &self.faces {
+            // g(t) = a + t (b - a) <= 0 is the constraint of this face.
+            let a = f.plane.eval(p);
+            let b = f.plane.eval(q);
+            let slope = b - a.clone();
+            match slope.sign() {
+                Sign::Zero => {
+                    if a.sign() == Sign::Positive {
+                        return None;
+                    }
+                }
+                s => {
+                    let t = -a / slope;
+                    if s == Sign::Positive {
+                        // t' <= t
+                        if hi
+                            .as_ref()
+                            .is_none_or(|h| t.cmp_to(h) == std::cmp::Ordering::Less)
+                        {
+                            hi = Some(t);
+                        }
+                    } else if lo
+                        .as_ref()
+                        .is_none_or(|l| t.cmp_to(l) == std::cmp::Ordering::Greater)
+                    {
+                        lo = Some(t);
+                    }
+                }
+            }
+        }
+        if let (Some(l), Some(h)) = (&lo, &hi) {
+            if l.cmp_to(h) == std::cmp::Ordering::Greater {
+                return None;
+            }
+        }
+        Some((lo, hi))
+    }
+}
+
+fn build(
+    vertices: Vec<Point3<Rational>>,
+    faces: Vec<Vec<usize>>,
+) -> Result<ConvexPolyhedron<Rational>, PolyhedronError> {
+    use PolyhedronError as E;
+    let nv = vertices.len();
+    if nv < 4 {
+        return Err(E::TooFewVertices { count: nv });
+    }
+    if faces.len() < 4 {
+        return Err(E::TooFewFaces { count: faces.len() });
+    }
+    // Topology: indices.
+    for (fi, f) in faces.iter().enumerate() {
+        if f.len() < 3 {
+            return Err(E::FaceTooSmall {
+                face: fi,
+                count: f.len(),
+            });
+        }
+        for (pos, &i) in f.iter().enumerate() {
+            if i >= nv {
+                return Err(E::IndexOutOfRange {
+                    face: fi,
+                    position: pos,
+                    index: i,
+                    vertex_count: nv,
+                });
+            }
+        }
+        let mut seen = f.clone();
+        seen.sort_unstable();
+        if let Some(w) = seen.windows(2).find(|w| w[0] == w[1]) {
+            return Err(E::RepeatedIndex {
+                face: fi,
+                index: w[0],
+            });
+        }
+    }
+    // Duplicate positions.
+    let mut order: Vec<usize> = (0..nv).collect();
+    order.sort_by(|&a, &b| vertices[a].lex_cmp(&vertices[b]).then(a.cmp(&b)));
+    for w in order.windows(2) {
+        if vertices[w[0]] == vertices[w[1]] {
+            return Err(E::DuplicateVertex {
+                first: w[0].min(w[1]),
+                second: w[0].max(w[1]),
+            });
+        }
+    }
+    let mut used = vec![false; nv];
+    for f in &faces {
+        for &i in f {
+            used[i] = true;
+        }
+    }
+    if let Some(v) = used.iter().position(|u| !u) {
+        return Err(E::UnusedVertex { vertex: v });
+    }
+    // Topology: edges.
+    let mut undirected: HashMap<(usize, usize), (usize, usize)> = HashMap::new(); // -> (count, first face)
+    let mut edge_face: HashMap<(usize, usize), usize> = HashMap::new();
+    for (fi, f) in faces.iter().enumerate() {
+        for k in 0..f.len() {
+            let (a, b) = (f[k], f[(k + 1) % f.len()]);
+            let e = undirected.entry((a.min(b), a.max(b))).or_insert((0, fi));
+            e.0 += 1;
+        }
+    }
+    let mut keys: Vec<_> = undirected.iter().collect();
+    keys.sort();
+    for (&(a, b), &(count, first_face)) in &keys {
+        if count > 2 {
+            return Err(E::NonManifoldEdge {
+                a,
+                b,
+                count,
+                first_face,
+            });
+        }
+    }
+    for (fi, f) in faces.iter().enumerate() {
+        for k in 0..f.len() {
+            let (a, b) = (f[k], f[(k + 1) % f.len()]);
+            if let Some(&other) = edge_face.get(&(a, b)) {
+                return Err(E::InconsistentOrientation {
+                    a,
+                    b,
+                    face1: other,
+                    face2: fi,
+                });
+            }
+            edge_face.insert((a, b), fi);
+        }
+    }
+    for (fi, f) in faces.iter().enumerate() {
+        for k in 0..f.len() {
+            let (a, b) = (f[k], f[(k + 1) % f.len()]);
+            if !edge_face.contains_key(&(b, a)) {
+                return Err(E::OpenEdge { a, b, face: fi });
+            }
+        }
+    }
+    let ne = undirected.len();
+    if nv + faces.len() != ne + 2 {
+        return Err(E::EulerCharacteristic {
+            vertices: nv,
+            edges: ne,
+            faces: faces.len(),
+        });
+    }
+    // Geometry: non-zero volume.
+    let v = &vertices;
+    let mut basis: Option<(usize, usize, usize, usize)> = None;
+    'outer: for j in 1..nv {
+        if v[j] == v[0] {
+            continue;
+        }
+        for k in j + 1..nv {
+            if v[k].sub(&v[0]).cross(&v[j].sub(&v[0])).is_zero() {
+                continue;
+            }
+            for l in 0..nv {
+                if orient3d(&v[0], &v[j], &v[k], &v[l]) != Sign::Zero {
+                    basis = Some((0, j, k, l));
+                    break 'outer;
+                }
+            }
+            break 'outer;
+        }
+    }
+    if basis.is_none() {
+        return Err(E::ZeroVolume);
+    }
+    // Geometry: faces.
+    let mut built = Vec::with_capacity(faces.len());
+    for (fi, f) in faces.iter().enumerate() {
+        let mut newell = Point3::new(
+            <Rational as Scalar>::zero(),
+            <Rational as Scalar>::zero(),
+            <Rational as Scalar>::zero(),
+        );
+        for k in 0..f.len() {
+            newell = newell.add(&v[f[k]].cross(&v[f[(k + 1) % f.len()]]));
+        }
+        if newell.is_zero() {
+            return Err(E::DegenerateFace { face: fi });
+        }
+        let plane = Plane::with_normal(newell, &v[f[0]]);
+        if let Some(&off) = f.iter().find(|&&i| plane.side(&v[i]) != Sign::Zero) {
+            return Err(E::NonPlanarFace {
+                face: fi,
+                vertex: off,
+            });
+        }
+        let chart = Chart::new(plane.clone()).ok_or(E::DegenerateFace { face: fi })?;
+        let pts: Vec<_> = f.iter().map(|&i| chart.to_chart(&v[i])).collect();
+        let n = f.len();
+        for k in 0..n {
+            for m in 0..n {
+                if orient2d(&pts[k], &pts[(k + 1) % n], &pts[m]) == Sign::Negative {
+                    return Err(E::NonConvexFace {
+                        face: fi,
+                        vertex: f[m],
+                        a: f[k],
+                        b: f[(k + 1) % n],
+                    });
+                }
+            }
+        }
+        let mut triple = None;
+        for k in 0..n {
+            let (p, q, r) = ((k + n - 1) % n, k, (k + 1) % n);
+            if orient2d(&pts[p], &pts[q], &pts[r]) == Sign::Positive {
+                triple = Some([f[p], f[q], f[r]]);
+                break;
+            }
+        }
+        let triple = triple.ok_or(E::DegenerateFace { face: fi })?;
+        let plane = Plane::through(&v[triple[0]], &v[triple[1]], &v[triple[2]]);
+        built.push(Face {
+            vertices: f.clone(),
+            triple,
+            plane,
+        });
+    }
+    // Orientation: signed volume (six times), by fans from vertex 0.
+    let mut vol = <Rational as Scalar>::zero();
+    for f in &built {
+        let a = &v[f.vertices[0]];
+        for k in 1..f.vertices.len() - 1 {
+            let b = &v[f.vertices[k]];
+            let c = &v[f.vertices[k + 1]];
+            vol += a.sub(&v[0]).cross(&b.sub(&v[0])).dot(&c.sub(&v[0]));
+        }
+    }
+    if vol.sign() == Sign::Negative {
+        return Err(E::InwardOrientation);
+    }
+    let poly = ConvexPolyhedron {
+        vertices,
+        faces: built,
+        edge_face,
+    };
+    for fi in 0..poly.faces.len() {
+        for vi in 0..nv {
+            if poly.face_side(fi, &poly.vertices[vi]) == Sign::Positive {
+                return Err(E::NonConvex {
+                    vertex: vi,
+                    face: fi,
+                });
+            }
+        }
+    }
+    Ok(poly)
+}

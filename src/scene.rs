@@ -1,0 +1,349 @@
+//! The validated scene: a linear light, convex occluders and convex receivers.
+//!
+//! [`Scene::from_desc`] turns the parsed JSON description
+//! ([`crate::io::scene::SceneDesc`]) into exact, validated geometry and reports
+//! every problem it finds, each with the JSON path of the object at fault.
+
+use crate::io::scene::{parse_scene, SceneDesc, SceneError};
+use crate::kernel::constructions::{Chart, Plane};
+use crate::kernel::{orient2d, Point2, Point3, Rational, Scalar, Sign};
+use crate::polyhedron::{ConvexPolyhedron, PolyhedronError};
+use crate::silhouette::{silhouette, SilhouetteError};
+
+/// The linear light source: the segment from `q1` to `q2` (a point if equal).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Light<N> {
+    /// First endpoint.
+    pub q1: Point3<N>,
+    /// Second endpoint.
+    pub q2: Point3<N>,
+}
+
+/// A named convex occluder.
+#[derive(Debug, Clone)]
+pub struct Occluder<N> {
+    /// Unique name.
+    pub name: String,
+    /// Its validated geometry.
+    pub polyhedron: ConvexPolyhedron<N>,
+}
+
+/// A named convex receiver polygon.
+#[derive(Debug, Clone)]
+pub struct Receiver<N> {
+    /// Unique name.
+    pub name: String,
+    /// Vertices in space, counter-clockwise seen from the lit side.
+    pub vertices: Vec<Point3<N>>,
+    /// The chart of its plane (the plane's normal points to the lit side).
+    pub chart: Chart<N>,
+    /// The vertices in the chart (counter-clockwise, convex, possibly with
+    /// collinear vertices).
+    pub polygon: Vec<Point2<N>>,
+}
+
+/// A validated scene over the scalar `N`.
+#[derive(Debug, Clone)]
+pub struct Scene<N> {
+    /// The light.
+    pub light: Light<N>,
+    /// Occluders, in input order.
+    pub occluders: Vec<Occluder<N>>,
+    /// Receivers, in input order.
+    pub receivers: Vec<Receiver<N>>,
+}
+
+/// Why a receiver polygon is invalid.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ReceiverError {
+    /// Fewer than three vertices.
+    #[error("a receiver needs at least 3 vertices, got {count}")]
+    TooFewVertices {
+        /// Number given.
+        count: usize,
+    },
+    /// Two vertices share a position.
+    #[error("vertices {first} and {second} are at the same position")]
+    DuplicateVertex {
+        /// Lower index.
+        first: usize,
+        /// Higher index.
+        second: usize,
+    },
+    /// All vertices collinear.
+    #[error("the receiver has zero area (its vertices are collinear)")]
+    ZeroArea,
+    /// A vertex is off the plane of the others.
+    #[error("the receiver is not planar: vertex {vertex} is off the plane of the others")]
+    NonPlanar {
+        /// The vertex off the plane.
+        vertex: usize,
+    },
+    /// Not a convex polygon.
+    #[error("the receiver is not a convex polygon: vertex {vertex} lies strictly outside its edge {a}-{b}")]
+    NonConvex {
+        /// The vertex on the wrong side.
+        vertex: usize,
+        /// Edge start.
+        a: usize,
+        /// Edge end.
+        b: usize,
+    },
+}
+
+/// One problem of a scene, with the JSON path of the object at fault.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum SceneProblem {
+    /// The JSON could not be read as a scene.
+    #[error("{0}")]
+    Parse(SceneError),
+    /// An occluder is not a valid convex polyhedron.
+    #[error("occluders[{index}] ({name:?}): {error}")]
+    Occluder {
+        /// Index in `occluders`.
+        index: usize,
+        /// Its name.
+        name: String,
+        /// What is wrong.
+        error: PolyhedronError,
+    },
+    /// A receiver is not a valid convex polygon.
+    #[error("receivers[{index}] ({name:?}): {error}")]
+    Receiver {
+        /// Index in `receivers`.
+        index: usize,
+        /// Its name.
+        name: String,
+        /// What is wrong.
+        error: ReceiverError,
+    },
+    /// A light endpoint is inside or on an occluder.
+    #[error("light.{endpoint}: the light endpoint is {what} occluders[{index}] ({name:?}); the light must be outside every occluder")]
+    LightInOccluder {
+        /// "q1" or "q2".
+        endpoint: &'static str,
+        /// "inside" or "on the surface of".
+        what: &'static str,
+        /// Occluder index.
+        index: usize,
+        /// Occluder name.
+        name: String,
+    },
+    /// The light segment passes through an occluder.
+    #[error("light: the light segment passes through occluders[{index}] ({name:?}); the light must not meet any occluder")]
+    LightThroughOccluder {
+        /// Occluder index.
+        index: usize,
+        /// Occluder name.
+        name: String,
+    },
+}
+
+impl SceneProblem {
+    /// The JSON path of the object at fault (`$` for the whole document).
+    pub fn path(&self) -> String {
+        match self {
+            SceneProblem::Parse(e) => e.path.clone(),
+            SceneProblem::Occluder { index, .. } => format!("occluders[{index}]"),
+            SceneProblem::Receiver { index, .. } => format!("receivers[{index}]"),
+            SceneProblem::LightInOccluder { endpoint, .. } => format!("light.{endpoint}"),
+            SceneProblem::LightThroughOccluder { .. } => "light".into(),
+        }
+    }
+}
+
+fn point(p: &[Rational; 3]) -> Point3<Rational> {
+    Point3::new(p[0].clone(), p[1].clone(), p[2].clone())
+}
+
+/// Validates a receiver polygon (exactly).
+pub fn validate_receiver(
+    name: &str,
+    vertices: Vec<Point3<Rational>>,
+) -> Result<Receiver<Rational>, ReceiverError> {
+    use ReceiverError as E;
+    let n = vertices.len();
+    if n < 3 {
+        return Err(E::TooFewVertices { count: n });
+    }
+    for i in 0..n {
+        for j in i + 1..n {
+            if vertices[i] == vertices[j] {
+                return Err(E::DuplicateVertex {
+                    first: i,
+                    second: j,
+                });
+            }
+        }
+    }
+    let mut newell = Point3::new(
+        <Rational as Scalar>::zero(),
+        <Rational as Scalar>::zero(),
+        <Rational as Scalar>::zero(),
+    );
+    for i in 0..n {
+        newell = newell.add(&vertices[i].cross(&vertices[(i + 1) % n]));
+    }
+    if newell.is_zero() {
+        return Err(E::ZeroArea);
+    }
+    let plane = Plane::with_normal(newell, &vertices[0]);
+    if let Some(v) = (0..n).find(|&i| plane.side(&vertices[i]) != Sign::Zero) {
+        return Err(E::NonPlanar { vertex: v });
+    }
+    let chart = Chart::new(plane).ok_or(E::ZeroArea)?;
+    let polygon: Vec<Point2<Rational>> = vertices.iter().map(|p| chart.to_chart(p)).collect();
+    for k in 0..n {
+        for m in 0..n {
+            if orient2d(&polygon[k], &polygon[(k + 1) % n], &polygon[m]) == Sign::Negative {
+                return Err(E::NonConvex {
+                    vertex: m,
+                    a: k,
+                    b: (k + 1) % n,
+                });
+            }
+        }
+    }
+    Ok(Receiver {
+        name: name.to_string(),
+        vertices,
+        chart,
+        polygon,
+    })
+}
+
+impl Scene<Rational> {
+    /// Parses and validates a scene from JSON text.
+    pub fn from_json(text: &str) -> Result<Self, Vec<SceneProblem>> {
+        let desc = parse_scene(text).map_err(|e| vec![SceneProblem::Parse(e)])?;
+        Self::from_desc(&desc)
+    }
+
+    /// Validates a parsed scene, reporting every problem found.
+    pub fn from_desc(desc: &SceneDesc) -> Result<Self, Vec<SceneProblem>> {
+        let mut problems = Vec::new();
+        let light = Light {
+            q1: point(&desc.light.q1),
+            q2: point(&desc.light.q2),
+        };
+        let mut occluders = Vec::new();
+        for (index, o) in desc.occluders.iter().enumerate() {
+            let verts = o.vertices.iter().map(point).collect();
+            match ConvexPolyhedron::new(verts, o.faces.clone()) {
+                Ok(polyhedron) => {
+                    let mut ok = true;
+                    for (endpoint, q) in [("q1", &light.q1), ("q2", &light.q2)] {
+                        if let Err(e) = silhouette(&polyhedron, q) {
+                            let what = match e {
+                                SilhouetteError::OnSurface { .. } => "on the surface of",
+                                _ => "inside",
+                            };
+                            problems.push(SceneProblem::LightInOccluder {
+                                endpoint,
+                                what,
+                                index,
+                                name: o.name.clone(),
+                            });
+                            ok = false;
+                        }
+                    }
+                    if ok && light_meets(&polyhedron, &light) {
+                        problems.push(SceneProblem::LightThroughOccluder {
+                            index,
+                            name: o.name.clone(),
+                        });
+                    }
+                    occluders.push(Occluder {
+                        name: o.name.clone(),
+                        polyhedron,
+                    });
+                }
+                Err(error) => problems.push(SceneProblem::Occluder {
+                    index,
+                    name: o.name.clone(),
+                    error,
+                }),
+            }
+        }
+        let mut receivers = Vec::new();
+        for (index, r) in desc.receivers.iter().enumerate() {
+            match validate_receiver(&r.name, r.vertices.iter().map(point).collect()) {
+                Ok(rec) => receivers.push(rec),
+                Err(error) => problems.push(SceneProblem::Receiver {
+                    index,
+                    name: r.name.clone(),
+                    error,
+                }),
+            }
+        }
+        if problems.is_empty() {
+            Ok(Scene {
+                light,
+                occluders,
+                receivers,
+            })
+        } else {
+            Err(problems)
+        }
+    }
+
+    /// The same scene over another scalar (see [`ConvexPolyhedron::convert`]).
+    pub fn convert<M: Scalar>(&self) -> Scene<M> {
+        let p = |q: &Point3<Rational>| {
+            Point3::new(
+                M::from_rational(&q.x),
+                M::from_rational(&q.y),
+                M::from_rational(&q.z),
+            )
+        };
+        Scene {
+            light: Light {
+                q1: p(&self.light.q1),
+                q2: p(&self.light.q2),
+            },
+            occluders: self
+                .occluders
+                .iter()
+                .map(|o| Occluder {
+                    name: o.name.clone(),
+                    polyhedron: o.polyhedron.convert(),
+                })
+                .collect(),
+            receivers: self
+                .receivers
+                .iter()
+                .filter_map(|r| {
+                    let vertices: Vec<Point3<M>> = r.vertices.iter().map(p).collect();
+                    let plane = r.chart.plane();
+                    let plane = Plane {
+                        normal: p(&plane.normal),
+                        offset: M::from_rational(&plane.offset),
+                    };
+                    let chart = Chart::new(plane)?;
+                    let polygon = vertices.iter().map(|v| chart.to_chart(v)).collect();
+                    Some(Receiver {
+                        name: r.name.clone(),
+                        vertices,
+                        chart,
+                        polygon,
+                    })
+                })
+                .collect(),
+        }
+    }
+}
+
+/// Whether the closed light segment meets the closed polyhedron.
+fn light_meets(poly: &ConvexPolyhedron<Rational>, light: &Light<Rational>) -> bool {
+    if light.q1 == light.q2 {
+        return false; // the endpoint was checked to be outside
+    }
+    match poly.line_interval(&light.q1, &light.q2) {
+        None => false,
+        Some((lo, hi)) => {
+            let zero = <Rational as Scalar>::zero();
+            let one = <Rational as Scalar>::one();
+            lo.is_none_or(|l| l <= one) && hi.is_none_or(|h| h >= zero)
+        }
+    }
+}

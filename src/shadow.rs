@@ -1,0 +1,393 @@
+//! The shadow pipeline: umbra and penumbra loops for every (receiver,
+//! occluder) pair, by the seed's method (section 9.6.3).
+//!
+//! Per occluder (once, shared by all receivers): the silhouettes C1, C2 from
+//! Q1 and Q2, the supporting pencil planes (P_L, P_R) and the bounding planes
+//! of the penumbra volume. Per pair, in this order (the first matching case
+//! label of the shadow format wins):
+//!
+//! 1. `facing-away`: no light endpoint strictly on the receiver's lit side;
+//! 2. `unsupported`: the light reaches the receiver plane, or the occluder is
+//!    outside the projection regime (see [`crate::projection`]) and no
+//!    bounding plane proves that the shadow misses the receiver;
+//! 3. `none` without projecting: the occluder lies behind the receiver plane,
+//!    or one bounding plane of the penumbra volume has the whole receiver
+//!    polygon strictly outside;
+//! 4. projection: C1', C2'; then penumbra = conv(C1' u C2') and
+//!    umbra = C1' n C2' ([`Construction::HullIntersection`]) or the P_L/P_R
+//!    strings ([`Construction::Strings`]); both clipped to the receiver;
+//! 5. the label: `none` if the clipped penumbra is empty, `point` if
+//!    Q1 = Q2, `nested` if one of C1', C2' contains the other, `separate` if
+//!    their intersection has zero area, `crossing` otherwise.
+//!
+//! Loops are returned as canonical convex regions of the receiver chart
+//! (counter-clockwise seen from the lit side) and lifted to space, starting at
+//! the lexicographically smallest vertex.
+
+use crate::clip::intersect_convex;
+use crate::hull::convex_hull;
+use crate::kernel::{Homogeneous2, Point2, Point3, Scalar, Sign};
+use crate::polygon::{region_contains, simplify_convex};
+use crate::polyhedron::ConvexPolyhedron;
+use crate::projection::{project_contour, regime, ProjectedContour, Regime};
+use crate::scene::{Light, Receiver, Scene};
+use crate::silhouette::{silhouette, Silhouette, SilhouetteError};
+use crate::strings::{string_loops, StringError, StringInput};
+use crate::volumes::{penumbra_planes, separating, tangency, BoundingPlane, Endpoint, Tangency};
+
+/// The case of a pair (shadow format, `case`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Case {
+    /// The receiver's lit side faces away from the whole light.
+    FacingAway,
+    /// This pair cannot be computed by the projection method (see `reason`).
+    Unsupported,
+    /// No shadow reaches the receiver polygon.
+    None,
+    /// Point light (q1 == q2).
+    Point,
+    /// One endpoint's shadow encloses the other's.
+    Nested,
+    /// The endpoint shadows do not overlap (empty umbra).
+    Separate,
+    /// The endpoint shadows cross.
+    Crossing,
+}
+
+impl Case {
+    /// The label used in the shadow format.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Case::FacingAway => "facing-away",
+            Case::Unsupported => "unsupported",
+            Case::None => "none",
+            Case::Point => "point",
+            Case::Nested => "nested",
+            Case::Separate => "separate",
+            Case::Crossing => "crossing",
+        }
+    }
+
+    /// Parses a label of the shadow format.
+    pub fn parse(s: &str) -> Option<Case> {
+        [
+            Case::FacingAway,
+            Case::Unsupported,
+            Case::None,
+            Case::Point,
+            Case::Nested,
+            Case::Separate,
+            Case::Crossing,
+        ]
+        .into_iter()
+        .find(|c| c.as_str() == s)
+    }
+}
+
+/// Which construction builds the loops from C1' and C2'.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Construction {
+    /// Convex hull and convex intersection ([`crate::hull`], [`crate::clip`]).
+    #[default]
+    HullIntersection,
+    /// The seed's P_L / P_R strings ([`crate::strings`]).
+    Strings,
+}
+
+/// What went wrong inside the pipeline (never expected on a validated scene).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ShadowError {
+    /// A silhouette could not be extracted.
+    #[error("occluder {occluder}: silhouette from {endpoint}: {error}")]
+    Silhouette {
+        /// Occluder index.
+        occluder: usize,
+        /// "q1" or "q2".
+        endpoint: &'static str,
+        /// The cause.
+        error: SilhouetteError,
+    },
+    /// A contour could not be projected although the regime allows it.
+    #[error("internal error: receiver {receiver}, occluder {occluder}: the projected contour is not a convex polygon")]
+    Projection {
+        /// Receiver index.
+        receiver: usize,
+        /// Occluder index.
+        occluder: usize,
+    },
+    /// The string construction failed.
+    #[error("internal error: receiver {receiver}, occluder {occluder}: {error}")]
+    Strings {
+        /// Receiver index.
+        receiver: usize,
+        /// Occluder index.
+        occluder: usize,
+        /// The cause.
+        error: StringError,
+    },
+}
+
+/// Per-occluder data shared by all receivers.
+#[derive(Debug, Clone)]
+pub struct OccluderView<N> {
+    /// Silhouette seen from Q1.
+    pub sil1: Silhouette,
+    /// Silhouette seen from Q2.
+    pub sil2: Silhouette,
+    /// Supporting pencil planes (`None` for a point light or when the light's
+    /// line meets the occluder).
+    pub tangency: Option<Tangency>,
+    /// Bounding planes of the penumbra volume.
+    pub planes: Vec<BoundingPlane<N>>,
+}
+
+/// The unclipped loops of a pair computed by projection, in the receiver chart.
+#[derive(Debug, Clone)]
+pub struct PairDetail<N> {
+    /// C1'.
+    pub c1: ProjectedContour<N>,
+    /// C2'.
+    pub c2: ProjectedContour<N>,
+    /// Unclipped penumbra.
+    pub penumbra: Vec<Point2<N>>,
+    /// Unclipped umbra.
+    pub umbra: Vec<Point2<N>>,
+}
+
+/// The shadow of one occluder on one receiver.
+#[derive(Debug, Clone)]
+pub struct PairShadow<N> {
+    /// Receiver index.
+    pub receiver: usize,
+    /// Occluder index.
+    pub occluder: usize,
+    /// The case label.
+    pub case: Case,
+    /// Why the pair is `unsupported` (or how `none` was decided early).
+    pub reason: Option<String>,
+    /// Penumbra clipped to the receiver, in the chart.
+    pub penumbra_chart: Vec<Point2<N>>,
+    /// Umbra clipped to the receiver, in the chart.
+    pub umbra_chart: Vec<Point2<N>>,
+    /// Penumbra in space, canonical order.
+    pub penumbra: Vec<Point3<N>>,
+    /// Umbra in space, canonical order.
+    pub umbra: Vec<Point3<N>>,
+    /// The unclipped construction, when the pair was projected.
+    pub detail: Option<PairDetail<N>>,
+}
+
+/// Computes the per-occluder data.
+pub fn occluder_view<N: Scalar>(
+    index: usize,
+    poly: &ConvexPolyhedron<N>,
+    light: &Light<N>,
+) -> Result<OccluderView<N>, ShadowError> {
+    let sil = |q: &Point3<N>, endpoint: &'static str| {
+        silhouette(poly, q).map_err(|error| ShadowError::Silhouette {
+            occluder: index,
+            endpoint,
+            error,
+        })
+    };
+    let sil1 = sil(&light.q1, "q1")?;
+    let sil2 = sil(&light.q2, "q2")?;
+    let tangency = tangency(poly, &light.q1, &light.q2);
+    let planes = penumbra_planes(poly, &light.q1, &light.q2, &sil1, &sil2, tangency.as_ref());
+    Ok(OccluderView {
+        sil1,
+        sil2,
+        tangency,
+        planes,
+    })
+}
+
+fn empty_pair<N>(
+    receiver: usize,
+    occluder: usize,
+    case: Case,
+    reason: Option<String>,
+) -> PairShadow<N> {
+    PairShadow {
+        receiver,
+        occluder,
+        case,
+        reason,
+        penumbra_chart: vec![],
+        umbra_chart: vec![],
+        penumbra: vec![],
+        umbra: vec![],
+        detail: None,
+    }
+}
+
+/// Lifts a chart region to space and rotates it to start at its
+/// lexicographically smallest vertex.
+pub fn lift_canonical<N: Scalar>(rec: &Receiver<N>, region: &[Point2<N>]) -> Vec<Point3<N>> {
+    let mut pts: Vec<Point3<N>> = region.iter().map(|p| rec.chart.lift(p)).collect();
+    if let Some(k) = (0..pts.len()).min_by(|&a, &b| pts[a].lex_cmp(&pts[b])) {
+        pts.rotate_left(k);
+    }
+    pts
+}
+
+/// The shadow of occluder `oi` on receiver `ri`.
+pub fn pair_shadow<N: Scalar>(
+    scene: &Scene<N>,
+    ri: usize,
+    oi: usize,
+    view: &OccluderView<N>,
+    construction: Construction,
+) -> Result<PairShadow<N>, ShadowError> {
+    let rec = &scene.receivers[ri];
+    let poly = &scene.occluders[oi].polyhedron;
+    let (q1, q2) = (&scene.light.q1, &scene.light.q2);
+    let plane = rec.chart.plane();
+    let (h1, h2) = (plane.eval(q1), plane.eval(q2));
+    let lit = |h: &N| h.sign() == Sign::Positive;
+    if !lit(&h1) && !lit(&h2) {
+        return Ok(empty_pair(ri, oi, Case::FacingAway, None));
+    }
+    if let Some(bp) = separating(&view.planes, &rec.vertices) {
+        let reason = format!(
+            "the receiver lies outside the penumbra volume plane {:?}",
+            bp.source
+        );
+        return Ok(empty_pair(ri, oi, Case::None, Some(reason)));
+    }
+    if !lit(&h1) || !lit(&h2) {
+        let reason = "the light segment reaches the receiver plane; the projection method needs both endpoints strictly on the lit side".to_string();
+        return Ok(empty_pair(ri, oi, Case::Unsupported, Some(reason)));
+    }
+    match regime(&rec.chart, poly, q1, q2) {
+        Regime::Behind => {
+            let reason = "the occluder lies strictly behind the receiver plane".to_string();
+            return Ok(empty_pair(ri, oi, Case::None, Some(reason)));
+        }
+        Regime::Outside(why) => {
+            let reason = format!("outside the projection regime: {why}");
+            return Ok(empty_pair(ri, oi, Case::Unsupported, Some(reason)));
+        }
+        Regime::Projection => {}
+    }
+    let proj_err = || ShadowError::Projection {
+        receiver: ri,
+        occluder: oi,
+    };
+    let c1 = project_contour(&rec.chart, poly, &view.sil1, q1).ok_or_else(proj_err)?;
+    let c2 = project_contour(&rec.chart, poly, &view.sil2, q2).ok_or_else(proj_err)?;
+    let point_light = q1 == q2;
+    let (pen, umb) = if point_light {
+        (c1.points.clone(), c1.points.clone())
+    } else {
+        match construction {
+            Construction::HullIntersection => {
+                let mut all = c1.points.clone();
+                all.extend(c2.points.iter().cloned());
+                (convex_hull(&all), intersect_convex(&c1.points, &c2.points))
+            }
+            Construction::Strings => {
+                let (o, nearer) = pencil_centre(rec, q1, q2, &h1, &h2);
+                let input = StringInput {
+                    c1: &c1,
+                    c2: &c2,
+                    tangency: view.tangency.as_ref(),
+                    o,
+                    nearer,
+                };
+                string_loops(&input).map_err(|error| ShadowError::Strings {
+                    receiver: ri,
+                    occluder: oi,
+                    error,
+                })?
+            }
+        }
+    };
+    let pen_clip = intersect_convex(&pen, &rec.polygon);
+    let umb_clip = intersect_convex(&umb, &rec.polygon);
+    let case = if pen_clip.is_empty() {
+        Case::None
+    } else if point_light {
+        Case::Point
+    } else if region_contains(&c1.points, &c2.points) || region_contains(&c2.points, &c1.points) {
+        Case::Nested
+    } else if umb.len() < 3 {
+        Case::Separate
+    } else {
+        Case::Crossing
+    };
+    let (pen_clip, umb_clip) = if case == Case::None {
+        (vec![], vec![])
+    } else {
+        (pen_clip, umb_clip)
+    };
+    Ok(PairShadow {
+        receiver: ri,
+        occluder: oi,
+        case,
+        reason: None,
+        penumbra: lift_canonical(rec, &pen_clip),
+        umbra: lift_canonical(rec, &umb_clip),
+        penumbra_chart: pen_clip,
+        umbra_chart: umb_clip,
+        detail: Some(PairDetail {
+            c1,
+            c2,
+            penumbra: simplify_convex(&pen),
+            umbra: simplify_convex(&umb),
+        }),
+    })
+}
+
+/// O, where the light's line meets the receiver plane, in homogeneous chart
+/// coordinates (weight 0: at infinity in the direction Q2 - Q1), and the
+/// endpoint nearer to it (geometry.md, section 3).
+pub fn pencil_centre<N: Scalar>(
+    rec: &Receiver<N>,
+    q1: &Point3<N>,
+    q2: &Point3<N>,
+    h1: &N,
+    h2: &N,
+) -> (Homogeneous2<N>, Endpoint) {
+    let w = h2.clone() - h1.clone();
+    let (v, w, nearer) = match w.sign() {
+        Sign::Zero => (q2.sub(q1), w, Endpoint::Q2),
+        s => {
+            // O = (h2 Q1 - h1 Q2) / (h2 - h1)
+            let mut v = q1.scale(h2).sub(&q2.scale(h1));
+            let mut w = w;
+            if s == Sign::Negative {
+                v = v.scale(&-N::one());
+                w = -w;
+            }
+            let nearer = if h1.cmp_to(h2) == std::cmp::Ordering::Less {
+                Endpoint::Q1
+            } else {
+                Endpoint::Q2
+            };
+            (v, w, nearer)
+        }
+    };
+    let c = rec.chart.to_chart(&v);
+    (Homogeneous2 { x: c.x, y: c.y, w }, nearer)
+}
+
+/// All pairs of a scene, receivers in scene order, occluders in scene order.
+pub fn scene_shadows<N: Scalar>(
+    scene: &Scene<N>,
+    construction: Construction,
+) -> Result<Vec<PairShadow<N>>, ShadowError> {
+    let views = scene
+        .occluders
+        .iter()
+        .enumerate()
+        .map(|(i, o)| occluder_view(i, &o.polyhedron, &scene.light))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut out = Vec::with_capacity(scene.receivers.len() * scene.occluders.len());
+    for ri in 0..scene.receivers.len() {
+        for (oi, view) in views.iter().enumerate() {
+            out.push(pair_shadow(scene, ri, oi, view, construction)?);
+        }
+    }
+    Ok(out)
+}
