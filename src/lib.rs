@@ -33,6 +33,7 @@ mod scene;
 mod shadow;
 mod silhouette;
 mod strings;
+mod visibility;
 mod volumes;
 
 pub use clip::{clip_half_plane, intersect_convex};
@@ -49,6 +50,7 @@ pub use shadow::{
 };
 pub use silhouette::{classify_faces, silhouette, FaceClass, Silhouette, SilhouetteError};
 pub use strings::{string_loops, StringError, StringInput};
+pub use visibility::{hidden_interval, Hidden};
 pub use volumes::{
     penumbra_planes, separating, tangency, BoundingPlane, Endpoint, PlaneSource, Tangency,
 };

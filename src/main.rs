@@ -8,8 +8,9 @@ use std::process::ExitCode;
 
 /// Exact umbra and penumbra loops of convex polyhedra under a linear light.
 ///
-/// Exit codes: 0 success; 1 `validate` found problems; 2 unusable input
-/// (unreadable file, bad JSON, invalid scene, bad arguments); 3 internal error.
+/// Exit codes: 0 success; 1 `validate` found problems (bad JSON included);
+/// 2 unusable input for the other commands (unreadable file, bad JSON,
+/// invalid scene, bad arguments); 3 internal error.
 #[derive(Parser)]
 #[command(name = "penumbra", version, about, long_about = None)]
 struct Cli {

@@ -22,7 +22,8 @@ pub fn twice_signed_area<N: Scalar>(pts: &[Point2<N>]) -> N {
 
 /// Brings a cycle of points that bounds a convex region (in either
 /// orientation, possibly with repeated or collinear vertices, possibly
-/// degenerate) into the canonical shape described in the module docs.
+/// degenerate) into the canonical shape described in the module docs,
+/// starting at its lexicographically smallest chart point.
 pub fn simplify_convex<N: Scalar>(pts: &[Point2<N>]) -> Vec<Point2<N>> {
     let mut v: Vec<Point2<N>> = Vec::with_capacity(pts.len());
     for p in pts {
@@ -34,6 +35,7 @@ pub fn simplify_convex<N: Scalar>(pts: &[Point2<N>]) -> Vec<Point2<N>> {
         v.pop();
     }
     if v.len() <= 2 {
+        v.sort_by(|a, b| a.lex_cmp(b));
         return v;
     }
     let area = twice_signed_area(&v).sign();
@@ -74,6 +76,9 @@ pub fn simplify_convex<N: Scalar>(pts: &[Point2<N>]) -> Vec<Point2<N>> {
         if changed {
             v = keep;
         }
+    }
+    if let Some(k) = (0..v.len()).min_by(|&a, &b| v[a].lex_cmp(&v[b])) {
+        v.rotate_left(k);
     }
     v
 }

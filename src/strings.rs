@@ -58,10 +58,11 @@ pub struct StringInput<'a, N> {
 #[error("string construction: {0}")]
 pub struct StringError(pub String);
 
+/// A pair of chart regions or chains: (penumbra, umbra) or (near, far).
+type RegionPair<N> = (Vec<Point2<N>>, Vec<Point2<N>>);
+
 /// Unclipped penumbra and umbra by the string construction.
-pub fn string_loops<N: Scalar>(
-    input: &StringInput<'_, N>,
-) -> Result<(Vec<Point2<N>>, Vec<Point2<N>>), StringError> {
+pub fn string_loops<N: Scalar>(input: &StringInput<'_, N>) -> Result<RegionPair<N>, StringError> {
     let (cn, cf) = match input.nearer {
         Endpoint::Q1 => (input.c1, input.c2),
         Endpoint::Q2 => (input.c2, input.c1),
@@ -86,7 +87,7 @@ fn chains<N: Scalar>(
     c: &ProjectedContour<N>,
     t: &Tangency,
     o: &Homogeneous2<N>,
-) -> Result<(Vec<Point2<N>>, Vec<Point2<N>>), StringError> {
+) -> Result<RegionPair<N>, StringError> {
     let n = c.points.len();
     let in_l: Vec<bool> = c.sources.iter().map(|s| t.left.contains(s)).collect();
     let in_r: Vec<bool> = c.sources.iter().map(|s| t.right.contains(s)).collect();

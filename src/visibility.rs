@@ -1,0 +1,114 @@
+//! Which part of the light a point sees: the hidden parameter interval.
+//!
+//! geometry.md, section 4: for convex V and a point P, the set
+//! `{ t in [0, 1] : [P, Q(t)] meets V }`, with `Q(t) = (1 - t) Q1 + t Q2`, is
+//! one interval, found exactly as `{ t : Q(t) in U_P(V) }` where `U_P(V)` is
+//! V's shadow volume for a point light at P (section 1): the intersection of
+//! the half-spaces through P and each silhouette edge seen from P (the side
+//! holding V) and the inner half-spaces of the faces front-facing from P.
+//! Each constraint is affine in t, so the interval comes from one pass of
+//! exact comparisons.
+//!
+//! This is a per-point definition, independent of the projected loops: the
+//! tests use it to check the loops (a point is in the closed penumbra exactly
+//! when its hidden interval is non-empty, in the closed umbra exactly when it
+//! is all of [0, 1]).
+//!
+//! Predicates: `orient3d` (through the silhouette), exact plane evaluation.
+
+use crate::kernel::constructions::Plane;
+use crate::kernel::{orient3d, Point3, Scalar, Sign};
+use crate::polyhedron::ConvexPolyhedron;
+use crate::silhouette::{silhouette, SilhouetteError};
+use std::cmp::Ordering;
+
+/// How much of the light a point sees past one occluder.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Hidden<N> {
+    /// No part of the light is hidden.
+    Nothing,
+    /// The closed parameter interval `[t0, t1]` of the light is hidden.
+    Interval(N, N),
+}
+
+impl<N: Scalar> Hidden<N> {
+    /// True when the whole light `[0, 1]` is hidden.
+    pub fn is_all(&self) -> bool {
+        match self {
+            Hidden::Nothing => false,
+            Hidden::Interval(a, b) => {
+                a.sign() == Sign::Zero && b.cmp_to(&N::one()) == Ordering::Equal
+            }
+        }
+    }
+}
+
+/// The hidden interval of the light `q1 -> q2` seen from `p` past `poly`.
+/// A point inside or on `poly` sees nothing: the whole light is hidden.
+pub fn hidden_interval<N: Scalar>(
+    poly: &ConvexPolyhedron<N>,
+    p: &Point3<N>,
+    q1: &Point3<N>,
+    q2: &Point3<N>,
+) -> Hidden<N> {
+    let sil = match silhouette(poly, p) {
+        Ok(s) => s,
+        Err(SilhouetteError::Inside) | Err(SilhouetteError::OnSurface { .. }) => {
+            return Hidden::Interval(N::zero(), N::one());
+        }
+        Err(SilhouetteError::NotOneLoop { .. }) => return Hidden::Nothing,
+    };
+    let v = poly.vertices();
+    let mut planes: Vec<Plane<N>> = Vec::new();
+    for (f, face) in poly.faces().iter().enumerate() {
+        if sil.is_front(f) {
+            planes.push(face.plane.clone());
+        }
+    }
+    let n = sil.loop_vertices.len();
+    for k in 0..n {
+        let (a, b) = (sil.loop_vertices[k], sil.loop_vertices[(k + 1) % n]);
+        let Some(f) = poly.face_of_edge(a, b) else {
+            continue;
+        };
+        let inside = poly.faces()[f]
+            .vertices
+            .iter()
+            .find(|&&c| orient3d(p, &v[a], &v[b], &v[c]) != Sign::Zero);
+        let Some(&c) = inside else { continue };
+        let mut plane = Plane::through(p, &v[a], &v[b]);
+        if plane.side(&v[c]) == Sign::Positive {
+            plane = plane.flipped();
+        }
+        planes.push(plane);
+    }
+    // g(t) = (1 - t) g(Q1) + t g(Q2) <= 0 for every plane, t in [0, 1].
+    let mut lo = N::zero();
+    let mut hi = N::one();
+    for pl in &planes {
+        let g0 = pl.eval(q1);
+        let g1 = pl.eval(q2);
+        let slope = g1 - g0.clone();
+        match slope.sign() {
+            Sign::Zero => {
+                if g0.sign() == Sign::Positive {
+                    return Hidden::Nothing;
+                }
+            }
+            s => {
+                let t = -g0 / slope;
+                if s == Sign::Positive {
+                    if t.cmp_to(&hi) == Ordering::Less {
+                        hi = t;
+                    }
+                } else if t.cmp_to(&lo) == Ordering::Greater {
+                    lo = t;
+                }
+            }
+        }
+        if lo.cmp_to(&hi) == Ordering::Greater {
+            return Hidden::Nothing;
+        }
+    }
+    Hidden::Interval(lo, hi)
+}

@@ -1,0 +1,927 @@
+//! End-to-end tests of scene validation through the `penumbra` binary.
+//!
+//! Every test writes a scene file to its own temporary directory, runs the real
+//! binary (`penumbra validate` and, for invalid scenes, `penumbra shadow`) and
+//! checks the exit code and the `error: FILE: PATH...: message` lines on
+//! standard error. Each bad scene is a small modification of a valid unit-cube
+//! scene, built so that the intended rule is the first one that fires (see the
+//! order of checks in `src/polyhedron.rs`).
+//!
+//! Two `PolyhedronError` variants cannot be reached from a scene file:
+//! - `NonFinite`: JSON has no NaN or infinity, and a JSON number that
+//!   overflows binary64 (`1e400`) is rejected by the parser
+//!   (`json_number_overflowing_binary64`).
+//! - `CoordinateOutOfRange`: the parser checks the range of every coordinate
+//!   before the geometry is built, so `1e300` is reported as a JSON-level
+//!   `invalid coordinate` error (`coordinate_out_of_range_is_caught_by_the_parser`).
+
+use std::path::PathBuf;
+use std::process::Command;
+
+type V = [f64; 3];
+
+/// The unit cube `[0,1]^2 x [1,2]`, faces counter-clockwise seen from outside.
+fn cube_vertices() -> Vec<V> {
+    vec![
+        [0.0, 0.0, 1.0],
+        [1.0, 0.0, 1.0],
+        [1.0, 1.0, 1.0],
+        [0.0, 1.0, 1.0],
+        [0.0, 0.0, 2.0],
+        [1.0, 0.0, 2.0],
+        [1.0, 1.0, 2.0],
+        [0.0, 1.0, 2.0],
+    ]
+}
+
+fn cube_faces() -> Vec<Vec<usize>> {
+    vec![
+        vec![0, 3, 2, 1],
+        vec![4, 5, 6, 7],
+        vec![0, 1, 5, 4],
+        vec![1, 2, 6, 5],
+        vec![2, 3, 7, 6],
+        vec![3, 0, 4, 7],
+    ]
+}
+
+fn floor_vertices() -> Vec<V> {
+    vec![
+        [-10.0, -10.0, 0.0],
+        [10.0, -10.0, 0.0],
+        [10.0, 10.0, 0.0],
+        [-10.0, 10.0, 0.0],
+    ]
+}
+
+const LIGHT: (V, V) = ([0.0, 0.0, 10.0], [4.0, 0.0, 10.0]);
+
+fn point(p: &V) -> String {
+    format!("[{}, {}, {}]", p[0], p[1], p[2])
+}
+
+fn points(ps: &[V]) -> String {
+    let items: Vec<String> = ps.iter().map(point).collect();
+    format!("[{}]", items.join(", "))
+}
+
+fn occluder(name: &str, vertices: &[V], faces: &[Vec<usize>]) -> String {
+    let faces: Vec<String> = faces
+        .iter()
+        .map(|f| {
+            let idx: Vec<String> = f.iter().map(ToString::to_string).collect();
+            format!("[{}]", idx.join(", "))
+        })
+        .collect();
+    format!(
+        r#"{{"name": "{name}", "vertices": {}, "faces": [{}]}}"#,
+        points(vertices),
+        faces.join(", ")
+    )
+}
+
+fn receiver(name: &str, vertices: &[V]) -> String {
+    format!(r#"{{"name": "{name}", "vertices": {}}}"#, points(vertices))
+}
+
+fn scene(light: (V, V), occluders: &[String], receivers: &[String]) -> String {
+    format!(
+        r#"{{"format": "penumbra-scene/1",
+  "light": {{"q1": {}, "q2": {}}},
+  "occluders": [{}],
+  "receivers": [{}]}}"#,
+        point(&light.0),
+        point(&light.1),
+        occluders.join(",\n    "),
+        receivers.join(",\n    ")
+    )
+}
+
+/// The cube scene with the occluder "box" replaced by the given geometry.
+fn box_scene(vertices: &[V], faces: &[Vec<usize>]) -> String {
+    scene(
+        LIGHT,
+        &[occluder("box", vertices, faces)],
+        &[receiver("floor", &floor_vertices())],
+    )
+}
+
+/// The valid cube scene with another light.
+fn light_scene(q1: V, q2: V) -> String {
+    scene(
+        (q1, q2),
+        &[occluder("box", &cube_vertices(), &cube_faces())],
+        &[receiver("floor", &floor_vertices())],
+    )
+}
+
+/// The valid cube scene with the receiver "floor" replaced.
+fn receiver_scene(vertices: &[V]) -> String {
+    scene(
+        LIGHT,
+        &[occluder("box", &cube_vertices(), &cube_faces())],
+        &[receiver("floor", vertices)],
+    )
+}
+
+fn valid_scene() -> String {
+    box_scene(&cube_vertices(), &cube_faces())
+}
+
+/// A per-test temporary directory, removed on drop.
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(test: &str) -> Self {
+        let dir = std::env::temp_dir().join(format!(
+            "penumbra-cli-validation-{}-{test}",
+            std::process::id()
+        ));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).expect("cannot create the temporary directory");
+        TempDir(dir)
+    }
+
+    fn write(&self, file: &str, text: &str) -> String {
+        let path = self.0.join(file);
+        std::fs::write(&path, text).expect("cannot write the scene file");
+        path.to_str().expect("non-UTF-8 temp path").to_owned()
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+struct Run {
+    code: i32,
+    stdout: String,
+    stderr: String,
+}
+
+fn run(args: &[&str]) -> Run {
+    let out = Command::new(env!("CARGO_BIN_EXE_penumbra"))
+        .args(args)
+        .output()
+        .expect("cannot run the penumbra binary");
+    let run = Run {
+        code: out.status.code().expect("penumbra was killed by a signal"),
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    };
+    assert!(
+        !run.stderr.contains("panicked"),
+        "penumbra {args:?} panicked:\n{}",
+        run.stderr
+    );
+    run
+}
+
+/// Checks that the `error:` lines of `stderr` are exactly one per expected
+/// problem, in order, each starting with `error: FILE: ` and the expected text.
+#[track_caller]
+fn check_error_lines(stderr: &str, file: &str, expected: &[&str]) {
+    let errors: Vec<&str> = stderr.lines().filter(|l| l.starts_with("error:")).collect();
+    assert_eq!(
+        errors.len(),
+        expected.len(),
+        "expected {} error line(s), stderr:\n{stderr}",
+        expected.len()
+    );
+    for (line, want) in errors.iter().zip(expected) {
+        let prefix = format!("error: {file}: {want}");
+        assert!(
+            line.starts_with(&prefix),
+            "expected a line starting with\n  {prefix}\ngot\n  {line}\nstderr:\n{stderr}"
+        );
+    }
+}
+
+/// Writes `json`, expects `validate` to exit 1 reporting exactly the
+/// `expected` problems (each given as `PATH...: message start`), and `shadow`
+/// to exit 2 with the same problems and nothing on standard output.
+#[track_caller]
+fn expect_problems(test: &str, json: &str, expected: &[&str]) {
+    let dir = TempDir::new(test);
+    let file = dir.write("scene.json", json);
+
+    let v = run(&["validate", &file]);
+    assert_eq!(v.code, 1, "validate exit code; stderr:\n{}", v.stderr);
+    assert!(v.stdout.is_empty(), "validate stdout: {}", v.stdout);
+    check_error_lines(&v.stderr, &file, expected);
+    let summary = format!("{file}: {} problem(s)", expected.len());
+    assert!(
+        v.stderr.lines().any(|l| l == summary),
+        "missing {summary:?} in:\n{}",
+        v.stderr
+    );
+
+    let s = run(&["shadow", &file]);
+    assert_eq!(s.code, 2, "shadow exit code; stderr:\n{}", s.stderr);
+    assert!(s.stdout.is_empty(), "shadow stdout: {}", s.stdout);
+    check_error_lines(&s.stderr, &file, expected);
+}
+
+#[track_caller]
+fn expect_problem(test: &str, json: &str, expected: &str) {
+    expect_problems(test, json, &[expected]);
+}
+
+// ---------------------------------------------------------------------------
+// The valid scene and the command line.
+
+#[test]
+fn validate_valid_cube_scene_exits_0() {
+    let dir = TempDir::new("valid");
+    let file = dir.write("scene.json", &valid_scene());
+    let r = run(&["validate", &file]);
+    assert_eq!(r.code, 0, "stderr:\n{}", r.stderr);
+    assert!(r.stdout.contains("valid"), "stdout: {}", r.stdout);
+    assert!(
+        r.stdout
+            .contains(&format!("{file}: valid (1 occluders, 1 receivers)")),
+        "stdout: {}",
+        r.stdout
+    );
+    assert!(!r.stderr.contains("error"), "stderr:\n{}", r.stderr);
+}
+
+#[test]
+fn shadow_on_valid_cube_scene_succeeds() {
+    let dir = TempDir::new("valid-shadow");
+    let file = dir.write("scene.json", &valid_scene());
+    let r = run(&["shadow", &file]);
+    assert_eq!(r.code, 0, "stderr:\n{}", r.stderr);
+    assert!(r.stdout.contains("penumbra-shadows/1"), "{}", r.stdout);
+}
+
+#[test]
+fn shadow_on_bad_scene_exits_2_with_empty_stdout() {
+    let mut faces = cube_faces();
+    faces.truncate(3);
+    let dir = TempDir::new("shadow-bad");
+    let file = dir.write("scene.json", &box_scene(&cube_vertices(), &faces));
+    let r = run(&["shadow", &file]);
+    assert_eq!(r.code, 2, "stderr:\n{}", r.stderr);
+    assert!(r.stdout.is_empty(), "stdout: {}", r.stdout);
+    check_error_lines(
+        &r.stderr,
+        &file,
+        &[r#"occluders[0] ("box"): a polyhedron needs at least 4 faces, got 3"#],
+    );
+}
+
+#[test]
+fn validate_missing_file_exits_2() {
+    let dir = TempDir::new("missing");
+    let file = dir.0.join("does-not-exist.json");
+    let file = file.to_str().unwrap();
+    let r = run(&["validate", file]);
+    assert_eq!(r.code, 2, "stderr:\n{}", r.stderr);
+    assert!(r.stdout.is_empty(), "stdout: {}", r.stdout);
+    assert!(
+        r.stderr.starts_with(&format!("error: {file}: ")),
+        "stderr:\n{}",
+        r.stderr
+    );
+}
+
+#[test]
+fn shadow_help_exits_0_and_mentions_scene() {
+    let r = run(&["shadow", "--help"]);
+    assert_eq!(r.code, 0, "stderr:\n{}", r.stderr);
+    assert!(r.stdout.contains("SCENE"), "stdout:\n{}", r.stdout);
+}
+
+#[test]
+fn unknown_subcommand_exits_2() {
+    let r = run(&["frobnicate"]);
+    assert_eq!(r.code, 2, "stderr:\n{}", r.stderr);
+    assert!(r.stdout.is_empty(), "stdout: {}", r.stdout);
+    assert!(r.stderr.contains("frobnicate"), "stderr:\n{}", r.stderr);
+}
+
+#[test]
+fn several_problems_are_all_reported() {
+    // occluders[0]: too few vertices; occluders[1]: valid but contains q2;
+    // occluders[2]: inward faces; receivers[0]: valid; receivers[1]: collinear.
+    let shifted: Vec<V> = cube_vertices()
+        .iter()
+        .map(|p| [p[0] + 3.5, p[1] - 0.5, p[2] + 8.5])
+        .collect();
+    let inward: Vec<Vec<usize>> = cube_faces()
+        .into_iter()
+        .map(|mut f| {
+            f.reverse();
+            f
+        })
+        .collect();
+    let far: Vec<V> = cube_vertices()
+        .iter()
+        .map(|p| [p[0] - 5.0, p[1], p[2]])
+        .collect();
+    let json = scene(
+        LIGHT,
+        &[
+            occluder("a", &cube_vertices()[..3], &cube_faces()),
+            occluder("b", &shifted, &cube_faces()),
+            occluder("c", &far, &inward),
+        ],
+        &[
+            receiver("floor", &floor_vertices()),
+            receiver("wall", &[[0.0, 5.0, 0.0], [1.0, 5.0, 0.0], [2.0, 5.0, 0.0]]),
+        ],
+    );
+    expect_problems(
+        "several",
+        &json,
+        &[
+            r#"occluders[0] ("a"): a polyhedron needs at least 4 vertices, got 3"#,
+            r#"light.q2: the light endpoint is inside occluders[1] ("b")"#,
+            r#"occluders[2] ("c"): faces are clockwise seen from outside"#,
+            r#"receivers[1] ("wall"): the receiver has zero area"#,
+        ],
+    );
+}
+
+// ---------------------------------------------------------------------------
+// PolyhedronError, one test per variant, in the order of the checks.
+
+#[test]
+fn occluder_too_few_vertices() {
+    expect_problem(
+        "too-few-vertices",
+        &box_scene(&cube_vertices()[..3], &[vec![0, 1, 2], vec![0, 2, 1]]),
+        r#"occluders[0] ("box"): a polyhedron needs at least 4 vertices, got 3"#,
+    );
+}
+
+#[test]
+fn occluder_too_few_faces() {
+    let mut faces = cube_faces();
+    faces.truncate(3);
+    expect_problem(
+        "too-few-faces",
+        &box_scene(&cube_vertices(), &faces),
+        r#"occluders[0] ("box"): a polyhedron needs at least 4 faces, got 3"#,
+    );
+}
+
+#[test]
+fn coordinate_out_of_range_is_caught_by_the_parser() {
+    // PolyhedronError::CoordinateOutOfRange is unreachable from JSON: the
+    // parser rejects the coordinate first (2^512 < 1e300 < f64::MAX).
+    let json = valid_scene().replace("[1, 0, 2]", "[1, 0, 1e300]");
+    assert!(json.contains("1e300"), "{json}");
+    expect_problem(
+        "coordinate-out-of-range",
+        &json,
+        "occluders[0].vertices[5][2]: invalid coordinate: value ",
+    );
+    let dir = TempDir::new("coordinate-out-of-range-words");
+    let file = dir.write("scene.json", &json);
+    let r = run(&["validate", &file]);
+    assert!(
+        r.stderr.contains("is too large") && r.stderr.contains("2^512"),
+        "stderr:\n{}",
+        r.stderr
+    );
+}
+
+#[test]
+fn occluder_face_too_small() {
+    let mut faces = cube_faces();
+    faces[2] = vec![0, 1];
+    expect_problem(
+        "face-too-small",
+        &box_scene(&cube_vertices(), &faces),
+        r#"occluders[0] ("box"): face 2 has 2 vertices; a face needs at least 3"#,
+    );
+}
+
+#[test]
+fn occluder_index_out_of_range() {
+    let mut faces = cube_faces();
+    faces[3] = vec![1, 2, 6, 8];
+    expect_problem(
+        "index-out-of-range",
+        &box_scene(&cube_vertices(), &faces),
+        r#"occluders[0] ("box"): face 3, position 3: vertex index 8 is out of range (there are 8 vertices)"#,
+    );
+}
+
+#[test]
+fn occluder_repeated_index() {
+    let mut faces = cube_faces();
+    faces[1] = vec![4, 5, 6, 4];
+    expect_problem(
+        "repeated-index",
+        &box_scene(&cube_vertices(), &faces),
+        r#"occluders[0] ("box"): face 1 lists vertex 4 more than once"#,
+    );
+}
+
+#[test]
+fn occluder_duplicate_vertex() {
+    let mut v = cube_vertices();
+    v[7] = v[6];
+    expect_problem(
+        "duplicate-vertex",
+        &box_scene(&v, &cube_faces()),
+        r#"occluders[0] ("box"): vertices 6 and 7 are at the same position"#,
+    );
+}
+
+#[test]
+fn occluder_unused_vertex() {
+    let mut v = cube_vertices();
+    v.push([5.0, 5.0, 5.0]);
+    expect_problem(
+        "unused-vertex",
+        &box_scene(&v, &cube_faces()),
+        r#"occluders[0] ("box"): vertex 8 is not used by any face"#,
+    );
+}
+
+#[test]
+fn occluder_open_edge() {
+    // The cube without its top face: 5 faces, every other rule up to the
+    // edge check holds. Face 1 is now [0,1,5,4]; its edge 5-4 has lost 4-5.
+    let mut faces = cube_faces();
+    faces.remove(1);
+    expect_problem(
+        "open-edge",
+        &box_scene(&cube_vertices(), &faces),
+        r#"occluders[0] ("box"): edge 5-4 of face 1 is open: no other face has the edge 4-5"#,
+    );
+}
+
+#[test]
+fn occluder_non_manifold_edge() {
+    // A seventh face [0,1,6] puts edge 0-1 in three faces (0, 2 and 6).
+    let mut faces = cube_faces();
+    faces.push(vec![0, 1, 6]);
+    expect_problem(
+        "non-manifold-edge",
+        &box_scene(&cube_vertices(), &faces),
+        r#"occluders[0] ("box"): edge 0-1 is shared by 3 faces (first: 0)"#,
+    );
+}
+
+#[test]
+fn occluder_inconsistent_orientation() {
+    let mut faces = cube_faces();
+    faces[1].reverse(); // [7,6,5,4]
+    expect_problem(
+        "inconsistent-orientation",
+        &box_scene(&cube_vertices(), &faces),
+        r#"occluders[0] ("box"): faces 1 and 2 both traverse edge 5-4 in the same direction"#,
+    );
+}
+
+fn tetra_vertices(dx: f64) -> Vec<V> {
+    vec![
+        [dx, 0.0, 1.0],
+        [dx + 1.0, 0.0, 1.0],
+        [dx, 1.0, 1.0],
+        [dx, 0.0, 2.0],
+    ]
+}
+
+fn tetra_faces(offset: usize) -> Vec<Vec<usize>> {
+    [[0, 2, 1], [0, 1, 3], [1, 2, 3], [2, 0, 3]]
+        .iter()
+        .map(|f| f.iter().map(|i| i + offset).collect())
+        .collect()
+}
+
+#[test]
+fn occluder_euler_characteristic() {
+    // Two disjoint closed, consistently oriented tetrahedra: 8 - 12 + 8 = 4.
+    let mut v = tetra_vertices(0.0);
+    v.extend(tetra_vertices(3.0));
+    let mut faces = tetra_faces(0);
+    faces.extend(tetra_faces(4));
+    // Each tetrahedron alone is valid.
+    let dir = TempDir::new("euler-single");
+    let file = dir.write(
+        "scene.json",
+        &box_scene(&tetra_vertices(0.0), &tetra_faces(0)),
+    );
+    let r = run(&["validate", &file]);
+    assert_eq!(r.code, 0, "single tetrahedron; stderr:\n{}", r.stderr);
+    expect_problem(
+        "euler-characteristic",
+        &box_scene(&v, &faces),
+        r#"occluders[0] ("box"): Euler characteristic V - E + F = 8 - 12 + 8 is not 2"#,
+    );
+}
+
+#[test]
+fn occluder_zero_volume() {
+    // A tetrahedron's topology on four coplanar points.
+    let v = vec![
+        [0.0, 0.0, 1.0],
+        [1.0, 0.0, 1.0],
+        [0.0, 1.0, 1.0],
+        [1.0, 1.0, 1.0],
+    ];
+    expect_problem(
+        "zero-volume",
+        &box_scene(&v, &tetra_faces(0)),
+        r#"occluders[0] ("box"): all vertices are coplanar: the polyhedron has zero volume"#,
+    );
+}
+
+fn prism_faces() -> Vec<Vec<usize>> {
+    vec![
+        vec![0, 2, 1],
+        vec![3, 4, 5],
+        vec![0, 1, 4, 3],
+        vec![1, 2, 5, 4],
+        vec![2, 0, 3, 5],
+    ]
+}
+
+#[test]
+fn occluder_degenerate_face() {
+    // A triangular prism whose bottom triangle (face 0, checked first) has
+    // collinear vertices; the top triangle is not degenerate.
+    let v = vec![
+        [0.0, 0.0, 1.0],
+        [1.0, 0.0, 1.0],
+        [2.0, 0.0, 1.0],
+        [0.0, 0.0, 2.0],
+        [1.0, 0.0, 2.0],
+        [0.0, 1.0, 2.0],
+    ];
+    // The same prism with a proper bottom triangle is valid.
+    let mut ok = v.clone();
+    ok[2] = [0.0, 1.0, 1.0];
+    let dir = TempDir::new("degenerate-face-ok");
+    let file = dir.write("scene.json", &box_scene(&ok, &prism_faces()));
+    let r = run(&["validate", &file]);
+    assert_eq!(r.code, 0, "valid prism; stderr:\n{}", r.stderr);
+    expect_problem(
+        "degenerate-face",
+        &box_scene(&v, &prism_faces()),
+        r#"occluders[0] ("box"): face 0 has zero area (its vertices are collinear)"#,
+    );
+}
+
+#[test]
+fn occluder_non_planar_face() {
+    // Raise vertex 6: the side faces 3 (x = 1) and 4 (y = 1) stay planar, the
+    // top face 1 does not. Its Newell plane through vertex 4 is
+    // -x - y + 2z = 4, which vertex 5 is the first to miss.
+    let mut v = cube_vertices();
+    v[6] = [1.0, 1.0, 3.0];
+    expect_problem(
+        "non-planar-face",
+        &box_scene(&v, &cube_faces()),
+        r#"occluders[0] ("box"): face 1 is not planar: vertex 5 is off the plane of the others"#,
+    );
+}
+
+#[test]
+fn occluder_non_convex_face() {
+    // A prism over the dart (0,0) (2,1) (0,2) (1,1) (reflex at (1,1)), with the
+    // cube's topology. The bottom face 0 = [0,3,2,1] is checked first: vertex
+    // 2 lies outside its edge 0-3.
+    let dart = [[0.0, 0.0], [2.0, 1.0], [0.0, 2.0], [1.0, 1.0]];
+    let mut v: Vec<V> = dart.iter().map(|p| [p[0], p[1], 1.0]).collect();
+    v.extend(dart.iter().map(|p| [p[0], p[1], 2.0]));
+    expect_problem(
+        "non-convex-face",
+        &box_scene(&v, &cube_faces()),
+        r#"occluders[0] ("box"): face 0 is not a convex polygon: vertex 2 lies strictly outside its edge 0-3"#,
+    );
+}
+
+#[test]
+fn occluder_inward_orientation() {
+    let faces: Vec<Vec<usize>> = cube_faces()
+        .into_iter()
+        .map(|mut f| {
+            f.reverse();
+            f
+        })
+        .collect();
+    expect_problem(
+        "inward-orientation",
+        &box_scene(&cube_vertices(), &faces),
+        r#"occluders[0] ("box"): faces are clockwise seen from outside (the signed volume is negative); reverse every face loop"#,
+    );
+}
+
+/// The cube with its top face replaced by four triangles around vertex 8.
+fn roof_faces() -> Vec<Vec<usize>> {
+    let mut faces = cube_faces();
+    faces.remove(1);
+    faces.extend([vec![4, 5, 8], vec![5, 6, 8], vec![6, 7, 8], vec![7, 4, 8]]);
+    faces
+}
+
+#[test]
+fn occluder_non_convex() {
+    // A dent: the roof vertex is pushed into the cube. The first roof
+    // triangle (face 5, plane y + z = 2) has vertex 6 (y + z = 3) outside.
+    let mut v = cube_vertices();
+    v.push([0.5, 0.5, 1.5]);
+    // The same roof raised is a valid convex polyhedron.
+    let mut ok = v.clone();
+    ok[8] = [0.5, 0.5, 2.5];
+    let dir = TempDir::new("non-convex-ok");
+    let file = dir.write("scene.json", &box_scene(&ok, &roof_faces()));
+    let r = run(&["validate", &file]);
+    assert_eq!(r.code, 0, "raised roof; stderr:\n{}", r.stderr);
+    expect_problem(
+        "non-convex",
+        &box_scene(&v, &roof_faces()),
+        r#"occluders[0] ("box"): not convex: vertex 6 lies strictly outside the plane of face 5"#,
+    );
+}
+
+// ---------------------------------------------------------------------------
+// ReceiverError, one test per variant.
+
+#[test]
+fn receiver_too_few_vertices() {
+    expect_problem(
+        "receiver-too-few-vertices",
+        &receiver_scene(&floor_vertices()[..2]),
+        r#"receivers[0] ("floor"): a receiver needs at least 3 vertices, got 2"#,
+    );
+}
+
+#[test]
+fn receiver_duplicate_vertex() {
+    let mut v = floor_vertices();
+    v[2] = v[1];
+    expect_problem(
+        "receiver-duplicate-vertex",
+        &receiver_scene(&v),
+        r#"receivers[0] ("floor"): vertices 1 and 2 are at the same position"#,
+    );
+}
+
+#[test]
+fn receiver_zero_area() {
+    expect_problem(
+        "receiver-zero-area",
+        &receiver_scene(&[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]]),
+        r#"receivers[0] ("floor"): the receiver has zero area (its vertices are collinear)"#,
+    );
+}
+
+#[test]
+fn receiver_non_planar() {
+    // Lift one corner: the Newell plane through vertex 0 is
+    // -x - y + 40z = 20, which vertex 1 is the first to miss.
+    let mut v = floor_vertices();
+    v[2][2] = 1.0;
+    expect_problem(
+        "receiver-non-planar",
+        &receiver_scene(&v),
+        r#"receivers[0] ("floor"): the receiver is not planar: vertex 1 is off the plane of the others"#,
+    );
+}
+
+#[test]
+fn receiver_non_convex() {
+    // The dart (0,0) (2,1) (0,2) (1,1), counter-clockwise seen from +z.
+    let v = [
+        [0.0, 0.0, 0.0],
+        [2.0, 1.0, 0.0],
+        [0.0, 2.0, 0.0],
+        [1.0, 1.0, 0.0],
+    ];
+    expect_problem(
+        "receiver-non-convex",
+        &receiver_scene(&v),
+        r#"receivers[0] ("floor"): the receiver is not a convex polygon: vertex 0 lies strictly outside its edge 2-3"#,
+    );
+}
+
+// ---------------------------------------------------------------------------
+// SceneProblem: the light against the occluders.
+
+#[test]
+fn light_endpoint_inside_occluder() {
+    expect_problem(
+        "light-inside",
+        &light_scene([0.5, 0.5, 1.5], [4.0, 0.0, 10.0]),
+        r#"light.q1: the light endpoint is inside occluders[0] ("box"); the light must be outside every occluder"#,
+    );
+}
+
+#[test]
+fn light_endpoint_on_occluder_surface() {
+    expect_problem(
+        "light-on-surface",
+        &light_scene([0.0, 0.0, 10.0], [0.5, 0.5, 2.0]),
+        r#"light.q2: the light endpoint is on the surface of occluders[0] ("box"); the light must be outside every occluder"#,
+    );
+}
+
+#[test]
+fn light_endpoint_at_occluder_vertex() {
+    expect_problem(
+        "light-at-vertex",
+        &light_scene([1.0, 1.0, 2.0], [4.0, 0.0, 10.0]),
+        r#"light.q1: the light endpoint is on the surface of occluders[0] ("box")"#,
+    );
+}
+
+#[test]
+fn light_segment_through_occluder() {
+    expect_problem(
+        "light-through",
+        &light_scene([-5.0, 0.5, 1.5], [5.0, 0.5, 1.5]),
+        r#"light: the light segment passes through occluders[0] ("box"); the light must not meet any occluder"#,
+    );
+}
+
+// ---------------------------------------------------------------------------
+// JSON-level errors (SceneErrorKind, NumberError).
+
+#[test]
+fn json_syntax_error() {
+    let json = valid_scene();
+    let cut = &json[..json.len() - 10];
+    expect_problem("syntax", cut, "$: invalid JSON at line ");
+}
+
+#[test]
+fn json_unknown_field_with_path() {
+    let json = valid_scene().replace(r#""name": "box","#, r#""name": "box", "colour": "red","#);
+    assert!(json.contains("colour"));
+    expect_problem(
+        "unknown-field",
+        &json,
+        r#"occluders[0]: unknown field "colour"; allowed fields are: name, vertices, faces"#,
+    );
+}
+
+#[test]
+fn json_missing_field() {
+    let json = scene(
+        LIGHT,
+        &[occluder("box", &cube_vertices(), &cube_faces())],
+        &[r#"{"name": "floor"}"#.to_owned()],
+    );
+    expect_problem(
+        "missing-field",
+        &json,
+        r#"receivers[0]: missing required field "vertices""#,
+    );
+}
+
+#[test]
+fn json_wrong_type() {
+    let json = valid_scene().replace(r#""q1": [0, 0, 10]"#, r#""q1": "0, 0, 10""#);
+    assert!(json.contains(r#""0, 0, 10""#));
+    expect_problem(
+        "wrong-type",
+        &json,
+        "light.q1: expected an array, found a string",
+    );
+}
+
+#[test]
+fn json_bad_point_arity() {
+    let json = valid_scene().replace("[1, 1, 2]", "[1, 1]");
+    expect_problem(
+        "point-arity",
+        &json,
+        "occluders[0].vertices[6]: a point must have exactly 3 coordinates, found 2",
+    );
+}
+
+#[test]
+fn json_bad_exact_string() {
+    let json = valid_scene().replace(r#""q2": [4, 0, 10]"#, r#""q2": [4, "1/0", 10]"#);
+    assert!(json.contains("1/0"));
+    expect_problem(
+        "bad-exact-string",
+        &json,
+        r#"light.q2[1]: invalid coordinate: invalid fraction "1/0": the denominator is zero"#,
+    );
+}
+
+#[test]
+fn json_number_overflowing_binary64() {
+    // Also why PolyhedronError::NonFinite cannot be reached from JSON.
+    let json = valid_scene().replace("[1, 1, 2]", "[1, 1, 1e400]");
+    assert!(json.contains("1e400"));
+    expect_problem(
+        "overflow-binary64",
+        &json,
+        "occluders[0].vertices[6][2]: invalid coordinate: JSON number 1e",
+    );
+    // serde_json (arbitrary_precision) quotes the literal as "1e+400".
+    let dir = TempDir::new("overflow-binary64-words");
+    let file = dir.write("scene.json", &json);
+    let r = run(&["validate", &file]);
+    assert!(
+        r.stderr.contains("400 is out of the binary64 range"),
+        "stderr:\n{}",
+        r.stderr
+    );
+}
+
+#[test]
+fn json_number_out_of_range_in_light() {
+    let json = valid_scene().replace(r#""q1": [0, 0, 10]"#, r#""q1": [0, 0, 1e300]"#);
+    assert!(json.contains("1e300"));
+    expect_problem(
+        "out-of-range-light",
+        &json,
+        "light.q1[2]: invalid coordinate: value ",
+    );
+}
+
+#[test]
+fn json_exact_string_too_small() {
+    let json = valid_scene().replace("[10, 10, 0]", r#"[10, 10, "1e-200"]"#);
+    assert!(json.contains("1e-200"));
+    expect_problem(
+        "too-small",
+        &json,
+        "receivers[0].vertices[2][2]: invalid coordinate: value ",
+    );
+}
+
+#[test]
+fn json_negative_index() {
+    let json = valid_scene().replace("[0, 3, 2, 1]", "[0, -1, 2, 1]");
+    assert!(json.contains("-1, 2"));
+    expect_problem(
+        "negative-index",
+        &json,
+        "occluders[0].faces[0][1]: face index -1 is negative",
+    );
+}
+
+#[test]
+fn json_index_not_integer() {
+    let json = valid_scene().replace("[0, 3, 2, 1]", "[0, 3.0, 2, 1]");
+    expect_problem(
+        "index-not-integer",
+        &json,
+        "occluders[0].faces[0][1]: face index 3.0 is not an integer literal",
+    );
+}
+
+#[test]
+fn json_index_too_large() {
+    let json = valid_scene().replace("[0, 3, 2, 1]", "[0, 4294967296, 2, 1]");
+    expect_problem(
+        "index-too-large",
+        &json,
+        "occluders[0].faces[0][1]: face index 4294967296 is too large",
+    );
+}
+
+#[test]
+fn json_empty_name() {
+    let json = valid_scene().replace(r#""name": "floor""#, r#""name": """#);
+    expect_problem(
+        "empty-name",
+        &json,
+        "receivers[0].name: names must not be empty",
+    );
+}
+
+#[test]
+fn json_duplicate_name() {
+    let shifted: Vec<V> = cube_vertices()
+        .iter()
+        .map(|p| [p[0] + 3.0, p[1], p[2]])
+        .collect();
+    let json = scene(
+        LIGHT,
+        &[
+            occluder("box", &cube_vertices(), &cube_faces()),
+            occluder("box", &shifted, &cube_faces()),
+        ],
+        &[receiver("floor", &floor_vertices())],
+    );
+    expect_problem(
+        "duplicate-name",
+        &json,
+        r#"occluders[1].name: duplicate name "box", already used by occluders[0]"#,
+    );
+}
+
+#[test]
+fn json_unsupported_format() {
+    let json = valid_scene().replace("penumbra-scene/1", "penumbra-scene/2");
+    expect_problem(
+        "unsupported-format",
+        &json,
+        r#"format: unsupported format "penumbra-scene/2"; expected "penumbra-scene/1""#,
+    );
+}
