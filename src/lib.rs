@@ -24,6 +24,7 @@
 pub mod kernel;
 
 mod clip;
+mod halfplanes;
 mod hull;
 pub mod io;
 mod polygon;
@@ -37,6 +38,7 @@ mod visibility;
 mod volumes;
 
 pub use clip::{clip_half_plane, intersect_convex};
+pub use halfplanes::{clip_to, trace, HalfPlane, Trace};
 pub use hull::convex_hull;
 pub use polygon::{
     contains, is_canonical_convex, region_contains, simplify_convex, twice_signed_area,
@@ -52,7 +54,8 @@ pub use silhouette::{classify_faces, silhouette, FaceClass, Silhouette, Silhouet
 pub use strings::{string_loops, StringError, StringInput};
 pub use visibility::{hidden_interval, Hidden};
 pub use volumes::{
-    penumbra_planes, separating, tangency, BoundingPlane, Endpoint, PlaneSource, Tangency,
+    inside_all, penumbra_planes, point_volume, separating, shadow_volumes, tangency, BoundingPlane,
+    Endpoint, PlaneSource, ShadowVolumes, Tangency,
 };
 
 /// The embedded default scene: a box resting on a floor and a box floating

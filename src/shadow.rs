@@ -25,6 +25,7 @@
 //! the lexicographically smallest vertex.
 
 use crate::clip::intersect_convex;
+use crate::halfplanes::{arrangement_box, clip_all, traces, HalfPlane};
 use crate::hull::convex_hull;
 use crate::kernel::{Homogeneous2, Point2, Point3, Scalar, Sign};
 use crate::polygon::{region_contains, simplify_convex};
@@ -33,7 +34,7 @@ use crate::projection::{project_contour, regime, ProjectedContour, Regime};
 use crate::scene::{Light, Receiver, Scene};
 use crate::silhouette::{silhouette, Silhouette, SilhouetteError};
 use crate::strings::{string_loops, StringError, StringInput};
-use crate::volumes::{penumbra_planes, separating, tangency, BoundingPlane, Endpoint, Tangency};
+use crate::volumes::{separating, shadow_volumes, tangency, Endpoint, ShadowVolumes, Tangency};
 
 /// The case of a pair (shadow format, `case`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -92,6 +93,9 @@ pub enum Construction {
     HullIntersection,
     /// The seed's P_L / P_R strings ([`crate::strings`]).
     Strings,
+    /// The shadow volumes traced on the receiver plane
+    /// ([`crate::halfplanes`]); the method used outside the projection regime.
+    Volumes,
 }
 
 /// What went wrong inside the pipeline (never expected on a validated scene).
@@ -137,8 +141,8 @@ pub struct OccluderView<N> {
     /// Supporting pencil planes (`None` for a point light or when the light's
     /// line meets the occluder).
     pub tangency: Option<Tangency>,
-    /// Bounding planes of the penumbra volume.
-    pub planes: Vec<BoundingPlane<N>>,
+    /// The shadow volumes U(Q1), U(Q2) and the penumbra volume as half-spaces.
+    pub volumes: ShadowVolumes<N>,
 }
 
 /// The unclipped loops of a pair computed by projection, in the receiver chart.
@@ -193,12 +197,12 @@ pub fn occluder_view<N: Scalar>(
     let sil1 = sil(&light.q1, "q1")?;
     let sil2 = sil(&light.q2, "q2")?;
     let tangency = tangency(poly, &light.q1, &light.q2);
-    let planes = penumbra_planes(poly, &light.q1, &light.q2, &sil1, &sil2, tangency.as_ref());
+    let volumes = shadow_volumes(poly, &light.q1, &light.q2, &sil1, &sil2, tangency.as_ref());
     Ok(OccluderView {
         sil1,
         sil2,
         tangency,
-        planes,
+        volumes,
     })
 }
 
@@ -248,7 +252,7 @@ pub fn pair_shadow<N: Scalar>(
     if !lit(&h1) && !lit(&h2) {
         return Ok(empty_pair(ri, oi, Case::FacingAway, None));
     }
-    if let Some(bp) = separating(&view.planes, &rec.vertices) {
+    if let Some(bp) = separating(&view.volumes.penumbra, &rec.vertices) {
         let reason = format!(
             "the receiver lies outside the penumbra volume plane {:?}",
             bp.source
@@ -256,20 +260,134 @@ pub fn pair_shadow<N: Scalar>(
         return Ok(empty_pair(ri, oi, Case::None, Some(reason)));
     }
     if !lit(&h1) || !lit(&h2) {
-        let reason = "the light segment reaches the receiver plane; the projection method needs both endpoints strictly on the lit side".to_string();
-        return Ok(empty_pair(ri, oi, Case::Unsupported, Some(reason)));
+        return clipped_light_pair(scene, ri, oi, &h1, &h2);
     }
     match regime(&rec.chart, poly, q1, q2) {
         Regime::Behind => {
             let reason = "the occluder lies strictly behind the receiver plane".to_string();
-            return Ok(empty_pair(ri, oi, Case::None, Some(reason)));
+            Ok(empty_pair(ri, oi, Case::None, Some(reason)))
         }
-        Regime::Outside(why) => {
-            let reason = format!("outside the projection regime: {why}");
-            return Ok(empty_pair(ri, oi, Case::Unsupported, Some(reason)));
+        Regime::Outside(_) => Ok(volume_pair(rec, ri, oi, &view.volumes, q1 == q2)),
+        Regime::Projection if construction == Construction::Volumes => {
+            Ok(volume_pair(rec, ri, oi, &view.volumes, q1 == q2))
         }
-        Regime::Projection => {}
+        Regime::Projection => projection_pair(scene, ri, oi, view, construction, &h1, &h2),
     }
+}
+
+/// A pair whose light segment reaches the receiver plane: the light is
+/// clipped to its closed part on the lit side (geometry.md, section 1).
+fn clipped_light_pair<N: Scalar>(
+    scene: &Scene<N>,
+    ri: usize,
+    oi: usize,
+    h1: &N,
+    h2: &N,
+) -> Result<PairShadow<N>, ShadowError> {
+    let rec = &scene.receivers[ri];
+    let poly = &scene.occluders[oi].polyhedron;
+    let plane = rec.chart.plane();
+    let reaches = poly
+        .vertices()
+        .iter()
+        .any(|v| plane.side(v) != Sign::Positive);
+    if reaches {
+        let reason = "the light reaches the receiver plane and the occluder touches or crosses it: the grazing light \
+                      from the plane itself is not modelled"
+            .to_string();
+        return Ok(empty_pair(ri, oi, Case::Unsupported, Some(reason)));
+    }
+    let (q1, q2) = (&scene.light.q1, &scene.light.q2);
+    // Q* = the light's point on the plane: Q1 + t (Q2 - Q1), t = h1 / (h1 - h2).
+    let t = h1.clone() / (h1.clone() - h2.clone());
+    let qs = q1.add(&q2.sub(q1).scale(&t));
+    let light = if h1.sign() == Sign::Positive {
+        Light {
+            q1: q1.clone(),
+            q2: qs,
+        }
+    } else {
+        Light {
+            q1: qs,
+            q2: q2.clone(),
+        }
+    };
+    let view = occluder_view(oi, poly, &light)?;
+    let point = light.q1 == light.q2;
+    Ok(volume_pair(rec, ri, oi, &view.volumes, point))
+}
+
+/// Loops by tracing the shadow volumes on the receiver plane (any
+/// configuration), with the case labels decided on the whole plane.
+fn volume_pair<N: Scalar>(
+    rec: &Receiver<N>,
+    ri: usize,
+    oi: usize,
+    vols: &ShadowVolumes<N>,
+    point_light: bool,
+) -> PairShadow<N> {
+    let chart = &rec.chart;
+    let pen_hp = traces(&vols.penumbra, chart);
+    let u1_hp = traces(&vols.u1, chart);
+    let u2_hp = traces(&vols.u2, chart);
+    let umb_hp: Option<Vec<HalfPlane<N>>> = match (&u1_hp, &u2_hp) {
+        (Some(a), Some(b)) => Some(a.iter().chain(b.iter()).cloned().collect()),
+        _ => None,
+    };
+    let pen = clip_all(&rec.polygon, pen_hp.as_deref());
+    let umb = clip_all(&rec.polygon, umb_hp.as_deref());
+    let case = if pen.is_empty() {
+        Case::None
+    } else if point_light {
+        Case::Point
+    } else {
+        let mut lines: Vec<&HalfPlane<N>> = Vec::new();
+        for hp in u1_hp.iter().chain(u2_hp.iter()) {
+            lines.extend(hp.iter());
+        }
+        let bx = arrangement_box(&lines, &rec.polygon);
+        let a = clip_all(&bx, u1_hp.as_deref());
+        let c = clip_all(&bx, u2_hp.as_deref());
+        let both = clip_all(&a, u2_hp.as_deref());
+        if region_contains(&a, &c) || region_contains(&c, &a) {
+            Case::Nested
+        } else if both.len() < 3 {
+            Case::Separate
+        } else {
+            Case::Crossing
+        }
+    };
+    let (pen, umb) = if case == Case::None {
+        (vec![], vec![])
+    } else {
+        (pen, umb)
+    };
+    PairShadow {
+        receiver: ri,
+        occluder: oi,
+        case,
+        reason: None,
+        penumbra: lift_canonical(rec, &pen),
+        umbra: lift_canonical(rec, &umb),
+        penumbra_chart: pen,
+        umbra_chart: umb,
+        detail: None,
+    }
+}
+
+/// Loops by the seed's projection method (inside the projection regime).
+fn projection_pair<N: Scalar>(
+    scene: &Scene<N>,
+    ri: usize,
+    oi: usize,
+    view: &OccluderView<N>,
+    construction: Construction,
+    h1: &N,
+    h2: &N,
+) -> Result<PairShadow<N>, ShadowError> {
+    let rec = &scene.receivers[ri];
+    let poly = &scene.occluders[oi].polyhedron;
+    let (q1, q2) = (&scene.light.q1, &scene.light.q2);
     let proj_err = || ShadowError::Projection {
         receiver: ri,
         occluder: oi,
@@ -279,29 +397,24 @@ pub fn pair_shadow<N: Scalar>(
     let point_light = q1 == q2;
     let (pen, umb) = if point_light {
         (c1.points.clone(), c1.points.clone())
+    } else if construction == Construction::Strings {
+        let (o, nearer) = pencil_centre(rec, q1, q2, h1, h2);
+        let input = StringInput {
+            c1: &c1,
+            c2: &c2,
+            tangency: view.tangency.as_ref(),
+            o,
+            nearer,
+        };
+        string_loops(&input).map_err(|error| ShadowError::Strings {
+            receiver: ri,
+            occluder: oi,
+            error,
+        })?
     } else {
-        match construction {
-            Construction::HullIntersection => {
-                let mut all = c1.points.clone();
-                all.extend(c2.points.iter().cloned());
-                (convex_hull(&all), intersect_convex(&c1.points, &c2.points))
-            }
-            Construction::Strings => {
-                let (o, nearer) = pencil_centre(rec, q1, q2, &h1, &h2);
-                let input = StringInput {
-                    c1: &c1,
-                    c2: &c2,
-                    tangency: view.tangency.as_ref(),
-                    o,
-                    nearer,
-                };
-                string_loops(&input).map_err(|error| ShadowError::Strings {
-                    receiver: ri,
-                    occluder: oi,
-                    error,
-                })?
-            }
-        }
+        let mut all = c1.points.clone();
+        all.extend(c2.points.iter().cloned());
+        (convex_hull(&all), intersect_convex(&c1.points, &c2.points))
     };
     let pen_clip = intersect_convex(&pen, &rec.polygon);
     let umb_clip = intersect_convex(&umb, &rec.polygon);

@@ -17,9 +17,10 @@
 //! Predicates: `orient3d` (through the silhouette), exact plane evaluation.
 
 use crate::kernel::constructions::Plane;
-use crate::kernel::{orient3d, Point3, Scalar, Sign};
+use crate::kernel::{Point3, Scalar, Sign};
 use crate::polyhedron::ConvexPolyhedron;
 use crate::silhouette::{silhouette, SilhouetteError};
+use crate::volumes::point_volume;
 use std::cmp::Ordering;
 
 /// How much of the light a point sees past one occluder.
@@ -58,30 +59,10 @@ pub fn hidden_interval<N: Scalar>(
         }
         Err(SilhouetteError::NotOneLoop { .. }) => return Hidden::Nothing,
     };
-    let v = poly.vertices();
-    let mut planes: Vec<Plane<N>> = Vec::new();
-    for (f, face) in poly.faces().iter().enumerate() {
-        if sil.is_front(f) {
-            planes.push(face.plane.clone());
-        }
-    }
-    let n = sil.loop_vertices.len();
-    for k in 0..n {
-        let (a, b) = (sil.loop_vertices[k], sil.loop_vertices[(k + 1) % n]);
-        let Some(f) = poly.face_of_edge(a, b) else {
-            continue;
-        };
-        let inside = poly.faces()[f]
-            .vertices
-            .iter()
-            .find(|&&c| orient3d(p, &v[a], &v[b], &v[c]) != Sign::Zero);
-        let Some(&c) = inside else { continue };
-        let mut plane = Plane::through(p, &v[a], &v[b]);
-        if plane.side(&v[c]) == Sign::Positive {
-            plane = plane.flipped();
-        }
-        planes.push(plane);
-    }
+    let planes: Vec<Plane<N>> = point_volume(poly, p, &sil, None)
+        .into_iter()
+        .map(|bp| bp.plane)
+        .collect();
     // g(t) = (1 - t) g(Q1) + t g(Q2) <= 0 for every plane, t in [0, 1].
     let mut lo = N::zero();
     let mut hi = N::one();

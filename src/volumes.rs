@@ -24,13 +24,23 @@ use crate::kernel::{orient3d, Point3, Scalar, Sign};
 use crate::polyhedron::ConvexPolyhedron;
 use crate::silhouette::Silhouette;
 
-/// Which light endpoint.
+/// A light endpoint.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Endpoint {
     /// Q1.
     Q1,
     /// Q2.
     Q2,
+}
+
+impl Endpoint {
+    /// "q1" or "q2".
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Endpoint::Q1 => "q1",
+            Endpoint::Q2 => "q2",
+        }
+    }
 }
 
 /// The contacts of the two pencil planes (planes through the light's line)
@@ -49,8 +59,8 @@ pub struct Tangency {
 pub enum PlaneSource {
     /// Through a light endpoint and a silhouette edge `a -> b` seen from it.
     SilhouetteEdge {
-        /// The endpoint.
-        endpoint: Endpoint,
+        /// The endpoint (`None`: a point light elsewhere, for per-point visibility).
+        endpoint: Option<Endpoint>,
         /// Edge start.
         a: usize,
         /// Edge end.
@@ -125,6 +135,98 @@ fn oriented<N: Scalar>(plane: Plane<N>, inside: &Point3<N>) -> Plane<N> {
     }
 }
 
+/// The shadow volume U(Q) of a point light at `q` as half-spaces
+/// (geometry.md, section 1): the planes through `q` and each silhouette edge
+/// seen from `q` (V's side), and the faces front-facing from `q`.
+pub fn point_volume<N: Scalar>(
+    poly: &ConvexPolyhedron<N>,
+    q: &Point3<N>,
+    sil: &Silhouette,
+    endpoint: Option<Endpoint>,
+) -> Vec<BoundingPlane<N>> {
+    let mut out = Vec::new();
+    for (f, face) in poly.faces().iter().enumerate() {
+        if sil.is_front(f) {
+            out.push(BoundingPlane {
+                plane: face.plane.clone(),
+                source: PlaneSource::FrontFace { face: f },
+            });
+        }
+    }
+    let n = sil.loop_vertices.len();
+    for k in 0..n {
+        let (a, b) = (sil.loop_vertices[k], sil.loop_vertices[(k + 1) % n]);
+        if let Some(plane) = edge_plane(poly, q, a, b) {
+            out.push(BoundingPlane {
+                plane,
+                source: PlaneSource::SilhouetteEdge { endpoint, a, b },
+            });
+        }
+    }
+    out
+}
+
+/// The plane through `q` and the silhouette edge `a -> b`, oriented with V on
+/// its non-positive side (`None` if `q`, `a`, `b` are collinear, which never
+/// happens for a silhouette edge).
+fn edge_plane<N: Scalar>(
+    poly: &ConvexPolyhedron<N>,
+    q: &Point3<N>,
+    a: usize,
+    b: usize,
+) -> Option<Plane<N>> {
+    let v = poly.vertices();
+    let f = poly.face_of_edge(a, b)?;
+    let &c = poly.faces()[f]
+        .vertices
+        .iter()
+        .find(|&&c| orient3d(q, &v[a], &v[b], &v[c]) != Sign::Zero)?;
+    Some(oriented(Plane::through(q, &v[a], &v[b]), &v[c]))
+}
+
+/// The three shadow volumes of an occluder under the light, as half-spaces.
+#[derive(Debug, Clone)]
+pub struct ShadowVolumes<N> {
+    /// U(Q1).
+    pub u1: Vec<BoundingPlane<N>>,
+    /// U(Q2).
+    pub u2: Vec<BoundingPlane<N>>,
+    /// The penumbra volume conv(U(Q1) u U(Q2)), planes (i)-(iv).
+    pub penumbra: Vec<BoundingPlane<N>>,
+}
+
+impl<N: Scalar> ShadowVolumes<N> {
+    /// The umbra volume U(Q1) n U(Q2): both plane lists.
+    pub fn umbra(&self) -> impl Iterator<Item = &BoundingPlane<N>> {
+        self.u1.iter().chain(self.u2.iter())
+    }
+}
+
+/// All three volumes.
+pub fn shadow_volumes<N: Scalar>(
+    poly: &ConvexPolyhedron<N>,
+    q1: &Point3<N>,
+    q2: &Point3<N>,
+    sil1: &Silhouette,
+    sil2: &Silhouette,
+    tangency: Option<&Tangency>,
+) -> ShadowVolumes<N> {
+    let u1 = point_volume(poly, q1, sil1, Some(Endpoint::Q1));
+    let u2 = point_volume(poly, q2, sil2, Some(Endpoint::Q2));
+    let penumbra = penumbra_from_cones(poly, q1, q2, &u1, &u2, tangency);
+    ShadowVolumes { u1, u2, penumbra }
+}
+
+/// Whether `p` is in the closed intersection of the half-spaces.
+pub fn inside_all<'a, N: Scalar + 'a>(
+    planes: impl IntoIterator<Item = &'a BoundingPlane<N>>,
+    p: &Point3<N>,
+) -> bool {
+    planes
+        .into_iter()
+        .all(|bp| bp.plane.side(p) != Sign::Positive)
+}
+
 /// The bounding planes (i)-(iv) of the penumbra volume (see the module docs).
 pub fn penumbra_planes<N: Scalar>(
     poly: &ConvexPolyhedron<N>,
@@ -134,36 +236,35 @@ pub fn penumbra_planes<N: Scalar>(
     sil2: &Silhouette,
     tangency: Option<&Tangency>,
 ) -> Vec<BoundingPlane<N>> {
+    let u1 = point_volume(poly, q1, sil1, Some(Endpoint::Q1));
+    let u2 = point_volume(poly, q2, sil2, Some(Endpoint::Q2));
+    penumbra_from_cones(poly, q1, q2, &u1, &u2, tangency)
+}
+
+/// The penumbra volume's planes from the two cones U(Q1), U(Q2): (i) the
+/// faces in both, (ii)/(iii) the silhouette-edge planes of one cone that leave
+/// the other endpoint outside or on them, (iv) the bridge planes.
+fn penumbra_from_cones<N: Scalar>(
+    poly: &ConvexPolyhedron<N>,
+    q1: &Point3<N>,
+    q2: &Point3<N>,
+    u1: &[BoundingPlane<N>],
+    u2: &[BoundingPlane<N>],
+    tangency: Option<&Tangency>,
+) -> Vec<BoundingPlane<N>> {
     let v = poly.vertices();
-    let mut out = Vec::new();
-    for (f, face) in poly.faces().iter().enumerate() {
-        if sil1.is_front(f) && sil2.is_front(f) {
-            out.push(BoundingPlane {
-                plane: face.plane.clone(),
-                source: PlaneSource::FrontFace { face: f },
-            });
-        }
-    }
-    for (endpoint, q, other, sil) in [(Endpoint::Q1, q1, q2, sil1), (Endpoint::Q2, q2, q1, sil2)] {
-        let n = sil.loop_vertices.len();
-        for k in 0..n {
-            let (a, b) = (sil.loop_vertices[k], sil.loop_vertices[(k + 1) % n]);
-            let Some(f) = poly.face_of_edge(a, b) else {
-                continue;
-            };
-            let inside = poly.faces()[f]
-                .vertices
-                .iter()
-                .find(|&&c| orient3d(q, &v[a], &v[b], &v[c]) != Sign::Zero);
-            let Some(&c) = inside else { continue };
-            let plane = oriented(Plane::through(q, &v[a], &v[b]), &v[c]);
-            if plane.side(other) != Sign::Negative {
-                out.push(BoundingPlane {
-                    plane,
-                    source: PlaneSource::SilhouetteEdge { endpoint, a, b },
-                });
-            }
-        }
+    let is_face = |bp: &BoundingPlane<N>| matches!(bp.source, PlaneSource::FrontFace { .. });
+    let mut out: Vec<BoundingPlane<N>> = u1
+        .iter()
+        .filter(|bp| is_face(bp) && u2.iter().any(|o| o.source == bp.source))
+        .cloned()
+        .collect();
+    for (cone, other) in [(u1, q2), (u2, q1)] {
+        out.extend(
+            cone.iter()
+                .filter(|bp| !is_face(bp) && bp.plane.side(other) != Sign::Negative)
+                .cloned(),
+        );
     }
     if let Some(t) = tangency {
         for set in [&t.left, &t.right] {

@@ -111,7 +111,13 @@ fn check_scene(
     };
     let hull = scene_shadows(&scene, Construction::HullIntersection).expect("hull construction");
     let strings = scene_shadows(&scene, Construction::Strings).expect("string construction");
+    let volumes = scene_shadows(&scene, Construction::Volumes).expect("volume construction");
     assert_eq!(hull.len(), strings.len());
+    for (h, v) in hull.iter().zip(&volumes) {
+        assert_eq!(h.case, v.case, "volume construction case");
+        assert_eq!(h.penumbra, v.penumbra, "volume construction penumbra (case {:?})", h.case);
+        assert_eq!(h.umbra, v.umbra, "volume construction umbra (case {:?})", h.case);
+    }
     for (h, s) in hull.iter().zip(&strings) {
         assert_eq!(h.case, s.case);
         assert_ne!(
@@ -293,5 +299,66 @@ fn f64_kernel_runs_the_same_algorithms() {
                 + (a.z.to_f64() - b.z).abs();
             assert!(d < 1e-9, "f64 vertex {b:?} far from exact {a:?}");
         }
+    }
+}
+
+/// Any configuration: occluders that reach above the light or cross the
+/// floor, checked against the per-point definition (the projection method
+/// does not apply, so only the volume construction runs).
+fn check_general(occ: Mesh, light: Light<Rational>, small: (i64, i64, i64)) {
+    let Ok(poly) = ConvexPolyhedron::new(occ.0, occ.1) else { return };
+    // the scene rules: light endpoints outside, segment not meeting V
+    if penumbra::silhouette(&poly, &light.q1).is_err() || penumbra::silhouette(&poly, &light.q2).is_err() {
+        return;
+    }
+    if light.q1 != light.q2 {
+        if let Some((lo, hi)) = poly.line_interval(&light.q1, &light.q2) {
+            let meets = lo.is_none_or(|l| l <= q(1, 1)) && hi.is_none_or(|h| h >= q(0, 1));
+            if meets {
+                return;
+            }
+        }
+    }
+    let scene = Scene {
+        light,
+        occluders: vec![Occluder { name: "v".into(), polyhedron: poly }],
+        receivers: vec![floor(), small_receiver(small.0, small.1, small.2)],
+    };
+    let pairs = scene_shadows(&scene, Construction::HullIntersection).expect("pipeline");
+    for p in &pairs {
+        assert!(is_canonical_convex(&p.penumbra_chart));
+        assert!(is_canonical_convex(&p.umbra_chart));
+        assert!(region_contains(&p.penumbra_chart, &p.umbra_chart), "umbra not inside penumbra");
+        if p.receiver == 0 && p.case != Case::Unsupported {
+            agree_with_direct_classification(&scene, p);
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    #[test]
+    fn tetrahedra_any_configuration(
+        a in proptest::array::uniform3(-6i64..7), b in proptest::array::uniform3(-6i64..7),
+        c in proptest::array::uniform3(-6i64..7), d in proptest::array::uniform3(-6i64..7),
+        light in light_strategy(), small in (-20i64..20, -20i64..20, 1i64..8),
+    ) {
+        // heights in [-6, 18]: reaching above the light (z >= 12) or below the floor
+        let lift = |p: [i64; 3]| [p[0], p[1], 2 * p[2] + 6];
+        if let Some(t) = tetra(lift(a), lift(b), lift(c), lift(d)) {
+            check_general(t, light, small);
+        }
+    }
+
+    #[test]
+    fn tall_prisms_any_configuration(
+        ts in proptest::collection::btree_set(-6i64..7, 3..6).prop_map(|s| s.into_iter().collect::<Vec<_>>()),
+        z0 in -6i64..6, dz in 1i64..30, sx in -3i64..4, sy in -3i64..4,
+        light in light_strategy(), small in (-20i64..20, -20i64..20, 1i64..8),
+    ) {
+        let (mut v, f) = prism(&ts, q(z0, 1), q(z0 + dz, 1));
+        shear(&mut v, q(sx, 4), q(sy, 4), q(0, 1));
+        check_general((v, f), light, small);
     }
 }
