@@ -24,8 +24,10 @@
 pub mod kernel;
 
 mod clip;
+mod direct;
 mod halfplanes;
 mod hull;
+mod hull3d;
 pub mod io;
 mod polygon;
 mod polyhedron;
@@ -38,8 +40,10 @@ mod visibility;
 mod volumes;
 
 pub use clip::{clip_half_plane, intersect_convex};
+pub use direct::{classify_direct, segment_meets, triangle_meets, PointClass};
 pub use halfplanes::{clip_to, trace, HalfPlane, Trace};
 pub use hull::convex_hull;
+pub use hull3d::{convex_hull_3d, HullError, HullFaces};
 pub use polygon::{
     contains, is_canonical_convex, region_contains, simplify_convex, twice_signed_area,
 };
@@ -52,7 +56,7 @@ pub use shadow::{
 };
 pub use silhouette::{classify_faces, silhouette, FaceClass, Silhouette, SilhouetteError};
 pub use strings::{string_loops, StringError, StringInput};
-pub use visibility::{hidden_interval, Hidden};
+pub use visibility::{hidden_interval, shadow_function, Hidden, ShadowFunction};
 pub use volumes::{
     inside_all, penumbra_planes, point_volume, separating, shadow_volumes, tangency, BoundingPlane,
     Endpoint, PlaneSource, ShadowVolumes, Tangency,

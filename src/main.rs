@@ -1,7 +1,7 @@
 //! The `penumbra` command line.
 
 use clap::{Parser, Subcommand, ValueEnum};
-use penumbra::io::{output, svg};
+use penumbra::io::{output, report, svg};
 use penumbra::kernel::{Rational, Scalar};
 use penumbra::{scene_shadows, Construction, Scene, SceneProblem};
 use std::process::ExitCode;
@@ -45,6 +45,39 @@ enum Command {
     Validate {
         /// Scene file (penumbra-scene/1).
         scene: String,
+    },
+    /// Print the shadow volumes U(Q1), U(Q2) and the penumbra volume of every
+    /// occluder as tagged half-spaces (JSON, penumbra-volumes/1).
+    Volumes {
+        /// Scene file; the embedded default scene without it.
+        scene: Option<String>,
+    },
+    /// Classify points as lit, penumbra or umbra, per occluder and combined,
+    /// with the exact hidden and visible parts of the light (JSON,
+    /// penumbra-classification/1).
+    ///
+    /// Points on a receiver (`--grid`) also lose the part of the light behind
+    /// the receiver's plane. The combined class comes from the union of the
+    /// hidden intervals: two occluders can hide the whole light where neither
+    /// does alone, so the combined umbra is not the union of the umbrae.
+    Classify {
+        /// Scene file; the embedded default scene without it.
+        scene: Option<String>,
+        /// A JSON file with the points: `[[x, y, z], ...]` or `{"points": [...]}`.
+        #[arg(
+            long,
+            value_name = "FILE",
+            conflicts_with = "grid",
+            required_unless_present = "grid"
+        )]
+        points: Option<String>,
+        /// An N x N grid of cell centres over each receiver's bounding box in
+        /// its chart, keeping the points inside the receiver.
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=2000))]
+        grid: Option<u32>,
+        /// Write the JSON to this file instead of standard output.
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<String>,
     },
     /// Print the embedded default scene.
     DefaultScene,
@@ -109,16 +142,9 @@ fn run_shadow<N: Scalar>(
         }
     };
     let doc = output::shadows_json(scene, &pairs, N::NAME);
-    let text = match serde_json::to_string_pretty(&doc) {
-        Ok(t) => t,
-        Err(e) => {
-            eprintln!("error: cannot write JSON: {e}");
-            return ExitCode::from(3);
-        }
-    };
-    if let Err(e) = write_out(out, &text) {
-        eprintln!("error: {e}");
-        return ExitCode::from(2);
+    let code = print_json(&doc, out);
+    if code != ExitCode::SUCCESS {
+        return code;
     }
     if let Some(p) = svg_path {
         if let Err(e) = std::fs::write(p, svg::render(scene, &pairs)) {
@@ -127,6 +153,187 @@ fn run_shadow<N: Scalar>(
         }
     }
     ExitCode::SUCCESS
+}
+
+/// Reads and validates a scene, reporting problems on stderr.
+fn load(path: Option<&str>) -> Result<Scene<Rational>, ExitCode> {
+    let name = path.unwrap_or("<default scene>");
+    let text = read_scene(path).map_err(|e| {
+        eprintln!("error: {e}");
+        ExitCode::from(2)
+    })?;
+    Scene::from_json(&text).map_err(|problems| {
+        report_problems(name, &problems);
+        ExitCode::from(2)
+    })
+}
+
+fn print_json(doc: &serde_json::Value, out: Option<&str>) -> ExitCode {
+    let text = penumbra::io::pretty::to_pretty(doc);
+    match write_out(out, &text) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run_volumes(scene: &Scene<Rational>) -> ExitCode {
+    let mut occ = Vec::new();
+    for (i, o) in scene.occluders.iter().enumerate() {
+        let view = match penumbra::occluder_view(i, &o.polyhedron, &scene.light) {
+            Ok(v) => v,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(3);
+            }
+        };
+        occ.push(serde_json::json!({
+            "name": o.name,
+            "silhouette_q1": view.sil1.loop_vertices,
+            "silhouette_q2": view.sil2.loop_vertices,
+            "tangency": report::tangency_json(view.tangency.as_ref()),
+            "u1": report::planes_json(&view.volumes.u1),
+            "u2": report::planes_json(&view.volumes.u2),
+            "penumbra": report::planes_json(&view.volumes.penumbra),
+        }));
+    }
+    let doc = serde_json::json!({
+        "format": report::VOLUMES_FORMAT,
+        "light": { "q1": report::point_json(&scene.light.q1), "q2": report::point_json(&scene.light.q2) },
+        "inside": "a point p is inside a volume when normal . p <= offset for every plane; the umbra volume is u1 and u2 together",
+        "occluders": occ,
+    });
+    print_json(&doc, None)
+}
+
+fn run_classify(
+    scene: &Scene<Rational>,
+    points: Option<&str>,
+    grid: Option<u32>,
+    out: Option<&str>,
+) -> ExitCode {
+    use penumbra::kernel::{Point2, Point3};
+    // (point, receiver index)
+    let mut todo: Vec<(Point3<Rational>, Option<usize>)> = Vec::new();
+    if let Some(path) = points {
+        let text = match std::fs::read_to_string(path) {
+            Ok(t) => t,
+            Err(e) => {
+                eprintln!("error: {path}: {e}");
+                return ExitCode::from(2);
+            }
+        };
+        match penumbra::io::scene::parse_point_list(&text) {
+            Ok(pts) => {
+                for p in pts {
+                    let [x, y, z] = p;
+                    todo.push((Point3::new(x, y, z), None));
+                }
+            }
+            Err(e) => {
+                eprintln!("error: {path}: {e}");
+                return ExitCode::from(2);
+            }
+        }
+    }
+    if let Some(n) = grid {
+        let n = n as i64;
+        for (ri, rec) in scene.receivers.iter().enumerate() {
+            let xs = rec.polygon.iter().map(|p| p.x.clone());
+            let ys = rec.polygon.iter().map(|p| p.y.clone());
+            let (Some(x0), Some(x1)) = (xs.clone().min(), xs.max()) else {
+                continue;
+            };
+            let (Some(y0), Some(y1)) = (ys.clone().min(), ys.max()) else {
+                continue;
+            };
+            for i in 0..n {
+                for j in 0..n {
+                    let fx = Rational::new((2 * i + 1).into(), (2 * n).into());
+                    let fy = Rational::new((2 * j + 1).into(), (2 * n).into());
+                    let c = Point2::new(&x0 + (&x1 - &x0) * fx, &y0 + (&y1 - &y0) * fy);
+                    if penumbra::contains(&rec.polygon, &c) {
+                        todo.push((rec.chart.lift(&c), Some(ri)));
+                    }
+                }
+            }
+        }
+    }
+    let polys: Vec<&penumbra::ConvexPolyhedron<Rational>> =
+        scene.occluders.iter().map(|o| &o.polyhedron).collect();
+    let names: Vec<String> = scene.occluders.iter().map(|o| o.name.clone()).collect();
+    let (q1, q2) = (&scene.light.q1, &scene.light.q2);
+    let total = todo.len();
+    let progress = total >= 20_000;
+    let mut rows = Vec::with_capacity(total);
+    for (k, (p, ri)) in todo.iter().enumerate() {
+        if progress && k % (total / 20).max(1) == 0 {
+            eprint!("\rclassify: {k}/{total} points");
+        }
+        let mut sf = penumbra::shadow_function(&polys, p, q1, q2);
+        let mut direct: Vec<penumbra::PointClass> = polys
+            .iter()
+            .map(|o| penumbra::classify_direct(o, p, q1, q2))
+            .collect();
+        for (d, h) in direct.iter().zip(&sf.per_occluder) {
+            let by_interval = match h {
+                penumbra::Hidden::Nothing => penumbra::PointClass::Lit,
+                h if h.is_all() => penumbra::PointClass::Umbra,
+                _ => penumbra::PointClass::Penumbra,
+            };
+            if *d != by_interval {
+                eprintln!("error: internal disagreement at {p:?}: direct {d:?}, shadow function {by_interval:?}");
+                return ExitCode::from(3);
+            }
+        }
+        let mut row_names = names.clone();
+        if let Some(ri) = ri {
+            // The receiver's own plane hides the part of the light behind it.
+            let plane = scene.receivers[*ri].chart.plane();
+            if let Some(back) = back_interval(&plane.eval(q1), &plane.eval(q2)) {
+                direct.push(if back.is_all() {
+                    penumbra::PointClass::Umbra
+                } else {
+                    penumbra::PointClass::Penumbra
+                });
+                let mut hidden = sf.per_occluder.clone();
+                hidden.push(back);
+                sf = penumbra::ShadowFunction::from_hidden(hidden);
+                row_names.push("(receiver back side)".to_string());
+            }
+        }
+        let rname = ri.map(|r| scene.receivers[r].name.as_str());
+        rows.push(report::classified_point_json(
+            p, rname, &row_names, &direct, &sf,
+        ));
+    }
+    if progress {
+        eprintln!("\rclassify: {total}/{total} points");
+    }
+    let doc = serde_json::json!({ "format": report::CLASSIFY_FORMAT, "points": rows });
+    print_json(&doc, out)
+}
+
+/// The parameter interval `{ t in [0, 1] : h(Q(t)) <= 0 }` of the light
+/// behind (or in) a receiver plane, with `h1 = h(Q1)`, `h2 = h(Q2)`.
+fn back_interval(h1: &Rational, h2: &Rational) -> Option<penumbra::Hidden<Rational>> {
+    use num_traits::{Signed, Zero};
+    let zero = <Rational as Zero>::zero();
+    let one = Rational::from_integer(1.into());
+    match (h1.is_positive(), h2.is_positive()) {
+        (true, true) => None,
+        (false, false) => Some(penumbra::Hidden::Interval(zero, one)),
+        _ => {
+            let t = h1 / (h1 - h2);
+            if h1.is_positive() {
+                Some(penumbra::Hidden::Interval(t, one))
+            } else {
+                Some(penumbra::Hidden::Interval(zero, t))
+            }
+        }
+    }
 }
 
 fn main() -> ExitCode {
@@ -170,6 +377,19 @@ fn main() -> ExitCode {
                 }
             }
         }
+        Command::Volumes { scene } => match load(scene.as_deref()) {
+            Ok(s) => run_volumes(&s),
+            Err(code) => code,
+        },
+        Command::Classify {
+            scene,
+            points,
+            grid,
+            output,
+        } => match load(scene.as_deref()) {
+            Ok(s) => run_classify(&s, points.as_deref(), grid, output.as_deref()),
+            Err(code) => code,
+        },
         Command::Shadow {
             scene,
             svg,

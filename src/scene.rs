@@ -129,6 +129,16 @@ pub enum SceneProblem {
         /// Occluder name.
         name: String,
     },
+    /// A light endpoint lies on a receiver polygon.
+    #[error("light.{endpoint}: the light endpoint lies on receivers[{index}] ({name:?}); a light on a receiver has no lit side")]
+    LightOnReceiver {
+        /// "q1" or "q2".
+        endpoint: &'static str,
+        /// Receiver index.
+        index: usize,
+        /// Receiver name.
+        name: String,
+    },
     /// The light segment passes through an occluder.
     #[error("light: the light segment passes through occluders[{index}] ({name:?}); the light must not meet any occluder")]
     LightThroughOccluder {
@@ -146,7 +156,10 @@ impl SceneProblem {
             SceneProblem::Parse(e) => e.path.clone(),
             SceneProblem::Occluder { index, .. } => format!("occluders[{index}]"),
             SceneProblem::Receiver { index, .. } => format!("receivers[{index}]"),
-            SceneProblem::LightInOccluder { endpoint, .. } => format!("light.{endpoint}"),
+            SceneProblem::LightInOccluder { endpoint, .. }
+            | SceneProblem::LightOnReceiver { endpoint, .. } => {
+                format!("light.{endpoint}")
+            }
             SceneProblem::LightThroughOccluder { .. } => "light".into(),
         }
     }
@@ -268,7 +281,21 @@ impl Scene<Rational> {
         let mut receivers = Vec::new();
         for (index, r) in desc.receivers.iter().enumerate() {
             match validate_receiver(&r.name, r.vertices.iter().map(point).collect()) {
-                Ok(rec) => receivers.push(rec),
+                Ok(rec) => {
+                    for (endpoint, q) in [("q1", &light.q1), ("q2", &light.q2)] {
+                        let on_plane = rec.chart.plane().side(q) == Sign::Zero;
+                        if on_plane
+                            && crate::polygon::contains(&rec.polygon, &rec.chart.to_chart(q))
+                        {
+                            problems.push(SceneProblem::LightOnReceiver {
+                                endpoint,
+                                index,
+                                name: r.name.clone(),
+                            });
+                        }
+                    }
+                    receivers.push(rec)
+                }
                 Err(error) => problems.push(SceneProblem::Receiver {
                     index,
                     name: r.name.clone(),

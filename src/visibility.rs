@@ -93,3 +93,94 @@ pub fn hidden_interval<N: Scalar>(
     }
     Hidden::Interval(lo, hi)
 }
+
+/// The shadow function of a point: what each occluder hides of the light,
+/// the union, and what is left (geometry.md, section 4).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShadowFunction<N> {
+    /// Per occluder, in order.
+    pub per_occluder: Vec<Hidden<N>>,
+    /// The union of the hidden intervals: disjoint closed intervals, sorted.
+    pub hidden: Vec<(N, N)>,
+    /// The visible parts of [0, 1]: the complement of `hidden`, as sorted
+    /// intervals (open where they meet a hidden interval).
+    pub visible: Vec<(N, N)>,
+    /// The visible fraction of the light (exact; the parameter is affine in
+    /// arc length, so this is also the fraction of the tube's length).
+    pub visible_fraction: N,
+}
+
+impl<N: Scalar> ShadowFunction<N> {
+    /// The combined class: umbra when the hidden intervals cover [0, 1], lit
+    /// when nothing is hidden, penumbra otherwise.
+    pub fn class(&self) -> crate::direct::PointClass {
+        use crate::direct::PointClass;
+        match self.hidden.as_slice() {
+            [] => PointClass::Lit,
+            [(a, b)] if a.sign() == Sign::Zero && b.cmp_to(&N::one()) == Ordering::Equal => {
+                PointClass::Umbra
+            }
+            _ => PointClass::Penumbra,
+        }
+    }
+}
+
+/// The shadow function of `p` for several occluders.
+pub fn shadow_function<N: Scalar>(
+    occluders: &[&ConvexPolyhedron<N>],
+    p: &Point3<N>,
+    q1: &Point3<N>,
+    q2: &Point3<N>,
+) -> ShadowFunction<N> {
+    let per_occluder: Vec<Hidden<N>> = occluders
+        .iter()
+        .map(|o| hidden_interval(o, p, q1, q2))
+        .collect();
+    ShadowFunction::from_hidden(per_occluder)
+}
+
+impl<N: Scalar> ShadowFunction<N> {
+    /// The union, complement and visible fraction of given hidden intervals.
+    pub fn from_hidden(per_occluder: Vec<Hidden<N>>) -> Self {
+        let mut ivs: Vec<(N, N)> = per_occluder
+            .iter()
+            .filter_map(|h| match h {
+                Hidden::Nothing => None,
+                Hidden::Interval(a, b) => Some((a.clone(), b.clone())),
+            })
+            .collect();
+        ivs.sort_by(|x, y| x.0.cmp_to(&y.0));
+        let mut hidden: Vec<(N, N)> = Vec::new();
+        for (a, b) in ivs {
+            match hidden.last_mut() {
+                Some(last) if a.cmp_to(&last.1) != Ordering::Greater => {
+                    if b.cmp_to(&last.1) == Ordering::Greater {
+                        last.1 = b;
+                    }
+                }
+                _ => hidden.push((a, b)),
+            }
+        }
+        let mut visible = Vec::new();
+        let mut cur = N::zero();
+        for (a, b) in &hidden {
+            if a.cmp_to(&cur) == Ordering::Greater {
+                visible.push((cur.clone(), a.clone()));
+            }
+            cur = b.clone();
+        }
+        if cur.cmp_to(&N::one()) == Ordering::Less {
+            visible.push((cur, N::one()));
+        }
+        let mut visible_fraction = N::zero();
+        for (a, b) in &visible {
+            visible_fraction = visible_fraction + (b.clone() - a.clone());
+        }
+        ShadowFunction {
+            per_occluder,
+            hidden,
+            visible,
+            visible_fraction,
+        }
+    }
+}

@@ -115,8 +115,16 @@ fn check_scene(
     assert_eq!(hull.len(), strings.len());
     for (h, v) in hull.iter().zip(&volumes) {
         assert_eq!(h.case, v.case, "volume construction case");
-        assert_eq!(h.penumbra, v.penumbra, "volume construction penumbra (case {:?})", h.case);
-        assert_eq!(h.umbra, v.umbra, "volume construction umbra (case {:?})", h.case);
+        assert_eq!(
+            h.penumbra, v.penumbra,
+            "volume construction penumbra (case {:?})",
+            h.case
+        );
+        assert_eq!(
+            h.umbra, v.umbra,
+            "volume construction umbra (case {:?})",
+            h.case
+        );
     }
     for (h, s) in hull.iter().zip(&strings) {
         assert_eq!(h.case, s.case);
@@ -201,6 +209,7 @@ fn agree_with_direct_classification(
         }
     }
     let rec = &scene.receivers[pair.receiver];
+    let view = occluder_view(0, poly, &scene.light).unwrap();
     for s in samples {
         if !penumbra::contains(&rec.polygon, &s) {
             continue;
@@ -306,9 +315,13 @@ fn f64_kernel_runs_the_same_algorithms() {
 /// floor, checked against the per-point definition (the projection method
 /// does not apply, so only the volume construction runs).
 fn check_general(occ: Mesh, light: Light<Rational>, small: (i64, i64, i64)) {
-    let Ok(poly) = ConvexPolyhedron::new(occ.0, occ.1) else { return };
+    let Ok(poly) = ConvexPolyhedron::new(occ.0, occ.1) else {
+        return;
+    };
     // the scene rules: light endpoints outside, segment not meeting V
-    if penumbra::silhouette(&poly, &light.q1).is_err() || penumbra::silhouette(&poly, &light.q2).is_err() {
+    if penumbra::silhouette(&poly, &light.q1).is_err()
+        || penumbra::silhouette(&poly, &light.q2).is_err()
+    {
         return;
     }
     if light.q1 != light.q2 {
@@ -321,14 +334,20 @@ fn check_general(occ: Mesh, light: Light<Rational>, small: (i64, i64, i64)) {
     }
     let scene = Scene {
         light,
-        occluders: vec![Occluder { name: "v".into(), polyhedron: poly }],
+        occluders: vec![Occluder {
+            name: "v".into(),
+            polyhedron: poly,
+        }],
         receivers: vec![floor(), small_receiver(small.0, small.1, small.2)],
     };
     let pairs = scene_shadows(&scene, Construction::HullIntersection).expect("pipeline");
     for p in &pairs {
         assert!(is_canonical_convex(&p.penumbra_chart));
         assert!(is_canonical_convex(&p.umbra_chart));
-        assert!(region_contains(&p.penumbra_chart, &p.umbra_chart), "umbra not inside penumbra");
+        assert!(
+            region_contains(&p.penumbra_chart, &p.umbra_chart),
+            "umbra not inside penumbra"
+        );
         if p.receiver == 0 && p.case != Case::Unsupported {
             agree_with_direct_classification(&scene, p);
         }

@@ -3,5 +3,7 @@
 
 pub mod number;
 pub mod output;
+pub mod pretty;
+pub mod report;
 pub mod scene;
 pub mod svg;

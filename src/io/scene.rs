@@ -485,6 +485,30 @@ pub fn parse_scene(text: &str) -> Result<SceneDesc, SceneError> {
     })
 }
 
+/// Parses a list of points for `penumbra classify --points`: either a bare
+/// JSON array of points or an object `{"points": [...]}`, with the same number
+/// rules as scenes.
+pub fn parse_point_list(text: &str) -> Result<Vec<Point>, SceneError> {
+    let root = Path::Root;
+    if text.len() > MAX_DOCUMENT_BYTES {
+        return Err(root.error(SceneErrorKind::DocumentTooLarge { size: text.len() }));
+    }
+    let value: Value = serde_json::from_str(text).map_err(|e| {
+        root.error(SceneErrorKind::Syntax {
+            line: e.line(),
+            column: e.column(),
+            message: e.to_string(),
+        })
+    })?;
+    match &value {
+        Value::Array(_) => parse_points(&value, &root),
+        _ => {
+            let map = as_object(&value, &root, &["points"])?;
+            parse_points(required(map, &root, "points")?, &root.field("points"))
+        }
+    }
+}
+
 fn point_json(p: &Point) -> Value {
     Value::Array(
         p.iter()

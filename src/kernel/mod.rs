@@ -153,3 +153,134 @@ pub fn min_of<N: Scalar>(a: N, b: N) -> N {
 }
 
 pub mod constructions;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn p(x: i64, y: i64, z: i64) -> Point3<Rational> {
+        Point3::new(
+            Rational::from_integer(x.into()),
+            Rational::from_integer(y.into()),
+            Rational::from_integer(z.into()),
+        )
+    }
+
+    #[test]
+    fn orient3d_sign_convention() {
+        // (b - a) x (c - a) = +z for the counter-clockwise triangle in z = 0
+        let (a, b, c) = (p(0, 0, 0), p(1, 0, 0), p(0, 1, 0));
+        assert_eq!(orient3d(&a, &b, &c, &p(0, 0, 1)), Sign::Positive);
+        assert_eq!(orient3d(&a, &b, &c, &p(5, 5, -1)), Sign::Negative);
+        assert_eq!(orient3d(&a, &b, &c, &p(7, -3, 0)), Sign::Zero);
+    }
+
+    #[test]
+    fn robust_path_and_rational_path_agree() {
+        // Points that are binary64 values take the robust path; the same
+        // configuration scaled by 2^-200 (outside the safe range) takes the
+        // rational path. The sign must be the same, on near-degenerate input.
+        let tiny = Rational::new(1.into(), num_bigint::BigInt::from(1) << 200u32);
+        let mut seed = 0x9e3779b97f4a7c15u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % 2001) as i64 - 1000
+        };
+        for _ in 0..500 {
+            let pts: Vec<Point3<Rational>> = (0..4).map(|_| p(next(), next(), next())).collect();
+            // make d nearly coplanar: d = a + (b - a) + (c - a) + tiny offset in z
+            let d = pts[1].add(&pts[2]).sub(&pts[0]).add(&p(0, 0, next() % 2));
+            let fast = orient3d(&pts[0], &pts[1], &pts[2], &d);
+            let scaled: Vec<Point3<Rational>> = pts[..3]
+                .iter()
+                .chain([&d])
+                .map(|q| q.scale(&tiny))
+                .collect();
+            assert!(
+                exact::robust_safe_f64(&scaled[0].x).is_none() || scaled[0].x == Rational::zero()
+            );
+            let slow = orient3d(&scaled[0], &scaled[1], &scaled[2], &scaled[3]);
+            let det = predicates::orient3d_by_determinant(&pts[0], &pts[1], &pts[2], &d);
+            assert_eq!(fast, slow);
+            assert_eq!(fast, det);
+        }
+    }
+
+    #[test]
+    fn robust_safe_range() {
+        assert_eq!(
+            exact::robust_safe_f64(&Rational::new(3.into(), 8.into())),
+            Some(0.375)
+        );
+        assert_eq!(
+            exact::robust_safe_f64(&Rational::new(1.into(), 10.into())),
+            None
+        );
+        let big = Rational::from_integer(num_bigint::BigInt::from(1) << 149u32);
+        assert!(exact::robust_safe_f64(&big).is_some());
+        let too_big = Rational::from_integer(num_bigint::BigInt::from(1) << 150u32);
+        assert!(exact::robust_safe_f64(&too_big).is_none());
+    }
+
+    #[test]
+    fn chart_keeps_orientation_and_lifts_back() {
+        use constructions::{Chart, Plane};
+        // A plane with a negative dominant normal component: the chart swaps axes.
+        let (a, b, c) = (p(0, 0, 0), p(0, 1, 0), p(1, 0, 0)); // normal (b-a)x(c-a) = -z
+        let chart = Chart::new(Plane::through(&a, &b, &c)).unwrap();
+        let (ca, cb, cc) = (chart.to_chart(&a), chart.to_chart(&b), chart.to_chart(&c));
+        // a, b, c is counter-clockwise seen from the normal's side, so in the chart too
+        assert_eq!(orient2d(&ca, &cb, &cc), Sign::Positive);
+        for q in [&a, &b, &c] {
+            assert_eq!(&chart.lift(&chart.to_chart(q)), q);
+        }
+        // a tilted plane z = x / 10 with exact decimals
+        let tenth = Rational::new(1.into(), 10.into());
+        let t = |x: i64, y: i64| {
+            Point3::new(
+                Rational::from_integer(x.into()),
+                Rational::from_integer(y.into()),
+                tenth.clone() * Rational::from_integer(x.into()),
+            )
+        };
+        let (a, b, c) = (t(0, 0), t(1, 0), t(0, 1));
+        let chart = Chart::new(Plane::through(&a, &b, &c)).unwrap();
+        assert_eq!(
+            orient2d(
+                &chart.to_chart(&a),
+                &chart.to_chart(&b),
+                &chart.to_chart(&c)
+            ),
+            Sign::Positive
+        );
+        let q = t(7, -3);
+        assert_eq!(chart.lift(&chart.to_chart(&q)), q);
+    }
+
+    #[test]
+    fn homogeneous_orientation_is_the_limit() {
+        let a = Point2::new(Rational::zero(), Rational::zero());
+        let b = Point2::new(Rational::one(), Rational::zero());
+        // O at infinity toward +y is left of a -> b, like any far point up there
+        let up = Homogeneous2 {
+            x: Rational::zero(),
+            y: Rational::one(),
+            w: Rational::zero(),
+        };
+        assert_eq!(orient2d_homogeneous(&a, &b, &up), Sign::Positive);
+        let far = Homogeneous2 {
+            x: Rational::from_integer(5.into()),
+            y: Rational::from_integer(1000.into()),
+            w: Rational::one(),
+        };
+        assert_eq!(orient2d_homogeneous(&a, &b, &far), Sign::Positive);
+        let below = Homogeneous2 {
+            x: Rational::zero(),
+            y: Rational::from_integer((-3).into()),
+            w: Rational::from_integer(2.into()),
+        };
+        assert_eq!(orient2d_homogeneous(&a, &b, &below), Sign::Negative);
+    }
+}
