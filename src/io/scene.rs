@@ -1059,3 +1059,122 @@ mod tests {
         assert!(err.to_string().len() < 200, "{err}");
     }
 }
+
+/// One region of a shadow document, as read back.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RegionDoc {
+    /// Vertices (exact; plain JSON numbers are allowed and taken as binary64).
+    pub vertices: Vec<Point>,
+    /// `area_sq`, when present.
+    pub area_sq: Option<Rational>,
+}
+
+/// One pair of a shadow document, as read back.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PairDoc {
+    /// Receiver name.
+    pub receiver: String,
+    /// Occluder name.
+    pub occluder: String,
+    /// Case label (not checked against the known labels here).
+    pub case: String,
+    /// `reason`, when present.
+    pub reason: Option<String>,
+    /// Penumbra region.
+    pub penumbra: RegionDoc,
+    /// Umbra region.
+    pub umbra: RegionDoc,
+}
+
+/// A shadow document (`penumbra-shadows/1`) as read back. Unknown fields are
+/// ignored, as the format requires of readers.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShadowsDoc {
+    /// The pairs, in document order.
+    pub pairs: Vec<PairDoc>,
+}
+
+fn parse_region(v: &Value, path: &Path<'_>) -> Result<RegionDoc, SceneError> {
+    let Value::Object(map) = v else {
+        return Err(wrong_type(path, "an object", v));
+    };
+    let vertices = parse_points(required(map, path, "vertices")?, &path.field("vertices"))?;
+    let area_sq = match map.get("area_sq") {
+        None => None,
+        Some(a) => {
+            let p = path.field("area_sq");
+            Some(match a {
+                Value::String(s) => {
+                    parse_exact_str(s).map_err(|e| p.error(SceneErrorKind::Coordinate(e)))?
+                }
+                Value::Number(n) => {
+                    from_json_number(n).map_err(|e| p.error(SceneErrorKind::Coordinate(e)))?
+                }
+                other => return Err(wrong_type(&p, "a number or a string", other)),
+            })
+        }
+    };
+    Ok(RegionDoc { vertices, area_sq })
+}
+
+fn string_field(
+    map: &Map<String, Value>,
+    path: &Path<'_>,
+    field: &'static str,
+) -> Result<String, SceneError> {
+    match required(map, path, field)? {
+        Value::String(s) => Ok(s.clone()),
+        other => Err(wrong_type(&path.field(field), "a string", other)),
+    }
+}
+
+/// Reads a shadow document (`penumbra-shadows/1`), exactly: vertices given as
+/// strings are exact rationals, plain numbers their binary64 values.
+pub fn parse_shadows(text: &str) -> Result<ShadowsDoc, SceneError> {
+    let root = Path::Root;
+    if text.len() > MAX_DOCUMENT_BYTES {
+        return Err(root.error(SceneErrorKind::DocumentTooLarge { size: text.len() }));
+    }
+    let value: Value = serde_json::from_str(text).map_err(|e| {
+        root.error(SceneErrorKind::Syntax {
+            line: e.line(),
+            column: e.column(),
+            message: e.to_string(),
+        })
+    })?;
+    let Value::Object(map) = &value else {
+        return Err(wrong_type(&root, "an object", &value));
+    };
+    if let Some(format) = map.get("format") {
+        let path = root.field("format");
+        match format {
+            Value::String(s) if s == "penumbra-shadows/1" => {}
+            Value::String(s) => {
+                return Err(path.error(SceneErrorKind::UnsupportedFormat { found: quote(s) }))
+            }
+            other => return Err(wrong_type(&path, "a string", other)),
+        }
+    }
+    let pairs_path = root.field("pairs");
+    let items = as_array(required(map, &root, "pairs")?, &pairs_path)?;
+    let mut pairs = Vec::with_capacity(items.len());
+    for (i, item) in items.iter().enumerate() {
+        let path = pairs_path.index(i);
+        let Value::Object(m) = item else {
+            return Err(wrong_type(&path, "an object", item));
+        };
+        let reason = match m.get("reason") {
+            Some(Value::String(s)) => Some(s.clone()),
+            _ => None,
+        };
+        pairs.push(PairDoc {
+            receiver: string_field(m, &path, "receiver")?,
+            occluder: string_field(m, &path, "occluder")?,
+            case: string_field(m, &path, "case")?,
+            reason,
+            penumbra: parse_region(required(m, &path, "penumbra")?, &path.field("penumbra"))?,
+            umbra: parse_region(required(m, &path, "umbra")?, &path.field("umbra"))?,
+        });
+    }
+    Ok(ShadowsDoc { pairs })
+}
