@@ -490,17 +490,18 @@ pub fn scene_shadows<N: Scalar>(
     scene: &Scene<N>,
     construction: Construction,
 ) -> Result<Vec<PairShadow<N>>, ShadowError> {
+    use rayon::prelude::*;
+    // Per-occluder work once, shared by all receivers; then every pair, in
+    // parallel, collected in scene order (receivers major).
     let views = scene
         .occluders
-        .iter()
+        .par_iter()
         .enumerate()
         .map(|(i, o)| occluder_view(i, &o.polyhedron, &scene.light))
         .collect::<Result<Vec<_>, _>>()?;
-    let mut out = Vec::with_capacity(scene.receivers.len() * scene.occluders.len());
-    for ri in 0..scene.receivers.len() {
-        for (oi, view) in views.iter().enumerate() {
-            out.push(pair_shadow(scene, ri, oi, view, construction)?);
-        }
-    }
-    Ok(out)
+    let no = views.len();
+    (0..scene.receivers.len() * no)
+        .into_par_iter()
+        .map(|k| pair_shadow(scene, k / no, k % no, &views[k % no], construction))
+        .collect()
 }
