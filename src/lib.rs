@@ -35,6 +35,8 @@ mod projection;
 mod scene;
 mod shadow;
 mod silhouette;
+#[cfg(feature = "proptest")]
+pub mod strategies;
 mod strings;
 mod visibility;
 mod volumes;
