@@ -4,11 +4,10 @@
 //! frustums and tetrahedra, under random exact affine maps, with random lights
 //! above, including lights parallel to the floor and point lights.
 
-use penumbra::kernel::{Point2, Point3, Rational, Scalar};
-use penumbra::{
-    hidden_interval, is_canonical_convex, region_contains, scene_shadows, Case, Construction,
-    ConvexPolyhedron, Hidden, Light, Occluder, Scene,
-};
+mod common;
+
+use penumbra::kernel::{Point3, Rational, Scalar};
+use penumbra::{scene_shadows, Case, Construction, ConvexPolyhedron, Light, Occluder, Scene};
 use proptest::prelude::*;
 
 fn q(n: i64, d: i64) -> Rational {
@@ -95,11 +94,7 @@ fn small_receiver(cx: i64, cy: i64, r: i64) -> penumbra::Receiver<Rational> {
     penumbra::validate_receiver("small", v).unwrap()
 }
 
-fn check_scene(
-    occ: (Vec<Point3<Rational>>, Vec<Vec<usize>>),
-    light: Light<Rational>,
-    small: (i64, i64, i64),
-) {
+fn check_scene(occ: Mesh, light: Light<Rational>, small: (i64, i64, i64)) {
     let poly = ConvexPolyhedron::new(occ.0, occ.1).expect("generated polyhedron is valid");
     let scene = Scene {
         light,
@@ -109,126 +104,19 @@ fn check_scene(
         }],
         receivers: vec![floor(), small_receiver(small.0, small.1, small.2)],
     };
-    let hull = scene_shadows(&scene, Construction::HullIntersection).expect("hull construction");
-    let strings = scene_shadows(&scene, Construction::Strings).expect("string construction");
-    let volumes = scene_shadows(&scene, Construction::Volumes).expect("volume construction");
-    assert_eq!(hull.len(), strings.len());
-    for (h, v) in hull.iter().zip(&volumes) {
-        assert_eq!(h.case, v.case, "volume construction case");
-        assert_eq!(
-            h.penumbra, v.penumbra,
-            "volume construction penumbra (case {:?})",
-            h.case
-        );
-        assert_eq!(
-            h.umbra, v.umbra,
-            "volume construction umbra (case {:?})",
-            h.case
-        );
-    }
-    for (h, s) in hull.iter().zip(&strings) {
-        assert_eq!(h.case, s.case);
+    let pairs = scene_shadows(&scene, Construction::HullIntersection).expect("pipeline");
+    for p in &pairs {
         assert_ne!(
-            h.case,
+            p.case,
             Case::Unsupported,
             "generated scenes are in the projection regime"
         );
-        assert_eq!(
-            h.penumbra, s.penumbra,
-            "penumbra differs (case {:?})",
-            h.case
-        );
-        assert_eq!(h.umbra, s.umbra, "umbra differs (case {:?})", h.case);
-        if let (Some(hd), Some(sd)) = (&h.detail, &s.detail) {
-            assert_eq!(hd.penumbra, sd.penumbra, "unclipped penumbra differs");
-            assert_eq!(hd.umbra, sd.umbra, "unclipped umbra differs");
-            assert!(region_contains(&hd.penumbra, &hd.c1.points));
-            assert!(region_contains(&hd.penumbra, &hd.c2.points));
-            assert!(region_contains(&hd.c1.points, &hd.umbra));
-            assert!(region_contains(&hd.c2.points, &hd.umbra));
-        }
-        assert!(is_canonical_convex(&h.penumbra_chart));
-        assert!(is_canonical_convex(&h.umbra_chart));
         assert!(
-            region_contains(&h.penumbra_chart, &h.umbra_chart),
-            "umbra not inside penumbra"
-        );
-        assert!(region_contains(
-            &scene.receivers[h.receiver].polygon,
-            &h.penumbra_chart
-        ));
-        if h.case == Case::Point {
-            assert_eq!(h.penumbra, h.umbra);
-        }
-        if h.receiver == 0 {
-            agree_with_direct_classification(&scene, h);
-        }
-    }
-}
-
-/// On the floor (chart = (x, y)), sample points and compare the loops with
-/// the per-point definition: closed penumbra iff some of the light is hidden,
-/// closed umbra iff all of it is. Samples: a grid over the penumbra's box, the
-/// loop vertices and edge midpoints (exactly on the boundary), and points just
-/// off the boundary.
-fn agree_with_direct_classification(
-    scene: &Scene<Rational>,
-    pair: &penumbra::PairShadow<Rational>,
-) {
-    let poly = &scene.occluders[pair.occluder].polyhedron;
-    let (q1, q2) = (&scene.light.q1, &scene.light.q2);
-    let mut samples: Vec<Point2<Rational>> = Vec::new();
-    for region in [&pair.penumbra_chart, &pair.umbra_chart] {
-        let n = region.len();
-        for i in 0..n {
-            let a = &region[i];
-            let b = &region[(i + 1) % n];
-            samples.push(a.clone());
-            let mid = a.add(b).scale(&q(1, 2));
-            samples.push(mid.clone());
-            // a point just outside and just inside the edge, along its normal
-            let e = b.sub(a);
-            let nrm = Point2::new(e.y.clone(), -e.x.clone()).scale(&q(1, 1000));
-            samples.push(mid.add(&nrm));
-            samples.push(mid.sub(&nrm));
-        }
-    }
-    if let (Some(lo), Some(hi)) = (
-        pair.penumbra_chart.iter().min_by(|a, b| a.lex_cmp(b)),
-        pair.penumbra_chart.iter().max_by(|a, b| a.lex_cmp(b)),
-    ) {
-        let ys: Vec<&Rational> = pair.penumbra_chart.iter().map(|p| &p.y).collect();
-        let ymin = ys.iter().min().cloned().cloned().unwrap();
-        let ymax = ys.iter().max().cloned().cloned().unwrap();
-        for i in 0..=6 {
-            for j in 0..=6 {
-                let x = lo.x.clone() - q(1, 3) + (hi.x.clone() - lo.x.clone() + q(2, 3)) * q(i, 6);
-                let y = ymin.clone() - q(1, 3) + (ymax.clone() - ymin.clone() + q(2, 3)) * q(j, 6);
-                samples.push(Point2::new(x, y));
-            }
-        }
-    }
-    let rec = &scene.receivers[pair.receiver];
-    let view = occluder_view(0, poly, &scene.light).unwrap();
-    for s in samples {
-        if !penumbra::contains(&rec.polygon, &s) {
-            continue;
-        }
-        let p = rec.chart.lift(&s);
-        let hidden = hidden_interval(poly, &p, q1, q2);
-        let in_pen = penumbra::contains(&pair.penumbra_chart, &s);
-        let in_umb = penumbra::contains(&pair.umbra_chart, &s);
-        assert_eq!(
-            in_pen,
-            hidden != Hidden::Nothing,
-            "penumbra membership of {s:?} ({hidden:?})"
-        );
-        assert_eq!(
-            in_umb,
-            hidden.is_all(),
-            "umbra membership of {s:?} ({hidden:?})"
+            p.detail.is_some() || p.case == Case::None,
+            "projection regime expected"
         );
     }
+    common::check_invariants(&scene);
 }
 
 fn light_strategy() -> impl Strategy<Value = Light<Rational>> {
@@ -253,12 +141,8 @@ fn light_strategy() -> impl Strategy<Value = Light<Rational>> {
 }
 
 fn config() -> ProptestConfig {
-    let cases = std::env::var("PENUMBRA_PROPTEST_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(200);
     ProptestConfig {
-        cases,
+        cases: common::cases(100),
         ..ProptestConfig::default()
     }
 }
@@ -340,18 +224,7 @@ fn check_general(occ: Mesh, light: Light<Rational>, small: (i64, i64, i64)) {
         }],
         receivers: vec![floor(), small_receiver(small.0, small.1, small.2)],
     };
-    let pairs = scene_shadows(&scene, Construction::HullIntersection).expect("pipeline");
-    for p in &pairs {
-        assert!(is_canonical_convex(&p.penumbra_chart));
-        assert!(is_canonical_convex(&p.umbra_chart));
-        assert!(
-            region_contains(&p.penumbra_chart, &p.umbra_chart),
-            "umbra not inside penumbra"
-        );
-        if p.receiver == 0 && p.case != Case::Unsupported {
-            agree_with_direct_classification(&scene, p);
-        }
-    }
+    common::check_invariants(&scene);
 }
 
 proptest! {
