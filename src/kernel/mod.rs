@@ -2,23 +2,28 @@
 //!
 //! Everything above this module (silhouettes, projection, hulls, strings, the
 //! shadow pipeline) is written once, generic over a [`Scalar`], in the way CGAL
-//! separates kernels from algorithms. Two scalars exist today:
+//! separates kernels from algorithms. Three scalars exist today:
 //!
 //! * [`Rational`] (num-rational's `BigRational`): exact. Every predicate is
 //!   decided exactly; orientation of four input points that are binary64 values
 //!   in a safe range goes through Shewchuk's adaptive predicates (`robust`),
 //!   everything else is evaluated in exact rational arithmetic.
+//! * [`Filtered`]: exact and lazy, like CGAL's `Lazy_exact_nt`: a certified
+//!   binary64 interval decides most signs, an expression DAG evaluated in
+//!   rationals on demand decides the rest, so results equal [`Rational`]'s.
 //! * `f64`: plain binary64, no guarantees (the fast path).
 //!
 //! Predicates return a [`Sign`], never a raw number; constructions return new
 //! points whose exactness is a property of the scalar.
 
 mod exact;
+mod filtered;
 mod float;
 mod point;
 mod predicates;
 
 pub use exact::Rational;
+pub use filtered::{filter_stats, reset_filter_stats, Filtered};
 pub use point::{Point2, Point3};
 pub use predicates::{orient2d, orient2d_homogeneous, Homogeneous2};
 

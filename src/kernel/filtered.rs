@@ -1,0 +1,916 @@
+//! The filtered scalar: a lazy exact number with a certified interval.
+//!
+//! In the style of CGAL's `Lazy_exact_nt`: every [`Filtered`] value carries a
+//! binary64 interval `[lo, hi]` that is guaranteed to contain its exact value,
+//! and an expression DAG (shared, reference-counted nodes) from which the exact
+//! [`Rational`] value is computed on demand, at most once per node. Signs and
+//! comparisons are decided on the intervals whenever they are conclusive and
+//! fall back to the exact value otherwise, so every predicate has the same
+//! answer as in the exact kernel, usually at floating-point cost.
+//!
+//! Intervals are computed in round-to-nearest and then widened outward by one
+//! ulp, which encloses the exact result because IEEE operations are correctly
+//! rounded. The widening is skipped on a side where an error-free
+//! transformation (TwoSum, or the fused multiply-add residual of a product or
+//! a quotient) proves that the rounded bound already lies on the correct side
+//! of the exact bound; in particular an exact operation on points gives a
+//! point. A result that is a point `[v, v]` needs no DAG: its exact value is
+//! `v`. Non-finite bounds (overflow, division by an interval containing zero,
+//! NaN) widen the interval to `(-inf, +inf)`.
+//!
+//! The DAG depth is bounded by [`MAX_DEPTH`]: a node that would be deeper is
+//! evaluated at once and stored as a leaf, so evaluation never recurses more
+//! than that, and long sums built in loops stay cheap to evaluate and to drop.
+
+use super::{Point3, Rational, Scalar, Sign};
+use crate::io::number::{exactly_f64, nearest_f64};
+use num_traits::Signed;
+use std::cmp::Ordering;
+use std::fmt;
+use std::ops::{Add, Div, Mul, Neg, Sub};
+use std::sync::atomic::{AtomicU64, Ordering as AtomicOrdering};
+use std::sync::{Arc, OnceLock};
+
+/// Largest depth of an expression DAG; deeper nodes are evaluated eagerly.
+const MAX_DEPTH: u32 = 48;
+
+/// Exponent bound of the adaptive predicates (the exact kernel's safe range).
+const ROBUST_EXP: i32 = 150;
+
+static BY_INTERVAL: AtomicU64 = AtomicU64::new(0);
+static BY_EXACT: AtomicU64 = AtomicU64::new(0);
+/// The part of `BY_EXACT` decided by the adaptive predicate.
+static BY_ROBUST: AtomicU64 = AtomicU64::new(0);
+
+/// Counters of the sign decisions of [`Filtered`] (signs, comparisons,
+/// equality tests and `orient3d`) since the last [`reset_filter_stats`]:
+/// `(decided by the intervals, not decided by the intervals)`. The second
+/// number counts decisions that needed the exact values, or, for `orient3d` on
+/// binary64 inputs, Shewchuk's adaptive predicate. Counters are global and
+/// shared by all threads.
+pub fn filter_stats() -> (u64, u64) {
+    (
+        BY_INTERVAL.load(AtomicOrdering::Relaxed),
+        BY_EXACT.load(AtomicOrdering::Relaxed),
+    )
+}
+
+/// Resets the counters of [`filter_stats`].
+pub fn reset_filter_stats() {
+    BY_INTERVAL.store(0, AtomicOrdering::Relaxed);
+    BY_EXACT.store(0, AtomicOrdering::Relaxed);
+    BY_ROBUST.store(0, AtomicOrdering::Relaxed);
+}
+
+fn count_interval() {
+    BY_INTERVAL.fetch_add(1, AtomicOrdering::Relaxed);
+}
+
+fn count_exact() {
+    BY_EXACT.fetch_add(1, AtomicOrdering::Relaxed);
+}
+
+// ---------------------------------------------------------------------------
+// Directed rounding on binary64
+
+/// The least binary64 value greater than `x` (`+inf` and NaN are kept).
+fn next_up(x: f64) -> f64 {
+    if x.is_nan() || x == f64::INFINITY {
+        return x;
+    }
+    if x == 0.0 {
+        return f64::from_bits(1); // also for -0
+    }
+    let bits = x.to_bits();
+    if x > 0.0 {
+        f64::from_bits(bits + 1)
+    } else {
+        f64::from_bits(bits - 1)
+    }
+}
+
+/// The greatest binary64 value less than `x` (`-inf` and NaN are kept).
+fn next_down(x: f64) -> f64 {
+    -next_up(-x)
+}
+
+/// `2^-900`: above this magnitude the residuals of products and quotients are
+/// representable (they cannot underflow); below it both bounds are widened.
+fn tiny() -> f64 {
+    f64::from_bits(((1023 - 900) as u64) << 52)
+}
+
+/// Error of the rounded sum `s = a + b` (TwoSum): `a + b - s`, exact unless an
+/// intermediate overflows (then non-finite).
+fn two_sum_err(a: f64, b: f64, s: f64) -> f64 {
+    let bb = s - a;
+    (a - (s - bb)) + (b - bb)
+}
+
+/// Lower and upper bounds of `a + b`.
+fn add_bounds(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    let e = two_sum_err(a, b, s);
+    if !e.is_finite() {
+        return (next_down(s), next_up(s)); // an intermediate overflowed
+    }
+    // e >= 0: s <= a + b; e <= 0: s >= a + b.
+    let lo = if e >= 0.0 { s } else { next_down(s) };
+    let hi = if e <= 0.0 { s } else { next_up(s) };
+    (lo, hi)
+}
+
+/// Lower and upper bounds of `x * y` (finite operands).
+fn mul_bounds(x: f64, y: f64) -> (f64, f64) {
+    if x == 0.0 || y == 0.0 {
+        return (0.0, 0.0);
+    }
+    let p = x * y;
+    if p.is_finite() && p.abs() >= tiny() {
+        // x y - p is representable, so the fused multiply-add gives it exactly.
+        let e = x.mul_add(y, -p);
+        let lo = if e >= 0.0 { p } else { next_down(p) };
+        let hi = if e <= 0.0 { p } else { next_up(p) };
+        (lo, hi)
+    } else {
+        (next_down(p), next_up(p))
+    }
+}
+
+/// Lower and upper bounds of `x / y` (finite operands, `y != 0`).
+fn div_bounds(x: f64, y: f64) -> (f64, f64) {
+    if x == 0.0 {
+        return (0.0, 0.0);
+    }
+    let q = x / y;
+    if q.is_finite() && x.abs() >= tiny() && q.abs() >= tiny() {
+        // The remainder x - q y of a correctly rounded quotient is representable.
+        let r = (-q).mul_add(y, x);
+        // sign(x / y - q) = sign(r / y)
+        let d = if y > 0.0 { r } else { -r };
+        let lo = if d >= 0.0 { q } else { next_down(q) };
+        let hi = if d <= 0.0 { q } else { next_up(q) };
+        (lo, hi)
+    } else {
+        (next_down(q), next_up(q))
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Intervals
+
+/// A closed interval with binary64 bounds; either both bounds are finite or it
+/// is the whole line.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Interval {
+    lo: f64,
+    hi: f64,
+}
+
+impl Interval {
+    const ENTIRE: Interval = Interval {
+        lo: f64::NEG_INFINITY,
+        hi: f64::INFINITY,
+    };
+
+    /// The interval `[lo, hi]`, or the whole line if a bound is not finite.
+    fn new(lo: f64, hi: f64) -> Interval {
+        if lo.is_finite() && hi.is_finite() {
+            // +0 for a zero bound, so that points compare and print uniformly
+            Interval {
+                lo: lo + 0.0,
+                hi: hi + 0.0,
+            }
+        } else {
+            Interval::ENTIRE
+        }
+    }
+
+    fn point(v: f64) -> Interval {
+        Interval::new(v, v)
+    }
+
+    /// An enclosure of an exact rational.
+    fn of_rational(q: &Rational) -> Interval {
+        match exactly_f64(q) {
+            Some(v) => Interval::point(v),
+            None => {
+                let v = nearest_f64(q);
+                Interval::new(next_down(v), next_up(v))
+            }
+        }
+    }
+
+    fn is_point(self) -> bool {
+        self.lo == self.hi
+    }
+
+    fn is_finite(self) -> bool {
+        self.lo.is_finite() // both bounds are finite or neither is
+    }
+
+    /// The sign of every value in the interval, if it is the same for all.
+    fn sign(self) -> Option<Sign> {
+        if self.lo > 0.0 {
+            Some(Sign::Positive)
+        } else if self.hi < 0.0 {
+            Some(Sign::Negative)
+        } else if self.lo == 0.0 && self.hi == 0.0 {
+            Some(Sign::Zero)
+        } else {
+            None
+        }
+    }
+
+    fn intersect(self, o: Interval) -> Interval {
+        Interval::new(self.lo.max(o.lo), self.hi.min(o.hi))
+    }
+
+    fn neg(self) -> Interval {
+        Interval::new(-self.hi, -self.lo)
+    }
+
+    fn add(self, o: Interval) -> Interval {
+        if !self.is_finite() || !o.is_finite() {
+            return Interval::ENTIRE;
+        }
+        let (lo, _) = add_bounds(self.lo, o.lo);
+        let (_, hi) = add_bounds(self.hi, o.hi);
+        Interval::new(lo, hi)
+    }
+
+    fn sub(self, o: Interval) -> Interval {
+        self.add(o.neg())
+    }
+
+    fn mul(self, o: Interval) -> Interval {
+        if !self.is_finite() || !o.is_finite() {
+            return Interval::ENTIRE;
+        }
+        if self.is_point() && o.is_point() {
+            let (lo, hi) = mul_bounds(self.lo, o.lo);
+            return Interval::new(lo, hi);
+        }
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        for x in [self.lo, self.hi] {
+            for y in [o.lo, o.hi] {
+                let (l, h) = mul_bounds(x, y);
+                lo = lo.min(l);
+                hi = hi.max(h);
+            }
+        }
+        Interval::new(lo, hi)
+    }
+
+    fn div(self, o: Interval) -> Interval {
+        if !self.is_finite() || !o.is_finite() || (o.lo <= 0.0 && o.hi >= 0.0) {
+            return Interval::ENTIRE;
+        }
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        for x in [self.lo, self.hi] {
+            for y in [o.lo, o.hi] {
+                let (l, h) = div_bounds(x, y);
+                lo = lo.min(l);
+                hi = hi.max(h);
+            }
+        }
+        Interval::new(lo, hi)
+    }
+}
+
+// ---------------------------------------------------------------------------
+// The expression DAG
+
+enum Op {
+    /// A leaf whose exact value was given (or computed) at construction.
+    Known,
+    /// A leaf whose exact value is a binary64 value.
+    Float(f64),
+    Neg(Arc<Node>),
+    Add(Arc<Node>, Arc<Node>),
+    Sub(Arc<Node>, Arc<Node>),
+    Mul(Arc<Node>, Arc<Node>),
+    Div(Arc<Node>, Arc<Node>),
+}
+
+struct Node {
+    op: Op,
+    /// Longest path to a leaf (0 for leaves), at most [`MAX_DEPTH`].
+    depth: u32,
+    /// The exact value, once computed.
+    exact: OnceLock<Rational>,
+}
+
+impl Node {
+    fn known(q: Rational) -> Node {
+        Node {
+            op: Op::Known,
+            depth: 0,
+            exact: OnceLock::from(q),
+        }
+    }
+
+    fn float(v: f64) -> Node {
+        Node {
+            op: Op::Float(v),
+            depth: 0,
+            exact: OnceLock::new(),
+        }
+    }
+
+    /// The exact value; recursion is bounded by the depth.
+    fn exact(&self) -> &Rational {
+        self.exact.get_or_init(|| evaluate(&self.op))
+    }
+}
+
+/// The exact value of an operation on (evaluated on demand) operands.
+fn evaluate(op: &Op) -> Rational {
+    match op {
+        Op::Known => unreachable!("a known leaf always holds its value"),
+        Op::Float(v) => Rational::from_float(*v).expect("a point interval is finite"),
+        Op::Neg(a) => -a.exact(),
+        Op::Add(a, b) => a.exact() + b.exact(),
+        Op::Sub(a, b) => a.exact() - b.exact(),
+        Op::Mul(a, b) => a.exact() * b.exact(),
+        Op::Div(a, b) => a.exact() / b.exact(),
+    }
+}
+
+/// A lazy exact number: a certified binary64 interval and an expression DAG
+/// for the exact [`Rational`] value, computed only when the interval cannot
+/// decide a sign or comparison (see the module documentation).
+#[derive(Clone)]
+pub struct Filtered {
+    interval: Interval,
+    node: Arc<Node>,
+}
+
+impl Filtered {
+    /// A leaf holding an exact value.
+    fn leaf(q: Rational) -> Filtered {
+        Filtered {
+            interval: Interval::of_rational(&q),
+            node: Arc::new(Node::known(q)),
+        }
+    }
+
+    /// The result of an operation with enclosure `interval`.
+    fn build(interval: Interval, op: Op, depth: u32) -> Filtered {
+        if interval.is_point() {
+            return Filtered {
+                interval,
+                node: Arc::new(Node::float(interval.lo)),
+            };
+        }
+        if depth > MAX_DEPTH {
+            let q = evaluate(&op);
+            let leaf_interval = Interval::of_rational(&q).intersect(interval);
+            return Filtered {
+                interval: leaf_interval,
+                node: Arc::new(Node::known(q)),
+            };
+        }
+        Filtered {
+            interval,
+            node: Arc::new(Node {
+                op,
+                depth,
+                exact: OnceLock::new(),
+            }),
+        }
+    }
+
+    fn binary(
+        self,
+        other: Filtered,
+        interval: Interval,
+        op: fn(Arc<Node>, Arc<Node>) -> Op,
+    ) -> Filtered {
+        let depth = 1 + self.node.depth.max(other.node.depth);
+        Filtered::build(interval, op(self.node, other.node), depth)
+    }
+
+    /// The exact value (computed on first use).
+    fn exact(&self) -> &Rational {
+        self.node.exact()
+    }
+
+    /// The enclosing interval `(lo, hi)`: `lo <= value <= hi`. Both bounds are
+    /// finite, or they are `-inf` and `+inf`.
+    pub fn interval(&self) -> (f64, f64) {
+        (self.interval.lo, self.interval.hi)
+    }
+
+    /// Whether the exact value has been computed (or was given).
+    pub fn is_evaluated(&self) -> bool {
+        self.node.exact.get().is_some()
+    }
+
+    /// Depth of the expression DAG (0 for a leaf).
+    pub fn depth(&self) -> u32 {
+        self.node.depth
+    }
+}
+
+impl fmt::Debug for Filtered {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let mut d = f.debug_struct("Filtered");
+        d.field("lo", &self.interval.lo)
+            .field("hi", &self.interval.hi);
+        match self.node.exact.get() {
+            Some(q) => d.field("exact", &format_args!("{q}")),
+            None => d.field("exact", &format_args!("<lazy, depth {}>", self.node.depth)),
+        };
+        d.finish()
+    }
+}
+
+impl Add for Filtered {
+    type Output = Filtered;
+    fn add(self, o: Filtered) -> Filtered {
+        let iv = self.interval.add(o.interval);
+        self.binary(o, iv, Op::Add)
+    }
+}
+
+impl Sub for Filtered {
+    type Output = Filtered;
+    fn sub(self, o: Filtered) -> Filtered {
+        let iv = self.interval.sub(o.interval);
+        self.binary(o, iv, Op::Sub)
+    }
+}
+
+impl Mul for Filtered {
+    type Output = Filtered;
+    fn mul(self, o: Filtered) -> Filtered {
+        let iv = self.interval.mul(o.interval);
+        self.binary(o, iv, Op::Mul)
+    }
+}
+
+impl Div for Filtered {
+    type Output = Filtered;
+    fn div(self, o: Filtered) -> Filtered {
+        let iv = self.interval.div(o.interval);
+        self.binary(o, iv, Op::Div)
+    }
+}
+
+impl Neg for Filtered {
+    type Output = Filtered;
+    fn neg(self) -> Filtered {
+        let iv = self.interval.neg();
+        let depth = 1 + self.node.depth;
+        Filtered::build(iv, Op::Neg(self.node), depth)
+    }
+}
+
+impl PartialEq for Filtered {
+    fn eq(&self, other: &Filtered) -> bool {
+        let (a, b) = (self.interval, other.interval);
+        if a.hi < b.lo || b.hi < a.lo {
+            count_interval();
+            return false;
+        }
+        if (a.is_point() && b.is_point()) || Arc::ptr_eq(&self.node, &other.node) {
+            count_interval();
+            return true; // equal points (the intervals meet), or the same node
+        }
+        count_exact();
+        self.exact() == other.exact()
+    }
+}
+
+/// Whether `v` lies in the safe range of the adaptive predicates (the binary64
+/// counterpart of the exact kernel's `robust_safe_f64`).
+fn robust_safe(v: f64) -> bool {
+    if v == 0.0 {
+        return true;
+    }
+    let a = v.abs();
+    a >= 2f64.powi(-ROBUST_EXP) && a < 2f64.powi(ROBUST_EXP)
+}
+
+impl Scalar for Filtered {
+    const EXACT: bool = true;
+    const NAME: &'static str = "filtered";
+
+    fn zero() -> Self {
+        static ZERO: OnceLock<Filtered> = OnceLock::new();
+        ZERO.get_or_init(|| Filtered {
+            interval: Interval::point(0.0),
+            node: Arc::new(Node::float(0.0)),
+        })
+        .clone()
+    }
+
+    fn one() -> Self {
+        static ONE: OnceLock<Filtered> = OnceLock::new();
+        ONE.get_or_init(|| Filtered {
+            interval: Interval::point(1.0),
+            node: Arc::new(Node::float(1.0)),
+        })
+        .clone()
+    }
+
+    fn from_rational(q: &Rational) -> Self {
+        Filtered::leaf(q.clone())
+    }
+
+    fn to_f64(&self) -> f64 {
+        if self.interval.is_point() {
+            self.interval.lo
+        } else {
+            nearest_f64(self.exact())
+        }
+    }
+
+    fn to_rational(&self) -> Option<Rational> {
+        Some(self.exact().clone())
+    }
+
+    fn sign(&self) -> Sign {
+        if let Some(s) = self.interval.sign() {
+            count_interval();
+            return s;
+        }
+        count_exact();
+        let q = self.exact();
+        if q.is_positive() {
+            Sign::Positive
+        } else if q.is_negative() {
+            Sign::Negative
+        } else {
+            Sign::Zero
+        }
+    }
+
+    fn cmp_to(&self, other: &Self) -> Ordering {
+        let (a, b) = (self.interval, other.interval);
+        if a.hi < b.lo {
+            count_interval();
+            return Ordering::Less;
+        }
+        if a.lo > b.hi {
+            count_interval();
+            return Ordering::Greater;
+        }
+        if (a.is_point() && b.is_point()) || Arc::ptr_eq(&self.node, &other.node) {
+            count_interval();
+            return Ordering::Equal;
+        }
+        count_exact();
+        self.exact().cmp(other.exact())
+    }
+
+    fn orient3d(a: &Point3<Self>, b: &Point3<Self>, c: &Point3<Self>, d: &Point3<Self>) -> Sign {
+        let iv = |p: &Point3<Filtered>| [p.x.interval, p.y.interval, p.z.interval];
+        let (ia, ib, ic, id) = (iv(a), iv(b), iv(c), iv(d));
+        let diff = |p: [Interval; 3]| [p[0].sub(ia[0]), p[1].sub(ia[1]), p[2].sub(ia[2])];
+        let (u, v, w) = (diff(ib), diff(ic), diff(id));
+        // (u x v) . w, as orient3d_by_determinant evaluates it
+        let det = u[1]
+            .mul(v[2])
+            .sub(u[2].mul(v[1]))
+            .mul(w[0])
+            .add(u[2].mul(v[0]).sub(u[0].mul(v[2])).mul(w[1]))
+            .add(u[0].mul(v[1]).sub(u[1].mul(v[0])).mul(w[2]));
+        if let Some(s) = det.sign() {
+            count_interval();
+            return s;
+        }
+        count_exact();
+        let safe = [ia, ib, ic, id]
+            .iter()
+            .flatten()
+            .all(|x| x.is_point() && robust_safe(x.lo));
+        if safe {
+            BY_ROBUST.fetch_add(1, AtomicOrdering::Relaxed);
+            let coord = |p: [Interval; 3]| robust::Coord3D {
+                x: p[0].lo,
+                y: p[1].lo,
+                z: p[2].lo,
+            };
+            // robust's orient3d is positive when d lies below the plane (a, b, c),
+            // that is opposite to our right-hand convention.
+            let r = robust::orient3d(coord(ia), coord(ib), coord(ic), coord(id));
+            return Sign::of_f64(r).flip();
+        }
+        let exact = |p: &Point3<Filtered>| {
+            Point3::new(
+                p.x.exact().clone(),
+                p.y.exact().clone(),
+                p.z.exact().clone(),
+            )
+        };
+        <Rational as Scalar>::orient3d(&exact(a), &exact(b), &exact(c), &exact(d))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use num_bigint::BigInt;
+
+    fn r(n: i64, d: i64) -> Rational {
+        Rational::new(n.into(), d.into())
+    }
+
+    fn f(n: i64, d: i64) -> Filtered {
+        Filtered::from_rational(&r(n, d))
+    }
+
+    #[test]
+    fn next_up_and_down() {
+        assert_eq!(next_up(1.0), 1.0 + f64::EPSILON);
+        assert_eq!(next_down(1.0), 1.0 - f64::EPSILON / 2.0);
+        assert_eq!(next_up(0.0), 5e-324);
+        assert_eq!(next_up(-0.0), 5e-324);
+        assert_eq!(next_down(0.0), -5e-324);
+        assert_eq!(next_up(-5e-324), 0.0);
+        assert_eq!(next_up(f64::MAX), f64::INFINITY);
+        assert_eq!(next_down(f64::INFINITY), f64::MAX);
+        assert_eq!(next_up(f64::NEG_INFINITY), -f64::MAX);
+        assert_eq!(next_up(f64::INFINITY), f64::INFINITY);
+        assert!(next_up(f64::NAN).is_nan());
+        assert_eq!(next_up(-1.0), -1.0 + f64::EPSILON / 2.0);
+        assert_eq!(next_down(f64::MIN_POSITIVE), f64::MIN_POSITIVE - 5e-324);
+        assert_eq!(tiny(), 2f64.powi(-900));
+    }
+
+    fn contains(iv: Interval, q: &Rational) -> bool {
+        let lo = Rational::from_float(iv.lo);
+        let hi = Rational::from_float(iv.hi);
+        lo.is_none_or(|l| &l <= q) && hi.is_none_or(|h| q <= &h)
+    }
+
+    #[test]
+    fn interval_operations_enclose_exact_results() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        let mut points = 0;
+        for i in 0..20_000 {
+            // mostly moderate values, some extreme and subnormal ones
+            let pick = |bits: u64, k: u64| -> f64 {
+                match k % 4 {
+                    0 => (bits % 2001) as f64 - 1000.0,
+                    1 => f64::from_bits(bits),
+                    _ => {
+                        let e = (bits >> 52) % 120;
+                        f64::from_bits((bits & 0x800f_ffff_ffff_ffff) | ((e + 963) << 52))
+                    }
+                }
+            };
+            let (x, y) = (pick(next(), next()), pick(next(), next()));
+            if !x.is_finite() || !y.is_finite() {
+                continue;
+            }
+            let (qx, qy) = (
+                Rational::from_float(x).unwrap(),
+                Rational::from_float(y).unwrap(),
+            );
+            let (ix, iy) = (Interval::point(x), Interval::point(y));
+            let cases = [
+                (ix.add(iy), &qx + &qy),
+                (ix.sub(iy), &qx - &qy),
+                (ix.mul(iy), &qx * &qy),
+            ];
+            for (iv, q) in cases {
+                assert!(iv.lo <= iv.hi);
+                assert!(contains(iv, &q), "{x:e} {y:e} {iv:?}");
+                if iv.is_point() {
+                    points += 1;
+                    assert_eq!(Rational::from_float(iv.lo).unwrap(), q);
+                }
+            }
+            if y != 0.0 {
+                let iv = ix.div(iy);
+                assert!(contains(iv, &(&qx / &qy)), "{x:e} / {y:e} {iv:?}");
+            }
+            // wide intervals
+            if i % 5 == 0 {
+                let wx = Interval::new(x.min(y), x.max(y));
+                let z = pick(next(), 0);
+                let qz = Rational::from_float(z).unwrap();
+                let mid = (&qx + &qy) / r(2, 1);
+                let wz = Interval::point(z);
+                assert!(contains(wx.mul(wz), &(&mid * &qz)));
+                assert!(contains(wx.add(wz), &(&mid + &qz)));
+                if z != 0.0 {
+                    assert!(contains(wx.div(wz), &(&mid / &qz)));
+                }
+                if !(wx.lo <= 0.0 && wx.hi >= 0.0) {
+                    assert!(contains(wz.div(wx), &(&qz / &mid)));
+                } else {
+                    assert_eq!(wz.div(wx), Interval::ENTIRE);
+                }
+            }
+        }
+        assert!(points > 1000, "{points}");
+        // overflow and NaN widen to the whole line
+        let big = Interval::point(f64::MAX);
+        assert_eq!(big.add(big), Interval::ENTIRE);
+        assert_eq!(big.mul(big), Interval::ENTIRE);
+        assert_eq!(Interval::ENTIRE.mul(Interval::point(0.0)), Interval::ENTIRE);
+        assert_eq!(
+            Interval::point(1.0).div(Interval::point(0.0)),
+            Interval::ENTIRE
+        );
+    }
+
+    #[test]
+    fn leaf_intervals() {
+        let third = f(1, 3);
+        let (lo, hi) = third.interval();
+        assert!(lo < 1.0 / 3.0 && 1.0 / 3.0 < hi);
+        assert!(contains(third.interval, &r(1, 3)));
+        assert_eq!(f(3, 8).interval(), (0.375, 0.375));
+        let huge = Filtered::from_rational(&Rational::from_integer(BigInt::from(1) << 2000u32));
+        assert_eq!(huge.interval, Interval::ENTIRE);
+        assert_eq!(huge.sign(), Sign::Positive);
+        let small = Filtered::from_rational(&Rational::new(1.into(), BigInt::from(1) << 2000u32));
+        assert_eq!(small.interval(), (-5e-324, 5e-324));
+        assert_eq!(small.sign(), Sign::Positive);
+        assert_eq!((-small).sign(), Sign::Negative);
+    }
+
+    #[test]
+    fn ambiguous_intervals_decided_exactly() {
+        let zero = f(1, 3) * f(3, 1) - f(1, 1);
+        assert!(!zero.is_evaluated());
+        assert!(zero.interval().0 < 0.0 && zero.interval().1 > 0.0);
+        assert_eq!(zero.sign(), Sign::Zero);
+        let tenths = f(1, 10) + f(2, 10) - f(3, 10);
+        assert_eq!(tenths.sign(), Sign::Zero);
+        assert_eq!(tenths.to_f64(), 0.0);
+        assert_ne!(0.1 + 0.2 - 0.3, 0.0);
+        assert_eq!(f(1, 10) + f(2, 10), f(3, 10));
+        assert_eq!((f(1, 10) + f(2, 10)).cmp_to(&f(3, 10)), Ordering::Equal);
+        assert_eq!((f(1, 10) + f(2, 10)).cmp_to(&f(1, 5)), Ordering::Greater);
+        // a tiny positive difference
+        let eps = Filtered::from_rational(&Rational::new(1.into(), BigInt::from(1) << 300u32));
+        let d = (f(1, 3) + eps.clone()) * f(3, 1) - f(1, 1);
+        assert_eq!(d.sign(), Sign::Positive);
+        assert_eq!(d.to_rational(), Some(r(3, 1) * eps.to_rational().unwrap()));
+    }
+
+    #[test]
+    fn exact_operations_on_points_stay_points() {
+        let x = f(3, 1) * f(5, 8) - f(15, 8);
+        assert_eq!(x.interval(), (0.0, 0.0));
+        assert_eq!(x.depth(), 0);
+        assert_eq!(x.sign(), Sign::Zero);
+        let y = f(1, 1) / f(4, 1);
+        assert_eq!(y.interval(), (0.25, 0.25));
+        assert_eq!(Filtered::zero() - Filtered::zero(), Filtered::zero());
+        assert_eq!(
+            (-Filtered::zero()).to_f64().to_bits(),
+            0.0f64.to_bits(),
+            "no negative zero"
+        );
+    }
+
+    #[test]
+    fn depth_is_bounded_and_long_sums_are_exact() {
+        let mut s = Filtered::zero();
+        let mut exact = r(0, 1);
+        for k in 1..=5000i64 {
+            let t = f(k % 11 - 5, 3 + k % 4);
+            s = s + t.clone() * t;
+            exact += r((k % 11 - 5) * (k % 11 - 5), (3 + k % 4) * (3 + k % 4));
+            assert!(s.depth() <= MAX_DEPTH);
+        }
+        assert_eq!(s.to_rational(), Some(exact.clone()));
+        let diff = s - Filtered::from_rational(&exact);
+        assert_eq!(diff.sign(), Sign::Zero);
+        // a long product chain, then its sign
+        let mut p = Filtered::one();
+        for k in 1..200i64 {
+            p = p * f(k + 1, k);
+            assert!(p.depth() <= MAX_DEPTH);
+        }
+        assert_eq!(p.to_rational(), Some(r(200, 1)));
+    }
+
+    #[test]
+    fn thread_safety() {
+        fn assert_send_sync<T: Send + Sync + Clone + fmt::Debug>() {}
+        assert_send_sync::<Filtered>();
+        let x = f(1, 3) * f(3, 1) - f(1, 1);
+        let handles: Vec<_> = (0..4)
+            .map(|_| {
+                let x = x.clone();
+                std::thread::spawn(move || x.to_rational())
+            })
+            .collect();
+        for h in handles {
+            assert_eq!(h.join().unwrap(), Some(r(0, 1)));
+        }
+        assert!(format!("{x:?}").contains("exact: 0"));
+    }
+
+    #[test]
+    fn robust_safe_matches_the_exact_kernel() {
+        let mut values = vec![0.0, 1.0, -1.0, 0.1, 3.0e10, 5e-324, f64::MAX];
+        for e in [-151, -150, -149, 148, 149, 150] {
+            let p = 2f64.powi(e);
+            values.extend([p, -p, next_down(p), next_up(p), 1.5 * p]);
+        }
+        for v in values {
+            let q = Rational::from_float(v).unwrap();
+            assert_eq!(
+                robust_safe(v),
+                super::super::exact::robust_safe_f64(&q).is_some(),
+                "{v:e}"
+            );
+        }
+    }
+
+    fn p3(x: Filtered, y: Filtered, z: Filtered) -> Point3<Filtered> {
+        Point3::new(x, y, z)
+    }
+
+    fn exact_point(p: &Point3<Filtered>) -> Point3<Rational> {
+        Point3::new(
+            p.x.to_rational().unwrap(),
+            p.y.to_rational().unwrap(),
+            p.z.to_rational().unwrap(),
+        )
+    }
+
+    #[test]
+    fn orient3d_paths_agree_with_the_exact_kernel() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % 2001) as i64 - 1000
+        };
+        for round in 0..600 {
+            // integers (robust path when degenerate), tenths (exact path) and
+            // constructed values
+            let den = [1, 10, 3][round % 3];
+            let mut c = || f(next(), den);
+            let (a, b, cc) = (p3(c(), c(), c()), p3(c(), c(), c()), p3(c(), c(), c()));
+            let d = match round % 4 {
+                // coplanar: a + (b - a) * s + (c - a) * t
+                0 | 1 => {
+                    let (s, t) = (f(next(), 7), f(next(), 13));
+                    a.add(&b.sub(&a).scale(&s)).add(&cc.sub(&a).scale(&t))
+                }
+                2 => b
+                    .add(&cc)
+                    .sub(&a)
+                    .add(&p3(f(0, 1), f(0, 1), f(next() % 2, 1000))),
+                _ => p3(c(), c(), c()),
+            };
+            let got = Filtered::orient3d(&a, &b, &cc, &d);
+            let (ea, eb, ec, ed) = (
+                exact_point(&a),
+                exact_point(&b),
+                exact_point(&cc),
+                exact_point(&d),
+            );
+            let want = super::super::predicates::orient3d_by_determinant(&ea, &eb, &ec, &ed);
+            assert_eq!(got, want, "round {round}");
+            if round % 4 < 2 {
+                assert_eq!(got, Sign::Zero);
+            }
+        }
+    }
+
+    #[test]
+    fn default_scene_filter_share() {
+        use crate::{scene_shadows, Construction, Scene};
+        let scene = Scene::from_json(crate::DEFAULT_SCENE).unwrap();
+        let filtered = scene.convert::<Filtered>();
+        let before = filter_stats();
+        let robust = BY_ROBUST.load(AtomicOrdering::Relaxed);
+        let out = scene_shadows(&filtered, Construction::HullIntersection).unwrap();
+        let after = filter_stats();
+        let robust = BY_ROBUST.load(AtomicOrdering::Relaxed) - robust;
+        let exact = scene_shadows(&scene, Construction::HullIntersection).unwrap();
+        assert_eq!(out.len(), exact.len());
+        for (a, b) in out.iter().zip(&exact) {
+            assert_eq!(a.case, b.case);
+            let pa: Vec<Point3<Rational>> = a.penumbra.iter().map(exact_point).collect();
+            assert_eq!(pa, b.penumbra);
+        }
+        // other tests run concurrently, so these counts are approximate
+        println!(
+            "default scene: {} signs by intervals, {} not ({robust} by robust::orient3d)",
+            after.0 - before.0,
+            after.1 - before.1
+        );
+    }
+}
