@@ -35,9 +35,10 @@ enum Command {
         /// Construction of the loops from the projected contours C1', C2'.
         #[arg(long, value_enum, default_value_t = ConstructionArg::Hull)]
         construction: ConstructionArg,
-        /// Number kernel: `exact` (rationals, every predicate exact) or `f64`
-        /// (plain binary64, no guarantees).
-        #[arg(long, value_enum, default_value_t = KernelArg::Exact)]
+        /// Number kernel: `filtered` (exact answers, floating-point intervals
+        /// with exact fallback), `exact` (rationals throughout) or `f64` (plain
+        /// binary64, no guarantees).
+        #[arg(long, value_enum, default_value_t = KernelArg::Filtered)]
         kernel: KernelArg,
     },
     /// Check a scene and report every problem found, each with the JSON path
@@ -89,10 +90,14 @@ enum ConstructionArg {
     Hull,
     /// The seed's P_L / P_R strings.
     Strings,
+    /// The shadow volumes traced on the receiver plane, for every pair.
+    Volumes,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
 enum KernelArg {
+    /// Certified floating-point intervals, exact rationals when undecided.
+    Filtered,
     /// Exact rationals.
     Exact,
     /// Plain binary64.
@@ -415,11 +420,18 @@ fn main() -> ExitCode {
             let construction = match construction {
                 ConstructionArg::Hull => Construction::HullIntersection,
                 ConstructionArg::Strings => Construction::Strings,
+                ConstructionArg::Volumes => Construction::Volumes,
             };
             match kernel {
                 KernelArg::Exact => {
                     run_shadow(&exact, construction, svg.as_deref(), output.as_deref())
                 }
+                KernelArg::Filtered => run_shadow(
+                    &exact.convert::<penumbra::kernel::Filtered>(),
+                    construction,
+                    svg.as_deref(),
+                    output.as_deref(),
+                ),
                 KernelArg::F64 => run_shadow(
                     &exact.convert::<f64>(),
                     construction,
