@@ -1,5 +1,8 @@
 //! The `penumbra` command line.
 
+#[cfg(feature = "proptest")]
+mod gen;
+
 use clap::{Parser, Subcommand, ValueEnum};
 use penumbra::io::{output, report, svg};
 use penumbra::kernel::{Rational, Scalar};
@@ -80,6 +83,24 @@ enum Command {
         #[arg(short, long, value_name = "FILE")]
         output: Option<String>,
     },
+    /// Write a corpus of hard scenes with their exact expected shadows
+    /// (needs the `proptest` feature: `cargo run --release --features proptest -- gen ...`).
+    Gen {
+        /// Family name (see `--list`), or `all`.
+        family: Option<String>,
+        /// List the families, one line each.
+        #[arg(long)]
+        list: bool,
+        /// Scenes per family.
+        #[arg(long, default_value_t = 10)]
+        count: usize,
+        /// Seed (the corpus is the same for the same seed on every machine).
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Output directory.
+        #[arg(long, value_name = "DIR", default_value = "corpus")]
+        out: String,
+    },
     /// Print the embedded default scene.
     DefaultScene,
 }
@@ -158,6 +179,24 @@ fn run_shadow<N: Scalar>(
         }
     }
     ExitCode::SUCCESS
+}
+
+#[cfg(feature = "proptest")]
+fn run_gen(family: Option<&str>, list: bool, count: usize, seed: u64, out: &str) -> ExitCode {
+    match (list, family) {
+        (true, _) => gen::list(),
+        (false, Some(f)) => gen::run(f, count, seed, out),
+        (false, None) => {
+            eprintln!("error: name a family (or `all`), or pass --list");
+            ExitCode::from(2)
+        }
+    }
+}
+
+#[cfg(not(feature = "proptest"))]
+fn run_gen(_: Option<&str>, _: bool, _: usize, _: u64, _: &str) -> ExitCode {
+    eprintln!("error: `gen` needs the scene families: build with `--features proptest`");
+    ExitCode::from(2)
 }
 
 /// Reads and validates a scene, reporting problems on stderr.
@@ -382,6 +421,13 @@ fn main() -> ExitCode {
                 }
             }
         }
+        Command::Gen {
+            family,
+            list,
+            count,
+            seed,
+            out,
+        } => run_gen(family.as_deref(), list, count, seed, &out),
         Command::Volumes { scene } => match load(scene.as_deref()) {
             Ok(s) => run_volumes(&s),
             Err(code) => code,

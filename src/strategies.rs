@@ -507,3 +507,29 @@ fn crossing_floor() -> impl Strategy<Value = GenScene> {
         )
     })
 }
+
+/// `count` scenes of a family, deterministic for a given `seed` (the same on
+/// every machine and proptest version), for corpora (`penumbra gen`).
+/// `None` for an unknown family.
+pub fn sample(name: &str, count: usize, seed: u64) -> Option<Vec<GenScene>> {
+    use proptest::strategy::ValueTree;
+    use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+    let strategy = family(name)?;
+    let mut bytes = [0u8; 32];
+    bytes[..8].copy_from_slice(&seed.to_le_bytes());
+    bytes[8..16].copy_from_slice(&(name.len() as u64).to_le_bytes());
+    for (i, b) in name.bytes().enumerate() {
+        bytes[16 + i % 16] ^= b;
+    }
+    let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &bytes);
+    let mut runner = TestRunner::new_with_rng(Config::default(), rng);
+    let mut out = Vec::with_capacity(count);
+    let mut attempts = 0;
+    while out.len() < count && attempts < count * 20 + 100 {
+        attempts += 1;
+        if let Ok(tree) = strategy.new_tree(&mut runner) {
+            out.push(tree.current());
+        }
+    }
+    Some(out)
+}
