@@ -22,7 +22,9 @@
 //!   loop membership, `classify_direct` (by the definitions) and the shadow
 //!   volumes (`inside_all`) agree exactly.
 
-use penumbra::io::number::parse_exact_str;
+mod common;
+use common::hand::*;
+
 use penumbra::kernel::{Point2, Point3, Rational};
 use penumbra::{
     classify_direct, hidden_interval, inside_all, occluder_view, scene_shadows, shadow_function,
@@ -32,78 +34,8 @@ use penumbra::{
 // ---------------------------------------------------------------------------
 // Helpers (the small ones are copied from tests/hand_scenes.rs)
 
-fn q(s: &str) -> Rational {
-    parse_exact_str(s).unwrap_or_else(|e| panic!("bad number {s:?}: {e:?}"))
-}
-
 fn qi(n: i64, d: i64) -> Rational {
     Rational::new(n.into(), d.into())
-}
-
-fn p3(x: &str, y: &str, z: &str) -> Point3<Rational> {
-    Point3::new(q(x), q(y), q(z))
-}
-
-fn pts(v: &[[&str; 3]]) -> Vec<Point3<Rational>> {
-    v.iter().map(|[x, y, z]| p3(x, y, z)).collect()
-}
-
-fn show(v: &[Point3<Rational>]) -> Vec<String> {
-    v.iter()
-        .map(|p| format!("({}, {}, {})", p.x, p.y, p.z))
-        .collect()
-}
-
-fn sub(a: &Point3<Rational>, b: &Point3<Rational>) -> [Rational; 3] {
-    [
-        a.x.clone() - b.x.clone(),
-        a.y.clone() - b.y.clone(),
-        a.z.clone() - b.z.clone(),
-    ]
-}
-
-fn cross(a: &[Rational; 3], b: &[Rational; 3]) -> [Rational; 3] {
-    [
-        a[1].clone() * b[2].clone() - a[2].clone() * b[1].clone(),
-        a[2].clone() * b[0].clone() - a[0].clone() * b[2].clone(),
-        a[0].clone() * b[1].clone() - a[1].clone() * b[0].clone(),
-    ]
-}
-
-fn dot(a: &[Rational; 3], b: &[Rational; 3]) -> Rational {
-    a[0].clone() * b[0].clone() + a[1].clone() * b[1].clone() + a[2].clone() * b[2].clone()
-}
-
-fn as_vec(p: &Point3<Rational>) -> [Rational; 3] {
-    [p.x.clone(), p.y.clone(), p.z.clone()]
-}
-
-/// Newell normal of a planar polygon: points to the side from which the
-/// polygon is seen counter-clockwise (the receiver's lit side).
-fn newell(v: &[Point3<Rational>]) -> [Rational; 3] {
-    let mut n = [q("0"), q("0"), q("0")];
-    for i in 0..v.len() {
-        let c = cross(&as_vec(&v[i]), &as_vec(&v[(i + 1) % v.len()]));
-        for k in 0..3 {
-            n[k] = n[k].clone() + c[k].clone();
-        }
-    }
-    n
-}
-
-/// Orientation of `p` against the directed edge a -> b, seen from the side
-/// `normal` points to: positive when `p` is to the left.
-fn orient(
-    a: &Point3<Rational>,
-    b: &Point3<Rational>,
-    p: &Point3<Rational>,
-    normal: &[Rational; 3],
-) -> Rational {
-    dot(&cross(&sub(b, a), &sub(p, a)), normal)
-}
-
-fn lex_key(p: &Point3<Rational>) -> (Rational, Rational, Rational) {
-    (p.x.clone(), p.y.clone(), p.z.clone())
 }
 
 fn midpoint(a: &Point3<Rational>, b: &Point3<Rational>) -> Point3<Rational> {
@@ -113,13 +45,6 @@ fn midpoint(a: &Point3<Rational>, b: &Point3<Rational>) -> Point3<Rational> {
         (a.y.clone() + b.y.clone()) * h.clone(),
         (a.z.clone() + b.z.clone()) * h,
     )
-}
-
-/// Whether `p` lies in the closed convex polygon `poly` (CCW seen from the
-/// side `normal` points to).
-fn inside_convex(p: &Point3<Rational>, poly: &[Point3<Rational>], normal: &[Rational; 3]) -> bool {
-    let zero = q("0");
-    (0..poly.len()).all(|i| orient(&poly[i], &poly[(i + 1) % poly.len()], p, normal) >= zero)
 }
 
 /// Closed membership of a point of the receiver plane in a loop of any shape
@@ -137,60 +62,6 @@ fn in_loop(p: &Point3<Rational>, l: &[Point3<Rational>], normal: &[Rational; 3])
         }
         _ => inside_convex(p, l, normal),
     }
-}
-
-/// A non-empty loop: in the plane, at least three distinct vertices, no
-/// repeated closing vertex, strictly convex and counter-clockwise seen from
-/// the lit side, starting at the lexicographically smallest vertex, inside
-/// the receiver polygon.
-fn check_loop(what: &str, l: &[Point3<Rational>], rec: &[Point3<Rational>]) {
-    if l.is_empty() {
-        return;
-    }
-    let n = newell(rec);
-    let zero = q("0");
-    let n_len = l.len();
-    assert!(n_len >= 3, "{what}: degenerate loop {:?}", show(l));
-    for (i, p) in l.iter().enumerate() {
-        assert_eq!(
-            dot(&sub(p, &rec[0]), &n),
-            zero,
-            "{what}: vertex {i} off the receiver plane: {:?}",
-            show(l)
-        );
-        assert!(
-            inside_convex(p, rec, &n),
-            "{what}: vertex {i} outside the receiver: {:?}",
-            show(l)
-        );
-        for (j, r) in l.iter().enumerate().skip(i + 1) {
-            assert!(
-                p != r,
-                "{what}: vertices {i} and {j} coincide: {:?}",
-                show(l)
-            );
-        }
-    }
-    for i in 0..n_len {
-        let a = &l[i];
-        let b = &l[(i + 1) % n_len];
-        for (j, p) in l.iter().enumerate() {
-            if j == i || j == (i + 1) % n_len {
-                continue;
-            }
-            assert!(
-                orient(a, b, p, &n) > zero,
-                "{what}: not strictly convex CCW at edge {i}: {:?}",
-                show(l)
-            );
-        }
-    }
-    let first = lex_key(&l[0]);
-    assert!(
-        l.iter().all(|p| lex_key(p) >= first),
-        "{what}: does not start at its lexicographically smallest vertex: {:?}",
-        show(l)
-    );
 }
 
 /// Sample points of the receiver: an `n x n` grid over the receiver's chart

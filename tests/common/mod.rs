@@ -4,6 +4,8 @@
 
 #![allow(dead_code)]
 
+pub mod hand;
+
 use penumbra::kernel::{Point2, Rational, Sign};
 use penumbra::{
     classify_direct, contains, hidden_interval, inside_all, is_canonical_convex, occluder_view,
