@@ -29,6 +29,7 @@ mod halfplanes;
 mod hull;
 mod hull3d;
 pub mod io;
+pub mod oracle;
 mod polygon;
 mod polyhedron;
 mod projection;

@@ -101,6 +101,45 @@ enum Command {
         #[arg(long, value_name = "DIR", default_value = "corpus")]
         out: String,
     },
+    /// Judge another implementation's shadows (penumbra-shadows/1, plain
+    /// numbers allowed) against the exact ones: case agreement, loop validity,
+    /// exact symmetric-difference area, certified Hausdorff distance, vertex
+    /// deviation, sampled misclassification (docs/oracle.md). With two
+    /// directories, checks a corpus (`penumbra gen`) and prints a per-family
+    /// table. Exit 0 within tolerance, 1 not, 2 unusable input.
+    Check {
+        /// Scene file (or a corpus directory of FAMILY-NNNN.scene.json).
+        scene: String,
+        /// Candidate shadows (or a directory of FAMILY-NNNN.shadows.json).
+        candidate: String,
+        /// Largest relative symmetric-difference area.
+        #[arg(long, default_value_t = 1e-9)]
+        area_rel: f64,
+        /// Largest absolute symmetric-difference area.
+        #[arg(long, default_value_t = 0.0)]
+        area_abs: f64,
+        /// Largest Hausdorff distance (also the off-plane limit).
+        #[arg(long, default_value_t = 1e-9)]
+        dist: f64,
+        /// Largest vertex deviation (not judged unless given).
+        #[arg(long)]
+        vertex_dist: Option<f64>,
+        /// Largest fraction of misclassified samples (not judged unless given).
+        #[arg(long)]
+        sample_fraction: Option<f64>,
+        /// Sampled points per receiver.
+        #[arg(long, default_value_t = 1000)]
+        samples: usize,
+        /// Seed of the samples.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Work limit of the Hausdorff branch and bound for non-convex candidates.
+        #[arg(long, default_value_t = 2000)]
+        hausdorff_budget: usize,
+        /// Write the JSON report (penumbra-check/1) to this file (`-`: stdout).
+        #[arg(long, value_name = "FILE")]
+        report: Option<String>,
+    },
     /// Print the embedded default scene.
     DefaultScene,
 }
@@ -197,6 +236,34 @@ fn run_gen(family: Option<&str>, list: bool, count: usize, seed: u64, out: &str)
 fn run_gen(_: Option<&str>, _: bool, _: usize, _: u64, _: &str) -> ExitCode {
     eprintln!("error: `gen` needs the scene families: build with `--features proptest`");
     ExitCode::from(2)
+}
+
+fn run_check_corpus(
+    scenes: &str,
+    candidates: &str,
+    tol: &penumbra::oracle::Tolerances,
+) -> ExitCode {
+    if let Err(e) = tol.validate() {
+        eprintln!("error: {e}");
+        return ExitCode::from(2);
+    }
+    match penumbra::oracle::corpus::check_corpus(scenes, candidates, tol) {
+        Ok(summary) => {
+            print!("{}", summary.table());
+            for (file, why) in &summary.unusable {
+                eprintln!("unusable: {file}: {why}");
+            }
+            if summary.passed() {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(1)
+            }
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
 }
 
 /// Reads and validates a scene, reporting problems on stderr.
@@ -310,7 +377,7 @@ fn run_classify(
     let names: Vec<String> = scene.occluders.iter().map(|o| o.name.clone()).collect();
     let (q1, q2) = (&scene.light.q1, &scene.light.q2);
     let total = todo.len();
-    let progress = total >= 20_000;
+    let progress = total >= 20_000 && std::io::IsTerminal::is_terminal(&std::io::stderr());
     let mut rows = Vec::with_capacity(total);
     for (k, (p, ri)) in todo.iter().enumerate() {
         if progress && k % (total / 20).max(1) == 0 {
@@ -428,6 +495,42 @@ fn main() -> ExitCode {
             seed,
             out,
         } => run_gen(family.as_deref(), list, count, seed, &out),
+        Command::Check {
+            scene,
+            candidate,
+            area_rel,
+            area_abs,
+            dist,
+            vertex_dist,
+            sample_fraction,
+            samples,
+            seed,
+            hausdorff_budget,
+            report,
+        } => {
+            let tol = penumbra::oracle::Tolerances {
+                area_rel,
+                area_abs,
+                dist,
+                vertex_dist,
+                sample_fraction,
+                hausdorff_budget,
+                samples,
+                seed,
+            };
+            if std::path::Path::new(&scene).is_dir() {
+                run_check_corpus(&scene, &candidate, &tol)
+            } else {
+                penumbra::oracle::cli::run_check_cli(
+                    &scene,
+                    &candidate,
+                    tol,
+                    samples,
+                    seed,
+                    report.as_deref(),
+                )
+            }
+        }
         Command::Volumes { scene } => match load(scene.as_deref()) {
             Ok(s) => run_volumes(&s),
             Err(code) => code,

@@ -330,7 +330,7 @@ fn test1_tall_box_low_light_unbounded_shadow() {
         ["0", "1", "0"],
     ]);
     for (q1, q2) in [("[-3,0,2]", "[-3,1,2]"), ("[-3,0,2]", "[-3,1,3]")] {
-        let json = scene(q1, q2, &[tall.clone()], &[floor("floor", 10)]);
+        let json = scene(q1, q2, std::slice::from_ref(&tall), &[floor("floor", 10)]);
         let (_, pairs) = shadows_checked(&json);
         assert_eq!(pairs.len(), 1);
         expect(&pairs[0], Case::Crossing, &pen, &umb);
@@ -448,7 +448,7 @@ fn test3_projection_regime_matches_volumes() {
     let json = scene(
         r#"[-1,"1/2",4]"#,
         r#"[2,"1/2",4]"#,
-        &[resting.clone()],
+        std::slice::from_ref(&resting),
         &[floor("floor", 10)],
     );
     let (_, pairs) = shadows_checked(&json);
@@ -497,6 +497,7 @@ fn test3_projection_regime_matches_volumes() {
 ///     reaches it, "none", empty loops.
 ///   - "wall backwards": the same square listed in reverse, lit side -x:
 ///     h(Q1) = h(Q2) = -2, "facing-away".
+///
 /// (b) Cube [0,1]^2 x [1,2], light (0,0,10)-(4,0,10), and
 ///   - "ceiling": [-10,10]^2 in z = 12 listed (-10,-10,12) (-10,10,12)
 ///     (10,10,12) (10,-10,12): normal (0,20,0) x (20,0,0) = (0,0,-400), lit
@@ -733,7 +734,7 @@ fn test6_light_crossing_the_floor() {
     for swapped in [false, true] {
         let (q1, q2) = (r#"[-3,"1/2",-1]"#, r#"[-3,"1/2",3]"#);
         let (q1, q2) = if swapped { (q2, q1) } else { (q1, q2) };
-        let json = scene(q1, q2, &[cube.clone()], &[floor("floor", 10)]);
+        let json = scene(q1, q2, std::slice::from_ref(&cube), &[floor("floor", 10)]);
         let (scene, pairs) = shadows(&json);
         assert_eq!(pairs.len(), 1);
         expect(&pairs[0], Case::Nested, &pen, &[]);

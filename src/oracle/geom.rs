@@ -1,0 +1,369 @@
+//! Exact helpers of the oracle: the receiver plane's metric in chart
+//! coordinates, segment predicates, winding numbers and certified square
+//! roots.
+//!
+//! Predicates: `orient2d` only; every distance is an exact squared value.
+
+use crate::io::output::sqrt_nearest;
+use crate::kernel::constructions::Chart;
+use crate::kernel::{orient2d, Point2, Point3, Rational, Sign};
+use num_traits::{Signed, Zero};
+
+/// A chart point of the exact kernel.
+pub(crate) type P2 = Point2<Rational>;
+
+/// A point of the exact kernel in space.
+pub(crate) type P3 = Point3<Rational>;
+
+pub(crate) fn rat(n: i64) -> Rational {
+    Rational::from_integer(n.into())
+}
+
+/// The Euclidean metric of a receiver plane, written in its chart
+/// coordinates: the chart is the projection along a coordinate axis, so a
+/// chart displacement `(du, dv)` is the plane displacement
+/// `du e_u + dv e_v` with `e_u`, `e_v` the lifts of the unit chart vectors.
+#[derive(Debug, Clone)]
+pub(crate) struct Metric {
+    g11: Rational,
+    g12: Rational,
+    g22: Rational,
+    /// `det G`: the square of the factor from chart area to plane area.
+    pub(crate) area_scale_sq: Rational,
+}
+
+impl Metric {
+    pub(crate) fn of(chart: &Chart<Rational>) -> Metric {
+        let o = chart.lift(&P2::new(rat(0), rat(0)));
+        let eu = chart.lift(&P2::new(rat(1), rat(0))).sub(&o);
+        let ev = chart.lift(&P2::new(rat(0), rat(1))).sub(&o);
+        let g11 = eu.dot(&eu);
+        let g12 = eu.dot(&ev);
+        let g22 = ev.dot(&ev);
+        let area_scale_sq = &g11 * &g22 - &g12 * &g12;
+        Metric {
+            g11,
+            g12,
+            g22,
+            area_scale_sq,
+        }
+    }
+
+    /// Inner product of two chart displacements, in the plane.
+    pub(crate) fn dot(&self, a: &P2, b: &P2) -> Rational {
+        &self.g11 * &a.x * &b.x + &self.g12 * (&a.x * &b.y + &a.y * &b.x) + &self.g22 * &a.y * &b.y
+    }
+
+    /// Squared plane length of a chart displacement.
+    pub(crate) fn norm2(&self, d: &P2) -> Rational {
+        self.dot(d, d)
+    }
+
+    /// Squared plane distance between two chart points.
+    pub(crate) fn dist2(&self, a: &P2, b: &P2) -> Rational {
+        self.norm2(&a.sub(b))
+    }
+
+    /// Squared plane distance from `p` to the closed segment `a b`.
+    pub(crate) fn seg_dist2(&self, p: &P2, a: &P2, b: &P2) -> Rational {
+        let ab = b.sub(a);
+        let ap = p.sub(a);
+        let l = self.norm2(&ab);
+        if l.is_zero() {
+            return self.norm2(&ap);
+        }
+        let t = self.dot(&ap, &ab);
+        if !t.is_positive() {
+            return self.norm2(&ap);
+        }
+        if t >= l {
+            return self.norm2(&p.sub(b));
+        }
+        // Pythagoras in the plane's inner product.
+        self.norm2(&ap) - &t * &t / l
+    }
+
+    /// Squared plane distance from `p` to the line through `a` and `b`
+    /// (`a != b`).
+    pub(crate) fn line_dist2(&self, p: &P2, a: &P2, b: &P2) -> Rational {
+        let ab = b.sub(a);
+        let ap = p.sub(a);
+        let l = self.norm2(&ab);
+        if l.is_zero() {
+            return self.norm2(&ap);
+        }
+        let t = self.dot(&ap, &ab);
+        self.norm2(&ap) - &t * &t / l
+    }
+}
+
+/// Squared Euclidean distance between two points in space.
+pub(crate) fn dist2_3(a: &P3, b: &P3) -> Rational {
+    let d = a.sub(b);
+    d.dot(&d)
+}
+
+fn between(a: &Rational, b: &Rational, c: &Rational) -> bool {
+    (a <= c && c <= b) || (b <= c && c <= a)
+}
+
+/// Whether `p` lies on the closed segment `a b`.
+pub(crate) fn on_segment(a: &P2, b: &P2, p: &P2) -> bool {
+    between(&a.x, &b.x, &p.x) && between(&a.y, &b.y, &p.y) && orient2d(a, b, p) == Sign::Zero
+}
+
+/// The bounding box of a set of chart points (`None` when empty).
+#[derive(Debug, Clone)]
+pub(crate) struct BBox {
+    lo: P2,
+    hi: P2,
+}
+
+impl BBox {
+    pub(crate) fn of(pts: &[P2]) -> Option<BBox> {
+        let first = pts.first()?;
+        let (mut lo, mut hi) = (first.clone(), first.clone());
+        for p in &pts[1..] {
+            if p.x < lo.x {
+                lo.x = p.x.clone();
+            }
+            if p.y < lo.y {
+                lo.y = p.y.clone();
+            }
+            if p.x > hi.x {
+                hi.x = p.x.clone();
+            }
+            if p.y > hi.y {
+                hi.y = p.y.clone();
+            }
+        }
+        Some(BBox { lo, hi })
+    }
+
+    pub(crate) fn contains(&self, p: &P2) -> bool {
+        self.lo.x <= p.x && p.x <= self.hi.x && self.lo.y <= p.y && p.y <= self.hi.y
+    }
+}
+
+/// Whether the closed segments `a b` and `c d` have a common point.
+pub(crate) fn segments_meet(a: &P2, b: &P2, c: &P2, d: &P2) -> bool {
+    let o1 = orient2d(a, b, c);
+    let o2 = orient2d(a, b, d);
+    let o3 = orient2d(c, d, a);
+    let o4 = orient2d(c, d, b);
+    if o1.times(o2) == Sign::Negative && o3.times(o4) == Sign::Negative {
+        return true;
+    }
+    (o1 == Sign::Zero && on_segment(a, b, c))
+        || (o2 == Sign::Zero && on_segment(a, b, d))
+        || (o3 == Sign::Zero && on_segment(c, d, a))
+        || (o4 == Sign::Zero && on_segment(c, d, b))
+}
+
+/// The winding number of the closed cycle `poly` around `p` (Sunday's
+/// crossing rule, exact). Meaningless for `p` on the cycle.
+pub(crate) fn winding(poly: &[P2], p: &P2) -> i64 {
+    let n = poly.len();
+    let mut w = 0;
+    for i in 0..n {
+        let (a, b) = (&poly[i], &poly[(i + 1) % n]);
+        if a.y <= p.y {
+            if b.y > p.y && orient2d(a, b, p) == Sign::Positive {
+                w += 1;
+            }
+        } else if b.y <= p.y && orient2d(a, b, p) == Sign::Negative {
+            w -= 1;
+        }
+    }
+    w
+}
+
+/// Whether `p` lies on the cycle's trace (its closed edges; a single vertex
+/// for a one-point cycle).
+pub(crate) fn on_trace(poly: &[P2], p: &P2) -> bool {
+    match poly.len() {
+        0 => false,
+        1 => &poly[0] == p,
+        n => (0..n).any(|i| on_segment(&poly[i], &poly[(i + 1) % n], p)),
+    }
+}
+
+/// Membership in the candidate region: the trace together with the points
+/// of nonzero winding number.
+pub(crate) fn in_candidate(poly: &[P2], p: &P2) -> bool {
+    (poly.len() >= 3 && winding(poly, p) != 0) || on_trace(poly, p)
+}
+
+/// Twice the signed chart area of a cycle.
+pub(crate) fn twice_area(poly: &[P2]) -> Rational {
+    let n = poly.len();
+    let mut s = rat(0);
+    for i in 0..n {
+        s += poly[i].cross(&poly[(i + 1) % n]);
+    }
+    s
+}
+
+fn next_up(f: f64) -> f64 {
+    if f.is_nan() || f == f64::INFINITY {
+        return f;
+    }
+    if f == 0.0 {
+        return f64::from_bits(1);
+    }
+    if f > 0.0 {
+        f64::from_bits(f.to_bits() + 1)
+    } else {
+        f64::from_bits(f.to_bits() - 1)
+    }
+}
+
+fn next_down(f: f64) -> f64 {
+    -next_up(-f)
+}
+
+/// The binary64 value nearest to `sqrt(q)` (within one unit in the last
+/// place outside the range where that is computed exactly), for any
+/// non-negative rational, however large or small.
+pub(crate) fn sqrt_approx(q: &Rational) -> f64 {
+    if !q.is_positive() {
+        return 0.0;
+    }
+    // q = 4^k q' with q' near 1, so that sqrt q = 2^k sqrt q'.
+    let e = q.numer().bits() as i64 - q.denom().bits() as i64;
+    if e.abs() < 900 {
+        return sqrt_nearest(q);
+    }
+    let k = e / 2;
+    let scale = Rational::from_integer(num_bigint::BigInt::from(1) << (2 * k.unsigned_abs()));
+    let qs = if k > 0 { q / scale } else { q * scale };
+    sqrt_nearest(&qs) * 2f64.powi(k as i32)
+}
+
+/// A binary64 value `<= sqrt(q)` (the nearest one or its lower neighbour).
+pub(crate) fn sqrt_down(q: &Rational) -> f64 {
+    if !q.is_positive() {
+        return 0.0;
+    }
+    let mut f = sqrt_approx(q);
+    if !f.is_finite() {
+        return f64::MAX;
+    }
+    for _ in 0..4 {
+        match Rational::from_float(f) {
+            Some(r) if &(&r * &r) > q => f = next_down(f).max(0.0),
+            _ => break,
+        }
+    }
+    f
+}
+
+/// A binary64 value `>= sqrt(q)` (the nearest one or its upper neighbour;
+/// infinity beyond the binary64 range).
+pub(crate) fn sqrt_up(q: &Rational) -> f64 {
+    if !q.is_positive() {
+        return 0.0;
+    }
+    let mut f = sqrt_approx(q);
+    for _ in 0..4 {
+        if !f.is_finite() {
+            return f64::INFINITY;
+        }
+        match Rational::from_float(f) {
+            Some(r) if &(&r * &r) < q => f = next_up(f),
+            _ => break,
+        }
+    }
+    f
+}
+
+/// Exact rational of a tolerance: `None` for +infinity (no limit), zero for
+/// NaN or negative values (the strictest reading).
+pub(crate) fn tolerance(t: f64) -> Option<Rational> {
+    if t == f64::INFINITY {
+        return None;
+    }
+    if t.is_nan() || t <= 0.0 {
+        return Some(rat(0));
+    }
+    Rational::from_float(t)
+}
+
+/// The exact point of a parsed coordinate triple.
+pub(crate) fn point3(p: &[Rational; 3]) -> P3 {
+    Point3::new(p[0].clone(), p[1].clone(), p[2].clone())
+}
+
+/// `(a + b) / 2`.
+pub(crate) fn mid(a: &P2, b: &P2) -> P2 {
+    let h = Rational::new(1.into(), 2.into());
+    a.add(b).scale(&h)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn p(x: i64, y: i64) -> P2 {
+        P2::new(rat(x), rat(y))
+    }
+
+    #[test]
+    fn winding_of_squares_both_ways() {
+        let sq = [p(0, 0), p(2, 0), p(2, 2), p(0, 2)];
+        assert_eq!(winding(&sq, &p(1, 1)), 1);
+        let mut cw = sq.to_vec();
+        cw.reverse();
+        assert_eq!(winding(&cw, &p(1, 1)), -1);
+        assert_eq!(winding(&sq, &p(3, 1)), 0);
+        assert!(on_trace(&sq, &p(2, 1)) && !on_trace(&sq, &p(1, 1)));
+    }
+
+    #[test]
+    fn segment_predicates() {
+        assert!(segments_meet(&p(0, 0), &p(2, 2), &p(0, 2), &p(2, 0)));
+        assert!(segments_meet(&p(0, 0), &p(2, 0), &p(2, 0), &p(3, 5)));
+        assert!(segments_meet(&p(0, 0), &p(4, 0), &p(1, 0), &p(2, 0)));
+        assert!(!segments_meet(&p(0, 0), &p(1, 0), &p(2, 0), &p(3, 0)));
+        assert!(!segments_meet(&p(0, 0), &p(1, 1), &p(0, 1), &p(-1, 5)));
+    }
+
+    #[test]
+    fn certified_square_roots_bracket() {
+        for (n, d) in [(2, 1), (1, 3), (1, 1_000_000_007), (144, 1)] {
+            let q = Rational::new(n.into(), d.into());
+            let (lo, hi) = (sqrt_down(&q), sqrt_up(&q));
+            let (rl, rh) = (
+                Rational::from_float(lo).unwrap(),
+                Rational::from_float(hi).unwrap(),
+            );
+            assert!(&rl * &rl <= q && q <= &rh * &rh, "{n}/{d}");
+            assert!(hi - lo <= 2.0 * f64::EPSILON * hi);
+        }
+        let huge = Rational::from_integer(num_bigint::BigInt::from(10).pow(700));
+        assert_eq!(sqrt_approx(&huge), f64::INFINITY);
+        assert_eq!(sqrt_down(&huge), f64::MAX);
+        let big = Rational::from_integer(num_bigint::BigInt::from(10).pow(600));
+        assert!((sqrt_approx(&big) / 1e300 - 1.0).abs() < 1e-15);
+        let tiny = Rational::new(1.into(), num_bigint::BigInt::from(10).pow(700));
+        assert_eq!(sqrt_approx(&tiny), 0.0);
+        assert!(sqrt_up(&tiny) > 0.0);
+        let small = Rational::new(1.into(), num_bigint::BigInt::from(10).pow(600));
+        assert!((sqrt_approx(&small) / 1e-300 - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn metric_of_a_tilted_plane() {
+        use crate::kernel::constructions::Plane;
+        // z = x: the chart drops x or z; unit chart steps have plane lengths
+        // 1 and sqrt 2.
+        let a = P3::new(rat(0), rat(0), rat(0));
+        let b = P3::new(rat(0), rat(1), rat(0));
+        let c = P3::new(rat(1), rat(0), rat(1));
+        let chart = Chart::new(Plane::through(&a, &b, &c)).unwrap();
+        let m = Metric::of(&chart);
+        assert_eq!(m.area_scale_sq, rat(2));
+        let (ca, cc) = (chart.to_chart(&a), chart.to_chart(&c));
+        assert_eq!(m.dist2(&ca, &cc), dist2_3(&a, &c));
+    }
+}

@@ -1,0 +1,182 @@
+//! Is a candidate loop a valid region of the shadow format? Exact checks on
+//! the loop projected into the receiver chart along the chart's dropped axis:
+//! repeated vertices, simplicity (every pair of edges tested with `orient2d`
+//! segment predicates), orientation, convexity, the canonical start vertex,
+//! and the exact distance of every vertex as written from the receiver plane.
+
+use super::geom::{point3, segments_meet, twice_area, Metric, P2, P3};
+use super::{Defect, Findings, Note, Orientation, Region};
+use crate::io::output::area_squared;
+use crate::kernel::{orient2d, Rational, Sign};
+use crate::scene::Receiver;
+use num_traits::{Signed, Zero};
+
+/// What the validity checks found about one candidate loop.
+#[derive(Debug, Clone)]
+pub(crate) struct Analysis {
+    /// The vertices as written.
+    pub raw: Vec<P3>,
+    /// The chart cycle (consecutive repeated vertices removed).
+    pub cycle: Vec<P2>,
+    /// For each cycle vertex, the index of the written vertex.
+    pub raw_index: Vec<usize>,
+    /// Simple polygon (or a degenerate region of at most two points).
+    pub simple: bool,
+    /// The candidate region (trace plus nonzero winding) is known convex.
+    pub convex_region: bool,
+    /// Orientation of the chart cycle (sign of its shoelace area).
+    pub orientation: Orientation,
+    /// Twice the signed chart area.
+    pub twice_area: Rational,
+    /// Largest squared distance of a written vertex from the receiver plane,
+    /// and that vertex.
+    pub off_plane: Option<(Rational, usize)>,
+}
+
+/// Analyses one candidate loop; defects and notes are appended.
+pub(crate) fn analyse(
+    region: Region,
+    rec: &Receiver<Rational>,
+    metric: &Metric,
+    vertices: &[[Rational; 3]],
+    declared_area_sq: Option<&Rational>,
+    dist_sq: Option<&Rational>,
+    found: &mut Findings,
+) -> Analysis {
+    let beyond = |d: &Rational| dist_sq.is_some_and(|t| d > t);
+    let raw: Vec<P3> = vertices.iter().map(point3).collect();
+    let plane = rec.chart.plane();
+    let nn = plane.normal.dot(&plane.normal);
+    let mut off_plane: Option<(Rational, usize)> = None;
+    for (i, p) in raw.iter().enumerate() {
+        let e = plane.eval(p);
+        let d = &e * &e / &nn;
+        if off_plane.as_ref().is_none_or(|(m, _)| &d > m) {
+            off_plane = Some((d, i));
+        }
+    }
+    if let Some((d, i)) = &off_plane {
+        if beyond(d) {
+            found.defects.push(Defect::OffPlane {
+                region,
+                vertex: *i,
+                distance_sq: d.clone(),
+            });
+        }
+    }
+    if raw.iter().any(|p| p.lex_cmp(&raw[0]).is_lt()) {
+        found.notes.push(Note::NotCanonicalStart { region });
+    }
+    if let Some(declared) = declared_area_sq {
+        let computed = area_squared(&raw);
+        if &computed != declared {
+            found.notes.push(Note::AreaSqMismatch {
+                region,
+                declared: declared.clone(),
+                computed,
+            });
+        }
+    }
+
+    // The chart cycle without consecutive repetitions.
+    let mut cycle: Vec<P2> = Vec::with_capacity(raw.len());
+    let mut raw_index = Vec::with_capacity(raw.len());
+    for (i, p) in raw.iter().enumerate() {
+        let c = rec.chart.to_chart(p);
+        if cycle.last() == Some(&c) {
+            found.notes.push(Note::RepeatedVertex { region, vertex: i });
+            continue;
+        }
+        cycle.push(c);
+        raw_index.push(i);
+    }
+    while cycle.len() > 1 && cycle.first() == cycle.last() {
+        cycle.pop();
+        if let Some(i) = raw_index.pop() {
+            found.notes.push(Note::RepeatedVertex { region, vertex: i });
+        }
+    }
+    let n = cycle.len();
+    let ta = twice_area(&cycle);
+    let mut out = Analysis {
+        raw,
+        cycle,
+        raw_index,
+        simple: true,
+        convex_region: true,
+        orientation: Orientation::of(&ta),
+        twice_area: ta,
+        off_plane,
+    };
+    if n <= 2 {
+        return out;
+    }
+    let c = &out.cycle;
+    if out.twice_area.is_zero() && (2..n).all(|k| orient2d(&c[0], &c[1], &c[k]) == Sign::Zero) {
+        found.defects.push(Defect::Degenerate { region });
+        out.simple = false;
+        return out; // the trace is a segment: still a convex set
+    }
+    'pairs: for i in 0..n {
+        for j in i + 1..n {
+            let adjacent = j == i + 1 || (i == 0 && j == n - 1);
+            let meets = if adjacent {
+                // the two edges a -> b -> c share b; they overlap when they
+                // fold back on each other
+                let (a, b, cc) = if j == i + 1 {
+                    (&c[i], &c[j], &c[(j + 1) % n])
+                } else {
+                    (&c[n - 1], &c[0], &c[1])
+                };
+                orient2d(a, b, cc) == Sign::Zero && b.sub(a).dot(&cc.sub(b)).is_negative()
+            } else {
+                segments_meet(&c[i], &c[(i + 1) % n], &c[j], &c[(j + 1) % n])
+            };
+            if meets {
+                found.defects.push(Defect::SelfIntersecting {
+                    region,
+                    first_edge: out.raw_index[i],
+                    second_edge: out.raw_index[j],
+                });
+                out.simple = false;
+                break 'pairs;
+            }
+        }
+    }
+    if !out.simple {
+        out.convex_region = false;
+        return out;
+    }
+    let turn = match out.orientation {
+        Orientation::Clockwise => {
+            found.defects.push(Defect::Clockwise { region });
+            Sign::Negative
+        }
+        _ => Sign::Positive,
+    };
+    for k in 0..n {
+        let (prev, cur, next) = (&c[(k + n - 1) % n], &c[k], &c[(k + 1) % n]);
+        let t = orient2d(prev, cur, next);
+        let vertex = out.raw_index[k];
+        if t == Sign::Zero {
+            found.notes.push(Note::CollinearVertex { region, vertex });
+        } else if t != turn {
+            out.convex_region = false;
+            let depth_sq = metric.line_dist2(cur, prev, next);
+            if beyond(&depth_sq) {
+                found.defects.push(Defect::NonConvex {
+                    region,
+                    vertex,
+                    depth_sq,
+                });
+            } else {
+                found.notes.push(Note::SlightlyReflex {
+                    region,
+                    vertex,
+                    depth_sq,
+                });
+            }
+        }
+    }
+    out
+}

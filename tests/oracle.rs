@@ -1,0 +1,644 @@
+//! The oracle (`penumbra::oracle`) on hand-made candidates, one kind of
+//! defect each, with every expected figure computed by hand (in the
+//! comments) rather than by the oracle's own code.
+
+use penumbra::io::number::parse_exact_str;
+use penumbra::io::output::shadows_json;
+use penumbra::io::scene::parse_shadows;
+use penumbra::kernel::Rational;
+use penumbra::oracle::{check, sample_points, Region, Report, Tolerances};
+use penumbra::{scene_shadows, Construction, Scene};
+use serde_json::{json, Value};
+
+/// The README scene: penumbra [-1, 5/4] x [0, 5/4] (area 45/16), umbra the
+/// pentagon (0,0) (2/3,0) (2/3,10/9) (1/4,5/4) (0,5/4).
+const CUBE: &str = r#"{"light":{"q1":[0,0,10],"q2":[4,0,10]},"occluders":[{"name":"box",
+  "vertices":[[0,0,1],[1,0,1],[1,1,1],[0,1,1],[0,0,2],[1,0,2],[1,1,2],[0,1,2]],
+  "faces":[[0,3,2,1],[4,5,6,7],[0,1,5,4],[1,2,6,5],[2,3,7,6],[3,0,4,7]]}],
+  "receivers":[{"name":"floor","vertices":[[-10,-10,0],[10,-10,0],[10,10,0],[-10,10,0]]}]}"#;
+
+/// The same cube over the tilted receiver z = x/10 - 2 (normal (-1/10, 0, 1)).
+const TILTED: &str = r#"{"light":{"q1":[0,0,10],"q2":[4,0,10]},"occluders":[{"name":"box",
+  "vertices":[[0,0,1],[1,0,1],[1,1,1],[0,1,1],[0,0,2],[1,0,2],[1,1,2],[0,1,2]],
+  "faces":[[0,3,2,1],[4,5,6,7],[0,1,5,4],[1,2,6,5],[2,3,7,6],[3,0,4,7]]}],
+  "receivers":[{"name":"slope","vertices":[[-10,-10,-3],[10,-10,-1],[10,10,-1],[-10,10,-3]]}]}"#;
+
+fn q(s: &str) -> Rational {
+    parse_exact_str(s).unwrap()
+}
+
+fn scene(text: &str) -> Scene<Rational> {
+    Scene::from_json(text).unwrap()
+}
+
+/// The crate's own output for the scene, as JSON.
+fn exact_doc(s: &Scene<Rational>) -> Value {
+    let pairs = scene_shadows(s, Construction::HullIntersection).unwrap();
+    shadows_json(s, &pairs, "exact")
+}
+
+fn run(s: &Scene<Rational>, doc: &Value, tol: &Tolerances) -> Report {
+    let cand = parse_shadows(&doc.to_string()).expect("the candidate parses");
+    check(s, &cand, tol)
+}
+
+/// Replaces the vertices of a loop (and drops its now stale `area_sq`).
+fn set_loop(doc: &mut Value, pair: usize, region: &str, vertices: Value) {
+    let r = &mut doc["pairs"][pair][region];
+    r["vertices"] = vertices;
+    if let Some(o) = r.as_object_mut() {
+        o.remove("area_sq");
+    }
+}
+
+fn kinds(r: &Report) -> Vec<&'static str> {
+    r.all_defects().map(|d| d.kind()).collect()
+}
+
+fn sqr(a: Rational) -> Rational {
+    &a * &a
+}
+
+#[test]
+fn the_exact_candidate_passes_with_zero_error() {
+    for text in [CUBE, TILTED, penumbra::DEFAULT_SCENE] {
+        let s = scene(text);
+        let tol = Tolerances {
+            samples: 500,
+            ..Tolerances::exact()
+        };
+        let r = run(&s, &exact_doc(&s), &tol);
+        assert!(r.passed(), "{}", r.summary());
+        assert!(r.notes.is_empty());
+        for p in &r.pairs {
+            assert!(p.case_agrees() && p.notes.is_empty(), "{}", r.summary());
+            assert_eq!(p.samples.as_ref().unwrap().mismatched, 0);
+            assert_eq!(p.samples.as_ref().unwrap().points, 500);
+            for l in [p.penumbra.as_ref().unwrap(), p.umbra.as_ref().unwrap()] {
+                assert!(l.sym_diff.is_zero());
+                assert_eq!(l.candidate_area, l.exact_area);
+                assert_eq!(l.intersection_area, l.exact_area);
+                let h = l.hausdorff.as_ref().unwrap();
+                assert!(h.distance.is_exact() && h.distance.upper_sq == q("0"));
+                if let Some(v) = &l.vertex_deviation {
+                    assert!(v.worst.is_zero());
+                }
+                if let Some((d, _)) = &l.off_plane {
+                    assert!(d.is_zero());
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn a_square_shifted_by_one_eighth() {
+    // Penumbra [-1, 5/4] x [0, 5/4] moved to [-7/8, 11/8] x [0, 5/4]: the
+    // symmetric difference is two strips 1/8 x 5/4, area 5/16, relative
+    // (5/16) / (45/16) = 1/9; the Hausdorff distance and the vertex deviation
+    // are 1/8 (each vertex moved by 1/8 along x).
+    let s = scene(CUBE);
+    let mut doc = exact_doc(&s);
+    set_loop(
+        &mut doc,
+        0,
+        "penumbra",
+        json!([
+            ["-7/8", 0, 0],
+            ["11/8", 0, 0],
+            ["11/8", "5/4", 0],
+            ["-7/8", "5/4", 0]
+        ]),
+    );
+    let tol = Tolerances {
+        samples: 20000,
+        seed: 42,
+        ..Tolerances::default()
+    };
+    let r = run(&s, &doc, &tol);
+    let p = &r.pairs[0];
+    let l = p.penumbra.as_ref().unwrap();
+    assert_eq!(l.sym_diff.squared, sqr(q("5/16")));
+    assert_eq!(l.sym_diff_rel.as_ref().unwrap().exact, q("1/9"));
+    assert_eq!(l.candidate_area.squared, sqr(q("45/16")));
+    assert_eq!(l.intersection_area.squared, sqr(q("45/16") - q("5/32")));
+    let h = l.hausdorff.as_ref().unwrap();
+    assert!(h.distance.is_exact());
+    assert_eq!(h.distance.upper_sq, q("1/64"));
+    assert_eq!(h.candidate_to_exact.bound.upper_sq, q("1/64"));
+    assert_eq!(h.exact_to_candidate.bound.upper_sq, q("1/64"));
+    assert_eq!(h.distance.upper, 0.125);
+    assert_eq!(
+        l.vertex_deviation.as_ref().unwrap().worst.squared,
+        q("1/64")
+    );
+    assert!(l.simple && l.convex);
+    assert_eq!(kinds(&r), ["area", "distance"]);
+    assert!(p.has("distance", Some(Region::Penumbra)));
+    assert!(!p.has("distance", Some(Region::Umbra)));
+    // The sample points in the two strips are exactly the ones classified
+    // differently (the umbra is unchanged and inside x in [0, 2/3]).
+    let pts = sample_points(&s, 0, 20000, 42);
+    let in_strips = pts
+        .iter()
+        .filter(|p| {
+            let (x, y) = (&p.x, &p.y);
+            let in_y = *y >= q("0") && *y <= q("5/4");
+            let left = *x >= q("-1") && *x < q("-7/8");
+            let right = *x > q("5/4") && *x <= q("11/8");
+            in_y && (left || right)
+        })
+        .count();
+    let sm = p.samples.as_ref().unwrap();
+    assert!(in_strips > 0);
+    assert_eq!(sm.mismatched, in_strips);
+    assert_eq!(sm.penumbra_differs, in_strips);
+    assert_eq!(sm.umbra_differs, 0);
+    // loose tolerances accept it
+    let loose = Tolerances {
+        area_rel: 0.2,
+        dist: 0.125,
+        ..Tolerances::default()
+    };
+    assert!(run(&s, &doc, &loose).passed());
+}
+
+#[test]
+fn a_clockwise_loop() {
+    let s = scene(CUBE);
+    let mut doc = exact_doc(&s);
+    set_loop(
+        &mut doc,
+        0,
+        "penumbra",
+        json!([[-1, 0, 0], [-1, "5/4", 0], ["5/4", "5/4", 0], ["5/4", 0, 0]]),
+    );
+    let r = run(&s, &doc, &Tolerances::exact());
+    assert_eq!(kinds(&r), ["clockwise"], "{}", r.summary());
+    let l = r.pairs[0].penumbra.as_ref().unwrap();
+    // the same set: nothing else differs
+    assert!(l.sym_diff.is_zero() && l.hausdorff.as_ref().unwrap().distance.upper_sq == q("0"));
+    assert_eq!(l.shoelace_area.squared, sqr(q("45/16")));
+    assert_eq!(l.orientation.as_str(), "cw");
+}
+
+#[test]
+fn a_self_intersecting_loop() {
+    // Vertices 2 and 3 of the penumbra swapped: a bow tie of two triangles
+    // meeting at (1/8, 5/8), each of area (9/4)(5/8)/2 = 45/64. The region
+    // has area 45/32, so the symmetric difference is 45/16 - 45/32 = 45/32.
+    // The farthest points of the rectangle from the bow tie are (-1, 5/8)
+    // and (5/4, 5/8): their distance to the diagonal through (-1, 0) and
+    // (5/4, 5/4) (direction (9, 5)) is |(9,5) x (0,5/8)| / sqrt 106, squared
+    // (45/8)^2 / 106 = 2025/6784.
+    let s = scene(CUBE);
+    let mut doc = exact_doc(&s);
+    set_loop(
+        &mut doc,
+        0,
+        "penumbra",
+        json!([[-1, 0, 0], ["5/4", 0, 0], [-1, "5/4", 0], ["5/4", "5/4", 0]]),
+    );
+    let r = run(&s, &doc, &Tolerances::default());
+    let p = &r.pairs[0];
+    assert!(p.has("self-intersecting", Some(Region::Penumbra)));
+    let l = p.penumbra.as_ref().unwrap();
+    assert!(!l.simple && !l.convex);
+    assert_eq!(l.candidate_area.squared, sqr(q("45/32")));
+    assert_eq!(l.sym_diff.squared, sqr(q("45/32")));
+    assert!(l.shoelace_area.is_zero()); // the lobes cancel
+    let h = l.hausdorff.as_ref().unwrap();
+    assert_eq!(h.exact_to_candidate.bound.lower_sq, q("2025/6784"));
+    assert!(h.distance.is_exact(), "{h:?}");
+    assert_eq!(h.candidate_to_exact.bound.upper_sq, q("0"));
+    assert_eq!(kinds(&r), ["self-intersecting", "area", "distance"]);
+}
+
+#[test]
+fn a_non_convex_loop() {
+    // A vertex (1/8, 1) inserted in the penumbra's top edge: a notch of
+    // depth 1/4 and area (9/4)(1/4)/2 = 9/32. The farthest point of the
+    // rectangle from the candidate is the notch's top (1/8, 5/4), at distance
+    // |(9,2) x (0,1/4)| / sqrt 85 = (9/4) / sqrt 85 from both sides:
+    // squared 81/1360.
+    let s = scene(CUBE);
+    let mut doc = exact_doc(&s);
+    set_loop(
+        &mut doc,
+        0,
+        "penumbra",
+        json!([
+            [-1, 0, 0],
+            ["5/4", 0, 0],
+            ["5/4", "5/4", 0],
+            ["1/8", 1, 0],
+            [-1, "5/4", 0]
+        ]),
+    );
+    let r = run(&s, &doc, &Tolerances::default());
+    let p = &r.pairs[0];
+    assert!(p.defects.iter().any(|d| matches!(
+        d,
+        penumbra::oracle::Defect::NonConvex { vertex: 3, depth_sq, .. } if *depth_sq == q("1/16")
+    )));
+    let l = p.penumbra.as_ref().unwrap();
+    assert!(l.simple && !l.convex);
+    assert_eq!(l.sym_diff.squared, sqr(q("9/32")));
+    let h = l.hausdorff.as_ref().unwrap();
+    assert!(h.distance.is_exact());
+    assert_eq!(h.distance.upper_sq, q("81/1360"));
+    // a notch within the distance tolerance is only a note
+    let tol = Tolerances {
+        dist: 0.5,
+        area_rel: 0.5,
+        ..Tolerances::default()
+    };
+    let r = run(&s, &doc, &tol);
+    assert!(r.passed(), "{}", r.summary());
+    assert_eq!(r.pairs[0].notes[0].kind(), "slightly-reflex");
+}
+
+#[test]
+fn a_vertex_moved_by_1e_minus_9() {
+    // (5/4, 5/4) moved to (5/4 + e, 5/4), e = 10^-9: the candidate still
+    // contains the rectangle, the extra sliver is a triangle of area
+    // e (5/4) / 2 = 5e/8 (relative 2e/9), and the Hausdorff distance and
+    // the vertex deviation are e.
+    let e = q("1/1000000000");
+    let s = scene(CUBE);
+    let mut doc = exact_doc(&s);
+    set_loop(
+        &mut doc,
+        0,
+        "penumbra",
+        json!([
+            [-1, 0, 0],
+            ["5/4", 0, 0],
+            ["1250000001/1000000000", "5/4", 0],
+            [-1, "5/4", 0]
+        ]),
+    );
+    let strict = Tolerances {
+        dist: 1e-10,
+        area_rel: 1e-10,
+        ..Tolerances::default()
+    };
+    let r = run(&s, &doc, &strict);
+    let l = r.pairs[0].penumbra.as_ref().unwrap();
+    assert_eq!(l.sym_diff.squared, sqr(q("5/8") * &e));
+    assert_eq!(l.sym_diff_rel.as_ref().unwrap().exact, q("2/9") * &e);
+    let h = l.hausdorff.as_ref().unwrap();
+    assert!(h.distance.is_exact());
+    assert_eq!(h.distance.upper_sq, sqr(e.clone()));
+    assert_eq!(h.exact_to_candidate.bound.upper_sq, q("0"));
+    assert_eq!(
+        l.vertex_deviation.as_ref().unwrap().worst.squared,
+        sqr(e.clone())
+    );
+    assert_eq!(
+        l.vertex_deviation.as_ref().unwrap().worst_candidate_vertex,
+        2
+    );
+    assert_eq!(kinds(&r), ["area", "distance"]);
+    assert!(r.pairs[0].defects.iter().any(|d| matches!(
+        d,
+        penumbra::oracle::Defect::Distance {
+            certified: true,
+            ..
+        }
+    )));
+    let ok = Tolerances {
+        dist: 1e-8,
+        area_rel: 1e-9,
+        ..Tolerances::default()
+    };
+    assert!(run(&s, &doc, &ok).passed());
+    // The same move written as a plain JSON number means its binary64 value.
+    set_loop(
+        &mut doc,
+        0,
+        "penumbra",
+        json!([
+            [-1, 0, 0],
+            [1.25, 0, 0],
+            [1.250000001, 1.25, 0],
+            [-1, 1.25, 0]
+        ]),
+    );
+    let r = run(&s, &doc, &strict);
+    let moved = Rational::from_float(1.250000001f64).unwrap() - q("5/4");
+    let l = r.pairs[0].penumbra.as_ref().unwrap();
+    assert_eq!(l.hausdorff.as_ref().unwrap().distance.upper_sq, sqr(moved));
+}
+
+#[test]
+fn a_missing_pair_and_extra_pairs() {
+    let s = scene(penumbra::DEFAULT_SCENE);
+    let full = exact_doc(&s);
+    let mut doc = full.clone();
+    doc["pairs"].as_array_mut().unwrap().remove(0);
+    let r = run(&s, &doc, &Tolerances::exact());
+    assert!(!r.passed());
+    let missing = r.pair("floor", "floating-box").unwrap();
+    assert_eq!(
+        missing.defects.iter().map(|d| d.kind()).collect::<Vec<_>>(),
+        ["missing-pair"]
+    );
+    assert!(missing.penumbra.is_none() && missing.candidate_case.is_none());
+    assert!(r.pair("floor", "resting-box").unwrap().passed());
+
+    let mut doc = full.clone();
+    let pairs = doc["pairs"].as_array_mut().unwrap();
+    let again = pairs[1].clone();
+    let mut ghost = pairs[0].clone();
+    ghost["occluder"] = json!("ghost");
+    pairs.push(again);
+    pairs.push(ghost);
+    let r = run(&s, &doc, &Tolerances::exact());
+    assert!(!r.passed());
+    assert!(r.pairs.iter().all(|p| p.passed()));
+    let extra: Vec<(usize, bool)> = r
+        .defects
+        .iter()
+        .map(|d| match d {
+            penumbra::oracle::Defect::ExtraPair {
+                index, duplicate, ..
+            } => (*index, *duplicate),
+            other => panic!("unexpected {other:?}"),
+        })
+        .collect();
+    assert_eq!(extra, [(2, true), (3, false)]);
+
+    // pairs in another order are accepted, with a note
+    let mut doc = full;
+    doc["pairs"].as_array_mut().unwrap().swap(0, 1);
+    let r = run(&s, &doc, &Tolerances::exact());
+    assert!(r.passed());
+    assert_eq!(r.notes[0].kind(), "order-differs");
+}
+
+#[test]
+fn a_wrong_case() {
+    let s = scene(CUBE);
+    for label in ["nested", "no-such-case"] {
+        let mut doc = exact_doc(&s);
+        doc["pairs"][0]["case"] = json!(label);
+        let r = run(&s, &doc, &Tolerances::exact());
+        assert_eq!(kinds(&r), ["wrong-case"]);
+        assert!(!r.pairs[0].case_agrees());
+        assert!(r.pairs[0].penumbra.as_ref().unwrap().sym_diff.is_zero());
+    }
+}
+
+#[test]
+fn a_loop_off_the_plane() {
+    // The umbra lifted by 1/1000 above the floor z = 0: squared distance
+    // 10^-6; its projection is the exact umbra.
+    let s = scene(CUBE);
+    let mut doc = exact_doc(&s);
+    let lifted: Vec<Value> = doc["pairs"][0]["umbra"]["vertices"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| json!([v[0], v[1], "1/1000"]))
+        .collect();
+    set_loop(&mut doc, 0, "umbra", Value::Array(lifted));
+    let r = run(&s, &doc, &Tolerances::default());
+    assert_eq!(kinds(&r), ["off-plane"]);
+    let l = r.pairs[0].umbra.as_ref().unwrap();
+    assert_eq!(l.off_plane.as_ref().unwrap().0.squared, q("1/1000000"));
+    assert!(l.sym_diff.is_zero());
+    let loose = Tolerances {
+        dist: 1e-2,
+        ..Tolerances::default()
+    };
+    assert!(run(&s, &doc, &loose).passed());
+}
+
+#[test]
+fn a_tilted_receiver_uses_the_planes_metric() {
+    // Receiver z = x/10 - 2, normal n = (-1/10, 0, 1), |n|^2 = 101/100.
+    let s = scene(TILTED);
+    let doc = exact_doc(&s);
+    let verts: Vec<[Rational; 3]> = doc["pairs"][0]["penumbra"]["vertices"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| [0, 1, 2].map(|k| q(v[k].as_str().unwrap())))
+        .collect();
+    assert!(verts.len() >= 3);
+    let text = |v: &[Rational; 3]| json!(v.iter().map(|c| c.to_string()).collect::<Vec<_>>());
+    // (1) every vertex moved by v = (1/8, 0, 1/80), a vector of the plane:
+    // a translation of a convex region, Hausdorff distance |v|, squared
+    // 1/64 + 1/6400 = 101/6400 (the chart alone would say 1/64).
+    let moved: Vec<Value> = verts
+        .iter()
+        .map(|p| text(&[&p[0] + q("1/8"), p[1].clone(), &p[2] + q("1/80")]))
+        .collect();
+    let mut d1 = doc.clone();
+    set_loop(&mut d1, 0, "penumbra", Value::Array(moved));
+    let r = run(&s, &d1, &Tolerances::default());
+    let l = r.pairs[0].penumbra.as_ref().unwrap();
+    assert_eq!(
+        l.hausdorff.as_ref().unwrap().distance.upper_sq,
+        q("101/6400")
+    );
+    assert!(l.hausdorff.as_ref().unwrap().distance.is_exact());
+    assert!(l.off_plane.as_ref().unwrap().0.is_zero());
+    // (2) vertex 1 moved by (0, 0, 1/2): its distance from the plane is
+    // (1/2) |n_z| / |n|, squared (1/4) (100/101) = 25/101.
+    let mut lifted: Vec<Value> = verts.iter().map(text).collect();
+    lifted[1] = text(&[
+        verts[1][0].clone(),
+        verts[1][1].clone(),
+        &verts[1][2] + q("1/2"),
+    ]);
+    let mut d2 = doc;
+    set_loop(&mut d2, 0, "penumbra", Value::Array(lifted));
+    let r = run(&s, &d2, &Tolerances::default());
+    let (d, vertex) = r.pairs[0]
+        .penumbra
+        .as_ref()
+        .unwrap()
+        .off_plane
+        .clone()
+        .unwrap();
+    assert_eq!((d.squared, vertex), (q("25/101"), 1));
+    assert_eq!(kinds(&r), ["off-plane"]); // projected along z, it is exact
+}
+
+#[test]
+fn an_empty_candidate_loop() {
+    let s = scene(CUBE);
+    let mut doc = exact_doc(&s);
+    set_loop(&mut doc, 0, "umbra", json!([]));
+    let r = run(&s, &doc, &Tolerances::default());
+    assert_eq!(kinds(&r), ["area", "emptiness"]);
+    let l = r.pairs[0].umbra.as_ref().unwrap();
+    assert_eq!(l.sym_diff, l.exact_area);
+    assert!(l.hausdorff.is_none());
+}
+
+#[test]
+fn odd_candidates_never_panic() {
+    let s = scene(penumbra::DEFAULT_SCENE);
+    let tol = Tolerances {
+        samples: 50,
+        ..Tolerances::default()
+    };
+    let small = [
+        json!([]),
+        json!([[0, 0, 0]]),
+        json!([[0, 0, 0], [0, 0, 0]]),
+        json!([[0, 0, 0], [1, 0, 0]]),
+        json!([[0, 0, 0], [1, 0, 0], [2, 0, 0], [3, 0, 0]]),
+        json!([[0, 0, 0], [1, 0, 0], [0, 0, 0], [1, 0, 0]]),
+        json!([[0, 0, 0], [4, 0, 0], [4, 4, 0], [0, 4, 0], [0, 0, 0]]),
+        json!([[0, 0, 5], [0, 0, -5], [0, 1, 0]]),
+        json!([
+            [0, 0, 0],
+            [2, 0, 0],
+            [2, 2, 0],
+            [1, -1, 0],
+            [0, 2, 0],
+            [3, 1, 0],
+            [-1, 1, 0]
+        ]),
+        json!([
+            [0, 0, 0],
+            [1, 0, 0],
+            [1, 1, 0],
+            [0, 1, 0],
+            [0, 0, 0],
+            [1, 0, 0],
+            [1, 1, 0],
+            [0, 1, 0]
+        ]),
+        json!([[-9, -9, 0], [9, -9, 0], [9, 9, 0], [-9, 9, 0]]),
+        json!([
+            [3, -1, 0],
+            [3, -1, 0],
+            ["17/3", "-17/6", 0],
+            [3, "-17/6", 0]
+        ]),
+    ];
+    let extreme = [
+        json!([["1e150", 0, 0], [0, "1e150", 0], ["-1e150", "-1e150", 0]]),
+        json!([["1e-150", 0, 0], [0, "1e-150", 0], [0, 0, 0]]),
+        json!([
+            [1e150, -1e150, 1e150],
+            [-1e150, 1e150, 0],
+            [0, 0, -1e150],
+            [1e-150, 0, 0]
+        ]),
+    ];
+    let mut cases: Vec<(&Value, &Value)> = Vec::new();
+    for l in &small {
+        for m in &small {
+            cases.push((l, m));
+        }
+    }
+    for (k, x) in extreme.iter().enumerate() {
+        cases.push((x, x));
+        cases.push((x, &small[k * 3 + 4]));
+        cases.push((&small[k * 2 + 6], x));
+    }
+    for (l, m) in cases {
+        let mut doc = exact_doc(&s);
+        set_loop(&mut doc, 0, "penumbra", l.clone());
+        set_loop(&mut doc, 1, "umbra", m.clone());
+        let r = run(&s, &doc, &tol);
+        let _ = (r.summary(), r.to_json());
+    }
+}
+
+#[test]
+fn a_loop_with_too_many_vertices_is_refused() {
+    // 2000 points on a circle-like convex loop: more than 1000 + 4 * 4.
+    let s = scene(CUBE);
+    let mut doc = exact_doc(&s);
+    let n = 2000;
+    let pts: Vec<Value> = (0..n)
+        .map(|k| {
+            let t = k as f64 * std::f64::consts::TAU / n as f64;
+            json!([t.cos(), t.sin(), 0])
+        })
+        .collect();
+    set_loop(&mut doc, 0, "penumbra", Value::Array(pts));
+    let r = run(&s, &doc, &Tolerances::default());
+    assert_eq!(kinds(&r), ["too-many-vertices"]);
+    assert!(r.pairs[0].penumbra.is_none());
+}
+
+#[test]
+fn the_json_report_carries_exact_figures() {
+    let s = scene(CUBE);
+    let mut doc = exact_doc(&s);
+    set_loop(
+        &mut doc,
+        0,
+        "penumbra",
+        json!([
+            ["-7/8", 0, 0],
+            ["11/8", 0, 0],
+            ["11/8", "5/4", 0],
+            ["-7/8", "5/4", 0]
+        ]),
+    );
+    let r = run(&s, &doc, &Tolerances::default());
+    let j = r.to_json();
+    assert_eq!(j["format"], "penumbra-check/1");
+    assert_eq!(j["passed"], false);
+    let pen = &j["pairs"][0]["penumbra"];
+    assert_eq!(pen["area"]["sym_diff"]["area_sq"], "25/256");
+    assert_eq!(pen["area"]["sym_diff"]["area"], 0.3125);
+    assert_eq!(pen["area"]["sym_diff_rel"]["exact"], "1/9");
+    assert_eq!(pen["hausdorff"]["distance"]["upper_sq"], "1/64");
+    assert_eq!(pen["hausdorff"]["distance"]["exact"], true);
+    assert_eq!(
+        pen["hausdorff"]["candidate_to_exact"]["method"]["kind"],
+        "vertices"
+    );
+    assert_eq!(j["pairs"][0]["defects"][0]["kind"], "area");
+    assert!(r.summary().contains("FAIL floor/box (crossing)"));
+}
+
+#[test]
+fn the_command_line_entry_exit_codes() {
+    use penumbra::oracle::cli::run_check_cli;
+    use std::process::ExitCode;
+    let dir = std::env::temp_dir().join(format!("penumbra-oracle-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let s = scene(CUBE);
+    let scene_path = dir.join("scene.json");
+    std::fs::write(&scene_path, CUBE).unwrap();
+    let good = dir.join("good.json");
+    std::fs::write(&good, exact_doc(&s).to_string()).unwrap();
+    let mut doc = exact_doc(&s);
+    doc["pairs"][0]["case"] = json!("nested");
+    let bad = dir.join("bad.json");
+    std::fs::write(&bad, doc.to_string()).unwrap();
+    let junk = dir.join("junk.json");
+    std::fs::write(&junk, "{\"pairs\": 3}").unwrap();
+    let report = dir.join("report.json");
+    let sp = scene_path.to_str().unwrap();
+    let run = |c: &std::path::Path, rep: Option<&str>| {
+        run_check_cli(sp, c.to_str().unwrap(), Tolerances::default(), 100, 1, rep)
+    };
+    assert_eq!(run(&good, report.to_str()), ExitCode::SUCCESS);
+    let written: Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    assert_eq!(written["passed"], true);
+    assert_eq!(written["tolerances"]["samples"], 100);
+    assert_eq!(run(&bad, None), ExitCode::from(1));
+    assert_eq!(run(&junk, None), ExitCode::from(2));
+    assert_eq!(run(&dir.join("absent.json"), None), ExitCode::from(2));
+    let bad_tol = Tolerances {
+        dist: -1.0,
+        ..Tolerances::default()
+    };
+    assert_eq!(
+        run_check_cli(sp, good.to_str().unwrap(), bad_tol, 10, 0, None),
+        ExitCode::from(2)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
