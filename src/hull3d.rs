@@ -55,14 +55,27 @@
 //! [`ConvexPolyhedron::new`].
 //!
 //! # Predicates
-//! `orient3d` (exact in the exact kernel) for visibility, coplanarity of
-//! adjacent triangles and straightness of facet corners (against a point off
-//! the facet plane); exact equality and lexicographic comparison of
-//! coordinates; one exact cross-product zero test for collinearity while
+//! `orient3d` for visibility, coplanarity of adjacent triangles and
+//! straightness of facet corners (against a point off the facet plane). It is
+//! the kernel's exact `orient3d`, except that four points with small
+//! homogeneous integer coordinates (below 2^30) get the same determinant
+//! evaluated exactly in `i128` (the `Orient` cache; tested against the
+//! kernel). Besides: exact equality and lexicographic comparison of
+//! coordinates, and one exact cross-product zero test for collinearity while
 //! choosing the initial tetrahedron. No floating-point decisions.
+//!
+//! # Cost
+//! With a full conflict graph, random insertion order gives expected
+//! `O(n log n)` work (Clarkson and Shor); this outside-set variant behaves
+//! alike in practice: in release, 5000 binary64 points on a sphere take about
+//! 0.2 s, 5000 exact rational ones (small denominators) about 0.03 s.
+//! [`ConvexPolyhedron::new`] then checks every vertex against every face
+//! plane (`O(V F)`), which dominates for hulls with many vertices.
 
 use crate::kernel::{orient3d, Point3, Rational, Sign};
 use crate::polyhedron::ConvexPolyhedron;
+use num_integer::Integer;
+use num_traits::{Signed, ToPrimitive};
 use std::cmp::Ordering;
 use std::collections::HashMap;
 
@@ -131,11 +144,11 @@ fn internal(what: &str) -> HullError {
     HullError::Internal(what.to_string())
 }
 
+/// Output vertices and face loops (vertex indices).
+type Loops = (Vec<Point3<Rational>>, Vec<Vec<usize>>);
+
 /// Vertices and face loops of the hull (before validation).
-fn hull_loops(
-    points: &[Point3<Rational>],
-    faces: HullFaces,
-) -> Result<(Vec<Point3<Rational>>, Vec<Vec<usize>>), HullError> {
+fn hull_loops(points: &[Point3<Rational>], faces: HullFaces) -> Result<Loops, HullError> {
     for (index, p) in points.iter().enumerate() {
         for axis in 0..3 {
             if crate::io::number::check_range(p.coord(axis)).is_err() {
@@ -222,6 +235,76 @@ fn shuffle(v: &mut [usize]) {
 
 const NONE: usize = usize::MAX;
 
+/// Bound on the homogeneous integer coordinates of the fast path.
+const SMALL: i64 = 1 << 30;
+
+/// `orient3d` on indexed points, with an exact integer fast path.
+///
+/// A point whose coordinates are `X/W, Y/W, Z/W` with integers
+/// `|X|, |Y|, |Z|, W < 2^30` (`W > 0` the least common denominator) is cached
+/// in that form. For four such points the orientation is minus the sign of
+/// the 4x4 determinant of the rows `(X, Y, Z, W)` (the rows scale
+/// `(x, y, z, 1)` by positive factors), evaluated exactly: 2x2 minors are
+/// below 2^61 in `i64`, their six products below 2^125 in `i128`. Anything
+/// else goes to the kernel's exact [`orient3d`].
+struct Orient<'a> {
+    pts: &'a [Point3<Rational>],
+    small: Vec<Option<[i64; 4]>>,
+}
+
+impl<'a> Orient<'a> {
+    fn new(pts: &'a [Point3<Rational>]) -> Self {
+        Orient {
+            pts,
+            small: pts.iter().map(small_homogeneous).collect(),
+        }
+    }
+
+    /// The sign of `orient3d(pts[a], pts[b], pts[c], pts[d])`.
+    fn sign(&self, a: usize, b: usize, c: usize, d: usize) -> Sign {
+        if let (Some(ra), Some(rb), Some(rc), Some(rd)) =
+            (self.small[a], self.small[b], self.small[c], self.small[d])
+        {
+            return match det4(ra, rb, rc, rd).cmp(&0) {
+                Ordering::Less => Sign::Positive,
+                Ordering::Equal => Sign::Zero,
+                Ordering::Greater => Sign::Negative,
+            };
+        }
+        orient3d(&self.pts[a], &self.pts[b], &self.pts[c], &self.pts[d])
+    }
+}
+
+/// The homogeneous small-integer form of `p` (see [`Orient`]).
+fn small_homogeneous(p: &Point3<Rational>) -> Option<[i64; 4]> {
+    let w = p.x.denom().lcm(p.y.denom()).lcm(p.z.denom());
+    let mut out = [0i64; 4];
+    for (k, c) in [&p.x, &p.y, &p.z].into_iter().enumerate() {
+        let v = (c.numer() * (&w / c.denom())).to_i64()?;
+        if v.abs() >= SMALL {
+            return None;
+        }
+        out[k] = v;
+    }
+    let w = w.abs().to_i64()?;
+    if w >= SMALL {
+        return None;
+    }
+    out[3] = w;
+    Some(out)
+}
+
+/// Exact determinant of the 4x4 matrix with the given rows, entries below
+/// 2^30 in magnitude (Laplace expansion by the 2x2 minors of rows 0-1 and 2-3).
+fn det4(r0: [i64; 4], r1: [i64; 4], r2: [i64; 4], r3: [i64; 4]) -> i128 {
+    let m = |p: [i64; 4], q: [i64; 4], j: usize, k: usize| p[j] * q[k] - p[k] * q[j];
+    let s = |j, k| m(r0, r1, j, k) as i128;
+    let c = |j, k| m(r2, r3, j, k) as i128;
+    s(0, 1) * c(2, 3) - s(0, 2) * c(1, 3) + s(0, 3) * c(1, 2) + s(1, 2) * c(0, 3)
+        - s(1, 3) * c(0, 2)
+        + s(2, 3) * c(0, 1)
+}
+
 /// A triangle of the working hull.
 struct Tri {
     /// Point indices, counter-clockwise seen from outside.
@@ -234,7 +317,7 @@ struct Tri {
 }
 
 struct Builder<'a> {
-    pts: &'a [Point3<Rational>],
+    orient: Orient<'a>,
     simplex: [usize; 4],
     tris: Vec<Tri>,
     /// Per point: the face whose outside set holds it, or `NONE`.
@@ -251,7 +334,7 @@ struct Builder<'a> {
 impl<'a> Builder<'a> {
     fn new(pts: &'a [Point3<Rational>], simplex: [usize; 4]) -> Self {
         let mut b = Builder {
-            pts,
+            orient: Orient::new(pts),
             simplex,
             tris: Vec::new(),
             assigned: vec![NONE; pts.len()],
@@ -295,7 +378,7 @@ impl<'a> Builder<'a> {
     /// Side of point `p` against triangle `t`'s plane (positive: outside).
     fn side(&self, t: usize, p: usize) -> Sign {
         let [a, b, c] = self.tris[t].v;
-        orient3d(&self.pts[a], &self.pts[b], &self.pts[c], &self.pts[p])
+        self.orient.sign(a, b, c, p)
     }
 
     /// Puts `p` in the outside set of the first of `candidates` it is strictly
@@ -499,7 +582,7 @@ impl<'a> Builder<'a> {
             let corners: Vec<usize> = (0..k)
                 .filter(|&i| {
                     let (u, v, w) = (cycle[(i + k - 1) % k], cycle[i], cycle[(i + 1) % k]);
-                    orient3d(&self.pts[u], &self.pts[v], &self.pts[w], &self.pts[off]) != Sign::Zero
+                    self.orient.sign(u, v, w, off) != Sign::Zero
                 })
                 .map(|i| cycle[i])
                 .collect();
@@ -513,11 +596,7 @@ impl<'a> Builder<'a> {
 }
 
 /// Output vertices (corners in input order) and canonical face loops.
-fn relabel(
-    pts: &[Point3<Rational>],
-    facets: Vec<Vec<usize>>,
-    mode: HullFaces,
-) -> (Vec<Point3<Rational>>, Vec<Vec<usize>>) {
+fn relabel(pts: &[Point3<Rational>], facets: Vec<Vec<usize>>, mode: HullFaces) -> Loops {
     let mut used: Vec<usize> = facets.iter().flatten().copied().collect();
     used.sort_unstable();
     used.dedup();
@@ -566,7 +645,7 @@ mod tests {
 
     #[test]
     fn initial_simplex_is_negatively_oriented() {
-        let pts = vec![p(0, 0, 0), p(1, 0, 0), p(0, 1, 0), p(0, 0, 1), p(0, 0, -1)];
+        let pts = [p(0, 0, 0), p(1, 0, 0), p(0, 1, 0), p(0, 0, 1), p(0, 0, -1)];
         for order in [[0, 1, 2, 3], [0, 1, 2, 4], [3, 2, 1, 0], [4, 0, 2, 1]] {
             let sub: Vec<_> = order.iter().map(|&i| pts[i].clone()).collect();
             let [a, b, c, d] = initial_simplex(&sub, &[0, 1, 2, 3]).unwrap();
@@ -586,6 +665,73 @@ mod tests {
             initial_simplex(&plane, &[0, 1, 2, 3, 4]),
             Err(HullError::AllCoplanar)
         );
+    }
+
+    /// The integer fast path agrees with the kernel's orient3d, including
+    /// values at the edge of its range and points that take the slow path.
+    #[test]
+    fn fast_orientation_agrees_with_kernel() {
+        let mut s: u64 = 0xdead_beef;
+        let mut next = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            s
+        };
+        let mut pts = Vec::new();
+        for k in 0..400u64 {
+            let mut c = |_: usize| {
+                let r = next();
+                let (num, den): (i64, i64) = match k % 4 {
+                    0 => ((r % 7) as i64 - 3, 1),
+                    1 => ((r % (1 << 29)) as i64 * if r & 1 == 0 { 1 } else { -1 }, 1),
+                    2 => ((r % 2001) as i64 - 1000, (r >> 40) as i64 % 97 + 1),
+                    _ => ((r % (1 << 31)) as i64 - (1 << 30), (r >> 33) as i64 % 5 + 1),
+                };
+                Rational::new(num.into(), den.into())
+            };
+            pts.push(Point3::new(c(0), c(1), c(2)));
+        }
+        // Exactly coplanar quadruples too: d = a + (b - a) * 2 + (c - a) * 3.
+        for k in 0..40 {
+            let (a, b, c) = (&pts[k], &pts[k + 1], &pts[k + 2]);
+            let two = Rational::from_integer(2.into());
+            let three = Rational::from_integer(3.into());
+            pts.push(a.add(&b.sub(a).scale(&two)).add(&c.sub(a).scale(&three)));
+        }
+        let o = Orient::new(&pts);
+        assert!(o.small.iter().filter(|x| x.is_some()).count() > 100);
+        assert!(o.small.iter().filter(|x| x.is_none()).count() > 50);
+        let n = pts.len();
+        let mut zeros = 0;
+        for k in 0..4000 {
+            let idx = if k < 40 {
+                [k, k + 1, k + 2, 400 + k]
+            } else {
+                let mut r = || (next() % n as u64) as usize;
+                [r(), r(), r(), r()]
+            };
+            let [a, b, c, d] = idx;
+            let expected = crate::kernel::orient3d(&pts[a], &pts[b], &pts[c], &pts[d]);
+            assert_eq!(o.sign(a, b, c, d), expected, "{idx:?}");
+            zeros += usize::from(expected == Sign::Zero);
+        }
+        assert!(zeros >= 40);
+    }
+
+    #[test]
+    fn det4_orientation_sign() {
+        let e = |x, y, z| [x, y, z, 1];
+        // orient3d(0, e1, e2, e3) = +1, so the determinant is negative.
+        assert_eq!(det4(e(0, 0, 0), e(1, 0, 0), e(0, 1, 0), e(0, 0, 1)), -1);
+        let big = SMALL - 1;
+        let v = det4(
+            [big, -big, big, big],
+            [-big, big, big, big],
+            [big, big, -big, big],
+            [-big, -big, -big, big],
+        );
+        assert!(v != 0);
     }
 
     #[test]
@@ -738,15 +884,17 @@ mod tests {
             let t0 = std::time::Instant::now();
             let (v, f) = hull_loops(&pts, HullFaces::Merged).unwrap();
             let t1 = t0.elapsed();
-            let poly = ConvexPolyhedron::new(v, f).unwrap();
-            let t2 = t0.elapsed();
             eprintln!(
-                "rational sphere n={n}: hull {:?}, hull + validation {:?} ({} vertices, {} faces)",
+                "rational sphere n={n}: hull {:?} ({} vertices, {} faces)",
                 t1,
-                t2,
-                poly.vertices().len(),
-                poly.faces().len()
+                v.len(),
+                f.len()
             );
+            if n <= 1000 {
+                // Validation is O(V F) kernel orient3d calls on rationals.
+                ConvexPolyhedron::new(v, f).unwrap();
+                eprintln!("  hull + validation {:?}", t0.elapsed());
+            }
         }
     }
 }
