@@ -145,10 +145,13 @@ fn internal(what: &str) -> HullError {
 }
 
 /// Output vertices and face loops (vertex indices).
-type Loops = (Vec<Point3<Rational>>, Vec<Vec<usize>>);
+pub(crate) type Loops = (Vec<Point3<Rational>>, Vec<Vec<usize>>);
 
 /// Vertices and face loops of the hull (before validation).
-fn hull_loops(points: &[Point3<Rational>], faces: HullFaces) -> Result<Loops, HullError> {
+pub(crate) fn hull_loops(
+    points: &[Point3<Rational>],
+    faces: HullFaces,
+) -> Result<Loops, HullError> {
     for (index, p) in points.iter().enumerate() {
         for axis in 0..3 {
             if crate::io::number::check_range(p.coord(axis)).is_err() {

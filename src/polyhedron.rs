@@ -350,7 +350,105 @@ impl<N: Scalar> ConvexPolyhedron<N> {
     }
 }
 
+/// Convexity: no vertex strictly outside any face plane.
+///
+/// The largest value of a face's linear function over all vertices is taken
+/// at a vertex of their convex hull, and on the hull's edge graph a vertex
+/// with no strictly better neighbour is a global maximum (the simplex
+/// method's optimality rule). So each face needs only a short climb on the
+/// hull graph from one of its own vertices, instead of a scan of every vertex.
+/// On failure the reported vertex is the smallest index strictly outside the
+/// first failing face, as a full scan would report.
+fn check_convex(poly: &ConvexPolyhedron<Rational>) -> Result<(), PolyhedronError> {
+    use crate::hull3d::{hull_loops, HullFaces};
+    let v = &poly.vertices;
+    let Ok((hull_pts, loops)) = hull_loops(v, HullFaces::Triangulated) else {
+        return check_convex_by_scan(poly);
+    };
+    // hull vertex -> input index (hull vertices are input points)
+    let mut sorted: Vec<usize> = (0..v.len()).collect();
+    sorted.sort_by(|&a, &b| v[a].lex_cmp(&v[b]));
+    let mut to_input = Vec::with_capacity(hull_pts.len());
+    for p in &hull_pts {
+        match sorted.binary_search_by(|&i| v[i].lex_cmp(p)) {
+            Ok(k) => to_input.push(sorted[k]),
+            Err(_) => return check_convex_by_scan(poly),
+        }
+    }
+    let mut from_input: Vec<Option<usize>> = vec![None; v.len()];
+    for (h, &i) in to_input.iter().enumerate() {
+        from_input[i] = Some(h);
+    }
+    let mut adj: Vec<Vec<usize>> = vec![Vec::new(); hull_pts.len()];
+    for l in &loops {
+        for k in 0..l.len() {
+            let (a, b) = (l[k], l[(k + 1) % l.len()]);
+            if !adj[a].contains(&b) {
+                adj[a].push(b);
+                adj[b].push(a);
+            }
+        }
+    }
+    for (fi, face) in poly.faces.iter().enumerate() {
+        let normal = &face.plane.normal;
+        let mut cur = face
+            .vertices
+            .iter()
+            .find_map(|&i| from_input[i])
+            .unwrap_or(0);
+        let mut steps = 0usize;
+        loop {
+            let here = normal.dot(&hull_pts[cur]);
+            let better = adj[cur]
+                .iter()
+                .copied()
+                .find(|&n| normal.dot(&hull_pts[n]) > here);
+            match better {
+                Some(n) if steps <= hull_pts.len() => {
+                    cur = n;
+                    steps += 1;
+                }
+                // values strictly increase, so this cannot happen; stay safe
+                Some(_) => return check_convex_by_scan(poly),
+                None => break,
+            }
+        }
+        if poly.face_side(fi, &v[to_input[cur]]) == Sign::Positive {
+            let vertex = (0..v.len())
+                .find(|&i| poly.face_side(fi, &v[i]) == Sign::Positive)
+                .unwrap_or(to_input[cur]);
+            return Err(PolyhedronError::NonConvex { vertex, face: fi });
+        }
+    }
+    Ok(())
+}
+
+/// The plain O(V F) convexity check (fallback).
+fn check_convex_by_scan(poly: &ConvexPolyhedron<Rational>) -> Result<(), PolyhedronError> {
+    for fi in 0..poly.faces.len() {
+        for vi in 0..poly.vertices.len() {
+            if poly.face_side(fi, &poly.vertices[vi]) == Sign::Positive {
+                return Err(PolyhedronError::NonConvex {
+                    vertex: vi,
+                    face: fi,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
 fn build(
+    vertices: Vec<Point3<Rational>>,
+    faces: Vec<Vec<usize>>,
+) -> Result<ConvexPolyhedron<Rational>, PolyhedronError> {
+    let poly = build_unchecked(vertices, faces)?;
+    check_convex(&poly)?;
+    Ok(poly)
+}
+
+/// Every rule but the last (convexity).
+fn build_unchecked(
     vertices: Vec<Point3<Rational>>,
     faces: Vec<Vec<usize>>,
 ) -> Result<ConvexPolyhedron<Rational>, PolyhedronError> {
@@ -549,20 +647,58 @@ fn build(
     if vol.sign() == Sign::Negative {
         return Err(E::InwardOrientation);
     }
-    let poly = ConvexPolyhedron {
+    Ok(ConvexPolyhedron {
         vertices,
         faces: built,
         edge_face,
-    };
-    for fi in 0..poly.faces.len() {
-        for vi in 0..nv {
-            if poly.face_side(fi, &poly.vertices[vi]) == Sign::Positive {
-                return Err(E::NonConvex {
-                    vertex: vi,
-                    face: fi,
-                });
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The hull-graph convexity check and the full scan agree on polyhedra
+    /// with one vertex of a triangulated hull moved (faces stay planar), and
+    /// report the same (face, vertex).
+    #[test]
+    fn convexity_by_hull_climb_equals_full_scan() {
+        let mut seed = 0x2545f4914f6cdd1du64;
+        let mut next = |m: i64| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % (2 * m as u64 + 1)) as i64 - m
+        };
+        let r = |x: i64| Rational::from_integer(x.into());
+        let mut compared = 0;
+        let mut rejected = 0;
+        for _ in 0..300 {
+            let pts: Vec<Point3<Rational>> = (0..12)
+                .map(|_| Point3::new(r(next(6)), r(next(6)), r(next(6))))
+                .collect();
+            let Ok((verts, loops)) =
+                crate::hull3d::hull_loops(&pts, crate::hull3d::HullFaces::Triangulated)
+            else {
+                continue;
+            };
+            let mut verts = verts;
+            let k = (next(100).unsigned_abs() as usize) % verts.len();
+            verts[k] = verts[k].add(&Point3::new(r(next(3)), r(next(3)), r(next(3))));
+            let Ok(poly) = build_unchecked(verts, loops) else {
+                continue;
+            };
+            let fast = check_convex(&poly);
+            let slow = check_convex_by_scan(&poly);
+            assert_eq!(fast, slow);
+            compared += 1;
+            if slow.is_err() {
+                rejected += 1;
             }
         }
+        assert!(
+            compared > 50 && rejected > 10 && rejected < compared,
+            "{compared} {rejected}"
+        );
     }
-    Ok(poly)
 }
