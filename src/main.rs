@@ -1,5 +1,6 @@
 //! The `penumbra` command line.
 
+mod bench;
 #[cfg(feature = "proptest")]
 mod gen;
 
@@ -139,6 +140,21 @@ enum Command {
         /// Write the JSON report (penumbra-check/1) to this file (`-`: stdout).
         #[arg(long, value_name = "FILE")]
         report: Option<String>,
+    },
+    /// Measure speed against error of the three kernels (f64, filtered,
+    /// exact) on sphere hulls of growing size, growing occluder counts and the
+    /// hard families; with `--report FILE`, write the markdown report (and an
+    /// SVG plot beside it), as docs/speed-vs-error.md was made.
+    Bench {
+        /// Write the markdown report here.
+        #[arg(long, value_name = "FILE")]
+        report: Option<String>,
+        /// Small sizes and few repeats (a smoke run of about a minute).
+        #[arg(long)]
+        quick: bool,
+        /// Seed of the generated workloads.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
     },
     /// Print the embedded default scene.
     DefaultScene,
@@ -531,6 +547,11 @@ fn main() -> ExitCode {
                 )
             }
         }
+        Command::Bench {
+            report,
+            quick,
+            seed,
+        } => bench::run(report.as_deref(), quick, seed),
         Command::Volumes { scene } => match load(scene.as_deref()) {
             Ok(s) => run_volumes(&s),
             Err(code) => code,

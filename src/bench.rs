@@ -1,0 +1,2141 @@
+//! `penumbra bench`: speed against error of the three kernels.
+//!
+//! Workloads (all generated here, deterministically from the seed, so the
+//! binary needs no `proptest` feature):
+//!
+//! * `size`: one occluder, the exact hull of `n` binary64 points on a sphere
+//!   (Fibonacci lattice), over three receivers;
+//! * `count`: `n` small random boxes over three receivers;
+//! * `family`: scenes mirroring the hard families of `src/strategies.rs`
+//!   (same constructions and parameter ranges, drawn by a small xorshift
+//!   generator), plus `random` (hulls of random binary64 points: the
+//!   non-degenerate case) and the two `classroom` families built from the
+//!   orient2d example of Kettner, Mehlhorn, Pion, Schirra and Yap,
+//!   "Classroom examples of robustness problems in geometric computations",
+//!   Computational Geometry 40 (2008).
+//!
+//! Every workload is run by the three kernels interleaved, one scene at a
+//! time on one thread (the pairs of a scene in the order of
+//! `scene_shadows`: occluder views first, then receiver-major pairs); the time
+//! per pair is the median over the repetitions, reported as a ratio to the
+//! `f64` kernel of the same run. The outputs of the first repetition are
+//! compared with the exact kernel's, exactly (rational arithmetic on the
+//! binary64 outputs taken as their exact values).
+
+use penumbra::io::output::sqrt_nearest;
+use penumbra::io::scene::{LightDesc, OccluderDesc, ReceiverDesc, SceneDesc};
+use penumbra::kernel::{
+    filter_stats, orient2d, reset_filter_stats, Filtered, Point2, Point3, Rational, Scalar, Sign,
+};
+use penumbra::{
+    convex_hull_3d, intersect_convex, is_canonical_convex, occluder_view, pair_shadow,
+    twice_signed_area, validate_receiver, Construction, HullFaces, Light, Occluder, PairShadow,
+    Scene,
+};
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::process::ExitCode;
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+// ------------------------------------------------------------ random numbers
+
+/// A small deterministic generator (xorshift64*).
+#[derive(Clone)]
+pub struct Rng(u64);
+
+impl Rng {
+    /// A generator from a seed and a stream name.
+    pub fn new(seed: u64, stream: &str) -> Rng {
+        let mut h = 0xcbf2_9ce4_8422_2325u64 ^ seed.wrapping_mul(0x9e37_79b9_7f4a_7c15);
+        for b in stream.bytes() {
+            h = (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3);
+        }
+        Rng(h | 1)
+    }
+
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
+    }
+
+    /// Uniform integer in `lo..hi`.
+    pub fn range(&mut self, lo: i64, hi: i64) -> i64 {
+        lo + (self.next() % (hi - lo) as u64) as i64
+    }
+
+    /// Uniform binary64 value in `[lo, hi)`.
+    pub fn unit(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * ((self.next() >> 11) as f64 / (1u64 << 53) as f64)
+    }
+}
+
+// ------------------------------------------------------------ scene helpers
+
+type P3 = [Rational; 3];
+
+fn q(n: i64, d: i64) -> Rational {
+    Rational::new(n.into(), d.into())
+}
+
+fn pow2(k: i32) -> Rational {
+    let one = num_bigint::BigInt::from(1);
+    if k >= 0 {
+        Rational::from_integer(one << k as u32)
+    } else {
+        Rational::new(one.clone(), one << (-k) as u32)
+    }
+}
+
+fn ipt(x: i64, y: i64, z: i64) -> P3 {
+    [q(x, 1), q(y, 1), q(z, 1)]
+}
+
+fn rf(v: f64) -> Rational {
+    Rational::from_float(v).unwrap_or_default()
+}
+
+fn f64pt(x: f64, y: f64, z: f64) -> P3 {
+    [rf(x), rf(y), rf(z)]
+}
+
+fn cuboid(lo: P3, hi: P3) -> OccluderDesc {
+    let [x0, y0, z0] = lo;
+    let [x1, y1, z1] = hi;
+    let c = |x: &Rational, y: &Rational, z: &Rational| [x.clone(), y.clone(), z.clone()];
+    OccluderDesc {
+        name: "occluder".into(),
+        vertices: vec![
+            c(&x0, &y0, &z0),
+            c(&x1, &y0, &z0),
+            c(&x1, &y1, &z0),
+            c(&x0, &y1, &z0),
+            c(&x0, &y0, &z1),
+            c(&x1, &y0, &z1),
+            c(&x1, &y1, &z1),
+            c(&x0, &y1, &z1),
+        ],
+        faces: vec![
+            vec![0, 3, 2, 1],
+            vec![4, 5, 6, 7],
+            vec![0, 1, 5, 4],
+            vec![1, 2, 6, 5],
+            vec![2, 3, 7, 6],
+            vec![3, 0, 4, 7],
+        ],
+    }
+}
+
+fn unit_box() -> OccluderDesc {
+    cuboid(ipt(0, 0, 1), ipt(1, 1, 2))
+}
+
+fn rect(name: &str, x0: Rational, y0: Rational, x1: Rational, y1: Rational) -> ReceiverDesc {
+    let z = q(0, 1);
+    ReceiverDesc {
+        name: name.into(),
+        vertices: vec![
+            [x0.clone(), y0.clone(), z.clone()],
+            [x1.clone(), y0, z.clone()],
+            [x1, y1.clone(), z.clone()],
+            [x0, y1, z],
+        ],
+    }
+}
+
+fn floor(half: i64) -> ReceiverDesc {
+    rect("floor", q(-half, 1), q(-half, 1), q(half, 1), q(half, 1))
+}
+
+fn tile((cx, cy, r): (i64, i64, i64)) -> ReceiverDesc {
+    rect(
+        "tile",
+        q(cx - r, 2),
+        q(cy - r, 2),
+        q(cx + r, 2),
+        q(cy + r, 2),
+    )
+}
+
+fn family_scene(q1: P3, q2: P3, occ: OccluderDesc, t: (i64, i64, i64)) -> SceneDesc {
+    SceneDesc {
+        light: LightDesc { q1, q2 },
+        occluders: vec![occ],
+        receivers: vec![floor(1000), tile(t)],
+    }
+}
+
+fn mesh_of(points: &[P3], faces: HullFaces) -> Option<OccluderDesc> {
+    let pts: Vec<Point3<Rational>> = points
+        .iter()
+        .map(|p| Point3::new(p[0].clone(), p[1].clone(), p[2].clone()))
+        .collect();
+    let poly = convex_hull_3d(&pts, faces).ok()?;
+    Some(OccluderDesc {
+        name: "occluder".into(),
+        vertices: poly
+            .vertices()
+            .iter()
+            .map(|v| [v.x.clone(), v.y.clone(), v.z.clone()])
+            .collect(),
+        faces: poly.faces().iter().map(|f| f.vertices.clone()).collect(),
+    })
+}
+
+fn high_light(r: &mut Rng) -> (P3, P3) {
+    let (a, b, c, d, dz) = (
+        r.range(-8, 9),
+        r.range(-8, 9),
+        r.range(-8, 9),
+        r.range(-8, 9),
+        r.range(0, 3),
+    );
+    (
+        [q(a, 2), q(b, 2), q(10, 1)],
+        [q(c, 2), q(d, 2), q(10 + dz, 1)],
+    )
+}
+
+fn tile_param(r: &mut Rng) -> (i64, i64, i64) {
+    (r.range(-12, 13), r.range(-12, 13), r.range(1, 6))
+}
+
+fn distinct_light(l: (P3, P3)) -> (P3, P3) {
+    if l.0 == l.1 {
+        let mut b = l.1.clone();
+        b[0] += q(1, 1);
+        (l.0, b)
+    } else {
+        l
+    }
+}
+
+// ------------------------------------------------------------ families
+
+/// The families: name and one-line description. All but the last three mirror
+/// `src/strategies.rs`.
+pub const FAMILIES: &[(&str, &str)] = &[
+    (
+        "random",
+        "hull of 4 to 40 random binary64 points (non-degenerate)",
+    ),
+    ("random-hull", "hull of 4 to 40 random integer points"),
+    (
+        "coplanar-faces",
+        "a box with every face split into coplanar triangles",
+    ),
+    (
+        "collinear-vertices",
+        "a box with an extra vertex on an edge",
+    ),
+    (
+        "nearly-coplanar",
+        "hull of points on a paraboloid moved by a few ulps",
+    ),
+    ("flat", "a box of height 2^-k (k up to 40)"),
+    ("needle", "a long thin box, length to width up to 2^20"),
+    (
+        "sliver",
+        "a tetrahedron with a vertex a few ulps off a face plane",
+    ),
+    ("edge-on", "a light endpoint exactly in a face plane"),
+    (
+        "edge-line",
+        "a light endpoint exactly on the line of an edge",
+    ),
+    ("through-vertex", "the light's line through a vertex"),
+    ("point-light", "q1 == q2"),
+    ("nested", "the light's line through the occluder"),
+    ("parallel", "the light parallel to the receiver"),
+    (
+        "critical-umbra",
+        "the umbra shrinks to a segment, or a few ulps off",
+    ),
+    ("touching", "the occluder resting on the receiver"),
+    ("huge-tiny", "a scene scaled by 2^k, k in +-[380, 420]"),
+    (
+        "decimal-strings",
+        "coordinates binary64 cannot hold (\"0.1\")",
+    ),
+    ("tall", "an occluder reaching above the light"),
+    ("crossing-floor", "an occluder crossing the receiver plane"),
+    (
+        "classroom-a",
+        "Kettner et al.: box corner at p, receiver edge on the line qr",
+    ),
+    (
+        "classroom-b",
+        "Kettner et al.: receiver vertex at p, box corner at q on the edge pr",
+    ),
+];
+
+/// One scene description of a family (`None`: draw again).
+fn family_desc(name: &str, r: &mut Rng) -> Option<SceneDesc> {
+    let s = |l: (P3, P3), occ, t| Some(family_scene(l.0, l.1, occ, t));
+    match name {
+        "random" => {
+            let n = r.range(4, 41);
+            let pts: Vec<P3> = (0..n)
+                .map(|_| f64pt(r.unit(-3.0, 3.0), r.unit(-3.0, 3.0), r.unit(1.0, 6.0)))
+                .collect();
+            let occ = mesh_of(&pts, HullFaces::Merged)?;
+            let q1 = f64pt(r.unit(-4.0, 4.0), r.unit(-4.0, 4.0), r.unit(9.0, 12.0));
+            let q2 = f64pt(r.unit(-4.0, 4.0), r.unit(-4.0, 4.0), r.unit(9.0, 12.0));
+            s((q1, q2), occ, tile_param(r))
+        }
+        "random-hull" => {
+            let n = r.range(4, 40);
+            let pts: Vec<P3> = (0..n)
+                .map(|_| ipt(r.range(-6, 7), r.range(-6, 7), r.range(1, 7)))
+                .collect();
+            let occ = mesh_of(&pts, HullFaces::Merged)?;
+            s(high_light(r), occ, tile_param(r))
+        }
+        "coplanar-faces" => {
+            let (w, d, h) = (r.range(1, 5), r.range(1, 5), r.range(1, 4));
+            let corners = [
+                ipt(0, 0, 1),
+                ipt(w, 0, 1),
+                ipt(w, d, 1),
+                ipt(0, d, 1),
+                ipt(0, 0, 1 + h),
+                ipt(w, 0, 1 + h),
+                ipt(w, d, 1 + h),
+                ipt(0, d, 1 + h),
+            ];
+            let occ = mesh_of(&corners, HullFaces::Triangulated)?;
+            s(high_light(r), occ, tile_param(r))
+        }
+        "collinear-vertices" => {
+            let (l, t, k) = (high_light(r), tile_param(r), r.range(1, 4));
+            let mut occ = unit_box();
+            occ.vertices.push([q(k, 4), q(0, 1), q(2, 1)]);
+            occ.faces[1] = vec![4, 8, 5, 6, 7];
+            occ.faces[2] = vec![0, 1, 5, 8, 4];
+            s(l, occ, t)
+        }
+        "nearly-coplanar" => {
+            let n = r.range(5, 20);
+            let pts: Vec<P3> = (0..n)
+                .map(|_| {
+                    let (x, y, k) = (r.range(-3, 4), r.range(-3, 4), r.range(-3, 4));
+                    let z = 1.0 + ((x * x + y * y) as f64) / 16.0;
+                    let zb = (z.to_bits() as i64 + k) as u64;
+                    f64pt(x as f64 / 2.0, y as f64 / 2.0, f64::from_bits(zb))
+                })
+                .collect();
+            let occ = mesh_of(&pts, HullFaces::Merged)?;
+            s(high_light(r), occ, tile_param(r))
+        }
+        "flat" => {
+            let k = r.range(1, 41) as i32;
+            let occ = cuboid(ipt(0, 0, 1), [q(1, 1), q(1, 1), q(1, 1) + pow2(-k)]);
+            s(high_light(r), occ, tile_param(r))
+        }
+        "needle" => {
+            let w = pow2(-(r.range(1, 21) as i32));
+            let occ = cuboid(ipt(-2, 0, 1), [q(2, 1), w.clone(), q(1, 1) + w]);
+            s(high_light(r), occ, tile_param(r))
+        }
+        "sliver" => {
+            let k = r.range(1, 8) as u64;
+            let d_z = f64::from_bits(1.0f64.to_bits() + k);
+            let occ = OccluderDesc {
+                name: "occluder".into(),
+                vertices: vec![
+                    ipt(0, 0, 1),
+                    ipt(2, 0, 1),
+                    ipt(0, 2, 1),
+                    f64pt(0.5, 0.5, d_z),
+                ],
+                faces: vec![vec![0, 2, 1], vec![0, 1, 3], vec![1, 2, 3], vec![2, 0, 3]],
+            };
+            s(high_light(r), occ, tile_param(r))
+        }
+        "edge-on" => {
+            let (x, y) = (r.range(2, 6), r.range(-4, 5));
+            let l = high_light(r);
+            s(
+                ([q(1, 1), q(y, 1), q(3 + x, 1)], l.1),
+                unit_box(),
+                tile_param(r),
+            )
+        }
+        "edge-line" => {
+            let k = r.range(1, 6);
+            let l = high_light(r);
+            s(
+                ([q(1, 1), q(1, 1), q(2 + k, 1)], l.1),
+                unit_box(),
+                tile_param(r),
+            )
+        }
+        "through-vertex" => {
+            let (a, b) = (r.range(1, 5), r.range(1, 5));
+            let q1 = ipt(1 + a, 1 + b, 2 + a + b);
+            let q2 = ipt(1 + 2 * a, 1 + 2 * b, 2 + 2 * (a + b));
+            s((q1, q2), unit_box(), tile_param(r))
+        }
+        "point-light" => {
+            let l = high_light(r);
+            s((l.0.clone(), l.0), unit_box(), tile_param(r))
+        }
+        "nested" => {
+            let (a, b, c) = (r.range(1, 4), r.range(1, 4), r.range(0, 3));
+            let (dx, dy) = (q(a, 8), q(b - 2, 8));
+            let at = |k: i64| {
+                [
+                    q(1, 2) + dx.clone() * q(k, 1),
+                    q(1, 2) + dy.clone() * q(k, 1),
+                    q(3, 2) + q(k, 1),
+                ]
+            };
+            s((at(5 + c), at(8 + c)), unit_box(), tile_param(r))
+        }
+        "parallel" => {
+            let (a, mut b) = distinct_light(high_light(r));
+            b[2] = a[2].clone();
+            s(distinct_light((a, b)), unit_box(), tile_param(r))
+        }
+        "critical-umbra" => {
+            let k = r.range(-3, 4);
+            let x1 = f64::from_bits(((-4.5f64).to_bits() as i64 + k) as u64);
+            let l = (f64pt(x1, 0.5, 10.0), f64pt(1.0 - x1, 0.5, 10.0));
+            s(l, unit_box(), tile_param(r))
+        }
+        "touching" => {
+            let (w, d, h) = (r.range(1, 5), r.range(1, 5), r.range(1, 6));
+            s(
+                high_light(r),
+                cuboid(ipt(0, 0, 0), ipt(w, d, h)),
+                tile_param(r),
+            )
+        }
+        "huge-tiny" => {
+            let k = if r.range(0, 2) == 0 {
+                r.range(380, 421)
+            } else {
+                r.range(-420, -379)
+            } as i32;
+            let sc = pow2(k);
+            let l = high_light(r);
+            let mut d = family_scene(l.0, l.1, unit_box(), tile_param(r));
+            let scale = |p: &mut P3| {
+                for c in p.iter_mut() {
+                    *c = c.clone() * sc.clone();
+                }
+            };
+            scale(&mut d.light.q1);
+            scale(&mut d.light.q2);
+            d.occluders
+                .iter_mut()
+                .for_each(|o| o.vertices.iter_mut().for_each(scale));
+            d.receivers
+                .iter_mut()
+                .for_each(|o| o.vertices.iter_mut().for_each(scale));
+            Some(d)
+        }
+        "decimal-strings" => {
+            let (a, b) = (r.range(1, 10), r.range(1, 10));
+            let occ = cuboid(
+                [q(a, 10), q(b, 10), q(11, 10)],
+                [q(a + 7, 10), q(b + 3, 10), q(23, 10)],
+            );
+            s(high_light(r), occ, tile_param(r))
+        }
+        "tall" => {
+            let (h, x, dy) = (r.range(11, 20), r.range(-8, -2), r.range(0, 3));
+            let occ = cuboid(ipt(0, 0, 0), ipt(1, 1, h));
+            s((ipt(x, 0, 3), ipt(x, 1 + dy, 4)), occ, tile_param(r))
+        }
+        "crossing-floor" => {
+            let d = r.range(1, 4);
+            let occ = cuboid(ipt(0, 0, -d), ipt(1, 1, 2));
+            s(high_light(r), occ, tile_param(r))
+        }
+        "classroom-a" | "classroom-b" => {
+            let (x, y) = (r.range(0, 256), r.range(0, 256));
+            Some(classroom(name == "classroom-b", x, y))
+        }
+        _ => None,
+    }
+}
+
+/// `u = 2^-53`, the unit of the classroom grid.
+const U: f64 = 1.0 / 9_007_199_254_740_992.0;
+
+/// The classroom scenes at grid point `(x, y)`, `p = (0.5 + x u, 0.5 + y u)`,
+/// `q = (12, 12)`, `r = (24, 24)` (every coordinate is a binary64 value, so
+/// the three kernels see the same scene). The light is placed so that the
+/// central projection of a bottom corner is computed exactly in binary64
+/// (Sterbenz: each coordinate difference is exact and `t = 1`), so the
+/// near-degeneracy reaches the clipping unchanged.
+///
+/// * `a` (the brief's construction): the box `[p, 1.5]^2 x [0, 1]` rests on
+///   the floor with its corner at p; the receiver `(-24,-24) q r (-24,24)` has
+///   the edge q -> r, so clipping evaluates `orient2d(q, r, p)`.
+/// * `b` (the paper's own evaluation order, pivot p): the receiver triangle
+///   `p r (-24,24)`; the box `[q, 13]^2 x [0, 1]` rests with its corner at q,
+///   so clipping evaluates `orient2d(p, r, q)`, which binary64 computes as
+///   exactly `-orient2d(p, q, r)` of the paper.
+pub fn classroom(b: bool, x: i64, y: i64) -> SceneDesc {
+    let px = 0.5 + x as f64 * U;
+    let py = 0.5 + y as f64 * U;
+    let z = rf(0.0);
+    let at = |x: f64, y: f64| [rf(x), rf(y), z.clone()];
+    if !b {
+        SceneDesc {
+            light: LightDesc {
+                q1: f64pt(0.25, 0.375, 8.0),
+                q2: f64pt(0.375, 0.25, 8.0),
+            },
+            occluders: vec![cuboid(
+                [rf(px), rf(py), rf(0.0)],
+                [rf(1.5), rf(1.5), rf(1.0)],
+            )],
+            receivers: vec![ReceiverDesc {
+                name: "receiver".into(),
+                vertices: vec![
+                    at(-24.0, -24.0),
+                    at(12.0, 12.0),
+                    at(24.0, 24.0),
+                    at(-24.0, 24.0),
+                ],
+            }],
+        }
+    } else {
+        SceneDesc {
+            light: LightDesc {
+                q1: f64pt(8.0, 10.0, 20.0),
+                q2: f64pt(10.0, 7.0, 20.0),
+            },
+            occluders: vec![cuboid(ipt(12, 12, 0), ipt(13, 13, 1))],
+            receivers: vec![ReceiverDesc {
+                name: "receiver".into(),
+                vertices: vec![at(px, py), at(24.0, 24.0), at(-24.0, 24.0)],
+            }],
+        }
+    }
+}
+
+/// `count` validated scenes of a family (draws that fail validation are
+/// redrawn; `None` for an unknown family).
+pub fn family_scenes(name: &str, count: usize, seed: u64) -> Option<Vec<Scene<Rational>>> {
+    FAMILIES.iter().find(|(n, _)| *n == name)?;
+    let mut r = Rng::new(seed, name);
+    let mut out = Vec::with_capacity(count);
+    let mut tries = 0;
+    while out.len() < count && tries < 50 * count + 50 {
+        tries += 1;
+        if let Some(d) = family_desc(name, &mut r) {
+            if let Ok(s) = Scene::from_desc(&d) {
+                out.push(s);
+            }
+        }
+    }
+    Some(out)
+}
+
+/// Binary64 points on the sphere of radius 1 about `(0, 0, 3)` (a Fibonacci
+/// lattice), taken as their exact values.
+pub fn sphere_points(n: usize) -> Vec<Point3<Rational>> {
+    (0..n)
+        .map(|i| {
+            let z = 1.0 - (2.0 * i as f64 + 1.0) / n as f64;
+            let r = (1.0 - z * z).sqrt();
+            let phi = i as f64 * 2.399_963_229_728_653;
+            Point3::new(rf(r * phi.cos()), rf(r * phi.sin()), rf(3.0 + z))
+        })
+        .collect()
+}
+
+fn receiver(name: &str, pts: &[[f64; 2]]) -> penumbra::Receiver<Rational> {
+    let v = pts
+        .iter()
+        .map(|p| Point3::new(rf(p[0]), rf(p[1]), rf(0.0)))
+        .collect();
+    validate_receiver(name, v).expect("a valid receiver")
+}
+
+fn three_receivers() -> Vec<penumbra::Receiver<Rational>> {
+    vec![
+        receiver(
+            "floor",
+            &[
+                [-100.0, -100.0],
+                [100.0, -100.0],
+                [100.0, 100.0],
+                [-100.0, 100.0],
+            ],
+        ),
+        receiver(
+            "tile-a",
+            &[[-0.5, -0.75], [1.5, -0.75], [1.5, 0.75], [-0.5, 0.75]],
+        ),
+        receiver(
+            "tile-b",
+            &[[-3.0, 0.0], [-0.25, 0.0], [-0.25, 3.0], [-3.0, 3.0]],
+        ),
+    ]
+}
+
+fn light() -> Light<Rational> {
+    Light {
+        q1: Point3::new(rf(-1.0), rf(0.25), rf(10.0)),
+        q2: Point3::new(rf(2.0), rf(-0.5), rf(10.5)),
+    }
+}
+
+/// The hull of `n` sphere points over three receivers (the hull is built and
+/// validated once by `convex_hull_3d`; the scene is assembled directly, the
+/// light being far outside it).
+pub fn sphere_scene(n: usize) -> Scene<Rational> {
+    let poly = convex_hull_3d(&sphere_points(n), HullFaces::Merged).expect("a sphere hull");
+    Scene {
+        light: light(),
+        occluders: vec![Occluder {
+            name: "sphere".into(),
+            polyhedron: poly,
+        }],
+        receivers: three_receivers(),
+    }
+}
+
+/// `n` small boxes (dyadic coordinates) between the floor and the light,
+/// over three receivers.
+pub fn boxes_scene(n: usize, seed: u64) -> Scene<Rational> {
+    let mut r = Rng::new(seed, "boxes");
+    let d = |v: i64| q(v, 64);
+    let occluders = (0..n)
+        .map(|i| {
+            let (x, y, z) = (r.range(-640, 640), r.range(-640, 640), r.range(64, 256));
+            let (w, l, h) = (r.range(8, 64), r.range(8, 64), r.range(8, 64));
+            let mut o = cuboid([d(x), d(y), d(z)], [d(x + w), d(y + l), d(z + h)]);
+            o.name = format!("box{i}");
+            o
+        })
+        .collect();
+    let desc = SceneDesc {
+        light: LightDesc {
+            q1: f64pt(-3.0, -2.0, 12.0),
+            q2: f64pt(4.0, 3.0, 12.5),
+        },
+        occluders,
+        receivers: vec![
+            floor(1000),
+            rect("tile-a", q(-5, 1), q(-5, 1), q(5, 1), q(5, 1)),
+            rect("tile-b", q(3, 2), q(-20, 1), q(20, 1), q(7, 2)),
+        ],
+    };
+    Scene::from_desc(&desc).expect("a valid box scene")
+}
+
+// ------------------------------------------------------------ running
+
+/// All pairs of a scene in `scene_shadows` order, on this thread.
+pub fn scene_pairs<N: Scalar>(scene: &Scene<N>) -> Result<Vec<PairShadow<N>>, String> {
+    let mut views = Vec::with_capacity(scene.occluders.len());
+    for (i, o) in scene.occluders.iter().enumerate() {
+        views.push(occluder_view(i, &o.polyhedron, &scene.light).map_err(|e| e.to_string())?);
+    }
+    let mut out = Vec::with_capacity(scene.receivers.len() * views.len());
+    for ri in 0..scene.receivers.len() {
+        for (oi, v) in views.iter().enumerate() {
+            let p = pair_shadow(scene, ri, oi, v, Construction::HullIntersection)
+                .map_err(|e| e.to_string())?;
+            out.push(p);
+        }
+    }
+    Ok(out)
+}
+
+enum Outcome<N> {
+    Ok(Vec<PairShadow<N>>),
+    Err(String),
+    Panic(String),
+}
+
+static PANIC_MESSAGE: Mutex<Option<String>> = Mutex::new(None);
+
+/// Runs a scene, timing it; panics are caught (the hook is silenced in `run`).
+fn run_scene<N: Scalar>(scene: &Scene<N>) -> (Duration, Outcome<N>) {
+    let t = Instant::now();
+    let r = catch_unwind(AssertUnwindSafe(|| scene_pairs(scene)));
+    let dt = t.elapsed();
+    let o = match r {
+        Ok(Ok(p)) => Outcome::Ok(p),
+        Ok(Err(e)) => Outcome::Err(e),
+        Err(_) => {
+            let m = PANIC_MESSAGE.lock().map(|mut g| g.take()).ok().flatten();
+            Outcome::Panic(m.unwrap_or_else(|| "panic".into()))
+        }
+    };
+    (dt, o)
+}
+
+fn run_all<N: Scalar>(scenes: &[Scene<N>], keep: bool) -> (Duration, Vec<Outcome<N>>) {
+    let mut total = Duration::ZERO;
+    let mut out = Vec::new();
+    for s in scenes {
+        let (dt, o) = run_scene(s);
+        total += dt;
+        if keep {
+            out.push(o);
+        }
+    }
+    (total, out)
+}
+
+// ------------------------------------------------------------ error metrics
+
+/// Errors of one kernel against the exact kernel over a workload.
+#[derive(Debug, Clone, Default)]
+pub struct Errors {
+    /// Scenes compared.
+    pub scenes: usize,
+    /// Pairs compared.
+    pub pairs: usize,
+    /// Scenes whose run panicked.
+    pub panics: usize,
+    /// Scenes whose run returned an error.
+    pub failures: usize,
+    /// Pairs with a different case label.
+    pub wrong_case: usize,
+    /// Pairs whose loops have different vertex counts (same label).
+    pub topology: usize,
+    /// Pairs with a loop that is not canonical convex (or not finite).
+    pub invalid: usize,
+    /// Pairs with any of the above (failed scenes count all their pairs).
+    pub wrong_pairs: usize,
+    /// Scenes with at least one wrong pair.
+    pub wrong_scenes: usize,
+    /// Pairs whose output is not identical to the exact kernel's.
+    pub differs: usize,
+    /// Worst symmetric vertex distance relative to the loop's magnitude.
+    pub worst_vertex: f64,
+    /// Worst relative area of the symmetric difference.
+    pub worst_area: f64,
+    /// First panic or error message.
+    pub message: Option<String>,
+}
+
+fn chart_exact<N: Scalar>(pts: &[Point2<N>]) -> Option<Vec<Point2<Rational>>> {
+    pts.iter()
+        .map(|p| Some(Point2::new(p.x.to_rational()?, p.y.to_rational()?)))
+        .collect()
+}
+
+fn space_exact<N: Scalar>(pts: &[Point3<N>]) -> Option<Vec<Point3<Rational>>> {
+    pts.iter()
+        .map(|p| {
+            Some(Point3::new(
+                p.x.to_rational()?,
+                p.y.to_rational()?,
+                p.z.to_rational()?,
+            ))
+        })
+        .collect()
+}
+
+fn abs_q(v: Rational) -> Rational {
+    if v.sign() == Sign::Negative {
+        -v
+    } else {
+        v
+    }
+}
+
+fn area(pts: &[Point2<Rational>]) -> Rational {
+    if pts.len() < 3 {
+        return Rational::zero();
+    }
+    abs_q(twice_signed_area(pts))
+}
+
+/// Area of the symmetric difference of two canonical convex regions relative
+/// to the larger area, exactly: `|A| + |B| - 2 |A n B|` over `max(|A|, |B|)`.
+pub fn relative_symmetric_difference(a: &[Point2<Rational>], b: &[Point2<Rational>]) -> f64 {
+    let (aa, ab) = (area(a), area(b));
+    let inter = if a.len() >= 3 && b.len() >= 3 {
+        area(&intersect_convex(b, a))
+    } else {
+        Rational::zero()
+    };
+    let two = Rational::from_integer(2.into());
+    let sym = aa.clone() + ab.clone() - two * inter;
+    let den = if aa > ab { aa } else { ab };
+    if den.sign() == Sign::Zero {
+        0.0
+    } else {
+        (sym / den).to_f64()
+    }
+}
+
+/// Symmetric vertex distance (every vertex of either loop to the other loop's
+/// nearest vertex, the worst of these), relative to the exact loop's largest
+/// coordinate magnitude. `None` if either loop is empty.
+pub fn relative_vertex_distance(a: &[Point3<Rational>], e: &[Point3<Rational>]) -> Option<f64> {
+    if a.is_empty() || e.is_empty() {
+        return None;
+    }
+    let f = |p: &Point3<Rational>| [p.x.to_f64(), p.y.to_f64(), p.z.to_f64()];
+    let (af, ef): (Vec<[f64; 3]>, Vec<[f64; 3]>) =
+        (a.iter().map(f).collect(), e.iter().map(f).collect());
+    let d2f =
+        |u: &[f64; 3], v: &[f64; 3]| (0..3).map(|i| (u[i] - v[i]) * (u[i] - v[i])).sum::<f64>();
+    let d2 = |u: &Point3<Rational>, v: &Point3<Rational>| {
+        let d = u.sub(v);
+        d.dot(&d)
+    };
+    let mut worst = Rational::zero();
+    for (xs, xf, ys, yf) in [(a, &af, e, &ef), (e, &ef, a, &af)] {
+        for (i, x) in xs.iter().enumerate() {
+            let j = (0..ys.len())
+                .min_by(|&j, &k| d2f(&xf[i], &yf[j]).total_cmp(&d2f(&xf[i], &yf[k])))
+                .unwrap_or(0);
+            let d = d2(x, &ys[j]);
+            if d > worst {
+                worst = d;
+            }
+        }
+    }
+    let mut scale = Rational::zero();
+    for p in e {
+        for c in [&p.x, &p.y, &p.z] {
+            let m = abs_q(c.clone());
+            if m > scale {
+                scale = m;
+            }
+        }
+    }
+    if scale.sign() == Sign::Zero {
+        scale = Rational::one();
+    }
+    Some(sqrt_nearest(&(worst / (scale.clone() * scale))))
+}
+
+fn compare_pair<N: Scalar>(got: &PairShadow<N>, exact: &PairShadow<Rational>, e: &mut Errors) {
+    let mut wrong = false;
+    if got.case != exact.case {
+        e.wrong_case += 1;
+        wrong = true;
+    }
+    let mut topo = false;
+    let mut invalid = false;
+    let mut identical = got.case == exact.case;
+    for (gc, ec, gs, es) in [
+        (
+            &got.penumbra_chart,
+            &exact.penumbra_chart,
+            &got.penumbra,
+            &exact.penumbra,
+        ),
+        (
+            &got.umbra_chart,
+            &exact.umbra_chart,
+            &got.umbra,
+            &exact.umbra,
+        ),
+    ] {
+        if gc.len() != ec.len() {
+            topo = true;
+        }
+        let (Some(c), Some(s)) = (chart_exact(gc), space_exact(gs)) else {
+            invalid = true;
+            identical = false;
+            continue;
+        };
+        if identical && (&s != es || &c != ec) {
+            identical = false;
+        }
+        if let Some(d) = relative_vertex_distance(&s, es) {
+            e.worst_vertex = e.worst_vertex.max(d);
+        }
+        if !is_canonical_convex(&c) {
+            invalid = true;
+            continue;
+        }
+        if c != *ec {
+            e.worst_area = e.worst_area.max(relative_symmetric_difference(&c, ec));
+        }
+    }
+    if topo && !wrong {
+        e.topology += 1;
+        wrong = true;
+    }
+    if invalid {
+        e.invalid += 1;
+        wrong = true;
+    }
+    if wrong {
+        e.wrong_pairs += 1;
+    }
+    if !identical {
+        e.differs += 1;
+    }
+}
+
+fn compare<N: Scalar>(got: &[Outcome<N>], exact: &[Outcome<Rational>]) -> Errors {
+    let mut e = Errors::default();
+    for (g, x) in got.iter().zip(exact) {
+        let Outcome::Ok(xp) = x else { continue };
+        e.scenes += 1;
+        e.pairs += xp.len();
+        let before = e.wrong_pairs;
+        match g {
+            Outcome::Ok(gp) => {
+                for (a, b) in gp.iter().zip(xp) {
+                    compare_pair(a, b, &mut e);
+                }
+            }
+            Outcome::Err(m) | Outcome::Panic(m) => {
+                if matches!(g, Outcome::Panic(_)) {
+                    e.panics += 1;
+                } else {
+                    e.failures += 1;
+                }
+                e.message.get_or_insert_with(|| m.clone());
+                e.wrong_pairs += xp.len();
+                e.differs += xp.len();
+            }
+        }
+        if e.wrong_pairs > before {
+            e.wrong_scenes += 1;
+        }
+    }
+    e
+}
+
+fn self_errors(exact: &[Outcome<Rational>]) -> Errors {
+    let mut e = Errors::default();
+    for x in exact {
+        e.scenes += 1;
+        match x {
+            Outcome::Ok(p) => e.pairs += p.len(),
+            Outcome::Err(m) => {
+                e.failures += 1;
+                e.message.get_or_insert_with(|| m.clone());
+            }
+            Outcome::Panic(m) => {
+                e.panics += 1;
+                e.message.get_or_insert_with(|| m.clone());
+            }
+        }
+    }
+    e
+}
+
+// ------------------------------------------------------------ workloads
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Group {
+    Size,
+    Count,
+    Family,
+}
+
+struct Workload {
+    group: Group,
+    name: String,
+    /// Vertices (size) or occluders (count).
+    param: f64,
+    scenes: Vec<Scene<Rational>>,
+    setup: Duration,
+}
+
+/// Measurements of one kernel on one workload.
+#[derive(Debug, Clone, Default)]
+struct KernelResult {
+    /// Median time of a whole repetition (all scenes).
+    median: Duration,
+    errors: Errors,
+    /// Filter decisions (by interval, not by interval), filtered kernel only.
+    stats: (u64, u64),
+    /// Output chart coordinates of the first run: (count, already evaluated
+    /// exactly, largest DAG depth), filtered kernel only.
+    outputs: (usize, usize, u32),
+}
+
+struct Measured {
+    group: Group,
+    name: String,
+    param: f64,
+    scenes: usize,
+    pairs: usize,
+    vertices: usize,
+    setup: Duration,
+    /// f64, filtered, exact.
+    k: [KernelResult; 3],
+}
+
+const KERNELS: [&str; 3] = ["f64", "filtered", "exact"];
+
+fn median(v: &[Duration]) -> Duration {
+    let mut s = v.to_vec();
+    s.sort();
+    if s.is_empty() {
+        Duration::ZERO
+    } else if s.len() % 2 == 1 {
+        s[s.len() / 2]
+    } else {
+        (s[s.len() / 2 - 1] + s[s.len() / 2]) / 2
+    }
+}
+
+struct Config {
+    quick: bool,
+    /// The report path (for the report's own header).
+    report: String,
+    seed: u64,
+    sizes: Vec<usize>,
+    counts: Vec<usize>,
+    family_scenes: usize,
+    classroom_scenes: usize,
+    /// Target wall time of the repetitions of one workload.
+    budget: Duration,
+    min_reps: usize,
+    max_reps: usize,
+}
+
+impl Config {
+    fn new(quick: bool, seed: u64) -> Config {
+        if quick {
+            Config {
+                quick,
+                report: String::new(),
+                seed,
+                sizes: vec![8, 64, 256],
+                counts: vec![1, 10, 100],
+                family_scenes: 4,
+                classroom_scenes: 32,
+                budget: Duration::from_millis(150),
+                min_reps: 3,
+                max_reps: 7,
+            }
+        } else {
+            Config {
+                quick,
+                report: String::new(),
+                seed,
+                sizes: vec![8, 32, 100, 316, 1000, 3162, 10000],
+                counts: vec![1, 10, 100, 1000, 10000],
+                family_scenes: 40,
+                classroom_scenes: 2048,
+                budget: Duration::from_secs(4),
+                min_reps: 3,
+                max_reps: 21,
+            }
+        }
+    }
+}
+
+// ------------------------------------------------------------ progress
+
+struct Progress {
+    total: f64,
+    done: f64,
+    start: Instant,
+    last: Instant,
+}
+
+impl Progress {
+    fn new(total: f64) -> Progress {
+        let now = Instant::now();
+        Progress {
+            total,
+            done: 0.0,
+            start: now,
+            last: now - Duration::from_secs(1),
+        }
+    }
+
+    fn show(&mut self, frac: f64, what: &str) {
+        let now = Instant::now();
+        if now.duration_since(self.last) < Duration::from_millis(100) {
+            return;
+        }
+        self.last = now;
+        let f = ((self.done + frac) / self.total).clamp(0.0, 1.0);
+        let width = 30;
+        let full = (f * width as f64).round() as usize;
+        let bar: String = (0..width)
+            .map(|i| if i < full { '#' } else { '.' })
+            .collect();
+        let mut what = what.to_string();
+        what.truncate(44);
+        eprint!(
+            "\r[{bar}] {:3.0}% {:6.1}s  {what:<44}",
+            f * 100.0,
+            self.start.elapsed().as_secs_f64()
+        );
+        let _ = std::io::stderr().flush();
+    }
+
+    fn step(&mut self, what: &str) {
+        self.done += 1.0;
+        self.last = Instant::now() - Duration::from_secs(1);
+        self.show(0.0, what);
+    }
+
+    fn finish(&mut self) {
+        self.done = self.total;
+        self.last = Instant::now() - Duration::from_secs(1);
+        self.show(0.0, "done");
+        eprintln!();
+    }
+}
+
+// ------------------------------------------------------------ measuring
+
+fn measure(w: Workload, cfg: &Config, progress: &mut Progress) -> Measured {
+    let label = format!("{} {}", group_name(w.group), w.name);
+    progress.show(0.0, &format!("{label}: converting"));
+    let exact = &w.scenes;
+    let filtered: Vec<Scene<Filtered>> = exact.iter().map(|s| s.convert()).collect();
+    let float: Vec<Scene<f64>> = exact.iter().map(|s| s.convert()).collect();
+    let pairs: usize = exact
+        .iter()
+        .map(|s| s.occluders.len() * s.receivers.len())
+        .sum();
+    let vertices = exact
+        .iter()
+        .flat_map(|s| s.occluders.iter())
+        .map(|o| o.polyhedron.vertices().len())
+        .max()
+        .unwrap_or(0);
+    let mut times: [Vec<Duration>; 3] = Default::default();
+    let mut stats = (0u64, 0u64);
+    // First repetition: keep the outputs for the error pass.
+    progress.show(0.0, &format!("{label}: f64"));
+    let (t, out_f) = run_all(&float, true);
+    times[0].push(t);
+    progress.show(0.05, &format!("{label}: filtered"));
+    reset_filter_stats();
+    let (t, out_l) = run_all(&filtered, true);
+    let s = filter_stats();
+    stats = (stats.0 + s.0, stats.1 + s.1);
+    times[1].push(t);
+    progress.show(0.2, &format!("{label}: exact"));
+    let (t, out_e) = run_all(exact, true);
+    times[2].push(t);
+    let round: Duration = times.iter().map(|v| v[0]).sum();
+    let reps = if round.is_zero() {
+        cfg.max_reps
+    } else {
+        ((cfg.budget.as_secs_f64() / round.as_secs_f64()) as usize)
+            .clamp(cfg.min_reps, cfg.max_reps)
+    };
+    for rep in 1..reps {
+        progress.show(
+            0.3 + 0.5 * rep as f64 / reps as f64,
+            &format!("{label}: rep {}/{reps}", rep + 1),
+        );
+        for j in 0..3 {
+            match (rep + j) % 3 {
+                0 => times[0].push(run_all(&float, false).0),
+                1 => {
+                    reset_filter_stats();
+                    times[1].push(run_all(&filtered, false).0);
+                    let s = filter_stats();
+                    stats = (stats.0 + s.0, stats.1 + s.1);
+                }
+                _ => times[2].push(run_all(exact, false).0),
+            }
+        }
+    }
+    progress.show(0.85, &format!("{label}: errors"));
+    let outputs = output_evaluation(&out_l);
+    let errors = [
+        compare(&out_f, &out_e),
+        compare(&out_l, &out_e),
+        self_errors(&out_e),
+    ];
+    drop((out_f, out_l, out_e));
+    let mut k: [KernelResult; 3] = Default::default();
+    for (i, kr) in k.iter_mut().enumerate() {
+        kr.median = median(&times[i]);
+        kr.errors = errors[i].clone();
+    }
+    k[1].stats = stats;
+    k[1].outputs = outputs;
+    progress.step(&label);
+    Measured {
+        group: w.group,
+        name: w.name,
+        param: w.param,
+        scenes: exact.len(),
+        pairs,
+        vertices,
+        setup: w.setup,
+        k,
+    }
+}
+
+fn group_name(g: Group) -> &'static str {
+    match g {
+        Group::Size => "size",
+        Group::Count => "count",
+        Group::Family => "family",
+    }
+}
+
+/// Per-pair time in microseconds.
+fn per_pair(m: &Measured, k: usize) -> f64 {
+    m.k[k].median.as_secs_f64() * 1e6 / m.pairs.max(1) as f64
+}
+
+fn ratio(m: &Measured, k: usize) -> f64 {
+    let f = m.k[0].median.as_secs_f64();
+    if f > 0.0 {
+        m.k[k].median.as_secs_f64() / f
+    } else {
+        f64::NAN
+    }
+}
+
+/// Least-squares slope of `ln y` against `ln x`.
+fn slope(pts: &[(f64, f64)]) -> f64 {
+    let pts: Vec<(f64, f64)> = pts
+        .iter()
+        .filter(|(x, y)| *x > 0.0 && *y > 0.0)
+        .map(|(x, y)| (x.ln(), y.ln()))
+        .collect();
+    let n = pts.len() as f64;
+    if pts.len() < 2 {
+        return f64::NAN;
+    }
+    let mx = pts.iter().map(|p| p.0).sum::<f64>() / n;
+    let my = pts.iter().map(|p| p.1).sum::<f64>() / n;
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
+    sxy / sxx
+}
+
+// ------------------------------------------------------------ probes
+
+/// The predicate alone on the classroom grid: `(wrong, of which opposite sign)`
+/// for the three evaluation orders of orient(p, q, r).
+fn classroom_predicate() -> [(&'static str, usize, usize); 3] {
+    let mut out = [
+        ("orient2d(p, q, r)", 0, 0),
+        ("orient2d(q, r, p)", 0, 0),
+        ("orient2d(r, p, q)", 0, 0),
+    ];
+    let pf = |x: f64, y: f64| Point2::new(x, y);
+    let pe = |x: f64, y: f64| Point2::new(rf(x), rf(y));
+    for x in 0..256 {
+        for y in 0..256 {
+            let p = (0.5 + x as f64 * U, 0.5 + y as f64 * U);
+            let pts = [p, (12.0, 12.0), (24.0, 24.0)];
+            for (k, o) in out.iter_mut().enumerate() {
+                let (a, b, c) = (pts[k], pts[(k + 1) % 3], pts[(k + 2) % 3]);
+                let f = orient2d(&pf(a.0, a.1), &pf(b.0, b.1), &pf(c.0, c.1));
+                let e = orient2d(&pe(a.0, a.1), &pe(b.0, b.1), &pe(c.0, c.1));
+                if f != e {
+                    o.1 += 1;
+                    if f == e.flip() && e != Sign::Zero {
+                        o.2 += 1;
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Time of one `orient2d` on three binary64 points (random, in [-4, 4]^2),
+/// in ns: (f64, filtered).
+fn orient_probe(seed: u64) -> (f64, f64) {
+    let mut r = Rng::new(seed, "orient-probe");
+    let pf: Vec<Point2<f64>> = (0..3000)
+        .map(|_| Point2::new(r.unit(-4.0, 4.0), r.unit(-4.0, 4.0)))
+        .collect();
+    let pl: Vec<Point2<Filtered>> = pf
+        .iter()
+        .map(|p| {
+            Point2::new(
+                Filtered::from_rational(&rf(p.x)),
+                Filtered::from_rational(&rf(p.y)),
+            )
+        })
+        .collect();
+    fn time<N: Scalar>(pts: &[Point2<N>]) -> f64 {
+        let mut ts = Vec::new();
+        for _ in 0..7 {
+            let t = Instant::now();
+            for c in pts.chunks_exact(3) {
+                std::hint::black_box(orient2d(&c[0], &c[1], &c[2]));
+            }
+            ts.push(t.elapsed());
+        }
+        median(&ts).as_secs_f64() * 1e9 / (pts.len() / 3) as f64
+    }
+    (time(&pf), time(&pl))
+}
+
+/// Time of `twice_signed_area` (as used by `simplify_convex` on every clip
+/// step) on an n-gon of binary64 points: (n, f64 ns, filtered ns, DAG depth
+/// of the filtered sum).
+fn area_probe(quick: bool) -> Vec<(usize, f64, f64, u32)> {
+    let sizes: &[usize] = if quick {
+        &[16, 64, 256]
+    } else {
+        &[8, 16, 32, 48, 64, 128, 256, 1024]
+    };
+    sizes
+        .iter()
+        .map(|&n| {
+            let pf: Vec<Point2<f64>> = (0..n)
+                .map(|i| {
+                    let a = i as f64 * std::f64::consts::TAU / n as f64;
+                    Point2::new(3.0 * a.cos() + 0.1, 3.0 * a.sin() - 0.2)
+                })
+                .collect();
+            let pl: Vec<Point2<Filtered>> = pf
+                .iter()
+                .map(|p| {
+                    Point2::new(
+                        Filtered::from_rational(&rf(p.x)),
+                        Filtered::from_rational(&rf(p.y)),
+                    )
+                })
+                .collect();
+            let reps = (20_000 / n).max(5);
+            let time = |f: &mut dyn FnMut() -> Sign| {
+                let mut ts = Vec::new();
+                for _ in 0..5 {
+                    let t = Instant::now();
+                    for _ in 0..reps {
+                        std::hint::black_box(f());
+                    }
+                    ts.push(t.elapsed() / reps as u32);
+                }
+                median(&ts).as_secs_f64() * 1e9
+            };
+            let tf = time(&mut || twice_signed_area(std::hint::black_box(&pf)).sign());
+            let tl = time(&mut || twice_signed_area(std::hint::black_box(&pl)).sign());
+            let depth = twice_signed_area(&pl).depth();
+            (n, tf, tl, depth)
+        })
+        .collect()
+}
+
+// ------------------------------------------------------------ report
+
+fn fmt_err(v: f64) -> String {
+    if v == 0.0 {
+        "0".into()
+    } else {
+        format!("{v:.1e}")
+    }
+}
+
+fn fmt_us(v: f64) -> String {
+    if v >= 1000.0 {
+        format!("{:.0}", v)
+    } else if v >= 10.0 {
+        format!("{:.1}", v)
+    } else {
+        format!("{:.2}", v)
+    }
+}
+
+fn fmt_ratio(v: f64) -> String {
+    if v >= 100.0 {
+        format!("{v:.0}x")
+    } else {
+        format!("{v:.1}x")
+    }
+}
+
+/// How many output coordinates of the filtered kernel were already evaluated
+/// exactly (forced by an undecided sign or by the depth cap), and the largest
+/// DAG depth among them.
+fn output_evaluation(out: &[Outcome<Filtered>]) -> (usize, usize, u32) {
+    let (mut n, mut ev, mut depth) = (0, 0, 0);
+    for o in out {
+        let Outcome::Ok(pairs) = o else { continue };
+        for p in pairs {
+            for q in p.penumbra_chart.iter().chain(&p.umbra_chart) {
+                for c in [&q.x, &q.y] {
+                    n += 1;
+                    ev += c.is_evaluated() as usize;
+                    depth = depth.max(c.depth());
+                }
+            }
+        }
+    }
+    (n, ev, depth)
+}
+
+fn evaluated_share(m: &Measured) -> String {
+    let (n, ev, d) = m.k[1].outputs;
+    if n == 0 {
+        "-".into()
+    } else {
+        format!("{:.0}% (depth {d})", 100.0 * ev as f64 / n as f64)
+    }
+}
+
+fn exact_share(m: &Measured) -> String {
+    let (a, b) = m.k[1].stats;
+    if a + b == 0 {
+        "-".into()
+    } else {
+        format!("{:.2}%", 100.0 * b as f64 / (a + b) as f64)
+    }
+}
+
+fn err_cell(e: &Errors) -> String {
+    let mut parts = Vec::new();
+    if e.wrong_case > 0 {
+        parts.push(format!("{} case", e.wrong_case));
+    }
+    if e.topology > 0 {
+        parts.push(format!("{} topo", e.topology));
+    }
+    if e.invalid > 0 {
+        parts.push(format!("{} invalid", e.invalid));
+    }
+    if e.panics > 0 {
+        parts.push(format!("{} panic", e.panics));
+    }
+    if e.failures > 0 {
+        parts.push(format!("{} error", e.failures));
+    }
+    if parts.is_empty() {
+        "0".into()
+    } else {
+        parts.join(", ")
+    }
+}
+
+struct Verdict {
+    random_worst: (f64, String),
+    family_worst: (f64, String),
+    random_ok: bool,
+    family_ok: bool,
+    bugs: Vec<String>,
+}
+
+fn verdict(ms: &[Measured]) -> Verdict {
+    let mut random_worst = (0.0f64, String::new());
+    let mut family_worst = (0.0f64, String::new());
+    let mut bugs = Vec::new();
+    for m in ms {
+        let r = ratio(m, 1);
+        let nondegenerate = m.group != Group::Family || m.name == "random";
+        let label = format!("{} {}", group_name(m.group), m.name);
+        if nondegenerate && r > random_worst.0 {
+            random_worst = (r, label.clone());
+        }
+        if m.group == Group::Family && m.name != "random" && r > family_worst.0 {
+            family_worst = (r, label.clone());
+        }
+        let (l, x) = (&m.k[1].errors, &m.k[2].errors);
+        if l.differs > 0 || l.panics > 0 || l.failures > 0 {
+            bugs.push(format!(
+                "{label}: filtered differs from exact on {} of {} pairs ({} panics, {} errors){}",
+                l.differs,
+                l.pairs,
+                l.panics,
+                l.failures,
+                l.message
+                    .as_ref()
+                    .map(|s| format!(": {s}"))
+                    .unwrap_or_default()
+            ));
+        }
+        if x.panics > 0 || x.failures > 0 {
+            bugs.push(format!(
+                "{label}: exact kernel failed on {} scenes ({} panics){}",
+                x.panics + x.failures,
+                x.panics,
+                x.message
+                    .as_ref()
+                    .map(|s| format!(": {s}"))
+                    .unwrap_or_default()
+            ));
+        }
+    }
+    Verdict {
+        random_ok: random_worst.0 <= 3.0,
+        family_ok: family_worst.0 <= 50.0,
+        random_worst,
+        family_worst,
+        bugs,
+    }
+}
+
+fn table(ms: &[Measured], group: Group, out: &mut String) {
+    let _ = writeln!(
+        out,
+        "| workload | scenes | pairs | f64 µs/pair | filtered | exact | filtered: undecided signs | filtered: outputs evaluated | f64 wrong pairs | f64 errors | f64 worst vertex distance | f64 worst area error | filtered = exact |"
+    );
+    let _ = writeln!(
+        out,
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---|"
+    );
+    for m in ms.iter().filter(|m| m.group == group) {
+        let (f, l) = (&m.k[0].errors, &m.k[1].errors);
+        let name = match group {
+            Group::Size => format!("{} vertices", m.vertices),
+            Group::Count => format!("{} boxes", m.param),
+            Group::Family => m.name.clone(),
+        };
+        let same = if l.differs == 0 && l.panics == 0 && l.failures == 0 {
+            "yes".to_string()
+        } else {
+            format!("**no: {} pairs**", l.differs)
+        };
+        let _ = writeln!(
+            out,
+            "| {name} | {} | {} | {} | {} | {} | {} | {} ({} scenes) | {} | {} | {} | {same} |",
+            m.scenes,
+            m.pairs,
+            fmt_us(per_pair(m, 0)),
+            fmt_ratio(ratio(m, 1)),
+            fmt_ratio(ratio(m, 2)),
+            exact_share(m),
+            f.wrong_pairs,
+            f.wrong_scenes,
+            err_cell(f),
+            fmt_err(f.worst_vertex),
+            fmt_err(f.worst_area),
+        );
+    }
+}
+
+fn svg_plot(ms: &[Measured]) -> String {
+    let (w, h) = (800.0, 460.0);
+    let (l, r, t, b) = (105.0, 170.0, 20.0, 50.0);
+    let pts: Vec<(f64, f64, usize, String)> = ms
+        .iter()
+        .flat_map(|m| {
+            (0..3).map(move |k| {
+                let e = &m.k[k].errors;
+                let y = if k == 2 {
+                    -19.0
+                } else if e.panics + e.failures + e.invalid > 0 {
+                    1.0
+                } else if e.worst_area == 0.0 {
+                    -19.0
+                } else {
+                    e.worst_area.log10().clamp(-18.0, 0.0)
+                };
+                let label = format!("{} {} ({})", group_name(m.group), m.name, KERNELS[k]);
+                (per_pair(m, k).max(1e-3).log10(), y, k, label)
+            })
+        })
+        .collect();
+    let xmin = pts
+        .iter()
+        .map(|p| p.0)
+        .fold(f64::INFINITY, f64::min)
+        .floor();
+    let xmax = pts
+        .iter()
+        .map(|p| p.0)
+        .fold(f64::NEG_INFINITY, f64::max)
+        .ceil()
+        .max(xmin + 1.0);
+    let (ymin, ymax) = (-19.5, 1.5);
+    let sx = |x: f64| l + (x - xmin) / (xmax - xmin) * (w - l - r);
+    let sy = |y: f64| t + (ymax - y) / (ymax - ymin) * (h - t - b);
+    let colors = ["#d62728", "#1f77b4", "#2ca02c"];
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"11\">"
+    );
+    let _ = writeln!(s, "<rect width=\"{w}\" height=\"{h}\" fill=\"white\"/>");
+    for xi in (xmin as i64)..=(xmax as i64) {
+        let x = sx(xi as f64);
+        let _ = writeln!(
+            s,
+            "<line x1=\"{x:.1}\" y1=\"{t}\" x2=\"{x:.1}\" y2=\"{:.1}\" stroke=\"#ddd\"/><text x=\"{x:.1}\" y=\"{:.1}\" text-anchor=\"middle\">1e{xi}</text>",
+            h - b,
+            h - b + 14.0
+        );
+    }
+    for yi in (-18..=0).step_by(3) {
+        let y = sy(yi as f64);
+        let _ = writeln!(
+            s,
+            "<line x1=\"{l}\" y1=\"{y:.1}\" x2=\"{:.1}\" y2=\"{y:.1}\" stroke=\"#ddd\"/><text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">1e{yi}</text>",
+            w - r,
+            l - 4.0,
+            y + 4.0
+        );
+    }
+    for (yv, text) in [(-19.0, "0 (exact)"), (1.0, "invalid/failed")] {
+        let y = sy(yv);
+        let _ = writeln!(
+            s,
+            "<line x1=\"{l}\" y1=\"{y:.1}\" x2=\"{:.1}\" y2=\"{y:.1}\" stroke=\"#999\" stroke-dasharray=\"4 3\"/><text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">{text}</text>",
+            w - r,
+            l - 4.0,
+            y + 4.0
+        );
+    }
+    let _ = writeln!(
+        s,
+        "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">time per pair (µs, median, log scale)</text>",
+        (l + w - r) / 2.0,
+        h - 12.0
+    );
+    let _ = writeln!(
+        s,
+        "<text transform=\"translate(14,{:.1}) rotate(-90)\" text-anchor=\"middle\">worst relative area error of the symmetric difference</text>",
+        (t + h - b) / 2.0
+    );
+    for (x, y, k, label) in &pts {
+        let _ = writeln!(
+            s,
+            "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"4\" fill=\"{}\" fill-opacity=\"0.6\"><title>{label}</title></circle>",
+            sx(*x),
+            sy(*y),
+            colors[*k]
+        );
+    }
+    for (k, name) in KERNELS.iter().enumerate() {
+        let y = t + 20.0 + 18.0 * k as f64;
+        let _ = writeln!(
+            s,
+            "<circle cx=\"{:.1}\" cy=\"{y:.1}\" r=\"5\" fill=\"{}\"/><text x=\"{:.1}\" y=\"{:.1}\">{name}</text>",
+            w - r + 20.0,
+            colors[k],
+            w - r + 30.0,
+            y + 4.0
+        );
+    }
+    let _ = writeln!(
+        s,
+        "<text x=\"{:.1}\" y=\"{:.1}\">one point per workload</text>",
+        w - r + 14.0,
+        t + 84.0
+    );
+    let _ = writeln!(s, "</svg>");
+    s
+}
+
+#[allow(clippy::too_many_arguments)]
+fn report_markdown(
+    cfg: &Config,
+    ms: &[Measured],
+    v: &Verdict,
+    pred: &[(&str, usize, usize); 3],
+    probe: &[(usize, f64, f64, u32)],
+    op: (f64, f64),
+    svg_name: &str,
+    wall: Duration,
+) -> String {
+    let mut o = String::new();
+    let _ = writeln!(o, "# Speed against error of the three kernels\n");
+    let _ = writeln!(
+        o,
+        "Generated by `penumbra bench --report {}{} --seed {}` ({} mode, {:.0} s wall time). \
+         Machine: {} cores, shared and noisy (other jobs run beside it), so ratios measured in the same run matter, \
+         not absolute times. Each workload is run by the three kernels interleaved, one scene at a time on one thread \
+         (occluder views, then every pair, in the order of `scene_shadows`, with `Construction::HullIntersection`); \
+         time per pair is the median of the repetitions (at least {}), ratios are to the f64 kernel of the same run.\n",
+        cfg.report,
+        if cfg.quick { " --quick" } else { "" },
+        cfg.seed,
+        if cfg.quick { "quick" } else { "full" },
+        wall.as_secs_f64(),
+        std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
+        cfg.min_reps
+    );
+    let _ = writeln!(o, "## Targets\n");
+    let _ = writeln!(
+        o,
+        "* Filtered within 3x of f64 per pair on non-degenerate random scenes (the `random` family, the sphere hulls, the box counts): **{}**, worst {} ({}).",
+        if v.random_ok { "met" } else { "not met" },
+        fmt_ratio(v.random_worst.0),
+        v.random_worst.1
+    );
+    let _ = writeln!(
+        o,
+        "* Filtered never more than 50x f64 on any hard family: **{}**, worst {} ({}).",
+        if v.family_ok { "met" } else { "not met" },
+        fmt_ratio(v.family_worst.0),
+        v.family_worst.1
+    );
+    if v.bugs.is_empty() {
+        let _ = writeln!(
+            o,
+            "* The filtered kernel's output was identical to the exact kernel's on every pair, and neither panicked or failed."
+        );
+    } else {
+        for b in &v.bugs {
+            let _ = writeln!(o, "* **Bug:** {b}");
+        }
+    }
+    let _ = writeln!(o);
+    // Where the time goes.
+    let _ = writeln!(o, "### Where the filtered kernel's time goes\n");
+    let op_ratio = op.1 / op.0.max(1e-9);
+    let _ = writeln!(
+        o,
+        "Measured by probes in this run (medians of repeated runs) and by the counters of the filtered kernel:\n\n\
+         1. **Every operation.** Each `Filtered` addition, subtraction, multiplication or division allocates a \
+         reference-counted DAG node and computes a directed-rounding enclosure where f64 does one instruction: one \
+         `orient2d` on three binary64 points costs {:.1} ns in f64 and {:.0} ns in the filtered kernel ({}), although the \
+         intervals decide it.{}\n",
+        op.0,
+        op.1,
+        fmt_ratio(op_ratio),
+        if op_ratio > 3.0 {
+            " This constant factor alone is above the 3x target."
+        } else {
+            ""
+        }
+    );
+    let ratio_of = |p: &(usize, f64, f64, u32)| p.2 / p.1.max(1e-9);
+    let (first, last) = (probe.first(), probe.last());
+    let growth = match (first, last) {
+        (Some(a), Some(b)) => ratio_of(b) / ratio_of(a),
+        _ => 1.0,
+    };
+    let _ = writeln!(
+        o,
+        "2. **Long sums.** The DAG depth is capped (48): a node that would be deeper is evaluated in rationals at once. \
+         `simplify_convex`, called after every clipping step of `intersect_convex`, computes `twice_signed_area`, a sum of \
+         n cross products. The sign of that sum alone, on an n-gon of binary64 points, against f64 (the ratio grows {:.1}x \
+         from the smallest to the largest n{}):\n",
+        growth,
+        if growth > 5.0 {
+            ": past the cap the sum is evaluated exactly, once per clipping step, which is why the filtered ratio \
+             grows with the occluder size"
+        } else {
+            ": no cliff at the depth cap"
+        }
+    );
+    let _ = writeln!(
+        o,
+        "| n | f64 ns | filtered ns | ratio | DAG depth of the sum |"
+    );
+    let _ = writeln!(o, "|---:|---:|---:|---:|---:|");
+    for p in probe {
+        let _ = writeln!(
+            o,
+            "| {} | {:.0} | {:.0} | {} | {} |",
+            p.0,
+            p.1,
+            p.2,
+            fmt_ratio(ratio_of(p)),
+            p.3
+        );
+    }
+    let high: Vec<String> = ms
+        .iter()
+        .filter_map(|m| {
+            let (a, b) = m.k[1].stats;
+            let share = b as f64 / (a + b).max(1) as f64;
+            (share > 0.2).then(|| format!("`{}` {:.0}%", m.name, 100.0 * share))
+        })
+        .collect();
+    let _ = writeln!(
+        o,
+        "\n3. **Undecided signs.** The column *undecided* of the tables below is the share of sign decisions that the \
+         intervals could not decide and that went to the exact values (or, for `orient3d` on binary64 inputs, to the \
+         adaptive predicate). Above 20% on: {}. On `huge-tiny` the coordinates near 2^±400 overflow or underflow binary64 \
+         in the products of the predicates, so the intervals are unbounded or straddle zero and decide nothing.\n",
+        if high.is_empty() {
+            "none".to_string()
+        } else {
+            high.join(", ")
+        }
+    );
+    // Tables.
+    for (g, title, what) in [
+        (
+            Group::Size,
+            "Occluder size",
+            "One occluder, the exact hull of binary64 points on a unit sphere (Fibonacci lattice), over three receivers (a floor and two tiles cutting the shadows).",
+        ),
+        (
+            Group::Count,
+            "Occluder count",
+            "Small random boxes (coordinates multiples of 1/64) between the floor and the light, over three receivers.",
+        ),
+        (
+            Group::Family,
+            "Hard families",
+            "Scenes mirroring the families of `src/strategies.rs` (same constructions and parameter ranges, drawn by this command's own generator), each over a floor and a tile; `random` is the non-degenerate reference; `classroom-a`/`-b` are described under numerical stability.",
+        ),
+    ] {
+        let _ = writeln!(o, "## {title}\n\n{what}\n");
+        table(ms, g, &mut o);
+        let _ = writeln!(o);
+        if g != Group::Family {
+            let setup: Vec<String> = ms
+                .iter()
+                .filter(|m| m.group == g)
+                .map(|m| format!("{:.1} s", m.setup.as_secs_f64()))
+                .collect();
+            let _ = writeln!(
+                o,
+                "Scene setup (hull construction and validation, not timed above): {}.\n",
+                setup.join(", ")
+            );
+        }
+    }
+    let _ = writeln!(
+        o,
+        "Columns: *filtered*, *exact*: median time per pair as a ratio to f64. *undecided*: share of the filtered kernel's sign \
+         decisions that the intervals could not decide (exact or adaptive-predicate fallback). *f64 wrong pairs*: pairs with a wrong case \
+         label, a loop whose vertex count differs from the exact loop's (*topo*), an invalid loop (not canonical convex in exact \
+         arithmetic, or not finite), or from a run that panicked or failed. *worst vertex distance*: over both loops of every pair, \
+         the largest distance from a vertex of either loop (f64, exact) to the nearest vertex of the other, relative to the largest \
+         coordinate magnitude of the exact loop. *worst area error*: area of the symmetric difference `|A| + |B| - 2|A ∩ B|` over \
+         `max(|A|, |B|)`, computed exactly (A ∩ B by `intersect_convex` in rationals on the f64 loop taken as its exact value), \
+         for valid loops only. *filtered = exact*: the filtered loops and labels are identical to the exact ones.\n"
+    );
+    // Scaling.
+    let _ = writeln!(o, "## Scaling exponents\n");
+    let _ = writeln!(
+        o,
+        "Least-squares slope of log time against log size: time per pair against occluder vertices, and time of the whole scene against occluder count.\n"
+    );
+    let _ = writeln!(o, "| | f64 | filtered | exact |");
+    let _ = writeln!(o, "|---|---:|---:|---:|");
+    for (g, label) in [
+        (Group::Size, "time per pair ~ vertices^e"),
+        (Group::Count, "scene time ~ occluders^e"),
+    ] {
+        let cells: Vec<String> = (0..3)
+            .map(|k| {
+                let pts: Vec<(f64, f64)> = ms
+                    .iter()
+                    .filter(|m| m.group == g)
+                    .map(|m| {
+                        let x = if g == Group::Size {
+                            m.vertices as f64
+                        } else {
+                            m.param
+                        };
+                        (x, m.k[k].median.as_secs_f64() / m.scenes.max(1) as f64)
+                    })
+                    .collect();
+                format!("{:.2}", slope(&pts))
+            })
+            .collect();
+        let _ = writeln!(o, "| {label} | {} |", cells.join(" | "));
+    }
+    let _ = writeln!(o);
+    // Stability.
+    let _ = writeln!(o, "## Numerical stability\n");
+    let _ = writeln!(
+        o,
+        "Families where the f64 kernel gives a wrong topology (wrong case label, different vertex count, invalid loop, panic or \
+         failure) on at least one pair, against the filtered kernel on the same scenes:\n"
+    );
+    let _ = writeln!(
+        o,
+        "| family | f64 wrong scenes | f64 wrong pairs | f64 worst vertex distance | f64 worst area error | filtered wrong pairs |"
+    );
+    let _ = writeln!(o, "|---|---:|---:|---:|---:|---:|");
+    let mut clean = Vec::new();
+    for m in ms {
+        let (f, l) = (&m.k[0].errors, &m.k[1].errors);
+        let label = match m.group {
+            Group::Family => m.name.clone(),
+            _ => format!("{} {}", group_name(m.group), m.param),
+        };
+        if f.wrong_pairs == 0 {
+            if m.group == Group::Family {
+                clean.push(label);
+            }
+            continue;
+        }
+        let _ = writeln!(
+            o,
+            "| {label} | {} of {} ({:.1}%) | {} of {} | {} | {} | {} |",
+            f.wrong_scenes,
+            f.scenes,
+            100.0 * f.wrong_scenes as f64 / f.scenes.max(1) as f64,
+            f.wrong_pairs,
+            f.pairs,
+            fmt_err(f.worst_vertex),
+            fmt_err(f.worst_area),
+            l.wrong_pairs
+        );
+    }
+    let _ = writeln!(
+        o,
+        "\nf64 had the right topology on every pair of: {}.\n",
+        if clean.is_empty() {
+            "none".to_string()
+        } else {
+            clean.join(", ")
+        }
+    );
+    let nondeg: Vec<String> = ms
+        .iter()
+        .filter(|m| {
+            (m.group != Group::Family || m.name == "random") && m.k[0].errors.wrong_pairs > 0
+        })
+        .map(|m| format!("{} {}", group_name(m.group), m.name))
+        .collect();
+    let _ = writeln!(
+        o,
+        "Non-degenerate workloads (random scenes, sphere hulls, boxes) where f64 was wrong: {}.\n",
+        if nondeg.is_empty() {
+            "none".to_string()
+        } else {
+            nondeg.join(", ")
+        }
+    );
+    let _ = writeln!(o, "### Classroom examples\n");
+    let _ = writeln!(
+        o,
+        "Kettner, Mehlhorn, Pion, Schirra and Yap, \"Classroom examples of robustness problems in geometric computations\", \
+         Computational Geometry 40 (2008): p = (0.5 + x·u, 0.5 + y·u) for 0 ≤ x, y < 256, u = 2^-53, q = (12, 12), r = (24, 24). \
+         The predicate alone, the crate's `orient2d` (which takes its first argument as the pivot) in f64 against exact, on the \
+         65,536 grid points:\n"
+    );
+    let _ = writeln!(o, "| evaluation | wrong | of which the opposite sign |");
+    let _ = writeln!(o, "|---|---:|---:|");
+    for (name, wrong, flips) in pred {
+        let _ = writeln!(o, "| `{name}` | {wrong} | {flips} |");
+    }
+    let _ = writeln!(
+        o,
+        "\nIn a shadow loop (scenes drawn uniformly from the grid; every coordinate is a binary64 value, so all three kernels see the \
+         same scene, and the light is placed so that the box's bottom corner is projected onto itself exactly in binary64):\n\n\
+         * `classroom-a`: a box `[p, 1.5]² × [0, 1]` resting on the floor with its corner at p; receiver `(-24,-24) (12,12) (24,24) (-24,24)`, \
+         whose edge q → r makes the clipping of the penumbra and umbra evaluate `orient2d(q, r, p)`;\n\
+         * `classroom-b`: the paper's evaluation order with pivot p: receiver triangle `p (24,24) (-24,24)`, box `[q, 13]² × [0, 1]` resting \
+         with its corner at q, so clipping evaluates `orient2d(p, r, q)`, which binary64 computes as exactly the negation of the paper's \
+         `orient2d(p, q, r)`.\n"
+    );
+    for m in ms.iter().filter(|m| m.name.starts_with("classroom")) {
+        let (f, l) = (&m.k[0].errors, &m.k[1].errors);
+        let _ = writeln!(
+            o,
+            "* `{}`: f64 wrong on {} of {} scenes ({:.1}%): {}; worst vertex distance {}, worst area error {}. Filtered: {} wrong pairs, {} pairs differing from exact, at {} the f64 time.",
+            m.name,
+            f.wrong_scenes,
+            f.scenes,
+            100.0 * f.wrong_scenes as f64 / f.scenes.max(1) as f64,
+            err_cell(f),
+            fmt_err(f.worst_vertex),
+            fmt_err(f.worst_area),
+            l.wrong_pairs,
+            l.differs,
+            fmt_ratio(ratio(m, 1))
+        );
+    }
+    let _ = writeln!(o, "\n## Time against error\n");
+    let _ = writeln!(
+        o,
+        "![time per pair against the worst relative area error, one point per workload and kernel]({svg_name})\n"
+    );
+    let _ = writeln!(
+        o,
+        "The filtered and exact kernels sit on the zero-error line by construction (filtered output is identical to exact, checked above); \
+         the f64 points above it are the workloads where f64 loops differ from the exact ones, on the top line where f64 gave an invalid \
+         loop, panicked or failed."
+    );
+    o
+}
+
+fn summary(ms: &[Measured], v: &Verdict) -> String {
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "{:<28} {:>7} {:>11} {:>9} {:>9} {:>10}",
+        "workload", "pairs", "f64 µs/pair", "filtered", "exact", "f64 wrong"
+    );
+    for m in ms {
+        let _ = writeln!(
+            o,
+            "{:<28} {:>7} {:>11} {:>9} {:>9} {:>10}",
+            format!("{} {}", group_name(m.group), m.name),
+            m.pairs,
+            fmt_us(per_pair(m, 0)),
+            fmt_ratio(ratio(m, 1)),
+            fmt_ratio(ratio(m, 2)),
+            m.k[0].errors.wrong_pairs
+        );
+    }
+    let _ = writeln!(
+        o,
+        "target filtered <= 3x f64 on random scenes: {} (worst {} on {})",
+        if v.random_ok { "met" } else { "NOT met" },
+        fmt_ratio(v.random_worst.0),
+        v.random_worst.1
+    );
+    let _ = writeln!(
+        o,
+        "target filtered <= 50x f64 on hard families: {} (worst {} on {})",
+        if v.family_ok { "met" } else { "NOT met" },
+        fmt_ratio(v.family_worst.0),
+        v.family_worst.1
+    );
+    for b in &v.bugs {
+        let _ = writeln!(o, "BUG: {b}");
+    }
+    o
+}
+
+// ------------------------------------------------------------ entry point
+
+/// Runs every workload (see the module docs); writes the markdown report and
+/// an SVG plot beside it when `report` is given, else prints a summary.
+/// Exit code 0, 2 if the report cannot be written, 3 if the filtered kernel
+/// differed from the exact one or an exact or filtered run panicked or failed.
+pub fn run(report: Option<&str>, quick: bool, seed: u64) -> ExitCode {
+    let mut cfg = Config::new(quick, seed);
+    cfg.report = report.unwrap_or_default().to_string();
+    let wall = Instant::now();
+    let steps = cfg.sizes.len() + cfg.counts.len() + FAMILIES.len() + 2;
+    let mut progress = Progress::new(steps as f64);
+    let previous_hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|info| {
+        if let Ok(mut g) = PANIC_MESSAGE.lock() {
+            let loc = info
+                .location()
+                .map(|l| format!(" at {l}"))
+                .unwrap_or_default();
+            let msg = info
+                .payload()
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| info.payload().downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "panic".into());
+            *g = Some(format!("{msg}{loc}"));
+        }
+    }));
+    let mut ms = Vec::new();
+    for &n in &cfg.sizes {
+        progress.show(0.0, &format!("size {n}: building the hull"));
+        let t = Instant::now();
+        let scene = sphere_scene(n);
+        let w = Workload {
+            group: Group::Size,
+            name: n.to_string(),
+            param: n as f64,
+            scenes: vec![scene],
+            setup: t.elapsed(),
+        };
+        ms.push(measure(w, &cfg, &mut progress));
+    }
+    for &n in &cfg.counts {
+        progress.show(0.0, &format!("count {n}: building"));
+        let t = Instant::now();
+        let scene = boxes_scene(n, seed);
+        let w = Workload {
+            group: Group::Count,
+            name: n.to_string(),
+            param: n as f64,
+            scenes: vec![scene],
+            setup: t.elapsed(),
+        };
+        ms.push(measure(w, &cfg, &mut progress));
+    }
+    for (name, _) in FAMILIES {
+        progress.show(0.0, &format!("family {name}: generating"));
+        let t = Instant::now();
+        let count = if name.starts_with("classroom") {
+            cfg.classroom_scenes
+        } else {
+            cfg.family_scenes
+        };
+        let scenes = family_scenes(name, count, seed).unwrap_or_default();
+        let w = Workload {
+            group: Group::Family,
+            name: name.to_string(),
+            param: 0.0,
+            scenes,
+            setup: t.elapsed(),
+        };
+        ms.push(measure(w, &cfg, &mut progress));
+    }
+    progress.show(0.0, "probes");
+    let pred = classroom_predicate();
+    progress.step("probes");
+    let probe = area_probe(quick);
+    let op = orient_probe(seed);
+    progress.finish();
+    std::panic::set_hook(previous_hook);
+    let v = verdict(&ms);
+    let code = if v.bugs.is_empty() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(3)
+    };
+    match report {
+        Some(path) => {
+            let p = std::path::Path::new(path);
+            let svg_path = p.with_extension("svg");
+            let svg_name = svg_path
+                .file_name()
+                .map(|s| s.to_string_lossy().to_string())
+                .unwrap_or_else(|| "speed-vs-error.svg".into());
+            let md = report_markdown(&cfg, &ms, &v, &pred, &probe, op, &svg_name, wall.elapsed());
+            if let Err(e) =
+                std::fs::write(p, md).and_then(|_| std::fs::write(&svg_path, svg_plot(&ms)))
+            {
+                eprintln!("error: {path}: {e}");
+                return ExitCode::from(2);
+            }
+            eprint!("{}", summary(&ms, &v));
+            eprintln!("wrote {} and {}", p.display(), svg_path.display());
+        }
+        None => print!("{}", summary(&ms, &v)),
+    }
+    code
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sq(x0: i64, y0: i64, s: i64) -> Vec<Point2<Rational>> {
+        [(x0, y0), (x0 + s, y0), (x0 + s, y0 + s), (x0, y0 + s)]
+            .iter()
+            .map(|&(x, y)| Point2::new(q(x, 1), q(y, 1)))
+            .collect()
+    }
+
+    #[test]
+    fn symmetric_difference_of_shifted_squares() {
+        // [0,2]^2 and [1,3]^2: each area 4, common 1, difference 6, relative 6/4.
+        assert_eq!(
+            relative_symmetric_difference(&sq(0, 0, 2), &sq(1, 1, 2)),
+            1.5
+        );
+        assert_eq!(
+            relative_symmetric_difference(&sq(0, 0, 2), &sq(0, 0, 2)),
+            0.0
+        );
+    }
+
+    #[test]
+    fn vertex_distance_is_symmetric_and_relative() {
+        let p = |x: i64, y: i64| Point3::new(q(x, 1), q(y, 1), q(0, 1));
+        let a = vec![p(0, 0), p(4, 0), p(0, 4)];
+        let b = vec![p(0, 0), p(4, 0), p(0, 4), p(4, 3)];
+        // the extra vertex (4, 3) is 3 from (4, 0); the largest coordinate is 4
+        assert_eq!(relative_vertex_distance(&a, &b), Some(0.75));
+    }
+
+    #[test]
+    fn generators_give_valid_scenes() {
+        for (name, _) in FAMILIES {
+            let s = family_scenes(name, 2, 7).unwrap();
+            assert_eq!(s.len(), 2, "{name}");
+        }
+        assert_eq!(boxes_scene(5, 1).occluders.len(), 5);
+        assert_eq!(
+            sphere_scene(20).occluders[0].polyhedron.vertices().len(),
+            20
+        );
+    }
+}
