@@ -1351,9 +1351,9 @@ fn fmt_ratio(v: f64) -> String {
     }
 }
 
-/// How many output coordinates of the filtered kernel were already evaluated
-/// exactly (forced by an undecided sign or by the depth cap), and the largest
-/// DAG depth among them.
+/// How many constructed output coordinates of the filtered kernel (those not
+/// known to be a binary64 value) were already evaluated exactly (forced by an
+/// undecided sign or by the depth cap), and the largest DAG depth among them.
 fn output_evaluation(out: &[Outcome<Filtered>]) -> (usize, usize, u32) {
     let (mut n, mut ev, mut depth) = (0, 0, 0);
     for o in out {
@@ -1361,6 +1361,10 @@ fn output_evaluation(out: &[Outcome<Filtered>]) -> (usize, usize, u32) {
         for p in pairs {
             for q in p.penumbra_chart.iter().chain(&p.umbra_chart) {
                 for c in [&q.x, &q.y] {
+                    let (lo, hi) = c.interval();
+                    if lo == hi {
+                        continue; // a binary64 value: an input, or exact
+                    }
                     n += 1;
                     ev += c.is_evaluated() as usize;
                     depth = depth.max(c.depth());
@@ -1493,13 +1497,14 @@ fn table(ms: &[Measured], group: Group, out: &mut String) {
         };
         let _ = writeln!(
             out,
-            "| {name} | {} | {} | {} | {} | {} | {} | {} ({} scenes) | {} | {} | {} | {same} |",
+            "| {name} | {} | {} | {} | {} | {} | {} | {} | {} ({} scenes) | {} | {} | {} | {same} |",
             m.scenes,
             m.pairs,
             fmt_us(per_pair(m, 0)),
             fmt_ratio(ratio(m, 1)),
             fmt_ratio(ratio(m, 2)),
             exact_share(m),
+            evaluated_share(m),
             f.wrong_pairs,
             f.wrong_scenes,
             err_cell(f),
@@ -1701,18 +1706,31 @@ fn report_markdown(
         (Some(a), Some(b)) => ratio_of(b) / ratio_of(a),
         _ => 1.0,
     };
+    let worst_eval = ms
+        .iter()
+        .filter(|m| m.group == Group::Size)
+        .map(|m| {
+            let (n, ev, _) = m.k[1].outputs;
+            (ev as f64 / n.max(1) as f64, m.vertices)
+        })
+        .fold((0.0, 0), |a, b| if b.0 > a.0 { b } else { a });
     let _ = writeln!(
         o,
-        "2. **Long sums.** The DAG depth is capped (48): a node that would be deeper is evaluated in rationals at once. \
-         `simplify_convex`, called after every clipping step of `intersect_convex`, computes `twice_signed_area`, a sum of \
-         n cross products. The sign of that sum alone, on an n-gon of binary64 points, against f64 (the ratio grows {:.1}x \
-         from the smallest to the largest n{}):\n",
+        "2. **Deep expressions.** The DAG depth is capped (48): a node that would be deeper is evaluated in rationals at \
+         once, and such evaluations are not counted as decisions. Each new vertex of `intersect_convex` (Sutherland-Hodgman) \
+         is the intersection of an edge whose ends may have been built in earlier clipping steps, so the depth of the \
+         coordinates grows with the number of steps, and `simplify_convex` after every step sums the n cross products of the \
+         loop (`twice_signed_area`). The column *outputs evaluated* shows the share of output coordinates that ended \
+         evaluated in rationals: up to {:.0}% on the sphere hulls ({} vertices). The sign of the area sum alone, on an n-gon \
+         of binary64 points (leaves, so only the sum's own depth counts), against f64 (the ratio grows {:.1}x from the \
+         smallest to the largest n{}):\n",
+        100.0 * worst_eval.0,
+        worst_eval.1,
         growth,
         if growth > 5.0 {
-            ": past the cap the sum is evaluated exactly, once per clipping step, which is why the filtered ratio \
-             grows with the occluder size"
+            ": past the cap the sum is evaluated exactly"
         } else {
-            ": no cliff at the depth cap"
+            ": no cliff at the depth cap for the sum itself"
         }
     );
     let _ = writeln!(
@@ -1788,7 +1806,9 @@ fn report_markdown(
     let _ = writeln!(
         o,
         "Columns: *filtered*, *exact*: median time per pair as a ratio to f64. *undecided*: share of the filtered kernel's sign \
-         decisions that the intervals could not decide (exact or adaptive-predicate fallback). *f64 wrong pairs*: pairs with a wrong case \
+         decisions that the intervals could not decide (exact or adaptive-predicate fallback). *outputs evaluated*: share of the \
+         filtered kernel's constructed output chart coordinates (not binary64 values) whose exact value had been computed by the end of the run (by an undecided sign, \
+         or eagerly at the depth cap, which the decision counters do not count), and the largest DAG depth among them. *f64 wrong pairs*: pairs with a wrong case \
          label, a loop whose vertex count differs from the exact loop's (*topo*), an invalid loop (not canonical convex in exact \
          arithmetic, or not finite), or from a run that panicked or failed. *worst vertex distance*: over both loops of every pair, \
          the largest distance from a vertex of either loop (f64, exact) to the nearest vertex of the other, relative to the largest \

@@ -13,10 +13,17 @@ use crate::kernel::{orient2d, Point2, Scalar, Sign};
 
 /// Twice the signed area of a vertex cycle (positive for counter-clockwise).
 ///
-/// The terms are added pairwise (a balanced tree), so a lazily evaluated
-/// scalar gets an expression of depth O(log n) rather than n.
+/// Beyond 16 terms they are added pairwise (a balanced tree), so a lazily
+/// evaluated scalar gets an expression of depth O(log n) rather than n.
 pub fn twice_signed_area<N: Scalar>(pts: &[Point2<N>]) -> N {
     let n = pts.len();
+    if n <= 16 {
+        let mut s = N::zero();
+        for i in 0..n {
+            s = s + pts[i].cross(&pts[(i + 1) % n]);
+        }
+        return s;
+    }
     let terms: Vec<N> = (0..n).map(|i| pts[i].cross(&pts[(i + 1) % n])).collect();
     pairwise_sum(terms)
 }

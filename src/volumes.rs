@@ -180,7 +180,7 @@ fn edge_plane<N: Scalar>(
     let &c = poly.faces()[f]
         .vertices
         .iter()
-        .find(|&&c| orient3d(q, &v[a], &v[b], &v[c]) != Sign::Zero)?;
+        .find(|&&c| c != a && c != b && orient3d(q, &v[a], &v[b], &v[c]) != Sign::Zero)?;
     Some(oriented(Plane::through(q, &v[a], &v[b]), &v[c]))
 }
 
@@ -269,7 +269,8 @@ fn penumbra_from_cones<N: Scalar>(
     if let Some(t) = tangency {
         for set in [&t.left, &t.right] {
             let Some(&c) = set.first() else { continue };
-            let inside = (0..v.len()).find(|&w| orient3d(q1, q2, &v[c], &v[w]) != Sign::Zero);
+            let inside =
+                (0..v.len()).find(|&w| w != c && orient3d(q1, q2, &v[c], &v[w]) != Sign::Zero);
             if let Some(w) = inside {
                 let plane = oriented(Plane::through(q1, q2, &v[c]), &v[w]);
                 out.push(BoundingPlane {
