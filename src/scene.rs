@@ -260,7 +260,7 @@ impl Scene<Rational> {
                             ok = false;
                         }
                     }
-                    if ok && light_meets(&polyhedron, &light) {
+                    if ok && crate::direct::segment_meets(&polyhedron, &light.q1, &light.q2) {
                         problems.push(SceneProblem::LightThroughOccluder {
                             index,
                             name: o.name.clone(),
@@ -356,21 +356,6 @@ impl Scene<Rational> {
                     })
                 })
                 .collect(),
-        }
-    }
-}
-
-/// Whether the closed light segment meets the closed polyhedron.
-fn light_meets(poly: &ConvexPolyhedron<Rational>, light: &Light<Rational>) -> bool {
-    if light.q1 == light.q2 {
-        return false; // the endpoint was checked to be outside
-    }
-    match poly.line_interval(&light.q1, &light.q2) {
-        None => false,
-        Some((lo, hi)) => {
-            let zero = <Rational as Scalar>::zero();
-            let one = <Rational as Scalar>::one();
-            lo.is_none_or(|l| l <= one) && hi.is_none_or(|h| h >= zero)
         }
     }
 }

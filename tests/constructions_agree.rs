@@ -208,13 +208,8 @@ fn check_general(occ: Mesh, light: Light<Rational>, small: (i64, i64, i64)) {
     {
         return;
     }
-    if light.q1 != light.q2 {
-        if let Some((lo, hi)) = poly.line_interval(&light.q1, &light.q2) {
-            let meets = lo.is_none_or(|l| l <= q(1, 1)) && hi.is_none_or(|h| h >= q(0, 1));
-            if meets {
-                return;
-            }
-        }
+    if penumbra::segment_meets(&poly, &light.q1, &light.q2) {
+        return;
     }
     let scene = Scene {
         light,
