@@ -23,6 +23,7 @@
 //! binary64 outputs taken as their exact values).
 
 use penumbra::io::output::sqrt_nearest;
+use penumbra::progress::Progress;
 use penumbra::io::scene::{LightDesc, OccluderDesc, ReceiverDesc, SceneDesc};
 use penumbra::kernel::{
     filter_stats, orient2d, reset_filter_stats, Filtered, Point2, Point3, Rational, Scalar, Sign,
@@ -33,7 +34,6 @@ use penumbra::{
     Scene,
 };
 use std::fmt::Write as _;
-use std::io::Write as _;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::process::ExitCode;
 use std::sync::Mutex;
@@ -1029,62 +1029,6 @@ impl Config {
                 max_reps: 21,
             }
         }
-    }
-}
-
-// ------------------------------------------------------------ progress
-
-struct Progress {
-    total: f64,
-    done: f64,
-    start: Instant,
-    last: Instant,
-}
-
-impl Progress {
-    fn new(total: f64) -> Progress {
-        let now = Instant::now();
-        Progress {
-            total,
-            done: 0.0,
-            start: now,
-            last: now - Duration::from_secs(1),
-        }
-    }
-
-    fn show(&mut self, frac: f64, what: &str) {
-        let now = Instant::now();
-        if now.duration_since(self.last) < Duration::from_millis(100) {
-            return;
-        }
-        self.last = now;
-        let f = ((self.done + frac) / self.total).clamp(0.0, 1.0);
-        let width = 30;
-        let full = (f * width as f64).round() as usize;
-        let bar: String = (0..width)
-            .map(|i| if i < full { '#' } else { '.' })
-            .collect();
-        let mut what = what.to_string();
-        what.truncate(44);
-        eprint!(
-            "\r[{bar}] {:3.0}% {:6.1}s  {what:<44}",
-            f * 100.0,
-            self.start.elapsed().as_secs_f64()
-        );
-        let _ = std::io::stderr().flush();
-    }
-
-    fn step(&mut self, what: &str) {
-        self.done += 1.0;
-        self.last = Instant::now() - Duration::from_secs(1);
-        self.show(0.0, what);
-    }
-
-    fn finish(&mut self) {
-        self.done = self.total;
-        self.last = Instant::now() - Duration::from_secs(1);
-        self.show(0.0, "done");
-        eprintln!();
     }
 }
 

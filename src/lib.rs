@@ -24,15 +24,21 @@
 pub mod kernel;
 
 mod clip;
+pub mod config_factors;
 mod direct;
 mod halfplanes;
 mod hull;
 mod hull3d;
+pub mod illuminance;
 pub mod io;
+pub mod mesh;
 pub mod oracle;
 mod polygon;
 mod polyhedron;
+pub mod progress;
 mod projection;
+pub mod quadrature;
+pub mod render;
 mod scene;
 mod shadow;
 mod silhouette;
