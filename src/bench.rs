@@ -23,11 +23,11 @@
 //! binary64 outputs taken as their exact values).
 
 use penumbra::io::output::sqrt_nearest;
-use penumbra::progress::Progress;
 use penumbra::io::scene::{LightDesc, OccluderDesc, ReceiverDesc, SceneDesc};
 use penumbra::kernel::{
     filter_stats, orient2d, reset_filter_stats, Filtered, Point2, Point3, Rational, Scalar, Sign,
 };
+use penumbra::progress::Progress;
 use penumbra::{
     convex_hull_3d, intersect_convex, is_canonical_convex, occluder_view, pair_shadow,
     twice_signed_area, validate_receiver, Construction, HullFaces, Light, Occluder, PairShadow,
@@ -165,6 +165,7 @@ fn family_scene(q1: P3, q2: P3, occ: OccluderDesc, t: (i64, i64, i64)) -> SceneD
         light: LightDesc { q1, q2 },
         occluders: vec![occ],
         receivers: vec![floor(1000), tile(t)],
+        optics: Default::default(),
     }
 }
 
@@ -505,6 +506,7 @@ pub fn classroom(b: bool, x: i64, y: i64) -> SceneDesc {
                     at(-24.0, 24.0),
                 ],
             }],
+            optics: Default::default(),
         }
     } else {
         SceneDesc {
@@ -517,6 +519,7 @@ pub fn classroom(b: bool, x: i64, y: i64) -> SceneDesc {
                 name: "receiver".into(),
                 vertices: vec![at(px, py), at(24.0, 24.0), at(-24.0, 24.0)],
             }],
+            optics: Default::default(),
         }
     }
 }
@@ -601,6 +604,7 @@ pub fn sphere_scene(n: usize) -> Scene<Rational> {
             polyhedron: poly,
         }],
         receivers: three_receivers(),
+        optics: Default::default(),
     }
 }
 
@@ -629,6 +633,7 @@ pub fn boxes_scene(n: usize, seed: u64) -> Scene<Rational> {
             rect("tile-a", q(-5, 1), q(-5, 1), q(5, 1), q(5, 1)),
             rect("tile-b", q(3, 2), q(-20, 1), q(20, 1), q(7, 2)),
         ],
+        optics: Default::default(),
     };
     Scene::from_desc(&desc).expect("a valid box scene")
 }

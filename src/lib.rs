@@ -26,6 +26,7 @@ pub mod kernel;
 mod clip;
 pub mod config_factors;
 mod direct;
+pub mod direct_light;
 mod halfplanes;
 mod hull;
 mod hull3d;
@@ -38,6 +39,7 @@ mod polyhedron;
 pub mod progress;
 mod projection;
 pub mod quadrature;
+pub mod radiosity;
 pub mod render;
 mod scene;
 mod shadow;
@@ -58,14 +60,19 @@ pub use polygon::{
 };
 pub use polyhedron::{ConvexPolyhedron, Face, PolyhedronError};
 pub use projection::{project_contour, regime, ProjectedContour, Regime};
-pub use scene::{validate_receiver, Light, Occluder, Receiver, ReceiverError, Scene, SceneProblem};
+pub use scene::{
+    validate_receiver, Light, Occluder, Optics, Receiver, ReceiverError, Scene, SceneProblem,
+    Surface,
+};
 pub use shadow::{
     lift_canonical, occluder_view, pair_shadow, pencil_centre, scene_shadows, Case, Construction,
     OccluderView, PairDetail, PairShadow, ShadowError,
 };
 pub use silhouette::{classify_faces, silhouette, FaceClass, Silhouette, SilhouetteError};
 pub use strings::{string_loops, StringError, StringInput};
-pub use visibility::{hidden_interval, shadow_function, Hidden, ShadowFunction};
+pub use visibility::{
+    back_interval, hidden_interval, shadow_function, Hidden, PointVolume, ShadowFunction,
+};
 pub use volumes::{
     inside_all, penumbra_planes, point_volume, separating, shadow_volumes, tangency, BoundingPlane,
     Endpoint, PlaneSource, ShadowVolumes, Tangency,

@@ -1,6 +1,7 @@
 //! The `penumbra` command line.
 
 mod bench;
+mod commands;
 #[cfg(feature = "proptest")]
 mod gen;
 
@@ -80,6 +81,79 @@ enum Command {
         /// its chart, keeping the points inside the receiver.
         #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=2000))]
         grid: Option<u32>,
+        /// Write the JSON to this file instead of standard output.
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<String>,
+    },
+    /// Direct illuminance from the linear light at points: exact visible
+    /// parts of the light, then the closed-form integral over them (JSON,
+    /// penumbra-illuminance/1). The light's `intensity` and `distribution`
+    /// (lambertian: a diffuse tube, intensity ~ sin of the angle to its axis;
+    /// isotropic) come from the scene.
+    ///
+    /// A point on a receiver is oriented by it and loses the light behind
+    /// its plane; other points need `--normal`.
+    Illuminance {
+        /// Scene file; the embedded default scene without it.
+        scene: Option<String>,
+        /// A JSON file with the points: `[[x, y, z], ...]` or `{"points": [...]}`.
+        #[arg(
+            long,
+            value_name = "FILE",
+            conflicts_with = "grid",
+            required_unless_present = "grid"
+        )]
+        points: Option<String>,
+        /// An N x N grid of cell centres over each receiver (as `classify`).
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=2000))]
+        grid: Option<u32>,
+        /// Unit normal `X,Y,Z` for points that lie on no receiver.
+        #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+        normal: Option<String>,
+        /// Write the JSON to this file instead of standard output.
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<String>,
+    },
+    /// Interreflection (Nishita-Nakamae): mesh every receiver and occluder
+    /// face into subfaces of size H, decide the shadow functions between
+    /// corner points exactly, and solve for the radiosity of every corner
+    /// point (JSON, penumbra-radiosity/1, with the energy bookkeeping).
+    /// Exit 1 when the sweeps do not converge.
+    Radiosity {
+        /// Scene file; the embedded default scene without it.
+        scene: Option<String>,
+        /// Subface size.
+        #[arg(long, value_name = "H")]
+        size: f64,
+        /// Mesh receivers adaptively: shadow loops as constraint edges,
+        /// penumbrae refined to this size.
+        #[arg(long, value_name = "H2")]
+        refine: Option<f64>,
+        /// Stop when a sweep changes no radiosity by more than this times the
+        /// largest radiosity.
+        #[arg(long, default_value_t = 1e-9)]
+        tolerance: f64,
+        /// Largest number of Gauss-Seidel sweeps.
+        #[arg(long, default_value_t = 10_000)]
+        max_iterations: usize,
+        /// Write the JSON to this file instead of standard output.
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<String>,
+    },
+    /// The form factor between two faces (seed Eq. 9.1 summed over corner
+    /// points, exact shadow functions), both ways (JSON,
+    /// penumbra-form-factor/1). A face is a receiver's name or
+    /// `OCCLUDER/INDEX` for an occluder's face.
+    FormFactor {
+        /// Scene file.
+        scene: String,
+        /// The face the factor is from.
+        face_a: String,
+        /// The face the factor is to.
+        face_b: String,
+        /// Subface size.
+        #[arg(long, value_name = "H")]
+        size: f64,
         /// Write the JSON to this file instead of standard output.
         #[arg(short, long, value_name = "FILE")]
         output: Option<String>,
@@ -419,7 +493,7 @@ fn run_classify(
         if let Some(ri) = ri {
             // The receiver's own plane hides the part of the light behind it.
             let plane = scene.receivers[*ri].chart.plane();
-            if let Some(back) = back_interval(&plane.eval(q1), &plane.eval(q2)) {
+            if let Some(back) = penumbra::back_interval(plane, q1, q2) {
                 direct.push(if back.is_all() {
                     penumbra::PointClass::Umbra
                 } else {
@@ -443,26 +517,6 @@ fn run_classify(
     print_json(&doc, out)
 }
 
-/// The parameter interval `{ t in [0, 1] : h(Q(t)) <= 0 }` of the light
-/// behind (or in) a receiver plane, with `h1 = h(Q1)`, `h2 = h(Q2)`.
-fn back_interval(h1: &Rational, h2: &Rational) -> Option<penumbra::Hidden<Rational>> {
-    use num_traits::{Signed, Zero};
-    let zero = <Rational as Zero>::zero();
-    let one = Rational::from_integer(1.into());
-    match (h1.is_positive(), h2.is_positive()) {
-        (true, true) => None,
-        (false, false) => Some(penumbra::Hidden::Interval(zero, one)),
-        _ => {
-            let t = h1 / (h1 - h2);
-            if h1.is_positive() {
-                Some(penumbra::Hidden::Interval(t, one))
-            } else {
-                Some(penumbra::Hidden::Interval(zero, t))
-            }
-        }
-    }
-}
-
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
@@ -476,6 +530,47 @@ fn main() -> ExitCode {
         }
     };
     match cli.command {
+        Command::Illuminance {
+            scene,
+            points,
+            grid,
+            normal,
+            output,
+        } => commands::light::run_illuminance(
+            scene.as_deref(),
+            points.as_deref(),
+            grid,
+            normal.as_deref(),
+            output.as_deref(),
+        ),
+        Command::Radiosity {
+            scene,
+            size,
+            refine,
+            tolerance,
+            max_iterations,
+            output,
+        } => commands::light::run_radiosity(
+            scene.as_deref(),
+            size,
+            refine,
+            tolerance,
+            max_iterations,
+            output.as_deref(),
+        ),
+        Command::FormFactor {
+            scene,
+            face_a,
+            face_b,
+            size,
+            output,
+        } => commands::light::run_form_factor(
+            Some(&scene),
+            &face_a,
+            &face_b,
+            size,
+            output.as_deref(),
+        ),
         Command::DefaultScene => {
             print!("{}", penumbra::DEFAULT_SCENE);
             ExitCode::SUCCESS

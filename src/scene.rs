@@ -4,7 +4,11 @@
 //! ([`crate::io::scene::SceneDesc`]) into exact, validated geometry and reports
 //! every problem it finds, each with the JSON path of the object at fault.
 
-use crate::io::scene::{parse_scene, SceneDesc, SceneError};
+use crate::illuminance::Distribution;
+use crate::io::number::nearest_f64;
+use crate::io::scene::{
+    parse_scene, CameraDesc, OpticsDesc, PerFace, SceneDesc, SceneError, SurfaceDesc,
+};
 use crate::kernel::constructions::{Chart, Plane};
 use crate::kernel::{orient2d, Point2, Point3, Rational, Scalar, Sign};
 use crate::polyhedron::{ConvexPolyhedron, PolyhedronError};
@@ -51,6 +55,111 @@ pub struct Scene<N> {
     pub occluders: Vec<Occluder<N>>,
     /// Receivers, in input order.
     pub receivers: Vec<Receiver<N>>,
+    /// Photometry and camera (binary64: these feed the inexact radiometric
+    /// path, never a predicate).
+    pub optics: Optics,
+}
+
+/// The diffuse surface properties of one face.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Surface {
+    /// Diffuse reflectance in [0, 1] (default [`Surface::DEFAULT_REFLECTANCE`]).
+    pub reflectance: f64,
+    /// Emitted radiant exitance, >= 0 (default 0).
+    pub emission: f64,
+}
+
+impl Surface {
+    /// The reflectance of a face that gives none.
+    pub const DEFAULT_REFLECTANCE: f64 = 0.5;
+}
+
+impl Default for Surface {
+    fn default() -> Self {
+        Surface {
+            reflectance: Self::DEFAULT_REFLECTANCE,
+            emission: 0.0,
+        }
+    }
+}
+
+/// The optional photometric fields of a scene, with their defaults filled
+/// in: light intensity 1 per unit length, Lambertian distribution, every face
+/// of reflectance 1/2 and emission 0, no camera.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Optics {
+    /// The light's intensity per unit length.
+    pub intensity: f64,
+    /// The light's angular distribution.
+    pub distribution: Distribution,
+    /// Per occluder, per face (missing entries take the default).
+    pub occluder_faces: Vec<Vec<Surface>>,
+    /// Per receiver (missing entries take the default).
+    pub receivers: Vec<Surface>,
+    /// The camera, if the scene gives one.
+    pub camera: Option<CameraDesc>,
+}
+
+impl Default for Optics {
+    fn default() -> Self {
+        Optics {
+            intensity: 1.0,
+            distribution: Distribution::Lambertian,
+            occluder_faces: Vec::new(),
+            receivers: Vec::new(),
+            camera: None,
+        }
+    }
+}
+
+impl Optics {
+    /// The surface of face `face` of occluder `occluder`.
+    pub fn occluder_face(&self, occluder: usize, face: usize) -> Surface {
+        self.occluder_faces
+            .get(occluder)
+            .and_then(|f| f.get(face))
+            .copied()
+            .unwrap_or_default()
+    }
+
+    /// The surface of receiver `receiver`.
+    pub fn receiver(&self, receiver: usize) -> Surface {
+        self.receivers.get(receiver).copied().unwrap_or_default()
+    }
+
+    /// Reads the optional fields of a parsed scene; `faces[i]` is the face
+    /// count of occluder `i`, `receivers` the number of receivers.
+    pub fn from_desc(desc: &OpticsDesc, faces: &[usize], receivers: usize) -> Optics {
+        let value = |v: &Option<PerFace>, face: usize, default: f64| match v {
+            None => default,
+            Some(PerFace::All(q)) => nearest_f64(q),
+            Some(PerFace::Each(qs)) => qs.get(face).map(nearest_f64).unwrap_or(default),
+        };
+        let surface = |s: Option<&SurfaceDesc>, face: usize| match s {
+            None => Surface::default(),
+            Some(s) => Surface {
+                reflectance: value(&s.reflectance, face, Surface::DEFAULT_REFLECTANCE),
+                emission: value(&s.emission, face, 0.0),
+            },
+        };
+        Optics {
+            intensity: desc.intensity.as_ref().map(nearest_f64).unwrap_or(1.0),
+            distribution: desc
+                .distribution
+                .as_deref()
+                .and_then(Distribution::parse)
+                .unwrap_or(Distribution::Lambertian),
+            occluder_faces: faces
+                .iter()
+                .enumerate()
+                .map(|(o, &n)| (0..n).map(|f| surface(desc.occluders.get(o), f)).collect())
+                .collect(),
+            receivers: (0..receivers)
+                .map(|r| surface(desc.receivers.get(r), 0))
+                .collect(),
+            camera: desc.camera.clone(),
+        }
+    }
 }
 
 /// Why a receiver polygon is invalid.
@@ -304,10 +413,12 @@ impl Scene<Rational> {
             }
         }
         if problems.is_empty() {
+            let faces: Vec<usize> = desc.occluders.iter().map(|o| o.faces.len()).collect();
             Ok(Scene {
                 light,
                 occluders,
                 receivers,
+                optics: Optics::from_desc(&desc.optics, &faces, desc.receivers.len()),
             })
         } else {
             Err(problems)
@@ -356,6 +467,7 @@ impl Scene<Rational> {
                     })
                 })
                 .collect(),
+            optics: self.optics.clone(),
         }
     }
 }

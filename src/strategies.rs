@@ -219,6 +219,7 @@ fn scene(
             light: LightDesc { q1, q2 },
             occluders: vec![occ],
             receivers: vec![floor(1000), tile(tile_at.0, tile_at.1, tile_at.2)],
+            optics: Default::default(),
         },
     }
 }

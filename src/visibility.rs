@@ -52,46 +52,105 @@ pub fn hidden_interval<N: Scalar>(
     q1: &Point3<N>,
     q2: &Point3<N>,
 ) -> Hidden<N> {
-    let sil = match silhouette(poly, p) {
-        Ok(s) => s,
-        Err(SilhouetteError::Inside) | Err(SilhouetteError::OnSurface { .. }) => {
-            return Hidden::Interval(N::zero(), N::one());
-        }
-        Err(SilhouetteError::NotOneLoop { .. }) => return Hidden::Nothing,
-    };
-    let planes: Vec<Plane<N>> = point_volume(poly, p, &sil, None)
-        .into_iter()
-        .map(|bp| bp.plane)
-        .collect();
-    // g(t) = (1 - t) g(Q1) + t g(Q2) <= 0 for every plane, t in [0, 1].
-    let mut lo = N::zero();
-    let mut hi = N::one();
-    for pl in &planes {
-        let g0 = pl.eval(q1);
-        let g1 = pl.eval(q2);
-        let slope = g1 - g0.clone();
-        match slope.sign() {
-            Sign::Zero => {
-                if g0.sign() == Sign::Positive {
-                    return Hidden::Nothing;
-                }
+    PointVolume::new(poly, p).hidden(q1, q2)
+}
+
+/// The shadow volume `U_P(V)` of a convex polyhedron for a point light at
+/// P, kept so that the hidden parts of many segments seen from the same
+/// point cost one plane evaluation per plane and endpoint.
+#[derive(Debug, Clone)]
+pub enum PointVolume<N> {
+    /// P is inside or on V: every segment from P is hidden.
+    Everything,
+    /// P sees no silhouette loop (cannot happen for a valid polyhedron and
+    /// a point outside it): nothing is hidden.
+    Nothing,
+    /// `U_P(V)` as the intersection of `plane <= 0` half-spaces.
+    Planes(Vec<Plane<N>>),
+}
+
+impl<N: Scalar> PointVolume<N> {
+    /// The shadow volume of `poly` for a point light at `p`.
+    pub fn new(poly: &ConvexPolyhedron<N>, p: &Point3<N>) -> Self {
+        match silhouette(poly, p) {
+            Ok(sil) => PointVolume::Planes(
+                point_volume(poly, p, &sil, None)
+                    .into_iter()
+                    .map(|bp| bp.plane)
+                    .collect(),
+            ),
+            Err(SilhouetteError::Inside) | Err(SilhouetteError::OnSurface { .. }) => {
+                PointVolume::Everything
             }
-            s => {
-                let t = -g0 / slope;
-                if s == Sign::Positive {
-                    if t.cmp_to(&hi) == Ordering::Less {
-                        hi = t;
-                    }
-                } else if t.cmp_to(&lo) == Ordering::Greater {
-                    lo = t;
-                }
-            }
-        }
-        if lo.cmp_to(&hi) == Ordering::Greater {
-            return Hidden::Nothing;
+            Err(SilhouetteError::NotOneLoop { .. }) => PointVolume::Nothing,
         }
     }
-    Hidden::Interval(lo, hi)
+
+    /// The closed parameter interval of `q1 -> q2` inside the volume: the
+    /// part of that segment hidden from P.
+    pub fn hidden(&self, q1: &Point3<N>, q2: &Point3<N>) -> Hidden<N> {
+        let planes = match self {
+            PointVolume::Everything => return Hidden::Interval(N::zero(), N::one()),
+            PointVolume::Nothing => return Hidden::Nothing,
+            PointVolume::Planes(planes) => planes,
+        };
+        // g(t) = (1 - t) g(Q1) + t g(Q2) <= 0 for every plane, t in [0, 1].
+        let mut lo = N::zero();
+        let mut hi = N::one();
+        for pl in planes {
+            let g0 = pl.eval(q1);
+            let g1 = pl.eval(q2);
+            let slope = g1 - g0.clone();
+            match slope.sign() {
+                Sign::Zero => {
+                    if g0.sign() == Sign::Positive {
+                        return Hidden::Nothing;
+                    }
+                }
+                s => {
+                    let t = -g0 / slope;
+                    if s == Sign::Positive {
+                        if t.cmp_to(&hi) == Ordering::Less {
+                            hi = t;
+                        }
+                    } else if t.cmp_to(&lo) == Ordering::Greater {
+                        lo = t;
+                    }
+                }
+            }
+            if lo.cmp_to(&hi) == Ordering::Greater {
+                return Hidden::Nothing;
+            }
+        }
+        Hidden::Interval(lo, hi)
+    }
+}
+
+/// The part of the light behind (or in) a plane: the closed parameter
+/// interval `{ t in [0, 1] : plane(Q(t)) <= 0 }`, or `None` when the whole
+/// light is strictly in front. A receiving face never gets light from that
+/// part, so it is hidden like a blocker's interval.
+pub fn back_interval<N: Scalar>(
+    plane: &Plane<N>,
+    q1: &Point3<N>,
+    q2: &Point3<N>,
+) -> Option<Hidden<N>> {
+    let h1 = plane.eval(q1);
+    let h2 = plane.eval(q2);
+    let front1 = h1.sign() == Sign::Positive;
+    let front2 = h2.sign() == Sign::Positive;
+    match (front1, front2) {
+        (true, true) => None,
+        (false, false) => Some(Hidden::Interval(N::zero(), N::one())),
+        _ => {
+            let t = h1.clone() / (h1 - h2);
+            if front1 {
+                Some(Hidden::Interval(t, N::one()))
+            } else {
+                Some(Hidden::Interval(N::zero(), t))
+            }
+        }
+    }
 }
 
 /// The shadow function of a point: what each occluder hides of the light,

@@ -103,6 +103,7 @@ fn check_scene(occ: Mesh, light: Light<Rational>, small: (i64, i64, i64)) {
             polyhedron: poly,
         }],
         receivers: vec![floor(), small_receiver(small.0, small.1, small.2)],
+        optics: Default::default(),
     };
     let pairs = scene_shadows(&scene, Construction::HullIntersection).expect("pipeline");
     for p in &pairs {
@@ -218,6 +219,7 @@ fn check_general(occ: Mesh, light: Light<Rational>, small: (i64, i64, i64)) {
             polyhedron: poly,
         }],
         receivers: vec![floor(), small_receiver(small.0, small.1, small.2)],
+        optics: Default::default(),
     };
     common::check_invariants(&scene);
 }

@@ -67,6 +67,7 @@ fn f64_cone_planes_are_not_oriented_by_their_own_edge() {
                 polyhedron: poly.clone(),
             }],
             receivers: receivers.clone(),
+            optics: Default::default(),
         };
         let exact = scene_shadows(&scene, Construction::HullIntersection).unwrap();
         let fast = scene_shadows(&scene.convert::<f64>(), Construction::HullIntersection).unwrap();

@@ -648,6 +648,7 @@ impl SmallScene {
                 faces: f,
             }],
             receivers: self.receivers(),
+            optics: Default::default(),
         }
     }
 }

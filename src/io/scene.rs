@@ -63,6 +63,62 @@ pub struct SceneDesc {
     pub occluders: Vec<OccluderDesc>,
     /// The surfaces on which shadows are computed.
     pub receivers: Vec<ReceiverDesc>,
+    /// The optional photometric fields and the camera (all absent by default).
+    pub optics: OpticsDesc,
+}
+
+/// The optional fields used for illuminance, interreflection and pictures.
+///
+/// Every field is optional in the JSON and `None` (or missing) here when
+/// absent, so a scene written back keeps exactly the fields it was given.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct OpticsDesc {
+    /// `light.intensity`: intensity per unit length of the tube (>= 0).
+    pub intensity: Option<Rational>,
+    /// `light.distribution`: `"lambertian"` or `"isotropic"`.
+    pub distribution: Option<String>,
+    /// Per occluder (same order as [`SceneDesc::occluders`]; a missing entry
+    /// means no optional fields): `reflectance` and `emission`.
+    pub occluders: Vec<SurfaceDesc>,
+    /// Per receiver (same order as [`SceneDesc::receivers`]).
+    pub receivers: Vec<SurfaceDesc>,
+    /// The root `camera` field.
+    pub camera: Option<CameraDesc>,
+}
+
+/// The optional `reflectance` and `emission` of an occluder or a receiver.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SurfaceDesc {
+    /// Diffuse reflectance in [0, 1].
+    pub reflectance: Option<PerFace>,
+    /// Emitted radiant exitance (>= 0), for self-luminous faces.
+    pub emission: Option<PerFace>,
+}
+
+/// A value for every face at once, or one value per face (occluders only).
+#[derive(Debug, Clone, PartialEq)]
+pub enum PerFace {
+    /// The same value on every face.
+    All(Rational),
+    /// One value per face, in face order.
+    Each(Vec<Rational>),
+}
+
+/// The root `camera` field: a perspective camera for `penumbra render`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CameraDesc {
+    /// The eye point.
+    pub eye: Point,
+    /// The point looked at.
+    pub target: Point,
+    /// The up direction (default `[0, 0, 1]`).
+    pub up: Option<Point>,
+    /// Vertical field of view in degrees, in (0, 180) (default 45).
+    pub fov: Option<Rational>,
+    /// Image width in pixels, 1..=8192 (default 640).
+    pub width: Option<u32>,
+    /// Image height in pixels, 1..=8192 (default 480).
+    pub height: Option<u32>,
 }
 
 /// A segment light source between two points.
@@ -185,6 +241,30 @@ pub enum SceneErrorKind {
     /// A name is the empty string.
     #[error("names must not be empty")]
     EmptyName,
+    /// An optional number is outside its allowed range.
+    #[error("{value} is out of range: {field} must be {allowed}")]
+    OutOfRange {
+        /// The field's name.
+        field: &'static str,
+        /// The (possibly truncated) value found.
+        value: String,
+        /// The allowed range, in words.
+        allowed: &'static str,
+    },
+    /// `light.distribution` is not a known distribution.
+    #[error("unknown distribution \"{found}\"; expected \"lambertian\" or \"isotropic\"")]
+    UnknownDistribution {
+        /// The (possibly truncated) value found.
+        found: String,
+    },
+    /// A per-face list does not have one value per face.
+    #[error("a per-face list needs one value per face: {faces} faces, {found} values")]
+    PerFaceArity {
+        /// The occluder's number of faces.
+        faces: usize,
+        /// The number of values found.
+        found: usize,
+    },
     /// Two occluders, or two receivers, have the same name.
     #[error("duplicate name \"{name}\", already used by {first}")]
     DuplicateName {
@@ -405,35 +485,217 @@ fn parse_named_list<T>(
     Ok(out)
 }
 
-const ROOT_FIELDS: &[&str] = &["format", "light", "occluders", "receivers"];
-const LIGHT_FIELDS: &[&str] = &["q1", "q2"];
-const OCCLUDER_FIELDS: &[&str] = &["name", "vertices", "faces"];
-const RECEIVER_FIELDS: &[&str] = &["name", "vertices"];
+const ROOT_FIELDS: &[&str] = &["format", "light", "occluders", "receivers", "camera"];
+const LIGHT_FIELDS: &[&str] = &["q1", "q2", "intensity", "distribution"];
+const OCCLUDER_FIELDS: &[&str] = &["name", "vertices", "faces", "reflectance", "emission"];
+const RECEIVER_FIELDS: &[&str] = &["name", "vertices", "reflectance", "emission"];
+const CAMERA_FIELDS: &[&str] = &["eye", "target", "up", "fov", "width", "height"];
 
-fn parse_light(v: &Value, path: &Path<'_>) -> Result<LightDesc, SceneError> {
+/// The names accepted by `light.distribution`.
+pub const DISTRIBUTIONS: &[&str] = &["lambertian", "isotropic"];
+
+/// A photometric number: a JSON number or an exact string, like a
+/// coordinate, checked against `[lo, hi]` (`hi = None`: no upper bound;
+/// `open_lo`/`open_hi` exclude the ends).
+struct Range {
+    lo: i64,
+    open_lo: bool,
+    hi: Option<i64>,
+    open_hi: bool,
+    words: &'static str,
+}
+
+const NON_NEGATIVE: Range = Range {
+    lo: 0,
+    open_lo: false,
+    hi: None,
+    open_hi: false,
+    words: "a number >= 0",
+};
+const UNIT: Range = Range {
+    lo: 0,
+    open_lo: false,
+    hi: Some(1),
+    open_hi: false,
+    words: "a number in [0, 1]",
+};
+const FOV: Range = Range {
+    lo: 0,
+    open_lo: true,
+    hi: Some(180),
+    open_hi: true,
+    words: "a number of degrees in (0, 180)",
+};
+
+fn parse_ranged(
+    v: &Value,
+    path: &Path<'_>,
+    field: &'static str,
+    range: &Range,
+) -> Result<Rational, SceneError> {
+    let q = parse_coordinate(v, path)?;
+    let lo = Rational::from_integer(range.lo.into());
+    let below = if range.open_lo { q <= lo } else { q < lo };
+    let above = match range.hi {
+        Some(hi) => {
+            let hi = Rational::from_integer(hi.into());
+            if range.open_hi {
+                q >= hi
+            } else {
+                q > hi
+            }
+        }
+        None => false,
+    };
+    if below || above {
+        return Err(path.error(SceneErrorKind::OutOfRange {
+            field,
+            value: quote(&to_exact_string(&q)),
+            allowed: range.words,
+        }));
+    }
+    Ok(q)
+}
+
+fn parse_per_face(
+    v: &Value,
+    path: &Path<'_>,
+    field: &'static str,
+    range: &Range,
+    faces: Option<usize>,
+) -> Result<PerFace, SceneError> {
+    match (v, faces) {
+        (Value::Array(items), Some(n)) => {
+            if items.len() != n {
+                return Err(path.error(SceneErrorKind::PerFaceArity {
+                    faces: n,
+                    found: items.len(),
+                }));
+            }
+            let values = items
+                .iter()
+                .enumerate()
+                .map(|(i, x)| parse_ranged(x, &path.index(i), field, range))
+                .collect::<Result<_, _>>()?;
+            Ok(PerFace::Each(values))
+        }
+        (Value::Array(_), None) => Err(wrong_type(path, "a number or a string", v)),
+        _ => Ok(PerFace::All(parse_ranged(v, path, field, range)?)),
+    }
+}
+
+fn parse_surface(
+    map: &Map<String, Value>,
+    path: &Path<'_>,
+    faces: Option<usize>,
+) -> Result<SurfaceDesc, SceneError> {
+    let reflectance = map
+        .get("reflectance")
+        .map(|v| parse_per_face(v, &path.field("reflectance"), "reflectance", &UNIT, faces))
+        .transpose()?;
+    let emission = map
+        .get("emission")
+        .map(|v| parse_per_face(v, &path.field("emission"), "emission", &NON_NEGATIVE, faces))
+        .transpose()?;
+    Ok(SurfaceDesc {
+        reflectance,
+        emission,
+    })
+}
+
+fn parse_pixels(v: &Value, path: &Path<'_>, field: &'static str) -> Result<u32, SceneError> {
+    let bad = || {
+        path.error(SceneErrorKind::OutOfRange {
+            field,
+            value: quote(&v.to_string()),
+            allowed: "an integer number of pixels in 1..=8192",
+        })
+    };
+    let Value::Number(n) = v else {
+        return Err(wrong_type(path, "an integer", v));
+    };
+    match n.as_str().parse::<u32>() {
+        Ok(px) if (1..=8192).contains(&px) => Ok(px),
+        _ => Err(bad()),
+    }
+}
+
+fn parse_camera(v: &Value, path: &Path<'_>) -> Result<CameraDesc, SceneError> {
+    let map = as_object(v, path, CAMERA_FIELDS)?;
+    let eye = parse_point(required(map, path, "eye")?, &path.field("eye"))?;
+    let target = parse_point(required(map, path, "target")?, &path.field("target"))?;
+    let up = map
+        .get("up")
+        .map(|u| parse_point(u, &path.field("up")))
+        .transpose()?;
+    let fov = map
+        .get("fov")
+        .map(|f| parse_ranged(f, &path.field("fov"), "fov", &FOV))
+        .transpose()?;
+    let width = map
+        .get("width")
+        .map(|w| parse_pixels(w, &path.field("width"), "width"))
+        .transpose()?;
+    let height = map
+        .get("height")
+        .map(|h| parse_pixels(h, &path.field("height"), "height"))
+        .transpose()?;
+    Ok(CameraDesc {
+        eye,
+        target,
+        up,
+        fov,
+        width,
+        height,
+    })
+}
+
+/// A parsed light with its optional photometric fields.
+type LightParts = (LightDesc, Option<Rational>, Option<String>);
+
+fn parse_light(v: &Value, path: &Path<'_>) -> Result<LightParts, SceneError> {
     let map = as_object(v, path, LIGHT_FIELDS)?;
     let q1 = parse_point(required(map, path, "q1")?, &path.field("q1"))?;
     let q2 = parse_point(required(map, path, "q2")?, &path.field("q2"))?;
-    Ok(LightDesc { q1, q2 })
+    let intensity = map
+        .get("intensity")
+        .map(|x| parse_ranged(x, &path.field("intensity"), "intensity", &NON_NEGATIVE))
+        .transpose()?;
+    let distribution = match map.get("distribution") {
+        None => None,
+        Some(Value::String(s)) if DISTRIBUTIONS.contains(&s.as_str()) => Some(s.clone()),
+        Some(Value::String(s)) => {
+            return Err(path
+                .field("distribution")
+                .error(SceneErrorKind::UnknownDistribution { found: quote(s) }))
+        }
+        Some(other) => return Err(wrong_type(&path.field("distribution"), "a string", other)),
+    };
+    Ok((LightDesc { q1, q2 }, intensity, distribution))
 }
 
-fn parse_occluder(v: &Value, path: &Path<'_>) -> Result<OccluderDesc, SceneError> {
+fn parse_occluder(v: &Value, path: &Path<'_>) -> Result<(OccluderDesc, SurfaceDesc), SceneError> {
     let map = as_object(v, path, OCCLUDER_FIELDS)?;
     let name = parse_name(required(map, path, "name")?, &path.field("name"))?;
     let vertices = parse_points(required(map, path, "vertices")?, &path.field("vertices"))?;
     let faces = parse_faces(required(map, path, "faces")?, &path.field("faces"))?;
-    Ok(OccluderDesc {
-        name,
-        vertices,
-        faces,
-    })
+    let surface = parse_surface(map, path, Some(faces.len()))?;
+    Ok((
+        OccluderDesc {
+            name,
+            vertices,
+            faces,
+        },
+        surface,
+    ))
 }
 
-fn parse_receiver(v: &Value, path: &Path<'_>) -> Result<ReceiverDesc, SceneError> {
+fn parse_receiver(v: &Value, path: &Path<'_>) -> Result<(ReceiverDesc, SurfaceDesc), SceneError> {
     let map = as_object(v, path, RECEIVER_FIELDS)?;
     let name = parse_name(required(map, path, "name")?, &path.field("name"))?;
     let vertices = parse_points(required(map, path, "vertices")?, &path.field("vertices"))?;
-    Ok(ReceiverDesc { name, vertices })
+    let surface = parse_surface(map, path, None)?;
+    Ok((ReceiverDesc { name, vertices }, surface))
 }
 
 /// Parses a scene document in the `penumbra-scene/1` format.
@@ -465,23 +727,39 @@ pub fn parse_scene(text: &str) -> Result<SceneDesc, SceneError> {
             other => return Err(wrong_type(&path, "a string", other)),
         }
     }
-    let light = parse_light(required(map, &root, "light")?, &root.field("light"))?;
-    let occluders = parse_named_list(
+    let (light, intensity, distribution) =
+        parse_light(required(map, &root, "light")?, &root.field("light"))?;
+    let (occluders, occluder_surfaces): (Vec<_>, Vec<_>) = parse_named_list(
         required(map, &root, "occluders")?,
         &root.field("occluders"),
         parse_occluder,
-        |o| &o.name,
-    )?;
-    let receivers = parse_named_list(
+        |o| &o.0.name,
+    )?
+    .into_iter()
+    .unzip();
+    let (receivers, receiver_surfaces): (Vec<_>, Vec<_>) = parse_named_list(
         required(map, &root, "receivers")?,
         &root.field("receivers"),
         parse_receiver,
-        |r| &r.name,
-    )?;
+        |r| &r.0.name,
+    )?
+    .into_iter()
+    .unzip();
+    let camera = map
+        .get("camera")
+        .map(|c| parse_camera(c, &root.field("camera")))
+        .transpose()?;
     Ok(SceneDesc {
         light,
         occluders,
         receivers,
+        optics: OpticsDesc {
+            intensity,
+            distribution,
+            occluders: occluder_surfaces,
+            receivers: receiver_surfaces,
+            camera,
+        },
     })
 }
 
@@ -533,11 +811,18 @@ impl SceneDesc {
         let mut light = Map::new();
         light.insert("q1".to_owned(), point_json(&self.light.q1));
         light.insert("q2".to_owned(), point_json(&self.light.q2));
+        if let Some(i) = &self.optics.intensity {
+            light.insert("intensity".to_owned(), Value::String(to_exact_string(i)));
+        }
+        if let Some(d) = &self.optics.distribution {
+            light.insert("distribution".to_owned(), Value::String(d.clone()));
+        }
 
         let occluders = self
             .occluders
             .iter()
-            .map(|o| {
+            .enumerate()
+            .map(|(i, o)| {
                 let mut m = Map::new();
                 m.insert("name".to_owned(), Value::String(o.name.clone()));
                 m.insert("vertices".to_owned(), points_json(&o.vertices));
@@ -547,6 +832,7 @@ impl SceneDesc {
                     .map(|f| Value::Array(f.iter().map(|&i| Value::from(i)).collect()))
                     .collect();
                 m.insert("faces".to_owned(), Value::Array(faces));
+                surface_json(&mut m, self.optics.occluders.get(i));
                 Value::Object(m)
             })
             .collect();
@@ -554,10 +840,12 @@ impl SceneDesc {
         let receivers = self
             .receivers
             .iter()
-            .map(|r| {
+            .enumerate()
+            .map(|(i, r)| {
                 let mut m = Map::new();
                 m.insert("name".to_owned(), Value::String(r.name.clone()));
                 m.insert("vertices".to_owned(), points_json(&r.vertices));
+                surface_json(&mut m, self.optics.receivers.get(i));
                 Value::Object(m)
             })
             .collect();
@@ -567,8 +855,51 @@ impl SceneDesc {
         root.insert("light".to_owned(), Value::Object(light));
         root.insert("occluders".to_owned(), Value::Array(occluders));
         root.insert("receivers".to_owned(), Value::Array(receivers));
+        if let Some(c) = &self.optics.camera {
+            root.insert("camera".to_owned(), camera_json(c));
+        }
         Value::Object(root)
     }
+}
+
+fn per_face_json(v: &PerFace) -> Value {
+    match v {
+        PerFace::All(q) => Value::String(to_exact_string(q)),
+        PerFace::Each(qs) => Value::Array(
+            qs.iter()
+                .map(|q| Value::String(to_exact_string(q)))
+                .collect(),
+        ),
+    }
+}
+
+fn surface_json(m: &mut Map<String, Value>, surface: Option<&SurfaceDesc>) {
+    let Some(s) = surface else { return };
+    if let Some(r) = &s.reflectance {
+        m.insert("reflectance".to_owned(), per_face_json(r));
+    }
+    if let Some(e) = &s.emission {
+        m.insert("emission".to_owned(), per_face_json(e));
+    }
+}
+
+fn camera_json(c: &CameraDesc) -> Value {
+    let mut m = Map::new();
+    m.insert("eye".to_owned(), point_json(&c.eye));
+    m.insert("target".to_owned(), point_json(&c.target));
+    if let Some(up) = &c.up {
+        m.insert("up".to_owned(), point_json(up));
+    }
+    if let Some(fov) = &c.fov {
+        m.insert("fov".to_owned(), Value::String(to_exact_string(fov)));
+    }
+    if let Some(w) = c.width {
+        m.insert("width".to_owned(), Value::from(w));
+    }
+    if let Some(h) = c.height {
+        m.insert("height".to_owned(), Value::from(h));
+    }
+    Value::Object(m)
 }
 
 #[cfg(test)]
@@ -669,6 +1000,7 @@ mod tests {
                     pt(-10, 10, 0),
                 ],
             }],
+            optics: Default::default(),
         }
     }
 

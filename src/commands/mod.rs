@@ -1,0 +1,3 @@
+//! Subcommands of the binary that are larger than a few lines.
+
+pub mod light;
