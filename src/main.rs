@@ -158,6 +158,69 @@ enum Command {
         #[arg(short, long, value_name = "FILE")]
         output: Option<String>,
     },
+    /// Render the scene to a PNG: perspective camera (the scene's `camera`,
+    /// or a default framing every object), z-buffer hidden-surface removal,
+    /// each visible pixel shaded with the exact direct illuminance (closed
+    /// form over the visible parts of the light) times reflectance / pi,
+    /// plus interpolated interreflection with `--interreflection H`.
+    Render {
+        /// Scene file; the embedded default scene without it.
+        scene: Option<String>,
+        /// Output PNG file.
+        #[arg(short, long, value_name = "FILE")]
+        output: String,
+        /// Image width in pixels (overrides the camera's).
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=8192))]
+        width: Option<u32>,
+        /// Image height in pixels (overrides the camera's).
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=8192))]
+        height: Option<u32>,
+        /// Draw the exact umbra (red) and penumbra (yellow) loops over the
+        /// receivers.
+        #[arg(long)]
+        overlay: bool,
+        /// Add interreflection from a radiosity solve with subfaces of size H.
+        #[arg(long, value_name = "H")]
+        interreflection: Option<f64>,
+        /// Tone-mapping exposure (default: automatic, see docs/pictures.md).
+        #[arg(long)]
+        exposure: Option<f64>,
+    },
+    /// A false-colour illuminance map of one receiver seen from its lit side,
+    /// with a colour bar and the exact loops drawn on top (PNG; `--svg` also
+    /// writes the loops as vectors over the PNG).
+    Map {
+        /// Scene file.
+        scene: String,
+        /// The receiver's name.
+        receiver: String,
+        /// Output PNG file.
+        #[arg(short, long, value_name = "FILE")]
+        output: String,
+        /// Also write an SVG with the loops.
+        #[arg(long, value_name = "FILE")]
+        svg: Option<String>,
+        /// Image width in pixels.
+        #[arg(long, default_value_t = 800, value_parser = clap::value_parser!(u32).range(64..=8192))]
+        width: u32,
+        /// Image height in pixels.
+        #[arg(long, default_value_t = 600, value_parser = clap::value_parser!(u32).range(64..=8192))]
+        height: u32,
+        /// Add interreflection from a radiosity solve with subfaces of size H.
+        #[arg(long, value_name = "H")]
+        interreflection: Option<f64>,
+    },
+    /// Regenerate the interreflection accuracy report (docs/interreflection.md
+    /// and its plots): form factors against closed-form configuration
+    /// factors, direct illuminance against quadrature and Monte Carlo.
+    Accuracy {
+        /// Write the Markdown report to this file (plots next to it).
+        #[arg(long, value_name = "FILE")]
+        report: Option<String>,
+        /// A short run (CI smoke test).
+        #[arg(long)]
+        quick: bool,
+    },
     /// Write a corpus of hard scenes with their exact expected shadows
     /// (needs the `proptest` feature: `cargo run --release --features proptest -- gen ...`).
     Gen {
@@ -571,6 +634,43 @@ fn main() -> ExitCode {
             size,
             output.as_deref(),
         ),
+        Command::Render {
+            scene,
+            output,
+            width,
+            height,
+            overlay,
+            interreflection,
+            exposure,
+        } => commands::picture::run_render(&commands::picture::RenderArgs {
+            scene: scene.as_deref(),
+            output: &output,
+            width,
+            height,
+            overlay,
+            interreflection,
+            exposure,
+        }),
+        Command::Map {
+            scene,
+            receiver,
+            output,
+            svg,
+            width,
+            height,
+            interreflection,
+        } => commands::picture::run_map(&commands::picture::MapArgs {
+            scene: &scene,
+            receiver: &receiver,
+            output: &output,
+            svg: svg.as_deref(),
+            width,
+            height,
+            interreflection,
+        }),
+        Command::Accuracy { report, quick } => {
+            commands::accuracy::run_accuracy(report.as_deref(), quick)
+        }
         Command::DefaultScene => {
             print!("{}", penumbra::DEFAULT_SCENE);
             ExitCode::SUCCESS

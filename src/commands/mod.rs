@@ -1,3 +1,5 @@
 //! Subcommands of the binary that are larger than a few lines.
 
+pub mod accuracy;
 pub mod light;
+pub mod picture;
