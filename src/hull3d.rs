@@ -57,10 +57,9 @@
 //! # Predicates
 //! `orient3d` for visibility, coplanarity of adjacent triangles and
 //! straightness of facet corners (against a point off the facet plane). It is
-//! the kernel's exact `orient3d`, except that four points with small
-//! homogeneous integer coordinates (below 2^30) get the same determinant
-//! evaluated exactly in `i128` (the `Orient` cache; tested against the
-//! kernel). Besides: exact equality and lexicographic comparison of
+//! the kernel's exact `orient3d`; points with small homogeneous integer
+//! coordinates (below 2^30) are cached in that form and use the kernel's
+//! exact `i128` fast path ([`SmallPoint`]). Besides: exact equality and lexicographic comparison of
 //! coordinates, and one exact cross-product zero test for collinearity while
 //! choosing the initial tetrahedron. No floating-point decisions.
 //!
@@ -72,10 +71,8 @@
 //! [`ConvexPolyhedron::new`] then checks every vertex against every face
 //! plane (`O(V F)`), which dominates for hulls with many vertices.
 
-use crate::kernel::{orient3d, Point3, Rational, Sign};
+use crate::kernel::{orient3d, Point3, Rational, Sign, SmallPoint};
 use crate::polyhedron::ConvexPolyhedron;
-use num_integer::Integer;
-use num_traits::{Signed, ToPrimitive};
 use std::cmp::Ordering;
 use std::collections::HashMap;
 
@@ -238,28 +235,19 @@ fn shuffle(v: &mut [usize]) {
 
 const NONE: usize = usize::MAX;
 
-/// Bound on the homogeneous integer coordinates of the fast path.
-const SMALL: i64 = 1 << 30;
-
-/// `orient3d` on indexed points, with an exact integer fast path.
-///
-/// A point whose coordinates are `X/W, Y/W, Z/W` with integers
-/// `|X|, |Y|, |Z|, W < 2^30` (`W > 0` the least common denominator) is cached
-/// in that form. For four such points the orientation is minus the sign of
-/// the 4x4 determinant of the rows `(X, Y, Z, W)` (the rows scale
-/// `(x, y, z, 1)` by positive factors), evaluated exactly: 2x2 minors are
-/// below 2^61 in `i64`, their six products below 2^125 in `i128`. Anything
-/// else goes to the kernel's exact [`orient3d`].
+/// `orient3d` on indexed points, with the kernel's exact small-integer fast
+/// path ([`SmallPoint`]) cached per point; anything else goes to the
+/// kernel's exact [`orient3d`].
 struct Orient<'a> {
     pts: &'a [Point3<Rational>],
-    small: Vec<Option<[i64; 4]>>,
+    small: Vec<Option<SmallPoint>>,
 }
 
 impl<'a> Orient<'a> {
     fn new(pts: &'a [Point3<Rational>]) -> Self {
         Orient {
             pts,
-            small: pts.iter().map(small_homogeneous).collect(),
+            small: pts.iter().map(SmallPoint::of).collect(),
         }
     }
 
@@ -268,44 +256,10 @@ impl<'a> Orient<'a> {
         if let (Some(ra), Some(rb), Some(rc), Some(rd)) =
             (self.small[a], self.small[b], self.small[c], self.small[d])
         {
-            return match det4(ra, rb, rc, rd).cmp(&0) {
-                Ordering::Less => Sign::Positive,
-                Ordering::Equal => Sign::Zero,
-                Ordering::Greater => Sign::Negative,
-            };
+            return SmallPoint::orient3d(&ra, &rb, &rc, &rd);
         }
         orient3d(&self.pts[a], &self.pts[b], &self.pts[c], &self.pts[d])
     }
-}
-
-/// The homogeneous small-integer form of `p` (see [`Orient`]).
-fn small_homogeneous(p: &Point3<Rational>) -> Option<[i64; 4]> {
-    let w = p.x.denom().lcm(p.y.denom()).lcm(p.z.denom());
-    let mut out = [0i64; 4];
-    for (k, c) in [&p.x, &p.y, &p.z].into_iter().enumerate() {
-        let v = (c.numer() * (&w / c.denom())).to_i64()?;
-        if v.abs() >= SMALL {
-            return None;
-        }
-        out[k] = v;
-    }
-    let w = w.abs().to_i64()?;
-    if w >= SMALL {
-        return None;
-    }
-    out[3] = w;
-    Some(out)
-}
-
-/// Exact determinant of the 4x4 matrix with the given rows, entries below
-/// 2^30 in magnitude (Laplace expansion by the 2x2 minors of rows 0-1 and 2-3).
-fn det4(r0: [i64; 4], r1: [i64; 4], r2: [i64; 4], r3: [i64; 4]) -> i128 {
-    let m = |p: [i64; 4], q: [i64; 4], j: usize, k: usize| p[j] * q[k] - p[k] * q[j];
-    let s = |j, k| m(r0, r1, j, k) as i128;
-    let c = |j, k| m(r2, r3, j, k) as i128;
-    s(0, 1) * c(2, 3) - s(0, 2) * c(1, 3) + s(0, 3) * c(1, 2) + s(1, 2) * c(0, 3)
-        - s(1, 3) * c(0, 2)
-        + s(2, 3) * c(0, 1)
 }
 
 /// A triangle of the working hull.
@@ -720,21 +674,6 @@ mod tests {
             zeros += usize::from(expected == Sign::Zero);
         }
         assert!(zeros >= 40);
-    }
-
-    #[test]
-    fn det4_orientation_sign() {
-        let e = |x, y, z| [x, y, z, 1];
-        // orient3d(0, e1, e2, e3) = +1, so the determinant is negative.
-        assert_eq!(det4(e(0, 0, 0), e(1, 0, 0), e(0, 1, 0), e(0, 0, 1)), -1);
-        let big = SMALL - 1;
-        let v = det4(
-            [big, -big, big, big],
-            [-big, big, big, big],
-            [big, big, -big, big],
-            [-big, -big, -big, big],
-        );
-        assert!(v != 0);
     }
 
     #[test]

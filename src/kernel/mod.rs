@@ -21,11 +21,13 @@ mod filtered;
 mod float;
 mod point;
 mod predicates;
+mod small;
 
 pub use exact::Rational;
 pub use filtered::{filter_stats, reset_filter_stats, Filtered};
 pub use point::{Point2, Point3};
 pub use predicates::{orient2d, orient2d_homogeneous, Homogeneous2};
+pub use small::SmallPoint;
 
 use std::cmp::Ordering;
 use std::fmt::Debug;
