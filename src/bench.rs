@@ -1665,12 +1665,13 @@ fn report_markdown(
         .fold((0.0, 0), |a, b| if b.0 > a.0 { b } else { a });
     let _ = writeln!(
         o,
-        "2. **Deep expressions.** The DAG depth is capped (48): a node that would be deeper is evaluated in rationals at \
-         once, and such evaluations are not counted as decisions. Each new vertex of `intersect_convex` (Sutherland-Hodgman) \
-         is the intersection of an edge whose ends may have been built in earlier clipping steps, so the depth of the \
-         coordinates grows with the number of steps, and `simplify_convex` after every step sums the n cross products of the \
-         loop (`twice_signed_area`). The column *outputs evaluated* shows the share of output coordinates that ended \
-         evaluated in rationals: up to {:.0}% on the sphere hulls ({} vertices). The sign of the area sum alone, on an n-gon \
+        "2. **Deep expressions.** Each new vertex of `intersect_convex` (Sutherland-Hodgman) is the intersection of an \
+         edge whose ends may have been built in earlier clipping steps, so the depth of the coordinates grows with the \
+         number of steps, and `simplify_convex` after every step sums the n cross products of the loop \
+         (`twice_signed_area`). The DAG is evaluated and dropped with explicit stacks, so its depth is bounded only by \
+         2^16 (a node deeper than that is evaluated in rationals at once; such evaluations are not counted as decisions). \
+         The column *outputs evaluated* shows the share of output coordinates that ended evaluated in rationals (because \
+         a sign on them was undecided): up to {:.0}% on the sphere hulls ({} vertices). The sign of the area sum alone, on an n-gon \
          of binary64 points (leaves, so only the sum's own depth counts), against f64 (the ratio grows {:.1}x from the \
          smallest to the largest n{}):\n",
         100.0 * worst_eval.0,

@@ -18,11 +18,19 @@
 //! `v`. Non-finite bounds (overflow, division by an interval containing zero,
 //! NaN) widen the interval to `(-inf, +inf)`.
 //!
-//! The DAG depth is bounded by [`MAX_DEPTH`]: a node that would be deeper is
-//! evaluated at once and stored as a leaf, so evaluation never recurses more
-//! than that, and long sums built in loops stay cheap to evaluate and to drop.
+//! Exact evaluation walks the DAG in post-order with an explicit stack, and
+//! deep nodes are dropped the same way, so no depth overflows the call
+//! stack. The depth is still bounded by [`MAX_DEPTH`] (2^16): a node that
+//! would be deeper is evaluated at once and stored as a leaf, which bounds
+//! the work a single undecided sign can trigger. (An earlier cap of 48 forced
+//! most clipping outputs into rationals; see docs/speed-vs-error.md.)
+//!
+//! `orient2d` and `orient3d` are filtered without building DAG nodes: the
+//! determinant is evaluated on the coordinates' intervals, then, when that
+//! cannot decide, by Shewchuk's adaptive predicate for binary64 inputs or
+//! in rationals.
 
-use super::{Point3, Rational, Scalar, Sign};
+use super::{Point2, Point3, Rational, Scalar, Sign};
 use crate::io::number::{exactly_f64, nearest_f64};
 use num_traits::Signed;
 use std::cmp::Ordering;
@@ -32,7 +40,9 @@ use std::sync::atomic::{AtomicU64, Ordering as AtomicOrdering};
 use std::sync::{Arc, OnceLock};
 
 /// Largest depth of an expression DAG; deeper nodes are evaluated eagerly.
-const MAX_DEPTH: u32 = 48;
+/// Evaluation and dropping are iterative, so the bound only limits how much
+/// work one undecided sign can trigger.
+const MAX_DEPTH: u32 = 1 << 16;
 
 /// Exponent bound of the adaptive predicates (the exact kernel's safe range).
 const ROBUST_EXP: i32 = 150;
@@ -43,11 +53,11 @@ static BY_EXACT: AtomicU64 = AtomicU64::new(0);
 static BY_ROBUST: AtomicU64 = AtomicU64::new(0);
 
 /// Counters of the sign decisions of [`Filtered`] (signs, comparisons,
-/// equality tests and `orient3d`) since the last [`reset_filter_stats`]:
-/// `(decided by the intervals, not decided by the intervals)`. The second
-/// number counts decisions that needed the exact values, or, for `orient3d` on
-/// binary64 inputs, Shewchuk's adaptive predicate. Counters are global and
-/// shared by all threads.
+/// equality tests, `orient2d` and `orient3d`) since the last
+/// [`reset_filter_stats`]: `(decided by the intervals, not decided by the
+/// intervals)`. The second number counts decisions that needed the exact
+/// values, or, for orientations of binary64 inputs, Shewchuk's adaptive
+/// predicate. Counters are global and shared by all threads.
 pub fn filter_stats() -> (u64, u64) {
     (
         BY_INTERVAL.load(AtomicOrdering::Relaxed),
@@ -68,6 +78,10 @@ fn count_interval() {
 
 fn count_exact() {
     BY_EXACT.fetch_add(1, AtomicOrdering::Relaxed);
+}
+
+fn count_robust() {
+    BY_ROBUST.fetch_add(1, AtomicOrdering::Relaxed);
 }
 
 // ---------------------------------------------------------------------------
@@ -320,9 +334,71 @@ impl Node {
         }
     }
 
-    /// The exact value; recursion is bounded by the depth.
+    /// The exact value. Unevaluated descendants are evaluated first, in
+    /// post-order with an explicit stack, so no recursion deeper than one
+    /// level happens however deep the DAG is.
     fn exact(&self) -> &Rational {
+        if let Some(q) = self.exact.get() {
+            return q;
+        }
+        let mut stack: Vec<(&Node, bool)> = vec![(self, false)];
+        while let Some((n, children_done)) = stack.pop() {
+            if n.exact.get().is_some() {
+                continue;
+            }
+            if children_done {
+                let _ = n.exact.set(evaluate(&n.op));
+            } else {
+                stack.push((n, true));
+                for c in n.children() {
+                    if c.exact.get().is_none() {
+                        stack.push((c, false));
+                    }
+                }
+            }
+        }
         self.exact.get_or_init(|| evaluate(&self.op))
+    }
+
+    fn children(&self) -> impl Iterator<Item = &Node> {
+        let (a, b): (Option<&Arc<Node>>, Option<&Arc<Node>>) = match &self.op {
+            Op::Known | Op::Float(_) => (None, None),
+            Op::Neg(a) => (Some(a), None),
+            Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => (Some(a), Some(b)),
+        };
+        a.into_iter().chain(b).map(|x| x.as_ref())
+    }
+}
+
+/// Depth above which a node is dropped iteratively.
+const RECURSIVE_DROP_DEPTH: u32 = 64;
+
+impl Drop for Node {
+    /// Deep DAGs (long clipping chains) are dropped with an explicit stack:
+    /// the default recursive drop could overflow the stack on a chain of
+    /// thousands of nodes. Shallow nodes keep the default (bounded) recursion.
+    fn drop(&mut self) {
+        if self.depth <= RECURSIVE_DROP_DEPTH {
+            return;
+        }
+        let mut stack: Vec<Arc<Node>> = Vec::new();
+        take_children(&mut self.op, &mut stack);
+        while let Some(a) = stack.pop() {
+            if let Some(mut n) = Arc::into_inner(a) {
+                take_children(&mut n.op, &mut stack);
+            }
+        }
+    }
+}
+
+fn take_children(op: &mut Op, stack: &mut Vec<Arc<Node>>) {
+    match std::mem::replace(op, Op::Known) {
+        Op::Known | Op::Float(_) => {}
+        Op::Neg(a) => stack.push(a),
+        Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => {
+            stack.push(a);
+            stack.push(b);
+        }
     }
 }
 
@@ -567,6 +643,35 @@ impl Scalar for Filtered {
         self.exact().cmp(other.exact())
     }
 
+    fn orient2d(a: &Point2<Self>, b: &Point2<Self>, c: &Point2<Self>) -> Sign {
+        let (ax, ay) = (a.x.interval, a.y.interval);
+        let (ux, uy) = (b.x.interval.sub(ax), b.y.interval.sub(ay));
+        let (vx, vy) = (c.x.interval.sub(ax), c.y.interval.sub(ay));
+        // (b - a) x (c - a), as the default evaluates it, with no DAG nodes.
+        let det = ux.mul(vy).sub(uy.mul(vx));
+        if let Some(s) = det.sign() {
+            count_interval();
+            return s;
+        }
+        count_exact();
+        let coords = [&a.x, &a.y, &b.x, &b.y, &c.x, &c.y];
+        if coords
+            .iter()
+            .all(|v| v.interval.is_point() && robust_safe(v.interval.lo))
+        {
+            count_robust();
+            let coord = |p: &Point2<Filtered>| robust::Coord {
+                x: p.x.interval.lo,
+                y: p.y.interval.lo,
+            };
+            // robust's orient2d is positive for a counter-clockwise a, b, c.
+            return Sign::of_f64(robust::orient2d(coord(a), coord(b), coord(c)));
+        }
+        let exact = |p: &Point2<Filtered>| Point2::new(p.x.exact().clone(), p.y.exact().clone());
+        let (ea, eb, ec) = (exact(a), exact(b), exact(c));
+        eb.sub(&ea).cross(&ec.sub(&ea)).sign()
+    }
+
     fn orient3d(a: &Point3<Self>, b: &Point3<Self>, c: &Point3<Self>, d: &Point3<Self>) -> Sign {
         let iv = |p: &Point3<Filtered>| [p.x.interval, p.y.interval, p.z.interval];
         let (ia, ib, ic, id) = (iv(a), iv(b), iv(c), iv(d));
@@ -589,7 +694,7 @@ impl Scalar for Filtered {
             .flatten()
             .all(|x| x.is_point() && robust_safe(x.lo));
         if safe {
-            BY_ROBUST.fetch_add(1, AtomicOrdering::Relaxed);
+            count_robust();
             let coord = |p: [Interval; 3]| robust::Coord3D {
                 x: p[0].lo,
                 y: p[1].lo,
@@ -622,6 +727,31 @@ mod tests {
 
     fn f(n: i64, d: i64) -> Filtered {
         Filtered::from_rational(&r(n, d))
+    }
+
+    #[test]
+    fn deep_chains_evaluate_and_drop_without_recursion() {
+        // 60 000 dependent additions (below MAX_DEPTH), far deeper than any
+        // recursion a 256 KiB stack allows, evaluated and dropped on such a
+        // thread.
+        let handle = std::thread::Builder::new()
+            .stack_size(256 * 1024)
+            .spawn(|| {
+                let third = Filtered::from_rational(&r(1, 3));
+                let seventh = Filtered::from_rational(&r(1, 7));
+                let mut x = third.clone();
+                for _ in 0..60_000 {
+                    x = x + seventh.clone();
+                }
+                let depth = x.depth();
+                let exact = x.to_rational();
+                drop(x);
+                (depth, exact)
+            })
+            .expect("spawn");
+        let (depth, exact) = handle.join().expect("no stack overflow");
+        assert_eq!(depth, 60_000);
+        assert_eq!(exact, Some(r(1, 3) + r(60_000, 7)));
     }
 
     #[test]

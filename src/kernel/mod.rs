@@ -134,6 +134,16 @@ pub trait Scalar:
     fn orient3d(a: &Point3<Self>, b: &Point3<Self>, c: &Point3<Self>, d: &Point3<Self>) -> Sign {
         predicates::orient3d_by_determinant(a, b, c, d)
     }
+
+    /// Orientation of `c` against the directed line `a -> b`: the sign of
+    /// `(b - a) x (c - a)`, positive for a counter-clockwise turn.
+    ///
+    /// The default evaluates the cross product in the scalar's own
+    /// arithmetic; the filtered kernel overrides it with an allocation-free
+    /// interval filter.
+    fn orient2d(a: &Point2<Self>, b: &Point2<Self>, c: &Point2<Self>) -> Sign {
+        b.sub(a).cross(&c.sub(a)).sign()
+    }
 }
 
 /// Sign of `orient3d` (see [`Scalar::orient3d`]).

@@ -18,7 +18,7 @@ pub(crate) fn orient3d_by_determinant<N: Scalar>(
 /// Orientation of `c` against the directed line `a -> b` in a chart:
 /// positive when `c` is strictly to the left (counter-clockwise turn).
 pub fn orient2d<N: Scalar>(a: &Point2<N>, b: &Point2<N>, c: &Point2<N>) -> Sign {
-    b.sub(a).cross(&c.sub(a)).sign()
+    N::orient2d(a, b, c)
 }
 
 /// A chart point in homogeneous coordinates `(x, y, w)` with `w >= 0`;
