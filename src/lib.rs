@@ -34,6 +34,7 @@ pub mod illuminance;
 pub mod io;
 pub mod mesh;
 pub mod oracle;
+pub mod picture;
 mod polygon;
 mod polyhedron;
 pub mod progress;

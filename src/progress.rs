@@ -1,5 +1,7 @@
 //! A one-line progress bar on standard error for long runs (`bench`,
-//! `render`, `radiosity`). It redraws at most ten times a second.
+//! `render`, `radiosity`, `accuracy`). It redraws at most ten times a
+//! second, and only when standard error is a terminal (so logs of CI runs
+//! stay clean).
 
 use std::io::Write as _;
 use std::time::{Duration, Instant};
@@ -10,6 +12,7 @@ pub struct Progress {
     done: f64,
     start: Instant,
     last: Instant,
+    enabled: bool,
 }
 
 impl Progress {
@@ -21,11 +24,15 @@ impl Progress {
             done: 0.0,
             start: now,
             last: now - Duration::from_secs(1),
+            enabled: std::io::IsTerminal::is_terminal(&std::io::stderr()),
         }
     }
 
     /// Shows the bar at `frac` of the current step, with a short label.
     pub fn show(&mut self, frac: f64, what: &str) {
+        if !self.enabled {
+            return;
+        }
         let now = Instant::now();
         if now.duration_since(self.last) < Duration::from_millis(100) {
             return;
@@ -37,8 +44,8 @@ impl Progress {
         let bar: String = (0..width)
             .map(|i| if i < full { '#' } else { '.' })
             .collect();
-        let mut what = what.to_string();
-        what.truncate(44);
+        // Truncated by characters, never inside a multi-byte one.
+        let what: String = what.chars().take(44).collect();
         eprint!(
             "\r[{bar}] {:3.0}% {:6.1}s  {what:<44}",
             f * 100.0,
@@ -59,6 +66,8 @@ impl Progress {
         self.done = self.total;
         self.last = Instant::now() - Duration::from_secs(1);
         self.show(0.0, "done");
-        eprintln!();
+        if self.enabled {
+            eprintln!();
+        }
     }
 }

@@ -733,3 +733,73 @@ pub fn patch_form_factor(
         points: (d.range(0).len(), d.range(1).len()),
     })
 }
+
+/// The form factor from a differential element at `point` (unit normal
+/// `normal`) to patch `b` at subface size `size`: seed Eq. 9.1 with the
+/// element as point i, summed over b's corner points,
+/// `sum_j d_Aj d_Bi A_j / (pi r^4)`, with the same exact row visibility as
+/// [`coupling`] against every occluder except the one `b` belongs to.
+pub fn point_form_factor(
+    scene: &Scene<Rational>,
+    point: DVec3,
+    normal: DVec3,
+    b: usize,
+    size: f64,
+) -> Result<f64, RadiosityError> {
+    let options = Options {
+        size,
+        ..Options::default()
+    };
+    let d = Discretisation::new(scene, &options, Some(&[b]))?;
+    let own = match d.patches[0].site {
+        Site::OccluderFace { occluder, .. } => Some(occluder),
+        Site::Receiver(_) => None,
+    };
+    let nb = d.patches[0].normal;
+    let fscene: Scene<Filtered> = scene.convert();
+    let exact = exact_point(point);
+    let mut volumes: Vec<Option<PointVolume<Filtered>>> = vec![None; scene.occluders.len()];
+    let mut total = 0.0;
+    for row in &d.rows[0] {
+        let mut facing = Vec::new();
+        for (k, &j) in row.members.iter().enumerate() {
+            let r = d.points[j] - point;
+            let r2 = r.length_squared();
+            let daj = normal.dot(r);
+            let dbi = -nb.dot(r);
+            if r2 > 0.0 && daj > 0.0 && dbi > 0.0 {
+                facing.push((k, daj * dbi / (std::f64::consts::PI * r2 * r2) * d.areas[j]));
+            }
+        }
+        if facing.is_empty() {
+            continue;
+        }
+        let mut hidden: Vec<(Filtered, Filtered)> = Vec::new();
+        for (o, occ) in fscene.occluders.iter().enumerate() {
+            if Some(o) == own {
+                continue;
+            }
+            let vol = volumes[o].get_or_insert_with(|| PointVolume::new(&occ.polyhedron, &exact));
+            if let Hidden::Interval(t0, t1) = vol.hidden(&row.a, &row.b) {
+                hidden.push((t0, t1));
+            }
+        }
+        let m = row.members.len().saturating_sub(1);
+        for (k, f) in facing {
+            let blocked = !hidden.is_empty() && {
+                let t = if m == 0 {
+                    Filtered::zero()
+                } else {
+                    Filtered::from_rational(&Rational::new((k as i64).into(), (m as i64).into()))
+                };
+                hidden.iter().any(|(t0, t1)| {
+                    t0.cmp_to(&t) != Ordering::Greater && t.cmp_to(t1) != Ordering::Greater
+                })
+            };
+            if !blocked {
+                total += f;
+            }
+        }
+    }
+    Ok(total)
+}
