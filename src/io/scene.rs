@@ -78,7 +78,8 @@ pub struct OpticsDesc {
     /// `light.distribution`: `"lambertian"` or `"isotropic"`.
     pub distribution: Option<String>,
     /// Per occluder (same order as [`SceneDesc::occluders`]; a missing entry
-    /// means no optional fields): `reflectance` and `emission`.
+    /// means no optional fields, and [`parse_scene`] leaves out trailing
+    /// entries without fields): `reflectance` and `emission`.
     pub occluders: Vec<SurfaceDesc>,
     /// Per receiver (same order as [`SceneDesc::receivers`]).
     pub receivers: Vec<SurfaceDesc>,
@@ -749,6 +750,16 @@ pub fn parse_scene(text: &str) -> Result<SceneDesc, SceneError> {
         .get("camera")
         .map(|c| parse_camera(c, &root.field("camera")))
         .transpose()?;
+    // Canonical form: no trailing entries without fields, so that a scene
+    // built with `OpticsDesc::default()` reads back equal.
+    let trim = |mut v: Vec<SurfaceDesc>| {
+        while v.last() == Some(&SurfaceDesc::default()) {
+            v.pop();
+        }
+        v
+    };
+    let occluder_surfaces = trim(occluder_surfaces);
+    let receiver_surfaces = trim(receiver_surfaces);
     Ok(SceneDesc {
         light,
         occluders,
