@@ -33,6 +33,7 @@
 use super::{Point2, Point3, Rational, Scalar, Sign};
 use crate::io::number::{exactly_f64, nearest_f64};
 use num_traits::Signed;
+use std::borrow::Cow;
 use std::cmp::Ordering;
 use std::fmt;
 use std::ops::{Add, Div, Mul, Neg, Sub};
@@ -297,16 +298,44 @@ impl Interval {
 // ---------------------------------------------------------------------------
 // The expression DAG
 
+/// An operand of a DAG node: a binary64 value (exact as it is, no node
+/// needed) or a shared node.
+enum Child {
+    Float(f64),
+    Node(Arc<Node>),
+}
+
+impl Child {
+    fn node(&self) -> Option<&Node> {
+        match self {
+            Child::Float(_) => None,
+            Child::Node(n) => Some(n),
+        }
+    }
+
+    /// The exact value; a node's must already be evaluated or cheap to get.
+    fn exact(&self) -> Cow<'_, Rational> {
+        match self {
+            Child::Float(v) => Cow::Owned(float_rational(*v)),
+            Child::Node(n) => Cow::Borrowed(n.exact()),
+        }
+    }
+}
+
+/// The exact value of a finite binary64 number (0 for a non-finite one,
+/// which a point interval never holds).
+fn float_rational(v: f64) -> Rational {
+    Rational::from_float(v).unwrap_or_default()
+}
+
 enum Op {
     /// A leaf whose exact value was given (or computed) at construction.
     Known,
-    /// A leaf whose exact value is a binary64 value.
-    Float(f64),
-    Neg(Arc<Node>),
-    Add(Arc<Node>, Arc<Node>),
-    Sub(Arc<Node>, Arc<Node>),
-    Mul(Arc<Node>, Arc<Node>),
-    Div(Arc<Node>, Arc<Node>),
+    Neg(Child),
+    Add(Child, Child),
+    Sub(Child, Child),
+    Mul(Child, Child),
+    Div(Child, Child),
 }
 
 struct Node {
@@ -323,14 +352,6 @@ impl Node {
             op: Op::Known,
             depth: 0,
             exact: OnceLock::from(q),
-        }
-    }
-
-    fn float(v: f64) -> Node {
-        Node {
-            op: Op::Float(v),
-            depth: 0,
-            exact: OnceLock::new(),
         }
     }
 
@@ -361,12 +382,12 @@ impl Node {
     }
 
     fn children(&self) -> impl Iterator<Item = &Node> {
-        let (a, b): (Option<&Arc<Node>>, Option<&Arc<Node>>) = match &self.op {
-            Op::Known | Op::Float(_) => (None, None),
+        let (a, b): (Option<&Child>, Option<&Child>) = match &self.op {
+            Op::Known => (None, None),
             Op::Neg(a) => (Some(a), None),
             Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => (Some(a), Some(b)),
         };
-        a.into_iter().chain(b).map(|x| x.as_ref())
+        a.into_iter().chain(b).filter_map(Child::node)
     }
 }
 
@@ -392,44 +413,61 @@ impl Drop for Node {
 }
 
 fn take_children(op: &mut Op, stack: &mut Vec<Arc<Node>>) {
+    let mut push = |c: Child| {
+        if let Child::Node(n) = c {
+            stack.push(n);
+        }
+    };
     match std::mem::replace(op, Op::Known) {
-        Op::Known | Op::Float(_) => {}
-        Op::Neg(a) => stack.push(a),
+        Op::Known => {}
+        Op::Neg(a) => push(a),
         Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => {
-            stack.push(a);
-            stack.push(b);
+            push(a);
+            push(b);
         }
     }
 }
 
-/// The exact value of an operation on (evaluated on demand) operands.
+/// The exact value of an operation on evaluated operands. A known leaf
+/// always holds its value; 0 is returned for it only to stay total.
 fn evaluate(op: &Op) -> Rational {
     match op {
-        Op::Known => unreachable!("a known leaf always holds its value"),
-        Op::Float(v) => Rational::from_float(*v).expect("a point interval is finite"),
-        Op::Neg(a) => -a.exact(),
-        Op::Add(a, b) => a.exact() + b.exact(),
-        Op::Sub(a, b) => a.exact() - b.exact(),
-        Op::Mul(a, b) => a.exact() * b.exact(),
-        Op::Div(a, b) => a.exact() / b.exact(),
+        Op::Known => Rational::default(),
+        Op::Neg(a) => -a.exact().into_owned(),
+        Op::Add(a, b) => a.exact().as_ref() + b.exact().as_ref(),
+        Op::Sub(a, b) => a.exact().as_ref() - b.exact().as_ref(),
+        Op::Mul(a, b) => a.exact().as_ref() * b.exact().as_ref(),
+        Op::Div(a, b) => a.exact().as_ref() / b.exact().as_ref(),
     }
 }
 
 /// A lazy exact number: a certified binary64 interval and an expression DAG
 /// for the exact [`Rational`] value, computed only when the interval cannot
 /// decide a sign or comparison (see the module documentation).
+///
+/// A value whose interval is a point `[v, v]` has no node at all (its exact
+/// value is `v`), so exact operations on binary64 values allocate nothing.
 #[derive(Clone)]
 pub struct Filtered {
     interval: Interval,
-    node: Arc<Node>,
+    node: Option<Arc<Node>>,
 }
 
 impl Filtered {
     /// A leaf holding an exact value.
     fn leaf(q: Rational) -> Filtered {
+        let interval = Interval::of_rational(&q);
         Filtered {
-            interval: Interval::of_rational(&q),
-            node: Arc::new(Node::known(q)),
+            interval,
+            node: (!interval.is_point()).then(|| Arc::new(Node::known(q))),
+        }
+    }
+
+    /// A binary64 value.
+    fn point(v: f64) -> Filtered {
+        Filtered {
+            interval: Interval::point(v),
+            node: None,
         }
     }
 
@@ -438,7 +476,7 @@ impl Filtered {
         if interval.is_point() {
             return Filtered {
                 interval,
-                node: Arc::new(Node::float(interval.lo)),
+                node: None,
             };
         }
         if depth > MAX_DEPTH {
@@ -446,32 +484,45 @@ impl Filtered {
             let leaf_interval = Interval::of_rational(&q).intersect(interval);
             return Filtered {
                 interval: leaf_interval,
-                node: Arc::new(Node::known(q)),
+                node: (!leaf_interval.is_point()).then(|| Arc::new(Node::known(q))),
             };
         }
         Filtered {
             interval,
-            node: Arc::new(Node {
+            node: Some(Arc::new(Node {
                 op,
                 depth,
                 exact: OnceLock::new(),
-            }),
+            })),
         }
     }
 
-    fn binary(
-        self,
-        other: Filtered,
-        interval: Interval,
-        op: fn(Arc<Node>, Arc<Node>) -> Op,
-    ) -> Filtered {
-        let depth = 1 + self.node.depth.max(other.node.depth);
-        Filtered::build(interval, op(self.node, other.node), depth)
+    fn into_child(self) -> Child {
+        match self.node {
+            None => Child::Float(self.interval.lo),
+            Some(n) => Child::Node(n),
+        }
+    }
+
+    fn binary(self, other: Filtered, interval: Interval, op: fn(Child, Child) -> Op) -> Filtered {
+        let depth = 1 + self.depth().max(other.depth());
+        Filtered::build(interval, op(self.into_child(), other.into_child()), depth)
     }
 
     /// The exact value (computed on first use).
-    fn exact(&self) -> &Rational {
-        self.node.exact()
+    fn exact(&self) -> Cow<'_, Rational> {
+        match &self.node {
+            None => Cow::Owned(float_rational(self.interval.lo)),
+            Some(n) => Cow::Borrowed(n.exact()),
+        }
+    }
+
+    /// Whether both values are the same DAG node.
+    fn same_node(&self, other: &Filtered) -> bool {
+        match (&self.node, &other.node) {
+            (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+            _ => false,
+        }
     }
 
     /// The enclosing interval `(lo, hi)`: `lo <= value <= hi`. Both bounds are
@@ -480,14 +531,15 @@ impl Filtered {
         (self.interval.lo, self.interval.hi)
     }
 
-    /// Whether the exact value has been computed (or was given).
+    /// Whether the exact value has been computed (or was given, or is the
+    /// binary64 value of a point interval).
     pub fn is_evaluated(&self) -> bool {
-        self.node.exact.get().is_some()
+        self.node.as_ref().is_none_or(|n| n.exact.get().is_some())
     }
 
     /// Depth of the expression DAG (0 for a leaf).
     pub fn depth(&self) -> u32 {
-        self.node.depth
+        self.node.as_ref().map_or(0, |n| n.depth)
     }
 }
 
@@ -496,10 +548,11 @@ impl fmt::Debug for Filtered {
         let mut d = f.debug_struct("Filtered");
         d.field("lo", &self.interval.lo)
             .field("hi", &self.interval.hi);
-        match self.node.exact.get() {
-            Some(q) => d.field("exact", &format_args!("{q}")),
-            None => d.field("exact", &format_args!("<lazy, depth {}>", self.node.depth)),
-        };
+        if self.is_evaluated() {
+            d.field("exact", &format_args!("{}", self.exact()));
+        } else {
+            d.field("exact", &format_args!("<lazy, depth {}>", self.depth()));
+        }
         d.finish()
     }
 }
@@ -540,8 +593,8 @@ impl Neg for Filtered {
     type Output = Filtered;
     fn neg(self) -> Filtered {
         let iv = self.interval.neg();
-        let depth = 1 + self.node.depth;
-        Filtered::build(iv, Op::Neg(self.node), depth)
+        let depth = 1 + self.depth();
+        Filtered::build(iv, Op::Neg(self.into_child()), depth)
     }
 }
 
@@ -552,12 +605,12 @@ impl PartialEq for Filtered {
             count_interval();
             return false;
         }
-        if (a.is_point() && b.is_point()) || Arc::ptr_eq(&self.node, &other.node) {
+        if (a.is_point() && b.is_point()) || self.same_node(other) {
             count_interval();
             return true; // equal points (the intervals meet), or the same node
         }
         count_exact();
-        self.exact() == other.exact()
+        *self.exact() == *other.exact()
     }
 }
 
@@ -576,21 +629,11 @@ impl Scalar for Filtered {
     const NAME: &'static str = "filtered";
 
     fn zero() -> Self {
-        static ZERO: OnceLock<Filtered> = OnceLock::new();
-        ZERO.get_or_init(|| Filtered {
-            interval: Interval::point(0.0),
-            node: Arc::new(Node::float(0.0)),
-        })
-        .clone()
+        Filtered::point(0.0)
     }
 
     fn one() -> Self {
-        static ONE: OnceLock<Filtered> = OnceLock::new();
-        ONE.get_or_init(|| Filtered {
-            interval: Interval::point(1.0),
-            node: Arc::new(Node::float(1.0)),
-        })
-        .clone()
+        Filtered::point(1.0)
     }
 
     fn from_rational(q: &Rational) -> Self {
@@ -601,12 +644,12 @@ impl Scalar for Filtered {
         if self.interval.is_point() {
             self.interval.lo
         } else {
-            nearest_f64(self.exact())
+            nearest_f64(&self.exact())
         }
     }
 
     fn to_rational(&self) -> Option<Rational> {
-        Some(self.exact().clone())
+        Some(self.exact().into_owned())
     }
 
     fn sign(&self) -> Sign {
@@ -635,12 +678,12 @@ impl Scalar for Filtered {
             count_interval();
             return Ordering::Greater;
         }
-        if (a.is_point() && b.is_point()) || Arc::ptr_eq(&self.node, &other.node) {
+        if (a.is_point() && b.is_point()) || self.same_node(other) {
             count_interval();
             return Ordering::Equal;
         }
         count_exact();
-        self.exact().cmp(other.exact())
+        self.exact().as_ref().cmp(other.exact().as_ref())
     }
 
     fn orient2d(a: &Point2<Self>, b: &Point2<Self>, c: &Point2<Self>) -> Sign {
@@ -667,7 +710,8 @@ impl Scalar for Filtered {
             // robust's orient2d is positive for a counter-clockwise a, b, c.
             return Sign::of_f64(robust::orient2d(coord(a), coord(b), coord(c)));
         }
-        let exact = |p: &Point2<Filtered>| Point2::new(p.x.exact().clone(), p.y.exact().clone());
+        let exact =
+            |p: &Point2<Filtered>| Point2::new(p.x.exact().into_owned(), p.y.exact().into_owned());
         let (ea, eb, ec) = (exact(a), exact(b), exact(c));
         eb.sub(&ea).cross(&ec.sub(&ea)).sign()
     }
@@ -707,9 +751,9 @@ impl Scalar for Filtered {
         }
         let exact = |p: &Point3<Filtered>| {
             Point3::new(
-                p.x.exact().clone(),
-                p.y.exact().clone(),
-                p.z.exact().clone(),
+                p.x.exact().into_owned(),
+                p.y.exact().into_owned(),
+                p.z.exact().into_owned(),
             )
         };
         <Rational as Scalar>::orient3d(&exact(a), &exact(b), &exact(c), &exact(d))
