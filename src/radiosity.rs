@@ -17,6 +17,13 @@
 //!   when either point is behind (or on) the other's plane.
 //! - **Reciprocity**: `A_i F_ij = A_j F_ji` holds by construction (the same
 //!   product `d_Aj d_Bi / (pi r^4)` times `A_i A_j`).
+//! - **Coarse meshes**: a point sees at most its hemisphere, so
+//!   `sum_j F_ij <= 1`; Eq. 9.1 can exceed that when a subface is large
+//!   next to its distance from P_i (two faces close together on a coarse
+//!   mesh). Such rows are scaled to sum to 1 and counted
+//!   ([`Coupling::clamped_rows`]); this keeps the sweeps contracting and
+//!   gives up reciprocity on those rows only. A non-zero count means the
+//!   subfaces are too large for the geometry.
 //! - **Shared edges**: for faces meeting at an edge, corner points on that
 //!   edge lie on both planes, so `d = 0` and the pair contributes nothing;
 //!   a pair at distance `r = 0` (the same point on two faces) is given 0
@@ -377,6 +384,9 @@ pub struct Coupling {
     pub blocked_pairs: usize,
     /// Pairs with a positive form factor.
     pub facing_pairs: usize,
+    /// Corner points whose form factors summed to more than 1 and were
+    /// scaled down to sum to 1 (see [`coupling`]).
+    pub clamped_rows: usize,
 }
 
 impl Coupling {
@@ -550,11 +560,27 @@ pub fn coupling(scene: &Scene<Rational>, d: &Discretisation, progress: bool) -> 
     if let Some(b) = bar.as_mut() {
         b.finish();
     }
+    // A point sees at most its hemisphere: sum_j F_ij <= 1. Eq. 9.1 treats
+    // each subface as a point, which overestimates wildly when a subface is
+    // large next to its distance (a face close to another one, on a coarse
+    // mesh); rows that sum to more than 1 are scaled to 1, which keeps the
+    // sweeps contracting (and gives up reciprocity on those rows only).
+    let mut clamped_rows = 0;
+    for row in k.chunks_mut(n.max(1)) {
+        let sum: f64 = row.iter().sum();
+        if sum > 1.0 {
+            clamped_rows += 1;
+            for x in row.iter_mut() {
+                *x /= sum;
+            }
+        }
+    }
     Coupling {
         n,
         k,
         blocked_pairs,
         facing_pairs,
+        clamped_rows,
     }
 }
 
@@ -598,6 +624,8 @@ pub struct Solution {
     pub energy: Energy,
     /// Facing pairs and blocked ones (visibility statistics).
     pub pairs: (usize, usize),
+    /// Corner points whose form factors were scaled to sum to 1.
+    pub clamped_rows: usize,
 }
 
 /// Direct irradiance at every corner point (exact visibility, closed form).
@@ -693,6 +721,7 @@ pub fn solve_with(
         last_change,
         energy,
         pairs: (c.facing_pairs, c.blocked_pairs),
+        clamped_rows: c.clamped_rows,
     }
 }
 

@@ -285,3 +285,39 @@ fn patches_cover_receivers_and_occluder_faces() {
         assert_eq!(p.surface.reflectance, 0.5);
     }
 }
+
+#[test]
+fn coarse_meshes_of_close_faces_are_clamped_and_still_solve() {
+    // Two unit squares 1/100 apart, meshed with one cell each: Eq. 9.1
+    // treats a whole square as a point at distance 0.01 and gives form
+    // factors of order 1e3. Rows are scaled to sum to 1, so the sweeps
+    // still contract and every radiosity is finite.
+    let s = scene(
+        r#"{"q1":[5,5,5],"q2":[6,5,5]}"#,
+        "",
+        &[
+            receiver(
+                "bottom",
+                "[[0,0,0],[1,0,0],[1,1,0],[0,1,0]]",
+                r#","emission":"1""#,
+            ),
+            receiver(
+                "top",
+                r#"[[0,0,"1/100"],[0,1,"1/100"],[1,1,"1/100"],[1,0,"1/100"]]"#,
+                "",
+            ),
+        ],
+    );
+    let d = Discretisation::new(&s, &opts(1.0), None).unwrap();
+    let c = coupling(&s, &d, false);
+    assert!(c.clamped_rows > 0);
+    let n = d.len();
+    for i in 0..n {
+        let sum: f64 = c.k[i * n..(i + 1) * n].iter().sum();
+        assert!(sum <= 1.0 + 1e-12, "row {i} sums to {sum}");
+    }
+    let sol = solve(&s, &opts(1.0)).unwrap();
+    assert!(sol.converged);
+    assert_eq!(sol.clamped_rows, c.clamped_rows);
+    assert!(sol.radiosity.iter().all(|m| m.is_finite() && *m >= 0.0));
+}

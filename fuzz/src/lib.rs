@@ -842,6 +842,140 @@ pub fn check_classification(input: &Classify) {
     }
 }
 
+/// The `light` target on raw bytes.
+pub fn fuzz_light(data: &[u8]) {
+    if let Some(input) = decode::<SmallScene>(data) {
+        with_input(&input, || check_light(&input));
+    }
+}
+
+/// Checks of the `light` target (issue 7): direct illuminance at every
+/// receiver vertex and at each receiver's vertex centroid, and a coarse
+/// radiosity solve.
+///
+/// * E is never NaN or negative (it may be `+inf` where the tube itself
+///   touches the receiver), and never more than the same point gets with no
+///   occluders; an umbra point gets exactly 0, and a point whose occluders
+///   hide nothing gets exactly the unoccluded value.
+/// * Every corner point's form factors sum to at most 1, and the coupling is
+///   reciprocal, `A_i K_ij = A_j K_ji` up to rounding, between points whose
+///   rows were not scaled down.
+/// * The solve returns a typed error or finite, non-negative radiosities
+///   (when every direct irradiance is finite).
+pub fn check_light(input: &SmallScene) {
+    use penumbra::direct_light::{direct_illuminance, line_light, unit_normal, Site};
+    use penumbra::kernel::Filtered;
+    use penumbra::radiosity::{coupling, solve, Discretisation, Options};
+
+    let desc = input.desc();
+    let Ok(scene) = Scene::from_desc(&desc) else {
+        return;
+    };
+    let light = line_light(&scene);
+    let fscene: Scene<Filtered> = scene.convert();
+    let bare = Scene {
+        occluders: Vec::new(),
+        ..fscene.clone()
+    };
+    let conv = |p: &Point3<Rational>| {
+        Point3::new(
+            Filtered::from_rational(&p.x),
+            Filtered::from_rational(&p.y),
+            Filtered::from_rational(&p.z),
+        )
+    };
+    for (r, rec) in scene.receivers.iter().enumerate() {
+        let n = unit_normal(rec.chart.plane());
+        let mut pts: Vec<Point3<Rational>> = rec.vertices.clone();
+        let k = Rational::from_integer((rec.polygon.len() as i64).into());
+        let (mut cx, mut cy) = (
+            Rational::from_integer(0.into()),
+            Rational::from_integer(0.into()),
+        );
+        for v in &rec.polygon {
+            cx += &v.x;
+            cy += &v.y;
+        }
+        pts.push(rec.chart.lift(&Point2::new(cx / &k, cy / &k)));
+        for p in &pts {
+            let fp = conv(p);
+            let site = Some(Site::Receiver(r));
+            let (sf, e) = direct_illuminance(&fscene, &light, &fp, site, n);
+            let (_, e0) = direct_illuminance(&bare, &light, &fp, site, n);
+            assert!(!e.is_nan() && e >= 0.0, "E = {e} at {p:?}");
+            assert!(!e0.is_nan() && e0 >= 0.0, "unoccluded E = {e0} at {p:?}");
+            assert!(
+                e <= e0 * (1.0 + 1e-9) + 1e-300,
+                "E = {e} > unoccluded {e0} at {p:?}"
+            );
+            if sf.class() == PointClass::Umbra {
+                assert_eq!(e, 0.0, "umbra point with light at {p:?}");
+            }
+            let occluders = &sf.per_occluder[..scene.occluders.len()];
+            if occluders.iter().all(|h| *h == Hidden::Nothing) {
+                assert_eq!(
+                    e.to_bits(),
+                    e0.to_bits(),
+                    "nothing hidden but E differs at {p:?}"
+                );
+            }
+        }
+    }
+    // A coarse solve: about 8 subfaces along the largest receiver.
+    let extent = scene
+        .receivers
+        .iter()
+        .flat_map(|r| r.vertices.iter())
+        .map(|v| v.to_f64().iter().fold(0.0f64, |a, x| a.max(x.abs())))
+        .fold(0.0f64, f64::max);
+    if !(extent.is_finite() && extent > 0.0) {
+        return;
+    }
+    let options = Options {
+        size: extent / 4.0,
+        max_iterations: 200,
+        ..Options::default()
+    };
+    let Ok(d) = Discretisation::new(&scene, &options, None) else {
+        return;
+    };
+    let c = coupling(&scene, &d, false);
+    let n = d.len();
+    let sums: Vec<f64> = (0..n)
+        .map(|i| c.k[i * n..(i + 1) * n].iter().sum())
+        .collect();
+    for (i, s) in sums.iter().enumerate() {
+        assert!(
+            *s <= 1.0 + 1e-12,
+            "form factors of corner point {i} sum to {s}"
+        );
+    }
+    // Rows scaled to 1 (coarse meshes) give up reciprocity; the others keep it.
+    let scaled = |i: usize| (sums[i] - 1.0).abs() < 1e-12;
+    for i in 0..n {
+        for j in 0..i {
+            if scaled(i) || scaled(j) {
+                continue;
+            }
+            let (a, b) = (d.areas[i] * c.k[i * n + j], d.areas[j] * c.k[j * n + i]);
+            assert!(
+                (a - b).abs() <= 1e-12 * a.abs().max(b.abs()) + 1e-300,
+                "reciprocity: {a} vs {b} for points {i}, {j}"
+            );
+        }
+    }
+    if let Ok(sol) = solve(&scene, &options) {
+        if sol.direct.iter().all(|e| e.is_finite()) {
+            for (i, m) in sol.radiosity.iter().enumerate() {
+                assert!(
+                    m.is_finite() && *m >= 0.0,
+                    "radiosity {m} at corner point {i}"
+                );
+            }
+        }
+    }
+}
+
 /// Largest `scene_json` input considered.
 pub const MAX_JSON_BYTES: usize = 64 * 1024;
 
@@ -1444,6 +1578,7 @@ pub fn describe(target: &str, data: &[u8]) -> String {
     match target {
         "small_polyhedra" => format!("{:?}", decode::<SmallScene>(data)),
         "classification" => format!("{:?}", decode::<Classify>(data)),
+        "light" => format!("{:?}", decode::<SmallScene>(data)),
         _ => format!("{:?}", String::from_utf8_lossy(data)),
     }
 }

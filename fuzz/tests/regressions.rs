@@ -15,11 +15,12 @@ fn run(target: &str, data: &[u8]) {
         "scene_json" => penumbra_fuzz::fuzz_scene_json(data),
         "small_polyhedra" => penumbra_fuzz::fuzz_small_polyhedra(data),
         "classification" => penumbra_fuzz::fuzz_classification(data),
+        "light" => penumbra_fuzz::fuzz_light(data),
         other => panic!("unknown target {other}"),
     }
 }
 
-const TARGETS: [&str; 3] = ["scene_json", "small_polyhedra", "classification"];
+const TARGETS: [&str; 4] = ["scene_json", "small_polyhedra", "classification", "light"];
 
 fn files(dir: &Path) -> Vec<std::path::PathBuf> {
     let mut v: Vec<_> = match fs::read_dir(dir) {

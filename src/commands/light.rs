@@ -285,6 +285,7 @@ pub fn run_radiosity(
         "tolerance": tolerance,
         "last_change": sol.last_change,
         "pairs": { "facing": sol.pairs.0, "blocked": sol.pairs.1 },
+        "clamped_rows": sol.clamped_rows,
         "energy": {
             "emitted_light": e.light,
             "emitted_surfaces": e.surfaces,
@@ -296,6 +297,14 @@ pub fn run_radiosity(
         "faces": faces,
     });
     let code = print_json(&doc, out);
+    if sol.clamped_rows > 0 {
+        eprintln!(
+            "warning: at {} corner points the form factors summed to more than 1 and were \
+             scaled to 1: the subfaces are too large for how close the faces are (use a \
+             smaller --size)",
+            sol.clamped_rows
+        );
+    }
     if code == ExitCode::SUCCESS && !sol.converged {
         eprintln!(
             "warning: not converged after {} sweeps (last relative change {:e}); \
