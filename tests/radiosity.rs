@@ -321,3 +321,45 @@ fn coarse_meshes_of_close_faces_are_clamped_and_still_solve() {
     assert_eq!(sol.clamped_rows, c.clamped_rows);
     assert!(sol.radiosity.iter().all(|m| m.is_finite() && *m >= 0.0));
 }
+
+#[test]
+fn adaptive_receiver_meshes_follow_the_exact_loops() {
+    // With `refine`, each receiver's mesh has the exact shadow loops as
+    // constraint edges: every loop vertex (rounded) is a corner point, and
+    // the penumbrae are meshed more finely than the rest.
+    let s = Scene::from_json(penumbra::DEFAULT_SCENE).unwrap();
+    let options = Options {
+        size: 2.0,
+        refine: Some(0.25),
+        ..Options::default()
+    };
+    let d = Discretisation::new(&s, &options, None).unwrap();
+    let floor = &d.meshes[0];
+    assert_eq!(floor.kind, penumbra::mesh::MeshKind::Triangulated);
+    let pairs = penumbra::scene_shadows(&s, penumbra::Construction::HullIntersection).unwrap();
+    let mut checked = 0;
+    for pair in &pairs {
+        for v in pair.penumbra.iter().chain(&pair.umbra) {
+            let [x, y, z] = v.to_f64();
+            let p = glam::DVec3::new(x, y, z);
+            let nearest = floor
+                .points
+                .iter()
+                .map(|q| (*q - p).length())
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                nearest < 1e-9,
+                "loop vertex {p} is not a mesh point ({nearest})"
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked >= 8);
+    let uniform = Discretisation::new(&s, &opts(2.0), Some(&[0])).unwrap();
+    assert!(floor.points.len() > 2 * uniform.meshes[0].points.len());
+    let total: f64 = floor.weights.iter().sum();
+    assert!((total - 14.0 * 12.0).abs() < 1e-9 * total);
+    // And the solve runs on it.
+    let sol = solve(&s, &options).unwrap();
+    assert!(sol.converged && sol.radiosity.iter().all(|m| m.is_finite()));
+}
