@@ -478,7 +478,7 @@ fn run_classify(
     grid: Option<u32>,
     out: Option<&str>,
 ) -> ExitCode {
-    use penumbra::kernel::{Point2, Point3};
+    use penumbra::kernel::Point3;
     // (point, receiver index)
     let mut todo: Vec<(Point3<Rational>, Option<usize>)> = Vec::new();
     if let Some(path) = points {
@@ -503,25 +503,9 @@ fn run_classify(
         }
     }
     if let Some(n) = grid {
-        let n = n as i64;
         for (ri, rec) in scene.receivers.iter().enumerate() {
-            let xs = rec.polygon.iter().map(|p| p.x.clone());
-            let ys = rec.polygon.iter().map(|p| p.y.clone());
-            let (Some(x0), Some(x1)) = (xs.clone().min(), xs.max()) else {
-                continue;
-            };
-            let (Some(y0), Some(y1)) = (ys.clone().min(), ys.max()) else {
-                continue;
-            };
-            for i in 0..n {
-                for j in 0..n {
-                    let fx = Rational::new((2 * i + 1).into(), (2 * n).into());
-                    let fy = Rational::new((2 * j + 1).into(), (2 * n).into());
-                    let c = Point2::new(&x0 + (&x1 - &x0) * fx, &y0 + (&y1 - &y0) * fy);
-                    if penumbra::contains(&rec.polygon, &c) {
-                        todo.push((rec.chart.lift(&c), Some(ri)));
-                    }
-                }
+            for c in commands::light::grid_points(&rec.polygon, n) {
+                todo.push((rec.chart.lift(&c), Some(ri)));
             }
         }
     }

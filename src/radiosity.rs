@@ -443,11 +443,9 @@ impl Blocker {
     }
 }
 
-/// Builds the coupling matrix. Visibility is decided exactly.
-pub fn coupling(scene: &Scene<Rational>, d: &Discretisation, progress: bool) -> Coupling {
-    let n = d.len();
-    let fscene: Scene<Filtered> = scene.convert();
-    let blockers: Vec<Blocker> = scene
+/// The occluders as conservative binary64 blockers.
+fn blockers(scene: &Scene<Rational>) -> Vec<Blocker> {
+    scene
         .occluders
         .iter()
         .map(|o| {
@@ -461,79 +459,143 @@ pub fn coupling(scene: &Scene<Rational>, d: &Discretisation, progress: bool) -> 
                 margin: 1e-9 * scale,
             }
         })
-        .collect();
-    let own = |p: usize| match d.patches[p].site {
+        .collect()
+}
+
+/// The occluder a patch belongs to, if any.
+fn own_occluder(site: Site) -> Option<usize> {
+    match site {
         Site::OccluderFace { occluder, .. } => Some(occluder),
         Site::Receiver(_) => None,
-    };
+    }
+}
+
+/// One corner point P_i looking at rows of corner points: the seed's row
+/// test, with P_i's shadow volume of each occluder computed once.
+struct Viewer<'a> {
+    fscene: &'a Scene<Filtered>,
+    blockers: &'a [Blocker],
+    point: DVec3,
+    exact: &'a Point3<Filtered>,
+    normal: DVec3,
+    own: Option<usize>,
+    volumes: Vec<Option<PointVolume<Filtered>>>,
+}
+
+impl<'a> Viewer<'a> {
+    fn new(
+        fscene: &'a Scene<Filtered>,
+        blockers: &'a [Blocker],
+        point: DVec3,
+        exact: &'a Point3<Filtered>,
+        normal: DVec3,
+        own: Option<usize>,
+    ) -> Self {
+        Viewer {
+            fscene,
+            blockers,
+            point,
+            exact,
+            normal,
+            own,
+            volumes: vec![None; blockers.len()],
+        }
+    }
+
+    /// Every member j of `row` (on a face with unit normal `nb` belonging to
+    /// occluder `own_b`) that faces P_i, as `(j, d_Aj d_Bi / (pi r^4),
+    /// blocked)`. Form factors come first: only facing pairs need the exact
+    /// visibility.
+    fn row(
+        &mut self,
+        points: &[DVec3],
+        row: &Row,
+        nb: DVec3,
+        own_b: Option<usize>,
+    ) -> Vec<(usize, f64, bool)> {
+        let (pi, na) = (self.point, self.normal);
+        let mut facing = Vec::new();
+        for (k, &j) in row.members.iter().enumerate() {
+            let r = points[j] - pi;
+            let r2 = r.length_squared();
+            let daj = na.dot(r);
+            let dbi = -nb.dot(r);
+            if r2 > 0.0 && daj > 0.0 && dbi > 0.0 {
+                facing.push((k, j, daj * dbi / (std::f64::consts::PI * r2 * r2)));
+            }
+        }
+        if facing.is_empty() {
+            return Vec::new();
+        }
+        let mut hidden: Vec<(Filtered, Filtered)> = Vec::new();
+        let (tlo, thi) = (pi.min(row.lo), pi.max(row.hi));
+        for (o, b) in self.blockers.iter().enumerate() {
+            if Some(o) == self.own || Some(o) == own_b {
+                continue;
+            }
+            if b.misses(tlo, thi) || b.behind(pi, na) {
+                continue;
+            }
+            if row.members.len() == 1 && b.behind(row.lo, nb) {
+                continue;
+            }
+            let (fscene, exact) = (self.fscene, self.exact);
+            let vol = self.volumes[o]
+                .get_or_insert_with(|| PointVolume::new(&fscene.occluders[o].polyhedron, exact));
+            if let Hidden::Interval(t0, t1) = vol.hidden(&row.a, &row.b) {
+                hidden.push((t0, t1));
+            }
+        }
+        let m = row.members.len().saturating_sub(1);
+        facing
+            .into_iter()
+            .map(|(k, j, g)| {
+                let blocked = !hidden.is_empty() && {
+                    let t = if m == 0 {
+                        Filtered::zero()
+                    } else {
+                        Filtered::from_rational(&Rational::new(
+                            (k as i64).into(),
+                            (m as i64).into(),
+                        ))
+                    };
+                    hidden.iter().any(|(t0, t1)| {
+                        t0.cmp_to(&t) != Ordering::Greater && t.cmp_to(t1) != Ordering::Greater
+                    })
+                };
+                (j, g, blocked)
+            })
+            .collect()
+    }
+}
+
+/// Builds the coupling matrix. Visibility is decided exactly.
+pub fn coupling(scene: &Scene<Rational>, d: &Discretisation, progress: bool) -> Coupling {
+    let n = d.len();
+    let fscene: Scene<Filtered> = scene.convert();
+    let blockers = blockers(scene);
     let mut bar = progress.then(|| Progress::new(n as f64));
-    // For each point i: the (j, F_ij, F_ji) entries with j on a later patch.
+    // For each point i: the (j, F_ij, F_ji, blocked) entries with j on a
+    // later patch.
     let chunks: Vec<Vec<(usize, f64, f64, bool)>> = (0..n)
         .into_par_iter()
         .map(|i| {
             let pa = d.owner[i];
-            let na = d.patches[pa].normal;
-            let pi = d.points[i];
-            let mut volumes: Vec<Option<PointVolume<Filtered>>> = vec![None; blockers.len()];
+            let patch = &d.patches[pa];
+            let mut viewer = Viewer::new(
+                &fscene,
+                &blockers,
+                d.points[i],
+                &d.exact[i],
+                patch.normal,
+                own_occluder(patch.site),
+            );
             let mut out = Vec::new();
             for pb in pa + 1..d.patches.len() {
-                let nb = d.patches[pb].normal;
+                let (nb, own_b) = (d.patches[pb].normal, own_occluder(d.patches[pb].site));
                 for row in &d.rows[pb] {
-                    // Form factors first: only facing pairs need visibility.
-                    let mut facing = Vec::new();
-                    for &j in &row.members {
-                        let pj = d.points[j];
-                        let r = pj - pi;
-                        let r2 = r.length_squared();
-                        let daj = na.dot(r);
-                        let dbi = -nb.dot(r);
-                        if r2 > 0.0 && daj > 0.0 && dbi > 0.0 {
-                            let g = daj * dbi / (std::f64::consts::PI * r2 * r2);
-                            facing.push((j, g * d.areas[j], g * d.areas[i]));
-                        }
-                    }
-                    if facing.is_empty() {
-                        continue;
-                    }
-                    let mut hidden: Vec<(Filtered, Filtered)> = Vec::new();
-                    let (tlo, thi) = (pi.min(row.lo), pi.max(row.hi));
-                    for (k, b) in blockers.iter().enumerate() {
-                        if Some(k) == own(pa) || Some(k) == own(pb) {
-                            continue;
-                        }
-                        if b.misses(tlo, thi) || b.behind(pi, na) {
-                            continue;
-                        }
-                        if row.members.len() == 1 && b.behind(row.lo, nb) {
-                            continue;
-                        }
-                        let vol = volumes[k].get_or_insert_with(|| {
-                            PointVolume::new(&fscene.occluders[k].polyhedron, &d.exact[i])
-                        });
-                        if let Hidden::Interval(t0, t1) = vol.hidden(&row.a, &row.b) {
-                            hidden.push((t0, t1));
-                        }
-                    }
-                    let m = row.members.len().saturating_sub(1);
-                    for (j, fij, fji) in facing {
-                        let blocked = if hidden.is_empty() {
-                            false
-                        } else {
-                            let k = row.members.iter().position(|&x| x == j).unwrap_or(0);
-                            let t = if m == 0 {
-                                Filtered::zero()
-                            } else {
-                                Filtered::from_rational(&Rational::new(
-                                    (k as i64).into(),
-                                    (m as i64).into(),
-                                ))
-                            };
-                            hidden.iter().any(|(t0, t1)| {
-                                t0.cmp_to(&t) != Ordering::Greater
-                                    && t.cmp_to(t1) != Ordering::Greater
-                            })
-                        };
-                        out.push((j, fij, fji, blocked));
+                    for (j, g, blocked) in viewer.row(&d.points, row, nb, own_b) {
+                        out.push((j, g * d.areas[j], g * d.areas[i], blocked));
                     }
                 }
             }
@@ -780,53 +842,16 @@ pub fn point_form_factor(
         ..Options::default()
     };
     let d = Discretisation::new(scene, &options, Some(&[b]))?;
-    let own = match d.patches[0].site {
-        Site::OccluderFace { occluder, .. } => Some(occluder),
-        Site::Receiver(_) => None,
-    };
-    let nb = d.patches[0].normal;
     let fscene: Scene<Filtered> = scene.convert();
+    let blockers = blockers(scene);
     let exact = exact_point(point);
-    let mut volumes: Vec<Option<PointVolume<Filtered>>> = vec![None; scene.occluders.len()];
+    let mut viewer = Viewer::new(&fscene, &blockers, point, &exact, normal, None);
+    let (nb, own_b) = (d.patches[0].normal, own_occluder(d.patches[0].site));
     let mut total = 0.0;
     for row in &d.rows[0] {
-        let mut facing = Vec::new();
-        for (k, &j) in row.members.iter().enumerate() {
-            let r = d.points[j] - point;
-            let r2 = r.length_squared();
-            let daj = normal.dot(r);
-            let dbi = -nb.dot(r);
-            if r2 > 0.0 && daj > 0.0 && dbi > 0.0 {
-                facing.push((k, daj * dbi / (std::f64::consts::PI * r2 * r2) * d.areas[j]));
-            }
-        }
-        if facing.is_empty() {
-            continue;
-        }
-        let mut hidden: Vec<(Filtered, Filtered)> = Vec::new();
-        for (o, occ) in fscene.occluders.iter().enumerate() {
-            if Some(o) == own {
-                continue;
-            }
-            let vol = volumes[o].get_or_insert_with(|| PointVolume::new(&occ.polyhedron, &exact));
-            if let Hidden::Interval(t0, t1) = vol.hidden(&row.a, &row.b) {
-                hidden.push((t0, t1));
-            }
-        }
-        let m = row.members.len().saturating_sub(1);
-        for (k, f) in facing {
-            let blocked = !hidden.is_empty() && {
-                let t = if m == 0 {
-                    Filtered::zero()
-                } else {
-                    Filtered::from_rational(&Rational::new((k as i64).into(), (m as i64).into()))
-                };
-                hidden.iter().any(|(t0, t1)| {
-                    t0.cmp_to(&t) != Ordering::Greater && t.cmp_to(t1) != Ordering::Greater
-                })
-            };
+        for (j, g, blocked) in viewer.row(&d.points, row, nb, own_b) {
             if !blocked {
-                total += f;
+                total += g * d.areas[j];
             }
         }
     }
