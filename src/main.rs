@@ -472,6 +472,22 @@ fn run_volumes(scene: &Scene<Rational>) -> ExitCode {
     print_json(&doc, None)
 }
 
+/// Reads a point list file (`--points`), reporting problems on stderr.
+fn read_points(path: &str) -> Result<Vec<penumbra::kernel::Point3<Rational>>, ExitCode> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        eprintln!("error: {path}: {e}");
+        ExitCode::from(2)
+    })?;
+    let list = penumbra::io::scene::parse_point_list(&text).map_err(|e| {
+        eprintln!("error: {path}: {e}");
+        ExitCode::from(2)
+    })?;
+    Ok(list
+        .into_iter()
+        .map(|[x, y, z]| penumbra::kernel::Point3::new(x, y, z))
+        .collect())
+}
+
 fn run_classify(
     scene: &Scene<Rational>,
     points: Option<&str>,
@@ -482,24 +498,9 @@ fn run_classify(
     // (point, receiver index)
     let mut todo: Vec<(Point3<Rational>, Option<usize>)> = Vec::new();
     if let Some(path) = points {
-        let text = match std::fs::read_to_string(path) {
-            Ok(t) => t,
-            Err(e) => {
-                eprintln!("error: {path}: {e}");
-                return ExitCode::from(2);
-            }
-        };
-        match penumbra::io::scene::parse_point_list(&text) {
-            Ok(pts) => {
-                for p in pts {
-                    let [x, y, z] = p;
-                    todo.push((Point3::new(x, y, z), None));
-                }
-            }
-            Err(e) => {
-                eprintln!("error: {path}: {e}");
-                return ExitCode::from(2);
-            }
+        match read_points(path) {
+            Ok(pts) => todo.extend(pts.into_iter().map(|p| (p, None))),
+            Err(code) => return code,
         }
     }
     if let Some(n) = grid {

@@ -67,22 +67,11 @@ pub fn run_illuminance(
     // (point, site, unit normal)
     let mut todo: Vec<(Point3<Rational>, Option<Site>, DVec3)> = Vec::new();
     if let Some(path) = points {
-        let text = match std::fs::read_to_string(path) {
-            Ok(t) => t,
-            Err(e) => {
-                eprintln!("error: {path}: {e}");
-                return ExitCode::from(2);
-            }
-        };
-        let list = match penumbra::io::scene::parse_point_list(&text) {
+        let list = match crate::read_points(path) {
             Ok(l) => l,
-            Err(e) => {
-                eprintln!("error: {path}: {e}");
-                return ExitCode::from(2);
-            }
+            Err(code) => return code,
         };
-        for (i, [x, y, z]) in list.into_iter().enumerate() {
-            let p = Point3::new(x, y, z);
+        for (i, p) in list.into_iter().enumerate() {
             match (receiver_of(&scene, &p), normal) {
                 (Some(r), _) => {
                     let n = unit_normal(scene.receivers[r].chart.plane());
