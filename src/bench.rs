@@ -1636,10 +1636,12 @@ fn report_markdown(
     let _ = writeln!(
         o,
         "Measured by probes in this run (medians of repeated runs) and by the counters of the filtered kernel:\n\n\
-         1. **Every operation.** Each `Filtered` addition, subtraction, multiplication or division allocates a \
-         reference-counted DAG node and computes a directed-rounding enclosure where f64 does one instruction: one \
-         `orient2d` on three binary64 points costs {:.1} ns in f64 and {:.0} ns in the filtered kernel ({}), although the \
-         intervals decide it.{}\n",
+         1. **Every operation.** Each `Filtered` addition, subtraction, multiplication or division computes a \
+         directed-rounding enclosure (TwoSum or fused multiply-add residuals, then a one-ulp step outward) where f64 \
+         does one instruction, and, unless the result is a binary64 point, allocates a reference-counted DAG node. \
+         The orientation predicates build no nodes (they evaluate the determinant on the coordinates' intervals), yet \
+         one `orient2d` on three binary64 points costs {:.1} ns in f64 and {:.0} ns in the filtered kernel ({}), \
+         although the intervals decide it.{}\n",
         op.0,
         op.1,
         fmt_ratio(op_ratio),
@@ -1665,13 +1667,14 @@ fn report_markdown(
         .fold((0.0, 0), |a, b| if b.0 > a.0 { b } else { a });
     let _ = writeln!(
         o,
-        "2. **Deep expressions.** Each new vertex of `intersect_convex` (Sutherland-Hodgman) is the intersection of an \
-         edge whose ends may have been built in earlier clipping steps, so the depth of the coordinates grows with the \
-         number of steps, and `simplify_convex` after every step sums the n cross products of the loop \
-         (`twice_signed_area`). The DAG is evaluated and dropped with explicit stacks, so its depth is bounded only by \
-         2^16 (a node deeper than that is evaluated in rationals at once; such evaluations are not counted as decisions). \
-         The column *outputs evaluated* shows the share of output coordinates that ended evaluated in rationals (because \
-         a sign on them was undecided): up to {:.0}% on the sphere hulls ({} vertices). The sign of the area sum alone, on an n-gon \
+        "2. **Expression depth.** `intersect_convex` (Sutherland-Hodgman) builds every new vertex as the intersection \
+         of two *original* edge lines, so output coordinates have constant depth (column *outputs evaluated*: the \
+         largest depth in brackets) instead of a depth growing with the number of clipping steps; with growing depth \
+         the intervals widened, signs went undecided and deep DAGs were evaluated in rationals (up to 79% of the \
+         outputs on the sphere hulls, 375x f64, before this change). The DAG is evaluated and dropped with explicit \
+         stacks; a node deeper than 2^16 is evaluated at once. The column shows the share of output coordinates that \
+         ended evaluated in rationals (because a sign on them was undecided): up to {:.0}% on the sphere hulls ({} \
+         vertices). The sign of the area sum alone (`twice_signed_area`), on an n-gon \
          of binary64 points (leaves, so only the sum's own depth counts), against f64 (the ratio grows {:.1}x from the \
          smallest to the largest n{}):\n",
         100.0 * worst_eval.0,

@@ -25,10 +25,12 @@
 //! the work a single undecided sign can trigger. (An earlier cap of 48 forced
 //! most clipping outputs into rationals; see docs/speed-vs-error.md.)
 //!
-//! `orient2d` and `orient3d` are filtered without building DAG nodes: the
-//! determinant is evaluated on the coordinates' intervals, then, when that
-//! cannot decide, by Shewchuk's adaptive predicate for binary64 inputs or
-//! in rationals.
+//! `orient2d` and `orient3d` are filtered without building DAG nodes. On
+//! binary64 points (in the adaptive predicates' safe range) the rounded
+//! determinant is compared with Shewchuk's static error bound, and when that
+//! cannot decide, his adaptive predicate finishes exactly. On other inputs
+//! the determinant is evaluated on the coordinates' intervals, then in
+//! rationals.
 
 use super::{Point2, Point3, Rational, Scalar, Sign};
 use crate::io::number::{exactly_f64, nearest_f64};
@@ -55,8 +57,9 @@ static BY_ROBUST: AtomicU64 = AtomicU64::new(0);
 
 /// Counters of the sign decisions of [`Filtered`] (signs, comparisons,
 /// equality tests, `orient2d` and `orient3d`) since the last
-/// [`reset_filter_stats`]: `(decided by the intervals, not decided by the
-/// intervals)`. The second number counts decisions that needed the exact
+/// [`reset_filter_stats`]: `(decided by the floating-point filters, not
+/// decided by them)`. The filters are the intervals and, for orientations
+/// of binary64 points, Shewchuk's static error bound. The second number counts decisions that needed the exact
 /// values, or, for orientations of binary64 inputs, Shewchuk's adaptive
 /// predicate. Counters are global and shared by all threads.
 pub fn filter_stats() -> (u64, u64) {
@@ -624,6 +627,52 @@ fn robust_safe(v: f64) -> bool {
     a >= 2f64.powi(-ROBUST_EXP) && a < 2f64.powi(ROBUST_EXP)
 }
 
+/// Half an ulp of 1: Shewchuk's `epsilon`.
+const HALF_ULP: f64 = 1.0 / 9_007_199_254_740_992.0; // 2^-53
+
+/// Shewchuk's first-stage filter for `orient2d` on binary64 points in the
+/// safe range ("Adaptive precision floating-point arithmetic and fast robust
+/// geometric predicates", 1997: `ccwerrboundA`): the rounded determinant's
+/// sign when it exceeds the error bound, else `None`. Positive for a
+/// counter-clockwise a, b, c.
+fn orient2d_static(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> Option<Sign> {
+    let detleft = (a[0] - c[0]) * (b[1] - c[1]);
+    let detright = (a[1] - c[1]) * (b[0] - c[0]);
+    let det = detleft - detright;
+    let bound = (3.0 + 16.0 * HALF_ULP) * HALF_ULP * (detleft.abs() + detright.abs());
+    if det > bound {
+        Some(Sign::Positive)
+    } else if -det > bound {
+        Some(Sign::Negative)
+    } else {
+        None
+    }
+}
+
+/// Shewchuk's first-stage filter for `orient3d` (`o3derrboundA`), in this
+/// crate's convention: positive when `d` is on the side of the right-hand
+/// normal of (a, b, c) (Shewchuk's determinant has the opposite sign).
+fn orient3d_static(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]) -> Option<Sign> {
+    let (adx, ady, adz) = (a[0] - d[0], a[1] - d[1], a[2] - d[2]);
+    let (bdx, bdy, bdz) = (b[0] - d[0], b[1] - d[1], b[2] - d[2]);
+    let (cdx, cdy, cdz) = (c[0] - d[0], c[1] - d[1], c[2] - d[2]);
+    let (bdxcdy, cdxbdy) = (bdx * cdy, cdx * bdy);
+    let (cdxady, adxcdy) = (cdx * ady, adx * cdy);
+    let (adxbdy, bdxady) = (adx * bdy, bdx * ady);
+    let det = adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
+    let permanent = (bdxcdy.abs() + cdxbdy.abs()) * adz.abs()
+        + (cdxady.abs() + adxcdy.abs()) * bdz.abs()
+        + (adxbdy.abs() + bdxady.abs()) * cdz.abs();
+    let bound = (7.0 + 56.0 * HALF_ULP) * HALF_ULP * permanent;
+    if det > bound {
+        Some(Sign::Negative)
+    } else if -det > bound {
+        Some(Sign::Positive)
+    } else {
+        None
+    }
+}
+
 impl Scalar for Filtered {
     const EXACT: bool = true;
     const NAME: &'static str = "filtered";
@@ -687,6 +736,25 @@ impl Scalar for Filtered {
     }
 
     fn orient2d(a: &Point2<Self>, b: &Point2<Self>, c: &Point2<Self>) -> Sign {
+        let coords = [&a.x, &a.y, &b.x, &b.y, &c.x, &c.y];
+        if coords
+            .iter()
+            .all(|v| v.interval.is_point() && robust_safe(v.interval.lo))
+        {
+            let p = |q: &Point2<Filtered>| [q.x.interval.lo, q.y.interval.lo];
+            if let Some(s) = orient2d_static(p(a), p(b), p(c)) {
+                count_interval();
+                return s;
+            }
+            count_exact();
+            count_robust();
+            let coord = |q: &Point2<Filtered>| robust::Coord {
+                x: q.x.interval.lo,
+                y: q.y.interval.lo,
+            };
+            // robust's orient2d is positive for a counter-clockwise a, b, c.
+            return Sign::of_f64(robust::orient2d(coord(a), coord(b), coord(c)));
+        }
         let (ax, ay) = (a.x.interval, a.y.interval);
         let (ux, uy) = (b.x.interval.sub(ax), b.y.interval.sub(ay));
         let (vx, vy) = (c.x.interval.sub(ax), c.y.interval.sub(ay));
@@ -697,19 +765,6 @@ impl Scalar for Filtered {
             return s;
         }
         count_exact();
-        let coords = [&a.x, &a.y, &b.x, &b.y, &c.x, &c.y];
-        if coords
-            .iter()
-            .all(|v| v.interval.is_point() && robust_safe(v.interval.lo))
-        {
-            count_robust();
-            let coord = |p: &Point2<Filtered>| robust::Coord {
-                x: p.x.interval.lo,
-                y: p.y.interval.lo,
-            };
-            // robust's orient2d is positive for a counter-clockwise a, b, c.
-            return Sign::of_f64(robust::orient2d(coord(a), coord(b), coord(c)));
-        }
         let exact =
             |p: &Point2<Filtered>| Point2::new(p.x.exact().into_owned(), p.y.exact().into_owned());
         let (ea, eb, ec) = (exact(a), exact(b), exact(c));
@@ -719,6 +774,17 @@ impl Scalar for Filtered {
     fn orient3d(a: &Point3<Self>, b: &Point3<Self>, c: &Point3<Self>, d: &Point3<Self>) -> Sign {
         let iv = |p: &Point3<Filtered>| [p.x.interval, p.y.interval, p.z.interval];
         let (ia, ib, ic, id) = (iv(a), iv(b), iv(c), iv(d));
+        let safe = [ia, ib, ic, id]
+            .iter()
+            .flatten()
+            .all(|x| x.is_point() && robust_safe(x.lo));
+        if safe {
+            let p = |q: [Interval; 3]| [q[0].lo, q[1].lo, q[2].lo];
+            if let Some(s) = orient3d_static(p(ia), p(ib), p(ic), p(id)) {
+                count_interval();
+                return s;
+            }
+        }
         let diff = |p: [Interval; 3]| [p[0].sub(ia[0]), p[1].sub(ia[1]), p[2].sub(ia[2])];
         let (u, v, w) = (diff(ib), diff(ic), diff(id));
         // (u x v) . w, as orient3d_by_determinant evaluates it
@@ -771,6 +837,67 @@ mod tests {
 
     fn f(n: i64, d: i64) -> Filtered {
         Filtered::from_rational(&r(n, d))
+    }
+
+    #[test]
+    fn static_filters_agree_with_exact_orientation() {
+        use crate::kernel::{orient2d, orient3d};
+        let mut state = 0x2545f4914f6cdd1du64;
+        let mut unit = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let q = |v: f64| Rational::from_float(v).unwrap();
+        let (mut decided2, mut decided3) = (0, 0);
+        for round in 0..4000 {
+            let scale = if round % 3 == 0 { 1e-30 } else { 1e6 };
+            let mut p: Vec<[f64; 3]> = (0..4)
+                .map(|_| [unit() * scale, unit() * scale, unit() * scale])
+                .collect();
+            if round % 2 == 0 {
+                // Nearly degenerate: c (and d) on the line (plane) through
+                // the others, rounded.
+                let t = unit();
+                let (p0, p1) = (p[0], p[1]);
+                let p2: [f64; 3] = std::array::from_fn(|k| p0[k] + t * (p1[k] - p0[k]));
+                let p3: [f64; 3] = std::array::from_fn(|k| p2[k] + 0.5 * (p2[k] - p0[k]));
+                p[2] = p2;
+                p[3] = p3;
+            }
+            let e2 = |v: [f64; 3]| Point2::new(q(v[0]), q(v[1]));
+            let exact2 = orient2d(&e2(p[0]), &e2(p[1]), &e2(p[2]));
+            if let Some(s) =
+                orient2d_static([p[0][0], p[0][1]], [p[1][0], p[1][1]], [p[2][0], p[2][1]])
+            {
+                decided2 += 1;
+                assert_eq!(s, exact2, "{p:?}");
+            }
+            let e3 = |v: [f64; 3]| Point3::new(q(v[0]), q(v[1]), q(v[2]));
+            let exact3 = orient3d(&e3(p[0]), &e3(p[1]), &e3(p[2]), &e3(p[3]));
+            if let Some(s) = orient3d_static(p[0], p[1], p[2], p[3]) {
+                decided3 += 1;
+                assert_eq!(s, exact3, "{p:?}");
+            }
+            // And the filtered kernel as a whole.
+            let f2 = |v: [f64; 3]| {
+                Point2::new(
+                    Filtered::from_rational(&q(v[0])),
+                    Filtered::from_rational(&q(v[1])),
+                )
+            };
+            assert_eq!(orient2d(&f2(p[0]), &f2(p[1]), &f2(p[2])), exact2);
+            let f3 = |v: [f64; 3]| {
+                Point3::new(
+                    Filtered::from_rational(&q(v[0])),
+                    Filtered::from_rational(&q(v[1])),
+                    Filtered::from_rational(&q(v[2])),
+                )
+            };
+            assert_eq!(orient3d(&f3(p[0]), &f3(p[1]), &f3(p[2]), &f3(p[3])), exact3);
+        }
+        assert!(decided2 > 1500 && decided3 > 1500, "{decided2} {decided3}");
     }
 
     #[test]
