@@ -1639,7 +1639,7 @@ fn report_markdown(
          1. **Every operation.** Each `Filtered` addition, subtraction, multiplication or division computes a \
          directed-rounding enclosure (TwoSum or fused multiply-add residuals, then a one-ulp step outward) where f64 \
          does one instruction, and, unless the result is a binary64 point, allocates a reference-counted DAG node. \
-         The orientation predicates build no nodes (they evaluate the determinant on the coordinates' intervals), yet \
+         The orientation predicates build no nodes (Shewchuk's static error bound on binary64 points, intervals otherwise), yet \
          one `orient2d` on three binary64 points costs {:.1} ns in f64 and {:.0} ns in the filtered kernel ({}), \
          although the intervals decide it.{}\n",
         op.0,
