@@ -134,17 +134,74 @@ pub fn traces<'a, N: Scalar + 'a>(
     Some(out)
 }
 
+/// The original line an edge of the working polygon of [`clip_all`] lies on.
+#[derive(Clone, Copy)]
+enum EdgeLine {
+    /// Edge `i -> i + 1` of the (simplified) base region.
+    Base(usize),
+    /// The boundary line of half-plane `i`.
+    Half(usize),
+}
+
 /// `base` (a canonical convex region) clipped to every half-plane.
+///
+/// As in [`crate::intersect_convex`], every working edge remembers the
+/// original line it lies on (an edge of `base` or a half-plane's boundary),
+/// and a new vertex is computed from the clipping line and that original
+/// line, so expression depth does not grow with the number of half-planes.
+/// The result is simplified once, at the end; it is the same region as
+/// clipping step by step with [`clip_to`].
 pub fn clip_all<N: Scalar>(base: &[Point2<N>], hps: Option<&[HalfPlane<N>]>) -> Vec<Point2<N>> {
     let Some(hps) = hps else { return vec![] };
-    let mut cur = simplify_convex(base);
-    for hp in hps {
-        if cur.is_empty() {
+    let base = simplify_convex(base);
+    let nb = base.len();
+    let mut verts = base.clone();
+    let mut lines: Vec<EdgeLine> = (0..nb).map(EdgeLine::Base).collect();
+    for (i, hp) in hps.iter().enumerate() {
+        if verts.is_empty() {
             break;
         }
-        cur = clip_to(&cur, hp);
+        let n = verts.len();
+        let signs: Vec<Sign> = verts.iter().map(|v| hp.eval(v).sign()).collect();
+        let mut next_verts = Vec::with_capacity(n + 1);
+        let mut next_lines = Vec::with_capacity(n + 1);
+        for k in 0..n {
+            let (sc, sn) = (signs[k], signs[(k + 1) % n]);
+            if sc != Sign::Positive {
+                next_verts.push(verts[k].clone());
+                next_lines.push(if sc == Sign::Zero && sn == Sign::Positive {
+                    EdgeLine::Half(i)
+                } else {
+                    lines[k]
+                });
+            }
+            if sc.times(sn) == Sign::Negative {
+                let x = match lines[k] {
+                    EdgeLine::Base(j) => {
+                        // p + t (q - p) with g = 0 on the original base edge
+                        let (p, q) = (&base[j], &base[(j + 1) % nb]);
+                        let (gp, gq) = (hp.eval(p), hp.eval(q));
+                        let t = gp.clone() / (gp - gq);
+                        Some(p.add(&q.sub(p).scale(&t)))
+                    }
+                    EdgeLine::Half(j) => hp.meet(&hps[j]),
+                };
+                if let Some(x) = x {
+                    next_verts.push(x);
+                    // Leaving the half-plane: along its boundary; entering
+                    // it: along the edge's line.
+                    next_lines.push(if sc == Sign::Negative {
+                        EdgeLine::Half(i)
+                    } else {
+                        lines[k]
+                    });
+                }
+            }
+        }
+        verts = next_verts;
+        lines = next_lines;
     }
-    cur
+    simplify_convex(&verts)
 }
 
 /// A box (counter-clockwise square region) strictly containing every vertex
@@ -176,4 +233,70 @@ pub fn arrangement_box<N: Scalar>(hps: &[&HalfPlane<N>], extra: &[Point2<N>]) ->
         Point2::new(x1, y1.clone()),
         Point2::new(x0, y1),
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kernel::{Filtered, Rational};
+
+    fn q(n: i64, d: i64) -> Rational {
+        Rational::new(n.into(), d.into())
+    }
+
+    /// Tangent half-planes of a circle-like convex curve: n lines whose
+    /// intersection is a convex n-gon, listed in a scrambled order.
+    fn tangents(n: i64) -> Vec<HalfPlane<Rational>> {
+        (0..n)
+            .map(|k| {
+                let k = (k * 7) % n; // scrambled
+                let (a, b) = (
+                    q(2 * k - n, n),
+                    q(n * n - (2 * k - n) * (2 * k - n), 3 * n * n),
+                );
+                HalfPlane {
+                    a,
+                    b: b + q(1, 5),
+                    c: q(-1, 1),
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn clip_all_equals_step_by_step_clipping_with_bounded_depth() {
+        let square = vec![
+            Point2::new(q(-50, 1), q(-50, 1)),
+            Point2::new(q(50, 1), q(-50, 1)),
+            Point2::new(q(50, 1), q(50, 1)),
+            Point2::new(q(-50, 1), q(50, 1)),
+        ];
+        for n in [3, 12, 40] {
+            let hps = tangents(n);
+            let mut stepwise = simplify_convex(&square);
+            for h in &hps {
+                stepwise = clip_to(&stepwise, h);
+            }
+            let all = clip_all(&square, Some(&hps));
+            assert_eq!(all, stepwise, "n = {n}");
+            assert!(all.len() >= 3, "n = {n}: {all:?}");
+            let f = |x: &Rational| Filtered::from_rational(x);
+            let fsq: Vec<Point2<Filtered>> = square
+                .iter()
+                .map(|p| Point2::new(f(&p.x), f(&p.y)))
+                .collect();
+            let fh: Vec<HalfPlane<Filtered>> = hps
+                .iter()
+                .map(|h| HalfPlane {
+                    a: f(&h.a),
+                    b: f(&h.b),
+                    c: f(&h.c),
+                })
+                .collect();
+            let out = clip_all(&fsq, Some(&fh));
+            let depth = out.iter().map(|p| p.x.depth().max(p.y.depth())).max();
+            assert!(depth.unwrap_or(0) <= 12, "n = {n}: depth {depth:?}");
+        }
+        assert!(clip_all(&square, None).is_empty());
+    }
 }
