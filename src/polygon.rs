@@ -65,7 +65,14 @@ pub fn simplify_convex<N: Scalar>(pts: &[Point2<N>]) -> Vec<Point2<N>> {
         v.sort_by(|a, b| a.lex_cmp(b));
         return v;
     }
-    let area = twice_signed_area(&v).sign();
+    // The orientation of a convex cycle is the sign of any turn that is not
+    // straight (all turns of a convex cycle agree or are zero); it equals the
+    // sign of the area, which would be a long sum of products to decide.
+    let n = v.len();
+    let area = (0..n)
+        .map(|i| orient2d(&v[(i + n - 1) % n], &v[i], &v[(i + 1) % n]))
+        .find(|&s| s != Sign::Zero)
+        .unwrap_or(Sign::Zero);
     if area == Sign::Zero {
         // All collinear (a convex cycle of zero area): keep the extremes.
         let mut lo = v[0].clone();

@@ -15,12 +15,18 @@ use crate::polyhedron::{ConvexPolyhedron, PolyhedronError};
 use crate::silhouette::{silhouette, SilhouetteError};
 
 /// The linear light source: the segment from `q1` to `q2` (a point if equal).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Light<N> {
     /// First endpoint.
     pub q1: Point3<N>,
     /// Second endpoint.
     pub q2: Point3<N>,
+}
+
+impl<N: Scalar> PartialEq for Light<N> {
+    fn eq(&self, o: &Self) -> bool {
+        self.q1 == o.q1 && self.q2 == o.q2
+    }
 }
 
 /// A named convex occluder.

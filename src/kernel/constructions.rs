@@ -6,12 +6,18 @@ use std::cmp::Ordering;
 
 /// An oriented plane `{ p : normal . p = offset }`; the positive side is the
 /// side `normal` points to.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Plane<N> {
     /// Normal vector (not normalised).
     pub normal: Point3<N>,
     /// `normal . p` for points of the plane.
     pub offset: N,
+}
+
+impl<N: Scalar> PartialEq for Plane<N> {
+    fn eq(&self, o: &Self) -> bool {
+        self.normal == o.normal && self.offset == o.offset
+    }
 }
 
 impl<N: Scalar> Plane<N> {
@@ -35,7 +41,8 @@ impl<N: Scalar> Plane<N> {
 
     /// The side of `p`.
     pub fn side(&self, p: &Point3<N>) -> Sign {
-        self.eval(p).sign()
+        let n = &self.normal;
+        N::dot3_minus_sign([&n.x, &n.y, &n.z], [&p.x, &p.y, &p.z], &self.offset)
     }
 
     /// The same plane with the opposite orientation.
@@ -55,17 +62,55 @@ pub fn central_projection<N: Scalar>(
     q: &Point3<N>,
     x: &Point3<N>,
 ) -> Option<Point3<N>> {
+    N::project(plane, q, x)
+}
+
+/// The formula of [`central_projection`]: `q + t (x - q)` with
+/// `t = (offset - n . q) / (n . (x - q))`, in the scalar's own arithmetic.
+pub fn projection_formula<N: Scalar>(
+    plane: &Plane<N>,
+    q: &Point3<N>,
+    x: &Point3<N>,
+) -> Option<Point3<N>> {
     let dir = x.sub(q);
     let den = plane.normal.dot(&dir);
     if den.sign() == Sign::Zero {
         return None;
     }
     let t = (plane.offset.clone() - plane.normal.dot(q)) / den;
-    Some(q.add(&dir.scale(&t)))
+    Some(q.add_scaled(&t, &dir))
 }
 
 /// Where the lines `a b` and `c d` of a chart meet (`None` if parallel).
 pub fn line_intersection<N: Scalar>(
+    a: &Point2<N>,
+    b: &Point2<N>,
+    c: &Point2<N>,
+    d: &Point2<N>,
+) -> Option<Point2<N>> {
+    let mut x = N::line_meet(a, b, c, d)?;
+    // On an axis-parallel line the coordinate is known: take it as it is
+    // rather than as the value of a longer expression that equals it.
+    // (Equal values either way; this keeps the filtered kernel's later
+    // comparisons of points on a receiver's edge x = const decided by the
+    // intervals, and makes the f64 kernel exact there.)
+    if c.x == d.x {
+        x.x = c.x.clone();
+    } else if a.x == b.x {
+        x.x = a.x.clone();
+    }
+    if c.y == d.y {
+        x.y = c.y.clone();
+    } else if a.y == b.y {
+        x.y = a.y.clone();
+    }
+    Some(x)
+}
+
+/// The formula of [`line_intersection`]: `a + t (b - a)` with
+/// `t = ((c - a) x (d - c)) / ((b - a) x (d - c))`, in the scalar's own
+/// arithmetic.
+pub fn line_meet_formula<N: Scalar>(
     a: &Point2<N>,
     b: &Point2<N>,
     c: &Point2<N>,
@@ -78,7 +123,7 @@ pub fn line_intersection<N: Scalar>(
         return None;
     }
     let t = c.sub(a).cross(&s) / den;
-    Some(a.add(&r.scale(&t)))
+    Some(a.add_scaled(&t, &r))
 }
 
 /// A 2D chart of a plane that keeps orientation: drops the coordinate in which

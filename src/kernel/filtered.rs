@@ -32,6 +32,7 @@
 //! the determinant is evaluated on the coordinates' intervals, then in
 //! rationals.
 
+use super::constructions::{self, Plane};
 use super::{Point2, Point3, Rational, Scalar, Sign};
 use crate::io::number::{exactly_f64, nearest_f64};
 use num_traits::Signed;
@@ -138,20 +139,90 @@ fn add_bounds(a: f64, b: f64) -> (f64, f64) {
     (lo, hi)
 }
 
+/// Number of significant bits of a normal binary64 value (1 to 53), or
+/// `None` for zero, subnormal and non-finite values.
+fn significant_bits(x: f64) -> Option<u32> {
+    let bits = x.to_bits();
+    let exp = (bits >> 52) & 0x7ff;
+    if exp == 0 || exp == 0x7ff {
+        return None;
+    }
+    let mantissa = (bits & ((1u64 << 52) - 1)) | (1u64 << 52);
+    Some(53 - mantissa.trailing_zeros())
+}
+
 /// Lower and upper bounds of `x * y` (finite operands).
+///
+/// The rounded product `p` is within half an ulp of `x y`, so `x y` lies in
+/// `[next_down(p), next_up(p)]` (also when `p` is subnormal, where the
+/// spacing is the smallest subnormal). The product is exact, and the bounds
+/// are `[p, p]`, when the significands have at most 53 bits between them
+/// and `p` is normal. (No fused multiply-add: on the baseline x86-64 target
+/// it is a library call.)
 fn mul_bounds(x: f64, y: f64) -> (f64, f64) {
     if x == 0.0 || y == 0.0 {
         return (0.0, 0.0);
     }
     let p = x * y;
-    if p.is_finite() && p.abs() >= tiny() {
-        // x y - p is representable, so the fused multiply-add gives it exactly.
-        let e = x.mul_add(y, -p);
-        let lo = if e >= 0.0 { p } else { next_down(p) };
-        let hi = if e <= 0.0 { p } else { next_up(p) };
-        (lo, hi)
+    if let (Some(a), Some(b), Some(_)) = (
+        significant_bits(x),
+        significant_bits(y),
+        significant_bits(p),
+    ) {
+        if a + b <= 53 {
+            return (p, p);
+        }
+    }
+    (next_down(p), next_up(p))
+}
+
+/// A lower bound of `x y` (finite operands): the rounded product one step
+/// down, or exactly 0 when a factor is 0.
+fn mul_down(x: f64, y: f64) -> f64 {
+    if x == 0.0 || y == 0.0 {
+        0.0
     } else {
-        (next_down(p), next_up(p))
+        next_down(x * y)
+    }
+}
+
+/// An upper bound of `x y` (finite operands), as [`mul_down`].
+fn mul_up(x: f64, y: f64) -> f64 {
+    if x == 0.0 || y == 0.0 {
+        0.0
+    } else {
+        next_up(x * y)
+    }
+}
+
+/// The product of two intervals with finite bounds: only the end products
+/// that the signs of the bounds select, each rounded outward.
+fn mul_intervals(a: Interval, b: Interval) -> (f64, f64) {
+    if a.lo >= 0.0 {
+        if b.lo >= 0.0 {
+            (mul_down(a.lo, b.lo), mul_up(a.hi, b.hi))
+        } else if b.hi <= 0.0 {
+            (mul_down(a.hi, b.lo), mul_up(a.lo, b.hi))
+        } else {
+            (mul_down(a.hi, b.lo), mul_up(a.hi, b.hi))
+        }
+    } else if a.hi <= 0.0 {
+        if b.lo >= 0.0 {
+            (mul_down(a.lo, b.hi), mul_up(a.hi, b.lo))
+        } else if b.hi <= 0.0 {
+            (mul_down(a.hi, b.hi), mul_up(a.lo, b.lo))
+        } else {
+            (mul_down(a.lo, b.hi), mul_up(a.lo, b.lo))
+        }
+    } else if b.lo >= 0.0 {
+        (mul_down(a.lo, b.hi), mul_up(a.hi, b.hi))
+    } else if b.hi <= 0.0 {
+        (mul_down(a.hi, b.lo), mul_up(a.lo, b.lo))
+    } else {
+        (
+            mul_down(a.lo, b.hi).min(mul_down(a.hi, b.lo)),
+            mul_up(a.lo, b.lo).max(mul_up(a.hi, b.hi)),
+        )
     }
 }
 
@@ -252,9 +323,14 @@ impl Interval {
         if !self.is_finite() || !o.is_finite() {
             return Interval::ENTIRE;
         }
-        let (lo, _) = add_bounds(self.lo, o.lo);
-        let (_, hi) = add_bounds(self.hi, o.hi);
-        Interval::new(lo, hi)
+        if self.is_point() && o.is_point() {
+            // keep exact sums exact (TwoSum tells)
+            let (lo, hi) = add_bounds(self.lo, o.lo);
+            return Interval::new(lo, hi);
+        }
+        // The rounded sum is within half an ulp: one step outward encloses
+        // the exact one (a sum of binary64 values cannot underflow).
+        Interval::new(next_down(self.lo + o.lo), next_up(self.hi + o.hi))
     }
 
     fn sub(self, o: Interval) -> Interval {
@@ -269,15 +345,7 @@ impl Interval {
             let (lo, hi) = mul_bounds(self.lo, o.lo);
             return Interval::new(lo, hi);
         }
-        let mut lo = f64::INFINITY;
-        let mut hi = f64::NEG_INFINITY;
-        for x in [self.lo, self.hi] {
-            for y in [o.lo, o.hi] {
-                let (l, h) = mul_bounds(x, y);
-                lo = lo.min(l);
-                hi = hi.max(h);
-            }
-        }
+        let (lo, hi) = mul_intervals(self, o);
         Interval::new(lo, hi)
     }
 
@@ -339,6 +407,77 @@ enum Op {
     Sub(Child, Child),
     Mul(Child, Child),
     Div(Child, Child),
+    /// `a d - b c` for `[a, b, c, d]`.
+    Det2([Child; 4]),
+    /// `a0 b0 + a1 b1 + a2 b2` for `[a0, a1, a2, b0, b1, b2]`.
+    Dot3([Child; 6]),
+    /// `a + b c` for `[a, b, c]`.
+    MulAdd([Child; 3]),
+    /// Coordinate `i` of a construction shared with its other coordinates.
+    Coord(Arc<Construction>, usize),
+}
+
+/// What a [`Construction`] computes.
+#[derive(Clone, Copy)]
+enum ConstructionKind {
+    /// [`constructions::line_intersection`] of lines `a b` and `c d`; inputs
+    /// `[ax, ay, bx, by, cx, cy, dx, dy]`.
+    LineMeet,
+    /// [`constructions::central_projection`] of `x` from `q` onto the plane
+    /// `n . p = o`; inputs `[nx, ny, nz, o, qx, qy, qz, xx, xy, xz]`.
+    Projection,
+}
+
+/// A construction with several output coordinates: one shared record of its
+/// inputs, so a constructed point costs one node per coordinate instead of
+/// one per arithmetic operation. Both kinds are `base + t (end - base)` for
+/// a parameter `t` that the coordinates share; exactly, `t` is computed
+/// once, on the first demand for a coordinate, and each coordinate only
+/// when it is itself demanded.
+struct Construction {
+    kind: ConstructionKind,
+    inputs: Vec<Filtered>,
+    t: OnceLock<Filtered>,
+}
+
+impl Construction {
+    /// The parameter, as a lazy value over the inputs, built on first demand
+    /// (in the filtered arithmetic, so that steps exact in binary64 stay
+    /// free); the exact path evaluates it.
+    fn t(&self) -> &Filtered {
+        self.t.get_or_init(|| {
+            let q = |i: usize| self.inputs[i].clone();
+            let p2 = |i: usize| Point2::new(q(i), q(i + 1));
+            let p3 = |i: usize| Point3::new(q(i), q(i + 1), q(i + 2));
+            match self.kind {
+                ConstructionKind::LineMeet => {
+                    let (a, b, c, d) = (p2(0), p2(2), p2(4), p2(6));
+                    let s = d.sub(&c);
+                    c.sub(&a).cross(&s) / b.sub(&a).cross(&s)
+                }
+                ConstructionKind::Projection => {
+                    let n = p3(0);
+                    let (qq, x) = (p3(4), p3(7));
+                    (q(3) - n.dot(&qq)) / n.dot(&x.sub(&qq))
+                }
+            }
+        })
+    }
+
+    /// Exact coordinate `i`: `base_i + t (end_i - base_i)`. The filter built
+    /// the construction only after deciding that the denominator of `t` is
+    /// not zero.
+    fn coordinate(&self, i: usize) -> Rational {
+        let (base, end) = match self.kind {
+            // a + t (b - a), a = inputs 0..2, b = inputs 2..4
+            ConstructionKind::LineMeet => (i, 2 + i),
+            // q + t (x - q), q = inputs 4..7, x = inputs 7..10
+            ConstructionKind::Projection => (4 + i, 7 + i),
+        };
+        let (b, e) = (&self.inputs[base], &self.inputs[end]);
+        let v = Filtered::mul_add(b, &(e.clone() - b.clone()), self.t());
+        v.exact().into_owned()
+    }
 }
 
 struct Node {
@@ -385,12 +524,39 @@ impl Node {
     }
 
     fn children(&self) -> impl Iterator<Item = &Node> {
-        let (a, b): (Option<&Child>, Option<&Child>) = match &self.op {
-            Op::Known => (None, None),
-            Op::Neg(a) => (Some(a), None),
-            Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => (Some(a), Some(b)),
+        let inputs: &[Filtered] = match &self.op {
+            Op::Coord(c, _) => &c.inputs,
+            _ => &[],
         };
-        a.into_iter().chain(b).filter_map(Child::node)
+        self.op
+            .operands()
+            .into_iter()
+            .flatten()
+            .filter_map(Child::node)
+            .chain(inputs.iter().filter_map(|f| f.node.as_deref()))
+    }
+}
+
+impl Op {
+    /// The operands (at most six), in order.
+    fn operands(&self) -> [Option<&Child>; 6] {
+        let mut out = [None; 6];
+        let cs: &[Child] = match self {
+            Op::Known | Op::Coord(..) => &[],
+            Op::Neg(a) => std::slice::from_ref(a),
+            Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => {
+                out[0] = Some(a);
+                out[1] = Some(b);
+                return out;
+            }
+            Op::Det2(c) => &c[..],
+            Op::Dot3(c) => &c[..],
+            Op::MulAdd(c) => &c[..],
+        };
+        for (o, c) in out.iter_mut().zip(cs) {
+            *o = Some(c);
+        }
+        out
     }
 }
 
@@ -428,6 +594,18 @@ fn take_children(op: &mut Op, stack: &mut Vec<Arc<Node>>) {
             push(a);
             push(b);
         }
+        Op::Det2(c) => c.into_iter().for_each(push),
+        Op::Dot3(c) => c.into_iter().for_each(push),
+        Op::MulAdd(c) => c.into_iter().for_each(push),
+        Op::Coord(c, _) => {
+            if let Some(c) = Arc::into_inner(c) {
+                c.inputs
+                    .into_iter()
+                    .chain(c.t.into_inner())
+                    .filter_map(|f| f.node)
+                    .for_each(|n| stack.push(n));
+            }
+        }
     }
 }
 
@@ -441,6 +619,21 @@ fn evaluate(op: &Op) -> Rational {
         Op::Sub(a, b) => a.exact().as_ref() - b.exact().as_ref(),
         Op::Mul(a, b) => a.exact().as_ref() * b.exact().as_ref(),
         Op::Div(a, b) => a.exact().as_ref() / b.exact().as_ref(),
+        Op::Det2(c) => {
+            let [a, b, x, d] = c;
+            a.exact().as_ref() * d.exact().as_ref() - b.exact().as_ref() * x.exact().as_ref()
+        }
+        Op::Dot3(c) => {
+            let [a0, a1, a2, b0, b1, b2] = c;
+            a0.exact().as_ref() * b0.exact().as_ref()
+                + a1.exact().as_ref() * b1.exact().as_ref()
+                + a2.exact().as_ref() * b2.exact().as_ref()
+        }
+        Op::MulAdd(c) => {
+            let [a, b, x] = c;
+            a.exact().as_ref() + b.exact().as_ref() * x.exact().as_ref()
+        }
+        Op::Coord(c, i) => c.coordinate(*i),
     }
 }
 
@@ -500,6 +693,52 @@ impl Filtered {
         }
     }
 
+    /// A fused operation on borrowed operands: one node for the whole
+    /// expression (its interval computed from the operands' intervals, the
+    /// same way the separate operations would).
+    fn fused<const K: usize>(
+        operands: [&Filtered; K],
+        interval: Interval,
+        op: fn([Child; K]) -> Op,
+    ) -> Filtered {
+        if interval.is_point() {
+            return Filtered {
+                interval,
+                node: None,
+            };
+        }
+        let depth = 1 + operands.iter().map(|o| o.depth()).max().unwrap_or(0);
+        let children = operands.map(|o| o.clone().into_child());
+        Filtered::build(interval, op(children), depth)
+    }
+
+    /// The coordinates (with enclosures `intervals`) of a construction on
+    /// `inputs`: binary64 points need no node; the others share one record.
+    fn construct<const K: usize>(
+        kind: ConstructionKind,
+        inputs: &[&Filtered],
+        intervals: [Interval; K],
+    ) -> [Filtered; K] {
+        let depth = 1 + inputs.iter().map(|o| o.depth()).max().unwrap_or(0);
+        let mut shared: Option<Arc<Construction>> = None;
+        let mut k = 0;
+        intervals.map(|iv| {
+            let i = k;
+            k += 1;
+            if iv.is_point() {
+                return Filtered::point(iv.lo);
+            }
+            let c = shared.get_or_insert_with(|| {
+                Arc::new(Construction {
+                    kind,
+                    inputs: inputs.iter().map(|o| (*o).clone()).collect(),
+                    t: OnceLock::new(),
+                })
+            });
+            Filtered::build(iv, Op::Coord(Arc::clone(c), i), depth)
+        })
+    }
+
     fn into_child(self) -> Child {
         match self.node {
             None => Child::Float(self.interval.lo),
@@ -526,6 +765,47 @@ impl Filtered {
             (Some(a), Some(b)) => Arc::ptr_eq(a, b),
             _ => false,
         }
+    }
+
+    /// Whether the values are known to be equal without exact evaluation:
+    /// the same node, equal binary64 points, or the same coordinate of two
+    /// central projections that must agree. (`false` means "not known".)
+    ///
+    /// Coordinate `i` of the projection of `x` from `q` onto `n . p = o` is
+    /// `q_i + t (x_i - q_i)` with `t = (o - n . q) / (n . x - n . q)`, so two
+    /// projections from the same `q` onto the same plane have the same
+    /// coordinate `i` when `x_i` and `n . x` are the same. Images of box
+    /// vertices that differ in one coordinate only tie like this all the
+    /// time.
+    fn known_equal(&self, other: &Filtered) -> bool {
+        let cheap_eq = |a: &Filtered, b: &Filtered| {
+            (a.interval.is_point() && a.interval == b.interval) || a.same_node(b)
+        };
+        if cheap_eq(self, other) {
+            return true;
+        }
+        let (Some(a), Some(b)) = (&self.node, &other.node) else {
+            return false;
+        };
+        let (Op::Coord(ca, i), Op::Coord(cb, j)) = (&a.op, &b.op) else {
+            return false;
+        };
+        if i != j
+            || !matches!(
+                (ca.kind, cb.kind),
+                (ConstructionKind::Projection, ConstructionKind::Projection)
+            )
+        {
+            return false;
+        }
+        let (u, v) = (&ca.inputs, &cb.inputs);
+        if !(0..7).all(|k| cheap_eq(&u[k], &v[k])) || !cheap_eq(&u[7 + i], &v[7 + i]) {
+            return false;
+        }
+        // n . x against n . x', decided only if the intervals can
+        let nx = |w: &[Filtered]| Filtered::dot3([&w[0], &w[1], &w[2]], [&w[7], &w[8], &w[9]]);
+        let (p, q) = (nx(u), nx(v));
+        p.interval.is_point() && p.interval == q.interval
     }
 
     /// The enclosing interval `(lo, hi)`: `lo <= value <= hi`. Both bounds are
@@ -608,9 +888,9 @@ impl PartialEq for Filtered {
             count_interval();
             return false;
         }
-        if (a.is_point() && b.is_point()) || self.same_node(other) {
+        if self.known_equal(other) {
             count_interval();
-            return true; // equal points (the intervals meet), or the same node
+            return true; // equal points, the same node, or equal by construction
         }
         count_exact();
         *self.exact() == *other.exact()
@@ -717,6 +997,103 @@ impl Scalar for Filtered {
         }
     }
 
+    fn apart(&self, other: &Self) -> bool {
+        let (a, b) = (self.interval, other.interval);
+        a.hi < b.lo || b.hi < a.lo
+    }
+
+    fn det2(a: &Self, b: &Self, c: &Self, d: &Self) -> Self {
+        let iv = a.interval.mul(d.interval).sub(b.interval.mul(c.interval));
+        Filtered::fused([a, b, c, d], iv, Op::Det2)
+    }
+
+    fn dot3(a: [&Self; 3], b: [&Self; 3]) -> Self {
+        let iv = a[0]
+            .interval
+            .mul(b[0].interval)
+            .add(a[1].interval.mul(b[1].interval))
+            .add(a[2].interval.mul(b[2].interval));
+        Filtered::fused([a[0], a[1], a[2], b[0], b[1], b[2]], iv, Op::Dot3)
+    }
+
+    fn mul_add(a: &Self, b: &Self, c: &Self) -> Self {
+        let iv = a.interval.add(b.interval.mul(c.interval));
+        Filtered::fused([a, b, c], iv, Op::MulAdd)
+    }
+
+    fn line_meet(
+        a: &Point2<Self>,
+        b: &Point2<Self>,
+        c: &Point2<Self>,
+        d: &Point2<Self>,
+    ) -> Option<Point2<Self>> {
+        // The formula of `constructions::line_meet_formula`, on intervals.
+        let (ax, ay) = (a.x.interval, a.y.interval);
+        let (rx, ry) = (b.x.interval.sub(ax), b.y.interval.sub(ay));
+        let (sx, sy) = (
+            d.x.interval.sub(c.x.interval),
+            d.y.interval.sub(c.y.interval),
+        );
+        let den = rx.mul(sy).sub(ry.mul(sx));
+        match den.sign() {
+            Some(Sign::Zero) => return None,
+            None => return constructions::line_meet_formula(a, b, c, d),
+            Some(_) => count_interval(),
+        }
+        let (ux, uy) = (c.x.interval.sub(ax), c.y.interval.sub(ay));
+        let t = ux.mul(sy).sub(uy.mul(sx)).div(den);
+        let x = ax.add(rx.mul(t));
+        let y = ay.add(ry.mul(t));
+        let inputs = [&a.x, &a.y, &b.x, &b.y, &c.x, &c.y, &d.x, &d.y];
+        let [x, y] = Filtered::construct(ConstructionKind::LineMeet, &inputs, [x, y]);
+        Some(Point2::new(x, y))
+    }
+
+    fn project(plane: &Plane<Self>, q: &Point3<Self>, x: &Point3<Self>) -> Option<Point3<Self>> {
+        // The formula of `constructions::projection_formula`, on intervals.
+        let n = [&plane.normal.x, &plane.normal.y, &plane.normal.z].map(|v| v.interval);
+        let qi = [&q.x, &q.y, &q.z].map(|v| v.interval);
+        let xi = [&x.x, &x.y, &x.z].map(|v| v.interval);
+        let dir = [0, 1, 2].map(|i| xi[i].sub(qi[i]));
+        let dot = |u: [Interval; 3]| n[0].mul(u[0]).add(n[1].mul(u[1])).add(n[2].mul(u[2]));
+        let den = dot(dir);
+        match den.sign() {
+            Some(Sign::Zero) => return None,
+            None => return constructions::projection_formula(plane, q, x),
+            Some(_) => count_interval(),
+        }
+        let t = plane.offset.interval.sub(dot(qi)).div(den);
+        let coords = [0, 1, 2].map(|i| qi[i].add(dir[i].mul(t)));
+        let inputs = [
+            &plane.normal.x,
+            &plane.normal.y,
+            &plane.normal.z,
+            &plane.offset,
+            &q.x,
+            &q.y,
+            &q.z,
+            &x.x,
+            &x.y,
+            &x.z,
+        ];
+        let [px, py, pz] = Filtered::construct(ConstructionKind::Projection, &inputs, coords);
+        Some(Point3::new(px, py, pz))
+    }
+
+    fn dot3_minus_sign(a: [&Self; 3], b: [&Self; 3], c: &Self) -> Sign {
+        let iv = a[0]
+            .interval
+            .mul(b[0].interval)
+            .add(a[1].interval.mul(b[1].interval))
+            .add(a[2].interval.mul(b[2].interval))
+            .sub(c.interval);
+        if let Some(s) = iv.sign() {
+            count_interval();
+            return s;
+        }
+        (Self::dot3(a, b) - c.clone()).sign()
+    }
+
     fn cmp_to(&self, other: &Self) -> Ordering {
         let (a, b) = (self.interval, other.interval);
         if a.hi < b.lo {
@@ -727,7 +1104,7 @@ impl Scalar for Filtered {
             count_interval();
             return Ordering::Greater;
         }
-        if (a.is_point() && b.is_point()) || self.same_node(other) {
+        if self.known_equal(other) {
             count_interval();
             return Ordering::Equal;
         }
@@ -1008,6 +1385,20 @@ mod tests {
                 assert!(contains(wx.add(wz), &(&mid + &qz)));
                 if z != 0.0 {
                     assert!(contains(wx.div(wz), &(&mid / &qz)));
+                }
+                // wide times wide, every sign pattern: the four corner
+                // products (hence the whole range) are enclosed
+                let (u, w) = (pick(next(), next()), pick(next(), next()));
+                if u.is_finite() && w.is_finite() {
+                    let wy = Interval::new(u.min(w), u.max(w));
+                    let prod = wx.mul(wy);
+                    for cx in [wx.lo, wx.hi] {
+                        for cy in [wy.lo, wy.hi] {
+                            let c = Rational::from_float(cx).unwrap()
+                                * Rational::from_float(cy).unwrap();
+                            assert!(contains(prod, &c), "{wx:?} * {wy:?} = {prod:?}");
+                        }
+                    }
                 }
                 if !(wx.lo <= 0.0 && wx.hi >= 0.0) {
                     assert!(contains(wz.div(wx), &(&qz / &mid)));

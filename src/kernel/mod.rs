@@ -119,6 +119,59 @@ pub trait Scalar:
     /// The sign of the value.
     fn sign(&self) -> Sign;
 
+    /// True when the values are known to differ without exact work (the
+    /// filtered kernel: disjoint intervals). `false` means "not known", so
+    /// callers still compare with `==`. The default is `false`.
+    fn apart(&self, _other: &Self) -> bool {
+        false
+    }
+
+    /// `a d - b c`, a 2x2 determinant. Kernels may evaluate it as one
+    /// operation (the filtered kernel builds one lazy node, not three).
+    fn det2(a: &Self, b: &Self, c: &Self, d: &Self) -> Self {
+        a.clone() * d.clone() - b.clone() * c.clone()
+    }
+
+    /// The dot product `a0 b0 + a1 b1 + a2 b2` (one operation, as [`Scalar::det2`]).
+    fn dot3(a: [&Self; 3], b: [&Self; 3]) -> Self {
+        a[0].clone() * b[0].clone() + a[1].clone() * b[1].clone() + a[2].clone() * b[2].clone()
+    }
+
+    /// `a + b c` (one operation, as [`Scalar::det2`]; not a fused
+    /// multiply-add in the rounding sense for `f64`).
+    fn mul_add(a: &Self, b: &Self, c: &Self) -> Self {
+        a.clone() + b.clone() * c.clone()
+    }
+
+    /// The sign of `a . b - c` (the filtered kernel decides it without
+    /// building nodes when its intervals can).
+    fn dot3_minus_sign(a: [&Self; 3], b: [&Self; 3], c: &Self) -> Sign {
+        (Self::dot3(a, b) - c.clone()).sign()
+    }
+
+    /// Where the lines `a b` and `c d` meet (`None` if parallel): the formula
+    /// of [`constructions::line_meet_formula`], which the filtered kernel
+    /// evaluates as one construction.
+    fn line_meet(
+        a: &Point2<Self>,
+        b: &Point2<Self>,
+        c: &Point2<Self>,
+        d: &Point2<Self>,
+    ) -> Option<Point2<Self>> {
+        constructions::line_meet_formula(a, b, c, d)
+    }
+
+    /// Central projection of `x` from `q` onto `plane` (`None` if the line
+    /// is parallel to it): [`constructions::projection_formula`], which the
+    /// filtered kernel evaluates as one construction.
+    fn project(
+        plane: &constructions::Plane<Self>,
+        q: &Point3<Self>,
+        x: &Point3<Self>,
+    ) -> Option<Point3<Self>> {
+        constructions::projection_formula(plane, q, x)
+    }
+
     /// Compares two values (by the sign of their difference).
     fn cmp_to(&self, other: &Self) -> Ordering {
         (self.clone() - other.clone()).sign().as_ordering()

@@ -4,7 +4,7 @@ use super::Scalar;
 use std::cmp::Ordering;
 
 /// A point (or vector) in space.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Point3<N> {
     /// x coordinate.
     pub x: N,
@@ -15,12 +15,33 @@ pub struct Point3<N> {
 }
 
 /// A point (or vector) in a plane chart.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Point2<N> {
     /// First chart coordinate.
     pub x: N,
     /// Second chart coordinate.
     pub y: N,
+}
+
+// Equality asks the scalar's cheap test first on every coordinate, so that
+// points differing in y are told apart without deciding, perhaps exactly,
+// that their x coordinates are equal (points on a common vertical line).
+impl<N: Scalar> PartialEq for Point3<N> {
+    fn eq(&self, o: &Self) -> bool {
+        if self.x.apart(&o.x) || self.y.apart(&o.y) || self.z.apart(&o.z) {
+            return false;
+        }
+        self.x == o.x && self.y == o.y && self.z == o.z
+    }
+}
+
+impl<N: Scalar> PartialEq for Point2<N> {
+    fn eq(&self, o: &Self) -> bool {
+        if self.x.apart(&o.x) || self.y.apart(&o.y) {
+            return false;
+        }
+        self.x == o.x && self.y == o.y
+    }
 }
 
 impl<N: Scalar> Point3<N> {
@@ -67,15 +88,24 @@ impl<N: Scalar> Point3<N> {
 
     /// Dot product.
     pub fn dot(&self, o: &Self) -> N {
-        self.x.clone() * o.x.clone() + self.y.clone() * o.y.clone() + self.z.clone() * o.z.clone()
+        N::dot3([&self.x, &self.y, &self.z], [&o.x, &o.y, &o.z])
     }
 
     /// Cross product.
     pub fn cross(&self, o: &Self) -> Self {
         Point3::new(
-            self.y.clone() * o.z.clone() - self.z.clone() * o.y.clone(),
-            self.z.clone() * o.x.clone() - self.x.clone() * o.z.clone(),
-            self.x.clone() * o.y.clone() - self.y.clone() * o.x.clone(),
+            N::det2(&self.y, &self.z, &o.y, &o.z),
+            N::det2(&self.z, &self.x, &o.z, &o.x),
+            N::det2(&self.x, &self.y, &o.x, &o.y),
+        )
+    }
+
+    /// `self + s * d`, coordinate by coordinate (see [`Scalar::mul_add`]).
+    pub fn add_scaled(&self, s: &N, d: &Self) -> Self {
+        Point3::new(
+            N::mul_add(&self.x, &d.x, s),
+            N::mul_add(&self.y, &d.y, s),
+            N::mul_add(&self.z, &d.z, s),
         )
     }
 
@@ -134,7 +164,12 @@ impl<N: Scalar> Point2<N> {
 
     /// The 2D cross product `self.x * o.y - self.y * o.x`.
     pub fn cross(&self, o: &Self) -> N {
-        self.x.clone() * o.y.clone() - self.y.clone() * o.x.clone()
+        N::det2(&self.x, &self.y, &o.x, &o.y)
+    }
+
+    /// `self + s * d`, coordinate by coordinate (see [`Scalar::mul_add`]).
+    pub fn add_scaled(&self, s: &N, d: &Self) -> Self {
+        Point2::new(N::mul_add(&self.x, &d.x, s), N::mul_add(&self.y, &d.y, s))
     }
 
     /// Dot product.
