@@ -33,9 +33,9 @@
 //! rationals.
 
 use super::constructions::{self, Plane};
+use super::fraction::Fraction;
 use super::{Point2, Point3, Rational, Scalar, Sign};
 use crate::io::number::{exactly_f64, nearest_f64};
-use num_traits::Signed;
 use std::borrow::Cow;
 use std::cmp::Ordering;
 use std::fmt;
@@ -385,19 +385,14 @@ impl Child {
     }
 
     /// The exact value; a node's must already be evaluated or cheap to get.
-    fn exact(&self) -> Cow<'_, Rational> {
+    fn exact(&self) -> Cow<'_, Fraction> {
         match self {
-            Child::Float(v) => Cow::Owned(float_rational(*v)),
+            Child::Float(v) => Cow::Owned(Fraction::from_f64(*v)),
             Child::Node(n) => Cow::Borrowed(n.exact()),
         }
     }
 }
 
-/// The exact value of a finite binary64 number (0 for a non-finite one,
-/// which a point interval never holds).
-fn float_rational(v: f64) -> Rational {
-    Rational::from_float(v).unwrap_or_default()
-}
 
 enum Op {
     /// A leaf whose exact value was given (or computed) at construction.
@@ -467,7 +462,7 @@ impl Construction {
     /// Exact coordinate `i`: `base_i + t (end_i - base_i)`. The filter built
     /// the construction only after deciding that the denominator of `t` is
     /// not zero.
-    fn coordinate(&self, i: usize) -> Rational {
+    fn coordinate(&self, i: usize) -> Fraction {
         let (base, end) = match self.kind {
             // a + t (b - a), a = inputs 0..2, b = inputs 2..4
             ConstructionKind::LineMeet => (i, 2 + i),
@@ -485,11 +480,11 @@ struct Node {
     /// Longest path to a leaf (0 for leaves), at most [`MAX_DEPTH`].
     depth: u32,
     /// The exact value, once computed.
-    exact: OnceLock<Rational>,
+    exact: OnceLock<Fraction>,
 }
 
 impl Node {
-    fn known(q: Rational) -> Node {
+    fn known(q: Fraction) -> Node {
         Node {
             op: Op::Known,
             depth: 0,
@@ -500,7 +495,7 @@ impl Node {
     /// The exact value. Unevaluated descendants are evaluated first, in
     /// post-order with an explicit stack, so no recursion deeper than one
     /// level happens however deep the DAG is.
-    fn exact(&self) -> &Rational {
+    fn exact(&self) -> &Fraction {
         if let Some(q) = self.exact.get() {
             return q;
         }
@@ -611,27 +606,28 @@ fn take_children(op: &mut Op, stack: &mut Vec<Arc<Node>>) {
 
 /// The exact value of an operation on evaluated operands. A known leaf
 /// always holds its value; 0 is returned for it only to stay total.
-fn evaluate(op: &Op) -> Rational {
+fn evaluate(op: &Op) -> Fraction {
     match op {
-        Op::Known => Rational::default(),
-        Op::Neg(a) => -a.exact().into_owned(),
-        Op::Add(a, b) => a.exact().as_ref() + b.exact().as_ref(),
-        Op::Sub(a, b) => a.exact().as_ref() - b.exact().as_ref(),
-        Op::Mul(a, b) => a.exact().as_ref() * b.exact().as_ref(),
-        Op::Div(a, b) => a.exact().as_ref() / b.exact().as_ref(),
+        Op::Known => Fraction::zero(),
+        Op::Neg(a) => a.exact().neg(),
+        Op::Add(a, b) => a.exact().add(&b.exact()),
+        Op::Sub(a, b) => a.exact().sub(&b.exact()),
+        Op::Mul(a, b) => a.exact().mul(&b.exact()),
+        Op::Div(a, b) => a.exact().div(&b.exact()),
         Op::Det2(c) => {
             let [a, b, x, d] = c;
-            a.exact().as_ref() * d.exact().as_ref() - b.exact().as_ref() * x.exact().as_ref()
+            a.exact().mul(&d.exact()).sub(&b.exact().mul(&x.exact()))
         }
         Op::Dot3(c) => {
             let [a0, a1, a2, b0, b1, b2] = c;
-            a0.exact().as_ref() * b0.exact().as_ref()
-                + a1.exact().as_ref() * b1.exact().as_ref()
-                + a2.exact().as_ref() * b2.exact().as_ref()
+            a0.exact()
+                .mul(&b0.exact())
+                .add(&a1.exact().mul(&b1.exact()))
+                .add(&a2.exact().mul(&b2.exact()))
         }
         Op::MulAdd(c) => {
             let [a, b, x] = c;
-            a.exact().as_ref() + b.exact().as_ref() * x.exact().as_ref()
+            a.exact().add(&b.exact().mul(&x.exact()))
         }
         Op::Coord(c, i) => c.coordinate(*i),
     }
@@ -655,7 +651,7 @@ impl Filtered {
         let interval = Interval::of_rational(&q);
         Filtered {
             interval,
-            node: (!interval.is_point()).then(|| Arc::new(Node::known(q))),
+            node: (!interval.is_point()).then(|| Arc::new(Node::known(Fraction::from_rational(&q)))),
         }
     }
 
@@ -677,7 +673,7 @@ impl Filtered {
         }
         if depth > MAX_DEPTH {
             let q = evaluate(&op);
-            let leaf_interval = Interval::of_rational(&q).intersect(interval);
+            let leaf_interval = Interval::of_rational(&q.to_rational()).intersect(interval);
             return Filtered {
                 interval: leaf_interval,
                 node: (!leaf_interval.is_point()).then(|| Arc::new(Node::known(q))),
@@ -752,9 +748,9 @@ impl Filtered {
     }
 
     /// The exact value (computed on first use).
-    fn exact(&self) -> Cow<'_, Rational> {
+    fn exact(&self) -> Cow<'_, Fraction> {
         match &self.node {
-            None => Cow::Owned(float_rational(self.interval.lo)),
+            None => Cow::Owned(Fraction::from_f64(self.interval.lo)),
             Some(n) => Cow::Borrowed(n.exact()),
         }
     }
@@ -832,7 +828,7 @@ impl fmt::Debug for Filtered {
         d.field("lo", &self.interval.lo)
             .field("hi", &self.interval.hi);
         if self.is_evaluated() {
-            d.field("exact", &format_args!("{}", self.exact()));
+            d.field("exact", &format_args!("{}", self.exact().to_rational()));
         } else {
             d.field("exact", &format_args!("<lazy, depth {}>", self.depth()));
         }
@@ -894,6 +890,15 @@ impl PartialEq for Filtered {
         }
         count_exact();
         *self.exact() == *other.exact()
+    }
+}
+
+/// The sign of an exact value.
+fn sign_of(q: Fraction) -> Sign {
+    match q.signum() {
+        Ordering::Greater => Sign::Positive,
+        Ordering::Less => Sign::Negative,
+        Ordering::Equal => Sign::Zero,
     }
 }
 
@@ -973,12 +978,12 @@ impl Scalar for Filtered {
         if self.interval.is_point() {
             self.interval.lo
         } else {
-            nearest_f64(&self.exact())
+            nearest_f64(&self.exact().to_rational())
         }
     }
 
     fn to_rational(&self) -> Option<Rational> {
-        Some(self.exact().into_owned())
+        Some(self.exact().to_rational())
     }
 
     fn sign(&self) -> Sign {
@@ -987,13 +992,10 @@ impl Scalar for Filtered {
             return s;
         }
         count_exact();
-        let q = self.exact();
-        if q.is_positive() {
-            Sign::Positive
-        } else if q.is_negative() {
-            Sign::Negative
-        } else {
-            Sign::Zero
+        match self.exact().signum() {
+            Ordering::Greater => Sign::Positive,
+            Ordering::Less => Sign::Negative,
+            Ordering::Equal => Sign::Zero,
         }
     }
 
@@ -1109,7 +1111,7 @@ impl Scalar for Filtered {
             return Ordering::Equal;
         }
         count_exact();
-        self.exact().as_ref().cmp(other.exact().as_ref())
+        self.exact().cmp(&other.exact())
     }
 
     fn orient2d(a: &Point2<Self>, b: &Point2<Self>, c: &Point2<Self>) -> Sign {
@@ -1142,10 +1144,11 @@ impl Scalar for Filtered {
             return s;
         }
         count_exact();
-        let exact =
-            |p: &Point2<Filtered>| Point2::new(p.x.exact().into_owned(), p.y.exact().into_owned());
-        let (ea, eb, ec) = (exact(a), exact(b), exact(c));
-        eb.sub(&ea).cross(&ec.sub(&ea)).sign()
+        let e = |v: &Filtered| v.exact().into_owned();
+        let (ax, ay) = (e(&a.x), e(&a.y));
+        let (ux, uy) = (e(&b.x).sub(&ax), e(&b.y).sub(&ay));
+        let (vx, vy) = (e(&c.x).sub(&ax), e(&c.y).sub(&ay));
+        sign_of(ux.mul(&vy).sub(&uy.mul(&vx)))
     }
 
     fn orient3d(a: &Point3<Self>, b: &Point3<Self>, c: &Point3<Self>, d: &Point3<Self>) -> Sign {
@@ -1192,14 +1195,18 @@ impl Scalar for Filtered {
             let r = robust::orient3d(coord(ia), coord(ib), coord(ic), coord(id));
             return Sign::of_f64(r).flip();
         }
-        let exact = |p: &Point3<Filtered>| {
-            Point3::new(
-                p.x.exact().into_owned(),
-                p.y.exact().into_owned(),
-                p.z.exact().into_owned(),
-            )
-        };
-        <Rational as Scalar>::orient3d(&exact(a), &exact(b), &exact(c), &exact(d))
+        // det[b - a, c - a, d - a] = ((b - a) x (c - a)) . (d - a), exactly
+        let e = |p: &Point3<Filtered>| [&p.x, &p.y, &p.z].map(|v| v.exact().into_owned());
+        let (pa, pb, pc, pd) = (e(a), e(b), e(c), e(d));
+        let u = [0, 1, 2].map(|i| pb[i].sub(&pa[i]));
+        let v = [0, 1, 2].map(|i| pc[i].sub(&pa[i]));
+        let w = [0, 1, 2].map(|i| pd[i].sub(&pa[i]));
+        let n = [
+            u[1].mul(&v[2]).sub(&u[2].mul(&v[1])),
+            u[2].mul(&v[0]).sub(&u[0].mul(&v[2])),
+            u[0].mul(&v[1]).sub(&u[1].mul(&v[0])),
+        ];
+        sign_of(n[0].mul(&w[0]).add(&n[1].mul(&w[1])).add(&n[2].mul(&w[2])))
     }
 }
 

@@ -19,6 +19,7 @@
 mod exact;
 mod filtered;
 mod float;
+mod fraction;
 mod point;
 mod predicates;
 mod small;

@@ -1,0 +1,244 @@
+//! Exact numbers for the filtered kernel's fallback: `num 2^exp / den`,
+//! never reduced by a gcd.
+//!
+//! `num-rational` reduces every result by a gcd, and on the filtered kernel's
+//! exact fallbacks (short expressions over binary64 inputs) the binary gcd
+//! was most of the time (profiles of the critical-umbra and classroom
+//! families). Binary64 inputs are dyadic, so this type keeps the power of two
+//! apart: the denominator is odd, and is 1 until a division by a value that
+//! is not dyadic. Sums align exponents by shifts, products and quotients
+//! multiply; only trailing zero bits of the numerator are moved into the
+//! exponent. Signs, comparisons and equality are decided without reducing;
+//! [`Fraction::to_rational`] reduces once, at the boundary.
+
+use super::Rational;
+use num_bigint::{BigInt, Sign as BigSign};
+use num_traits::{One, Signed, Zero};
+use std::cmp::Ordering;
+
+/// `num * 2^exp / den` with `den >= 1` odd; zero is `0 * 2^0 / 1`, and a
+/// non-zero `num` is odd (its factors of two are in `exp`).
+#[derive(Clone, Debug)]
+pub(crate) struct Fraction {
+    num: BigInt,
+    exp: i64,
+    den: BigInt,
+}
+
+impl Default for Fraction {
+    fn default() -> Fraction {
+        Fraction::zero()
+    }
+}
+
+impl Fraction {
+    pub(crate) fn zero() -> Fraction {
+        Fraction {
+            num: BigInt::zero(),
+            exp: 0,
+            den: BigInt::one(),
+        }
+    }
+
+    /// `num 2^exp / den` brought to the invariant (`den` odd and positive).
+    fn normalized(mut num: BigInt, mut exp: i64, mut den: BigInt) -> Fraction {
+        if num.is_zero() {
+            return Fraction::zero();
+        }
+        if den.is_negative() {
+            num = -num;
+            den = -den;
+        }
+        if let Some(tz) = num.trailing_zeros() {
+            if tz > 0 {
+                num >>= tz;
+                exp += tz as i64;
+            }
+        }
+        if let Some(tz) = den.trailing_zeros() {
+            if tz > 0 {
+                den >>= tz;
+                exp -= tz as i64;
+            }
+        }
+        Fraction { num, exp, den }
+    }
+
+    /// The exact value of a finite binary64 number (0 for a non-finite one).
+    pub(crate) fn from_f64(v: f64) -> Fraction {
+        if !v.is_finite() || v == 0.0 {
+            return Fraction::zero();
+        }
+        let bits = v.to_bits();
+        let biased = ((bits >> 52) & 0x7ff) as i64;
+        let frac = bits & ((1u64 << 52) - 1);
+        let (mantissa, exp) = if biased == 0 {
+            (frac, -1074) // subnormal
+        } else {
+            (frac | (1u64 << 52), biased - 1075)
+        };
+        let num = if v < 0.0 {
+            -BigInt::from(mantissa)
+        } else {
+            BigInt::from(mantissa)
+        };
+        Fraction::normalized(num, exp, BigInt::one())
+    }
+
+    pub(crate) fn from_rational(q: &Rational) -> Fraction {
+        Fraction::normalized(q.numer().clone(), 0, q.denom().clone())
+    }
+
+    /// The value as a reduced rational (one gcd).
+    pub(crate) fn to_rational(&self) -> Rational {
+        let mut n = self.num.clone();
+        let mut d = self.den.clone();
+        if self.exp >= 0 {
+            n <<= self.exp as u64;
+        } else {
+            d <<= self.exp.unsigned_abs();
+        }
+        Rational::new(n, d)
+    }
+
+    pub(crate) fn signum(&self) -> Ordering {
+        match self.num.sign() {
+            BigSign::Minus => Ordering::Less,
+            BigSign::NoSign => Ordering::Equal,
+            BigSign::Plus => Ordering::Greater,
+        }
+    }
+
+    pub(crate) fn neg(&self) -> Fraction {
+        Fraction {
+            num: -&self.num,
+            exp: self.exp,
+            den: self.den.clone(),
+        }
+    }
+
+    pub(crate) fn add(&self, o: &Fraction) -> Fraction {
+        if self.num.is_zero() {
+            return o.clone();
+        }
+        if o.num.is_zero() {
+            return self.clone();
+        }
+        let e = self.exp.min(o.exp);
+        let a = &self.num << (self.exp - e) as u64;
+        let b = &o.num << (o.exp - e) as u64;
+        if self.den == o.den {
+            Fraction::normalized(a + b, e, self.den.clone())
+        } else {
+            Fraction::normalized(a * &o.den + b * &self.den, e, &self.den * &o.den)
+        }
+    }
+
+    pub(crate) fn sub(&self, o: &Fraction) -> Fraction {
+        self.add(&o.neg())
+    }
+
+    pub(crate) fn mul(&self, o: &Fraction) -> Fraction {
+        if self.num.is_zero() || o.num.is_zero() {
+            return Fraction::zero();
+        }
+        // odd times odd: already normalized
+        Fraction {
+            num: &self.num * &o.num,
+            exp: self.exp + o.exp,
+            den: &self.den * &o.den,
+        }
+    }
+
+    /// `self / o`; division by zero gives zero (the filtered kernel divides
+    /// only by values it has decided are not zero; this keeps it total).
+    pub(crate) fn div(&self, o: &Fraction) -> Fraction {
+        if self.num.is_zero() || o.num.is_zero() {
+            return Fraction::zero();
+        }
+        Fraction::normalized(&self.num * &o.den, self.exp - o.exp, &self.den * &o.num)
+    }
+
+    /// Exact comparison, by the sign of the difference.
+    pub(crate) fn cmp(&self, o: &Fraction) -> Ordering {
+        self.sub(o).signum()
+    }
+}
+
+impl PartialEq for Fraction {
+    fn eq(&self, o: &Fraction) -> bool {
+        self.cmp(o) == Ordering::Equal
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn q(n: i64, d: i64) -> Rational {
+        Rational::new(n.into(), d.into())
+    }
+
+    #[test]
+    fn operations_agree_with_rationals() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        let mut values: Vec<Rational> = vec![q(0, 1), q(1, 1), q(-3, 4), q(1, 3), q(-10, 7)];
+        for _ in 0..40 {
+            let bits = next();
+            let v = match bits % 3 {
+                0 => f64::from_bits(next()),
+                1 => (bits % 1000) as f64 / 64.0 - 7.0,
+                _ => f64::from_bits(next() >> 12), // subnormal
+            };
+            if let Some(r) = Rational::from_float(v) {
+                values.push(r);
+            }
+            values.push(q((bits % 97) as i64 - 48, (bits % 89) as i64 + 1));
+        }
+        for x in &values {
+            let fx = Fraction::from_rational(x);
+            assert_eq!(fx.to_rational(), *x);
+            for y in &values {
+                let fy = Fraction::from_rational(y);
+                assert_eq!(fx.add(&fy).to_rational(), x + y);
+                assert_eq!(fx.sub(&fy).to_rational(), x - y);
+                assert_eq!(fx.mul(&fy).to_rational(), x * y);
+                if !y.is_zero() {
+                    assert_eq!(fx.div(&fy).to_rational(), x / y);
+                }
+                assert_eq!(fx.cmp(&fy), x.cmp(y));
+                assert_eq!(fx == fy, x == y);
+            }
+        }
+        assert!(values.len() > 60);
+    }
+
+    #[test]
+    fn binary64_values_convert_exactly() {
+        for v in [
+            0.0,
+            -0.0,
+            1.0,
+            -1.5,
+            0.1,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            f64::from_bits(1),
+            -f64::from_bits(0x000f_ffff_ffff_ffff),
+            3.0e-300,
+        ] {
+            let f = Fraction::from_f64(v);
+            assert_eq!(f.to_rational(), Rational::from_float(v).unwrap(), "{v:e}");
+            assert_eq!(f.signum(), v.partial_cmp(&0.0).unwrap());
+        }
+        assert_eq!(Fraction::from_f64(f64::NAN).to_rational(), q(0, 1));
+        // division by zero stays total
+        assert_eq!(Fraction::from_f64(2.0).div(&Fraction::zero()).to_rational(), q(0, 1));
+    }
+}
