@@ -1636,12 +1636,14 @@ fn report_markdown(
     let _ = writeln!(
         o,
         "Measured by probes in this run (medians of repeated runs) and by the counters of the filtered kernel:\n\n\
-         1. **Every operation.** Each `Filtered` addition, subtraction, multiplication or division computes a \
-         directed-rounding enclosure (TwoSum or fused multiply-add residuals, then a one-ulp step outward) where f64 \
-         does one instruction, and, unless the result is a binary64 point, allocates a reference-counted DAG node. \
-         The orientation predicates build no nodes (Shewchuk's static error bound on binary64 points, intervals otherwise), yet \
-         one `orient2d` on three binary64 points costs {:.1} ns in f64 and {:.0} ns in the filtered kernel ({}), \
-         although the intervals decide it.{}\n",
+         1. **Every operation.** Each `Filtered` operation computes an outward-rounded interval (the rounded bound \
+         stepped out by `|x| 2^-52 + 2^-1074`, at least one ulp; sums and products of binary64 values that are exact stay \
+         points) where f64 does one instruction, and, unless the result is a binary64 point, allocates one \
+         reference-counted DAG node. Frequent expressions are one node each: 2x2 determinants, dot products, `a + b c`, \
+         and whole constructions (a line intersection or a central projection is one shared record, one node per \
+         coordinate). The orientation predicates build no nodes (Shewchuk's static error bound on binary64 points, \
+         intervals otherwise), yet one `orient2d` on three binary64 points costs {:.1} ns in f64 and {:.0} ns in the \
+         filtered kernel ({}), although the intervals decide it.{}\n",
         op.0,
         op.1,
         fmt_ratio(op_ratio),
@@ -1674,7 +1676,8 @@ fn report_markdown(
          outputs on the sphere hulls, 375x f64, before this change). The DAG is evaluated and dropped with explicit \
          stacks; a node deeper than 2^16 is evaluated at once. The column shows the share of output coordinates that \
          ended evaluated in rationals (because a sign on them was undecided): up to {:.0}% on the sphere hulls ({} \
-         vertices). The sign of the area sum alone (`twice_signed_area`), on an n-gon \
+         vertices). `simplify_convex` takes a convex cycle's orientation from one turn, not from the sign of its area; \
+         that sum alone (`twice_signed_area`), on an n-gon \
          of binary64 points (leaves, so only the sum's own depth counts), against f64 (the ratio grows {:.1}x from the \
          smallest to the largest n{}):\n",
         100.0 * worst_eval.0,
@@ -1715,7 +1718,13 @@ fn report_markdown(
         "\n3. **Undecided signs.** The column *undecided* of the tables below is the share of sign decisions that the \
          intervals could not decide and that went to the exact values (or, for `orient3d` on binary64 inputs, to the \
          adaptive predicate). Above 20% on: {}. On `huge-tiny` the coordinates near 2^±400 overflow or underflow binary64 \
-         in the products of the predicates, so the intervals are unbounded or straddle zero and decide nothing.\n",
+         in the products of the predicates, so the intervals are unbounded or straddle zero and decide nothing.\n\n\
+         4. **Exact fallbacks.** An undecided sign is decided on unreduced dyadic fractions (`num 2^e / odd`, no gcd; \
+         reduced to a rational once, when a value leaves the kernel), which made the exact fallbacks of the \
+         critical-umbra and classroom families 3-4x cheaper than with reduced rationals. Ties that hold by construction \
+         are recognised without them: the same coordinate of two central projections from the same point whose \
+         sources share that coordinate and their height over the plane (box vertices), the known coordinate of a \
+         meet with an axis-parallel line, and points told apart by one coordinate before the other is compared.\n",
         if high.is_empty() {
             "none".to_string()
         } else {

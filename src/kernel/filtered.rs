@@ -3,20 +3,32 @@
 //! In the style of CGAL's `Lazy_exact_nt`: every [`Filtered`] value carries a
 //! binary64 interval `[lo, hi]` that is guaranteed to contain its exact value,
 //! and an expression DAG (shared, reference-counted nodes) from which the exact
-//! [`Rational`] value is computed on demand, at most once per node. Signs and
-//! comparisons are decided on the intervals whenever they are conclusive and
-//! fall back to the exact value otherwise, so every predicate has the same
-//! answer as in the exact kernel, usually at floating-point cost.
+//! value is computed on demand, at most once per node. Signs and comparisons
+//! are decided on the intervals whenever they are conclusive and fall back to
+//! the exact value otherwise, so every predicate has the same answer as in the
+//! exact kernel, usually at floating-point cost.
 //!
-//! Intervals are computed in round-to-nearest and then widened outward by one
-//! ulp, which encloses the exact result because IEEE operations are correctly
-//! rounded. The widening is skipped on a side where an error-free
-//! transformation (TwoSum, or the fused multiply-add residual of a product or
-//! a quotient) proves that the rounded bound already lies on the correct side
-//! of the exact bound; in particular an exact operation on points gives a
-//! point. A result that is a point `[v, v]` needs no DAG: its exact value is
-//! `v`. Non-finite bounds (overflow, division by an interval containing zero,
-//! NaN) widen the interval to `(-inf, +inf)`.
+//! Intervals are computed in round-to-nearest and then stepped outward by at
+//! least one ulp (`x ± (|x| 2^-52 + 2^-1074)`), which encloses the exact
+//! result because IEEE operations are correctly rounded. Operations on two
+//! points (`[v, v]`) keep exact results exact: TwoSum proves a sum exact, and
+//! a product is exact when the significands have at most 53 bits between
+//! them. A result that is a point needs no DAG: its exact value is `v`.
+//! Non-finite bounds (overflow, division by an interval containing zero,
+//! NaN) widen the interval to `(-inf, +inf)`. Products take only the end
+//! products that the signs of the bounds select.
+//!
+//! Nodes are built per *expression*, not per operation, where the algorithms
+//! use one: the [`Scalar`] hooks `det2`, `dot3` and `mul_add` are one node
+//! each, and a line intersection or a central projection is one shared
+//! [`Construction`] record whose coordinates are one node each (the interval
+//! is computed from the inputs' intervals in one go; the exact parameter `t`
+//! once, on first demand). Ties that hold by construction are decided
+//! without exact work (see `Filtered::known_equal`).
+//!
+//! Exact values are [`Fraction`]s (`num 2^e / odd`, never reduced by a gcd;
+//! binary64 inputs are dyadic), converted to reduced rationals only when a
+//! value leaves the kernel ([`Scalar::to_rational`]).
 //!
 //! Exact evaluation walks the DAG in post-order with an explicit stack, and
 //! deep nodes are dropped the same way, so no depth overflows the call
@@ -29,8 +41,8 @@
 //! binary64 points (in the adaptive predicates' safe range) the rounded
 //! determinant is compared with Shewchuk's static error bound, and when that
 //! cannot decide, his adaptive predicate finishes exactly. On other inputs
-//! the determinant is evaluated on the coordinates' intervals, then in
-//! rationals.
+//! the determinant is evaluated on the coordinates' intervals, then on the
+//! exact fractions.
 
 use super::constructions::{self, Plane};
 use super::fraction::Fraction;
@@ -113,6 +125,24 @@ fn next_down(x: f64) -> f64 {
     -next_up(-x)
 }
 
+/// A step outward from a rounded result `x` (to nearest) that is at least
+/// one ulp, without branches: `x + (|x| 2^-52 + 2^-1074)`. For a normal `x`,
+/// `|x| 2^-52` is at least `ulp(x)` (and exact), and for smaller ones the
+/// smallest subnormal is the ulp; the neighbour `x + ulp(x)` is representable,
+/// so rounding the sum to nearest cannot fall below it. A rounded sum or
+/// product is within half an ulp of the exact one, so `[down(x), up(x)]`
+/// encloses it. Overflow gives an infinite bound (the whole line).
+#[inline]
+fn up(x: f64) -> f64 {
+    x + (x.abs() * (1.0 / 4_503_599_627_370_496.0) + f64::from_bits(1))
+}
+
+/// The step outward below `x` (see [`up`]).
+#[inline]
+fn down(x: f64) -> f64 {
+    x - (x.abs() * (1.0 / 4_503_599_627_370_496.0) + f64::from_bits(1))
+}
+
 /// `2^-900`: above this magnitude the residuals of products and quotients are
 /// representable (they cannot underflow); below it both bounds are widened.
 fn tiny() -> f64 {
@@ -182,7 +212,7 @@ fn mul_down(x: f64, y: f64) -> f64 {
     if x == 0.0 || y == 0.0 {
         0.0
     } else {
-        next_down(x * y)
+        down(x * y)
     }
 }
 
@@ -191,7 +221,7 @@ fn mul_up(x: f64, y: f64) -> f64 {
     if x == 0.0 || y == 0.0 {
         0.0
     } else {
-        next_up(x * y)
+        up(x * y)
     }
 }
 
@@ -330,7 +360,7 @@ impl Interval {
         }
         // The rounded sum is within half an ulp: one step outward encloses
         // the exact one (a sum of binary64 values cannot underflow).
-        Interval::new(next_down(self.lo + o.lo), next_up(self.hi + o.hi))
+        Interval::new(down(self.lo + o.lo), up(self.hi + o.hi))
     }
 
     fn sub(self, o: Interval) -> Interval {
@@ -347,6 +377,16 @@ impl Interval {
         }
         let (lo, hi) = mul_intervals(self, o);
         Interval::new(lo, hi)
+    }
+
+    /// An enclosure of the interval times `2^k` (`|k| <= 1022`): exact
+    /// unless a bound becomes subnormal, so the bounds are stepped outward.
+    fn scaled(self, k: i32) -> Interval {
+        if k == 0 || !self.is_finite() {
+            return self;
+        }
+        let f = 2f64.powi(k);
+        Interval::new(down(self.lo * f), up(self.hi * f))
     }
 
     fn div(self, o: Interval) -> Interval {
@@ -893,6 +933,26 @@ impl PartialEq for Filtered {
     }
 }
 
+/// The power of two that brings the largest finite bound among `ivs` near 1
+/// when it is far from it (beyond 2^±200), else 0; a predicate of degree 3 on
+/// the scaled values then neither overflows nor, for its largest terms,
+/// underflows.
+fn scale_exponent<'a>(ivs: impl Iterator<Item = &'a Interval>) -> i32 {
+    let m = ivs
+        .filter(|x| x.is_finite())
+        .map(|x| x.lo.abs().max(x.hi.abs()))
+        .fold(0.0, f64::max);
+    if m == 0.0 {
+        return 0;
+    }
+    let e = ((m.to_bits() >> 52) & 0x7ff) as i32 - 1023; // -1023 for subnormals
+    if e.abs() > 200 {
+        (-e).clamp(-1022, 1022)
+    } else {
+        0
+    }
+}
+
 /// The sign of an exact value.
 fn sign_of(q: Fraction) -> Sign {
     match q.signum() {
@@ -1134,9 +1194,15 @@ impl Scalar for Filtered {
             // robust's orient2d is positive for a counter-clockwise a, b, c.
             return Sign::of_f64(robust::orient2d(coord(a), coord(b), coord(c)));
         }
-        let (ax, ay) = (a.x.interval, a.y.interval);
-        let (ux, uy) = (b.x.interval.sub(ax), b.y.interval.sub(ay));
-        let (vx, vy) = (c.x.interval.sub(ax), c.y.interval.sub(ay));
+        // scaled by a power of two when far from 1 (see `orient3d`)
+        let k = scale_exponent(
+            [&a.x, &a.y, &b.x, &b.y, &c.x, &c.y]
+                .iter()
+                .map(|v| &v.interval),
+        );
+        let (ax, ay) = (a.x.interval.scaled(k), a.y.interval.scaled(k));
+        let (ux, uy) = (b.x.interval.scaled(k).sub(ax), b.y.interval.scaled(k).sub(ay));
+        let (vx, vy) = (c.x.interval.scaled(k).sub(ax), c.y.interval.scaled(k).sub(ay));
         // (b - a) x (c - a), as the default evaluates it, with no DAG nodes.
         let det = ux.mul(vy).sub(uy.mul(vx));
         if let Some(s) = det.sign() {
@@ -1165,8 +1231,14 @@ impl Scalar for Filtered {
                 return s;
             }
         }
-        let diff = |p: [Interval; 3]| [p[0].sub(ia[0]), p[1].sub(ia[1]), p[2].sub(ia[2])];
-        let (u, v, w) = (diff(ib), diff(ic), diff(id));
+        // Orientation is invariant under scaling by a power of two: far from
+        // 1 (coordinates near 2^±400), the products would overflow or
+        // underflow and the intervals decide nothing.
+        let k = scale_exponent(ia.iter().chain(&ib).chain(&ic).chain(&id));
+        let sc = |p: [Interval; 3]| p.map(|x| x.scaled(k));
+        let (sa, sb, scc, sd) = (sc(ia), sc(ib), sc(ic), sc(id));
+        let diff = |p: [Interval; 3]| [p[0].sub(sa[0]), p[1].sub(sa[1]), p[2].sub(sa[2])];
+        let (u, v, w) = (diff(sb), diff(scc), diff(sd));
         // (u x v) . w, as orient3d_by_determinant evaluates it
         let det = u[1]
             .mul(v[2])
@@ -1221,6 +1293,91 @@ mod tests {
 
     fn f(n: i64, d: i64) -> Filtered {
         Filtered::from_rational(&r(n, d))
+    }
+
+    fn fp3(x: f64, y: f64, z: f64) -> Point3<Filtered> {
+        Point3::new(Filtered::point(x), Filtered::point(y), Filtered::point(z))
+    }
+
+    fn rp3(p: &Point3<Filtered>) -> Point3<Rational> {
+        Point3::new(
+            p.x.to_rational().unwrap(),
+            p.y.to_rational().unwrap(),
+            p.z.to_rational().unwrap(),
+        )
+    }
+
+    #[test]
+    fn constructions_equal_the_exact_formulas() {
+        // Central projections and line meets built as shared constructions
+        // have the exact values of the plain formulas in rationals.
+        let plane = Plane::through(
+            &fp3(0.0, 0.0, 0.1),
+            &fp3(1.0, 0.3, 0.0),
+            &fp3(0.2, 1.0, 0.05),
+        );
+        let rplane = Plane {
+            normal: rp3(&plane.normal),
+            offset: plane.offset.to_rational().unwrap(),
+        };
+        let q = fp3(0.37, 0.21, 3.3);
+        let mut built = 0;
+        for k in 0..50 {
+            let x = fp3(0.1 * k as f64, 0.7 - 0.03 * k as f64, 1.0 + 0.01 * k as f64);
+            let got = constructions::central_projection(&plane, &q, &x).unwrap();
+            built += usize::from(!got.x.is_evaluated());
+            let want = constructions::projection_formula(&rplane, &rp3(&q), &rp3(&x)).unwrap();
+            assert_eq!(rp3(&got), want, "k = {k}");
+        }
+        assert!(built > 40, "{built}: most are lazy constructions");
+        let p2 = |x: f64, y: f64| Point2::new(Filtered::point(x), Filtered::point(y));
+        let r2 = |p: &Point2<Filtered>| {
+            Point2::new(p.x.to_rational().unwrap(), p.y.to_rational().unwrap())
+        };
+        for k in 1..50 {
+            let t = k as f64 / 7.0;
+            let (a, b, c, d) = (p2(0.1, t), p2(1.3, 0.2), p2(t, -1.0), p2(0.5, 2.0 + t));
+            let got = constructions::line_meet_formula(&a, &b, &c, &d).map(|p| r2(&p));
+            let fused = Filtered::line_meet(&a, &b, &c, &d).map(|p| r2(&p));
+            let want = constructions::line_meet_formula(&r2(&a), &r2(&b), &r2(&c), &r2(&d));
+            assert_eq!(fused, want);
+            assert_eq!(got, want);
+        }
+        // parallel lines: no meet, decided on the intervals or exactly
+        let (a, b) = (p2(0.0, 0.0), p2(1.0, 0.375));
+        let (c, d) = (p2(0.0, 1.0), p2(2.0, 1.75));
+        assert!(Filtered::line_meet(&a, &b, &c, &d).is_none());
+        let (c, d) = (p2(0.0, 1.0), p2(1.0, 1.1)); // 1.1 - 1 is not 0.1 in binary64
+        assert!(Filtered::line_meet(&a, &p2(1.0, 0.1), &c, &d).is_some());
+        // a denominator too close to zero for the intervals: the fallback
+        let eps = Filtered::from_rational(&r(1, 1 << 62).pow(3));
+        let b2 = Point2::new(Filtered::one(), Filtered::point(0.1) + eps);
+        let m = Filtered::line_meet(&a, &b2, &c, &d).map(|p| r2(&p));
+        let want = constructions::line_meet_formula(&r2(&a), &r2(&b2), &r2(&c), &r2(&d));
+        assert_eq!(m, want);
+        assert!(m.is_some());
+    }
+
+    #[test]
+    fn projected_ties_are_decided_by_construction() {
+        // Box vertices that differ in y only have images with the same x:
+        // the tie is seen without evaluating either coordinate exactly.
+        let floor = Plane::with_normal(fp3(0.0, 0.0, 1.0), &fp3(0.0, 0.0, 0.0));
+        let q = fp3(0.3, 0.1, 2.0);
+        let a = fp3(0.7, 0.2, 1.1);
+        let b = fp3(0.7, 0.9, 1.1);
+        let pa = constructions::central_projection(&floor, &q, &a).unwrap();
+        let pb = constructions::central_projection(&floor, &q, &b).unwrap();
+        assert!(!pa.x.is_evaluated() && !pb.x.is_evaluated());
+        assert_eq!(pa.x.cmp_to(&pb.x), Ordering::Equal);
+        assert!(pa.x == pb.x);
+        assert!(!pa.x.is_evaluated() && !pb.x.is_evaluated());
+        assert_eq!(pa.x.to_rational(), pb.x.to_rational());
+        // a different height: not a tie, and not claimed to be one
+        let c = fp3(0.7, 0.9, 1.3);
+        let pc = constructions::central_projection(&floor, &q, &c).unwrap();
+        assert_ne!(pa.x.cmp_to(&pc.x), Ordering::Equal);
+        assert_ne!(pa.x.to_rational(), pc.x.to_rational());
     }
 
     #[test]
@@ -1307,6 +1464,27 @@ mod tests {
         let (depth, exact) = handle.join().expect("no stack overflow");
         assert_eq!(depth, 60_000);
         assert_eq!(exact, Some(r(1, 3) + r(60_000, 7)));
+    }
+
+    #[test]
+    fn outward_steps_pass_the_neighbours() {
+        let mut seed = 0x1234_5678_9abc_def1u64;
+        for _ in 0..100_000 {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            let x = f64::from_bits(seed);
+            if !x.is_finite() {
+                continue;
+            }
+            let (u, d) = (up(x), down(x));
+            assert!(!(u < next_up(x)), "{x:e}: up {u:e}");
+            assert!(!(d > next_down(x)), "{x:e}: down {d:e}");
+        }
+        for x in [0.0, -0.0, f64::from_bits(1), -f64::MIN_POSITIVE, 1.0, -1.0, 2.0, -2.0] {
+            assert!(up(x) >= next_up(x) && down(x) <= next_down(x), "{x:e}");
+        }
+        assert_eq!(up(f64::MAX), f64::INFINITY);
     }
 
     #[test]
