@@ -641,7 +641,19 @@ pub fn boxes_scene(n: usize, seed: u64) -> Scene<Rational> {
 // ------------------------------------------------------------ running
 
 /// All pairs of a scene in `scene_shadows` order, on this thread.
+/// Like `scene_shadows`, a kernel with `UNIT_SCALE` runs on the scene
+/// rescaled by a power of two, results scaled back (timed with the rest).
 pub fn scene_pairs<N: Scalar>(scene: &Scene<N>) -> Result<Vec<PairShadow<N>>, String> {
+    if N::UNIT_SCALE {
+        if let Some((unit, back)) = scene.unit_scaled() {
+            let pairs = scene_pairs_as_given(&unit)?;
+            return Ok(pairs.into_iter().map(|p| p.scaled(&back)).collect());
+        }
+    }
+    scene_pairs_as_given(scene)
+}
+
+fn scene_pairs_as_given<N: Scalar>(scene: &Scene<N>) -> Result<Vec<PairShadow<N>>, String> {
     let mut views = Vec::with_capacity(scene.occluders.len());
     for (i, o) in scene.occluders.iter().enumerate() {
         views.push(occluder_view(i, &o.polyhedron, &scene.light).map_err(|e| e.to_string())?);

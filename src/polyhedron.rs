@@ -283,6 +283,30 @@ impl ConvexPolyhedron<Rational> {
 }
 
 impl<N: Scalar> ConvexPolyhedron<N> {
+    /// The polyhedron scaled by `f > 0` about the origin: vertices times `f`,
+    /// face planes rebuilt through the scaled vertices (same topology).
+    pub fn scaled(&self, f: &N) -> ConvexPolyhedron<N> {
+        let vertices: Vec<Point3<N>> = self.vertices.iter().map(|v| v.scale(f)).collect();
+        let faces = self
+            .faces
+            .iter()
+            .map(|face| Face {
+                vertices: face.vertices.clone(),
+                triple: face.triple,
+                plane: Plane::through(
+                    &vertices[face.triple[0]],
+                    &vertices[face.triple[1]],
+                    &vertices[face.triple[2]],
+                ),
+            })
+            .collect();
+        ConvexPolyhedron {
+            vertices,
+            faces,
+            edge_face: self.edge_face.clone(),
+        }
+    }
+
     /// The vertices.
     pub fn vertices(&self) -> &[Point3<N>] {
         &self.vertices

@@ -340,6 +340,94 @@ pub fn validate_receiver(
     })
 }
 
+impl<N: Scalar> Scene<N> {
+    /// A copy scaled by the power of two `2^-e` that brings the largest
+    /// coordinate magnitude near 1, with the factor `2^e` that scales results
+    /// back; `None` when that magnitude is already within 2^±100 of 1 (or
+    /// every coordinate is zero).
+    ///
+    /// Shadows commute with scaling about the origin: every construction
+    /// of the pipeline is homogeneous of degree 1 in the coordinates and
+    /// every predicate is a sign that a positive factor keeps. So the shadows
+    /// of the copy, times `2^e`, are exactly those of the scene. The copy's
+    /// face planes are rebuilt through its vertices; a receiver keeps its
+    /// plane's normal and scales its offset.
+    pub fn unit_scaled(&self) -> Option<(Scene<N>, N)> {
+        let mut m = 0f64;
+        let mut see = |p: &Point3<N>| {
+            for c in p.to_f64() {
+                if c.is_finite() {
+                    m = m.max(c.abs());
+                }
+            }
+        };
+        see(&self.light.q1);
+        see(&self.light.q2);
+        self.occluders
+            .iter()
+            .flat_map(|o| o.polyhedron.vertices())
+            .for_each(&mut see);
+        self.receivers
+            .iter()
+            .flat_map(|r| &r.vertices)
+            .for_each(&mut see);
+        if m == 0.0 {
+            return None;
+        }
+        let e = ((m.to_bits() >> 52) & 0x7ff) as i64 - 1023;
+        if e.abs() <= 100 {
+            return None;
+        }
+        let pow2 = |k: i64| {
+            let one = num_bigint::BigInt::from(1);
+            let p = one.clone() << k.unsigned_abs();
+            N::from_rational(&if k >= 0 {
+                Rational::from_integer(p)
+            } else {
+                Rational::new(one, p)
+            })
+        };
+        let (down, up) = (pow2(-e), pow2(e));
+        let receivers = self
+            .receivers
+            .iter()
+            .map(|r| {
+                let vertices: Vec<Point3<N>> = r.vertices.iter().map(|v| v.scale(&down)).collect();
+                let plane = r.chart.plane();
+                let plane = Plane {
+                    normal: plane.normal.clone(),
+                    offset: plane.offset.clone() * down.clone(),
+                };
+                let chart = Chart::new(plane)?;
+                let polygon = vertices.iter().map(|v| chart.to_chart(v)).collect();
+                Some(Receiver {
+                    name: r.name.clone(),
+                    vertices,
+                    chart,
+                    polygon,
+                })
+            })
+            .collect::<Option<Vec<_>>>()?;
+        let scene = Scene {
+            light: Light {
+                q1: self.light.q1.scale(&down),
+                q2: self.light.q2.scale(&down),
+            },
+            occluders: self
+                .occluders
+                .iter()
+                .map(|o| Occluder {
+                    name: o.name.clone(),
+                    polyhedron: o.polyhedron.scaled(&down),
+                })
+                .collect(),
+            receivers,
+            optics: self.optics.clone(),
+        };
+        Some((scene, up))
+    }
+}
+
 impl Scene<Rational> {
     /// Parses and validates a scene from JSON text.
     pub fn from_json(text: &str) -> Result<Self, Vec<SceneProblem>> {

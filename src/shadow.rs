@@ -181,6 +181,31 @@ pub struct PairShadow<N> {
     pub detail: Option<PairDetail<N>>,
 }
 
+impl<N: Scalar> PairShadow<N> {
+    /// The shadow scaled by `f` about the origin (every point of it).
+    pub fn scaled(self, f: &N) -> PairShadow<N> {
+        let s2 = |v: Vec<Point2<N>>| v.iter().map(|p| p.scale(f)).collect::<Vec<_>>();
+        let s3 = |v: Vec<Point3<N>>| v.iter().map(|p| p.scale(f)).collect::<Vec<_>>();
+        let contour = |c: ProjectedContour<N>| ProjectedContour {
+            points: s2(c.points),
+            sources: c.sources,
+        };
+        PairShadow {
+            penumbra_chart: s2(self.penumbra_chart),
+            umbra_chart: s2(self.umbra_chart),
+            penumbra: s3(self.penumbra),
+            umbra: s3(self.umbra),
+            detail: self.detail.map(|d| PairDetail {
+                c1: contour(d.c1),
+                c2: contour(d.c2),
+                penumbra: s2(d.penumbra),
+                umbra: s2(d.umbra),
+            }),
+            ..self
+        }
+    }
+}
+
 /// Computes the per-occluder data.
 pub fn occluder_view<N: Scalar>(
     index: usize,
@@ -486,7 +511,24 @@ pub fn pencil_centre<N: Scalar>(
 }
 
 /// All pairs of a scene, receivers in scene order, occluders in scene order.
+///
+/// A kernel that asks for it ([`Scalar::UNIT_SCALE`]: the filtered kernel)
+/// computes on [`Scene::unit_scaled`] and scales the results back, which
+/// gives identical shadows.
 pub fn scene_shadows<N: Scalar>(
+    scene: &Scene<N>,
+    construction: Construction,
+) -> Result<Vec<PairShadow<N>>, ShadowError> {
+    if N::UNIT_SCALE {
+        if let Some((unit, back)) = scene.unit_scaled() {
+            let pairs = scene_shadows_as_given(&unit, construction)?;
+            return Ok(pairs.into_iter().map(|p| p.scaled(&back)).collect());
+        }
+    }
+    scene_shadows_as_given(scene, construction)
+}
+
+fn scene_shadows_as_given<N: Scalar>(
     scene: &Scene<N>,
     construction: Construction,
 ) -> Result<Vec<PairShadow<N>>, ShadowError> {

@@ -229,6 +229,7 @@ fn cuboid(name: &str, lo: [Rational; 3], hi: [Rational; 3], scale: &Rational) ->
     )
 }
 
+#[derive(Clone)]
 struct SceneSpec {
     name: String,
     q1: [Rational; 3],
@@ -428,6 +429,8 @@ fn degenerate_scenes() -> Vec<SceneSpec> {
             ("", q("1")),
             (" x 2^100", from_f64(2f64.powi(100))),
             (" x 2^-100", from_f64(2f64.powi(-100))),
+            (" x 2^400", from_f64(2f64.powi(400))),
+            (" x 2^-400", from_f64(2f64.powi(-400))),
         ] {
             out.push(SceneSpec {
                 name: format!("{name}{tag}"),
@@ -549,4 +552,52 @@ fn degenerate_scenes_match_exact_kernel() {
     println!("degenerate scenes: {by_interval} signs decided by intervals, {by_exact} not");
     assert!(valid >= 50);
     assert!(cases.len() >= 4, "{cases:?}");
+}
+
+/// The filtered kernel computes scenes far from unit scale on a copy scaled
+/// by a power of two (`Scene::unit_scaled`), relying on shadows commuting
+/// with scaling. Checked here in the exact kernel, independently of that
+/// code: the shadows of every degenerate scene built at 2^400 and 2^-400 are
+/// those of the same scene built at scale 1, times the factor.
+#[test]
+fn exact_shadows_commute_with_power_of_two_scaling() {
+    let _g = serial();
+    let mut compared = 0;
+    for spec in degenerate_scenes()
+        .into_iter()
+        .filter(|s| s.scale == q("1"))
+    {
+        let base = Scene::from_json(&spec.json()).unwrap();
+        for k in [400, -400] {
+            let f = from_f64(2f64.powi(k));
+            let scaled = Scene::from_json(
+                &SceneSpec {
+                    scale: f.clone(),
+                    ..spec.clone()
+                }
+                .json(),
+            )
+            .unwrap();
+            // the scaled scene is far from unit scale, the base is not
+            assert!(scaled.unit_scaled().is_some() && base.unit_scaled().is_none());
+            for c in CONSTRUCTIONS {
+                let (Ok(a), Ok(b)) = (scene_shadows(&base, c), scene_shadows(&scaled, c)) else {
+                    continue;
+                };
+                for (pa, pb) in a.iter().zip(&b) {
+                    let times = |v: &[Point3<Rational>]| -> Vec<Point3<Rational>> {
+                        v.iter()
+                            .map(|p| Point3::new(&p.x * &f, &p.y * &f, &p.z * &f))
+                            .collect()
+                    };
+                    let w = format!("{} x 2^{k} ({c:?})", spec.name);
+                    assert_eq!(pa.case, pb.case, "{w}");
+                    assert_eq!(times(&pa.penumbra), pb.penumbra, "{w}: penumbra");
+                    assert_eq!(times(&pa.umbra), pb.umbra, "{w}: umbra");
+                    compared += 1;
+                }
+            }
+        }
+    }
+    assert!(compared > 100, "{compared}");
 }

@@ -433,7 +433,6 @@ impl Child {
     }
 }
 
-
 enum Op {
     /// A leaf whose exact value was given (or computed) at construction.
     Known,
@@ -691,7 +690,8 @@ impl Filtered {
         let interval = Interval::of_rational(&q);
         Filtered {
             interval,
-            node: (!interval.is_point()).then(|| Arc::new(Node::known(Fraction::from_rational(&q)))),
+            node: (!interval.is_point())
+                .then(|| Arc::new(Node::known(Fraction::from_rational(&q)))),
         }
     }
 
@@ -1022,6 +1022,8 @@ impl Scalar for Filtered {
     const EXACT: bool = true;
     const NAME: &'static str = "filtered";
 
+    const UNIT_SCALE: bool = true;
+
     fn zero() -> Self {
         Filtered::point(0.0)
     }
@@ -1201,8 +1203,14 @@ impl Scalar for Filtered {
                 .map(|v| &v.interval),
         );
         let (ax, ay) = (a.x.interval.scaled(k), a.y.interval.scaled(k));
-        let (ux, uy) = (b.x.interval.scaled(k).sub(ax), b.y.interval.scaled(k).sub(ay));
-        let (vx, vy) = (c.x.interval.scaled(k).sub(ax), c.y.interval.scaled(k).sub(ay));
+        let (ux, uy) = (
+            b.x.interval.scaled(k).sub(ax),
+            b.y.interval.scaled(k).sub(ay),
+        );
+        let (vx, vy) = (
+            c.x.interval.scaled(k).sub(ax),
+            c.y.interval.scaled(k).sub(ay),
+        );
         // (b - a) x (c - a), as the default evaluates it, with no DAG nodes.
         let det = ux.mul(vy).sub(uy.mul(vx));
         if let Some(s) = det.sign() {
@@ -1478,10 +1486,19 @@ mod tests {
                 continue;
             }
             let (u, d) = (up(x), down(x));
-            assert!(!(u < next_up(x)), "{x:e}: up {u:e}");
-            assert!(!(d > next_down(x)), "{x:e}: down {d:e}");
+            assert!(u >= next_up(x), "{x:e}: up {u:e}");
+            assert!(d <= next_down(x), "{x:e}: down {d:e}");
         }
-        for x in [0.0, -0.0, f64::from_bits(1), -f64::MIN_POSITIVE, 1.0, -1.0, 2.0, -2.0] {
+        for x in [
+            0.0,
+            -0.0,
+            f64::from_bits(1),
+            -f64::MIN_POSITIVE,
+            1.0,
+            -1.0,
+            2.0,
+            -2.0,
+        ] {
             assert!(up(x) >= next_up(x) && down(x) <= next_down(x), "{x:e}");
         }
         assert_eq!(up(f64::MAX), f64::INFINITY);

@@ -239,6 +239,9 @@ mod tests {
         }
         assert_eq!(Fraction::from_f64(f64::NAN).to_rational(), q(0, 1));
         // division by zero stays total
-        assert_eq!(Fraction::from_f64(2.0).div(&Fraction::zero()).to_rational(), q(0, 1));
+        assert_eq!(
+            Fraction::from_f64(2.0).div(&Fraction::zero()).to_rational(),
+            q(0, 1)
+        );
     }
 }

@@ -107,6 +107,14 @@ pub trait Scalar:
     /// A short name for reports ("exact", "f64").
     const NAME: &'static str;
 
+    /// Whether the shadow pipeline runs this kernel on a copy of the scene
+    /// rescaled by a power of two that brings its largest coordinate near 1
+    /// (see `shadow::scene_shadows`). The results are scaled back and are
+    /// identical; a kernel whose filters have a limited exponent range (the
+    /// filtered kernel's binary64 intervals) then stays in range on scenes at
+    /// 2^±400. `false` by default.
+    const UNIT_SCALE: bool = false;
+
     /// Zero.
     fn zero() -> Self;
     /// One.
