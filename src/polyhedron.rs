@@ -261,24 +261,7 @@ impl ConvexPolyhedron<Rational> {
                 )
             })
             .collect();
-        let faces = self
-            .faces
-            .iter()
-            .map(|f| Face {
-                vertices: f.vertices.clone(),
-                triple: f.triple,
-                plane: Plane::through(
-                    &vertices[f.triple[0]],
-                    &vertices[f.triple[1]],
-                    &vertices[f.triple[2]],
-                ),
-            })
-            .collect();
-        ConvexPolyhedron {
-            vertices,
-            faces,
-            edge_face: self.edge_face.clone(),
-        }
+        self.with_vertices(vertices)
     }
 }
 
@@ -286,7 +269,14 @@ impl<N: Scalar> ConvexPolyhedron<N> {
     /// The polyhedron scaled by `f > 0` about the origin: vertices times `f`,
     /// face planes rebuilt through the scaled vertices (same topology).
     pub fn scaled(&self, f: &N) -> ConvexPolyhedron<N> {
-        let vertices: Vec<Point3<N>> = self.vertices.iter().map(|v| v.scale(f)).collect();
+        self.with_vertices(self.vertices.iter().map(|v| v.scale(f)).collect())
+    }
+
+    /// The same topology and face triples on new vertex positions (one per
+    /// vertex, in order), face planes rebuilt through them. The caller
+    /// guarantees that the positions keep the polyhedron valid (a conversion
+    /// or a positive scaling of valid positions).
+    fn with_vertices<M: Scalar>(&self, vertices: Vec<Point3<M>>) -> ConvexPolyhedron<M> {
         let faces = self
             .faces
             .iter()

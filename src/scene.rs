@@ -340,6 +340,22 @@ pub fn validate_receiver(
     })
 }
 
+impl<N: Scalar> Receiver<N> {
+    /// A receiver from vertices already known to be valid on `plane` (a
+    /// conversion or scaling of a validated receiver): the chart of the plane
+    /// and the vertices in it. `None` if the plane's normal is zero.
+    fn on_plane(name: &str, vertices: Vec<Point3<N>>, plane: Plane<N>) -> Option<Receiver<N>> {
+        let chart = Chart::new(plane)?;
+        let polygon = vertices.iter().map(|v| chart.to_chart(v)).collect();
+        Some(Receiver {
+            name: name.to_string(),
+            vertices,
+            chart,
+            polygon,
+        })
+    }
+}
+
 impl<N: Scalar> Scene<N> {
     /// A copy scaled by the power of two `2^-e` that brings the largest
     /// coordinate magnitude near 1, with the factor `2^e` that scales results
@@ -392,20 +408,13 @@ impl<N: Scalar> Scene<N> {
             .receivers
             .iter()
             .map(|r| {
-                let vertices: Vec<Point3<N>> = r.vertices.iter().map(|v| v.scale(&down)).collect();
                 let plane = r.chart.plane();
                 let plane = Plane {
                     normal: plane.normal.clone(),
                     offset: plane.offset.clone() * down.clone(),
                 };
-                let chart = Chart::new(plane)?;
-                let polygon = vertices.iter().map(|v| chart.to_chart(v)).collect();
-                Some(Receiver {
-                    name: r.name.clone(),
-                    vertices,
-                    chart,
-                    polygon,
-                })
+                let vertices = r.vertices.iter().map(|v| v.scale(&down)).collect();
+                Receiver::on_plane(&r.name, vertices, plane)
             })
             .collect::<Option<Vec<_>>>()?;
         let scene = Scene {
@@ -545,20 +554,12 @@ impl Scene<Rational> {
                 .receivers
                 .iter()
                 .filter_map(|r| {
-                    let vertices: Vec<Point3<M>> = r.vertices.iter().map(p).collect();
                     let plane = r.chart.plane();
                     let plane = Plane {
                         normal: p(&plane.normal),
                         offset: M::from_rational(&plane.offset),
                     };
-                    let chart = Chart::new(plane)?;
-                    let polygon = vertices.iter().map(|v| chart.to_chart(v)).collect();
-                    Some(Receiver {
-                        name: r.name.clone(),
-                        vertices,
-                        chart,
-                        polygon,
-                    })
+                    Receiver::on_plane(&r.name, r.vertices.iter().map(p).collect(), plane)
                 })
                 .collect(),
             optics: self.optics.clone(),

@@ -1,7 +1,8 @@
 //! Every exported scene family (feature `proptest`) generates valid scenes,
 //! and every invariant holds on them: the constructions agree, umbra ⊆
-//! penumbra, loops canonical, and the four independent paths agree on
-//! sampled points (tests/common).
+//! penumbra, loops canonical, the four independent paths agree on sampled
+//! points (tests/common), and the filtered kernel's pairs are identical to
+//! the exact kernel's for every construction.
 
 #![cfg(feature = "proptest")]
 
@@ -25,6 +26,8 @@ fn run_family(name: &str, default_cases: u32) {
                 ))
             })?;
             common::check_invariants(&scene);
+            // the filtered kernel's output is identical to the exact one's
+            common::kernels::compare_scene(name, &scene);
             Ok(())
         })
         .unwrap_or_else(|e| panic!("family {name}: {e}"));

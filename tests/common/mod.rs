@@ -5,6 +5,7 @@
 #![allow(dead_code)]
 
 pub mod hand;
+pub mod kernels;
 
 use penumbra::kernel::{Point2, Rational, Sign};
 use penumbra::{
