@@ -1729,8 +1729,10 @@ fn report_markdown(
         o,
         "\n3. **Undecided signs.** The column *undecided* of the tables below is the share of sign decisions that the \
          intervals could not decide and that went to the exact values (or, for `orient3d` on binary64 inputs, to the \
-         adaptive predicate). Above 20% on: {}. On `huge-tiny` the coordinates near 2^±400 overflow or underflow binary64 \
-         in the products of the predicates, so the intervals are unbounded or straddle zero and decide nothing.\n\n\
+         adaptive predicate). Above 20% on: {}. On `huge-tiny` (coordinates near 2^±400) the products of the \
+         predicates would overflow or underflow binary64 and the intervals would decide nothing, so the filtered shadow \
+         pipeline computes such scenes on a copy rescaled by a power of two (exact; results scaled back, identical). A \
+         scene that mixes huge and tiny coordinates would still fall back.\n\n\
          4. **Exact fallbacks.** An undecided sign is decided on unreduced dyadic fractions (`num 2^e / odd`, no gcd; \
          reduced to a rational once, when a value leaves the kernel), which made the exact fallbacks of the \
          critical-umbra and classroom families 3-4x cheaper than with reduced rationals. Ties that hold by construction \
