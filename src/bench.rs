@@ -644,13 +644,7 @@ pub fn boxes_scene(n: usize, seed: u64) -> Scene<Rational> {
 /// Like `scene_shadows`, a kernel with `UNIT_SCALE` runs on the scene
 /// rescaled by a power of two, results scaled back (timed with the rest).
 pub fn scene_pairs<N: Scalar>(scene: &Scene<N>) -> Result<Vec<PairShadow<N>>, String> {
-    if N::UNIT_SCALE {
-        if let Some((unit, back)) = scene.unit_scaled() {
-            let pairs = scene_pairs_as_given(&unit)?;
-            return Ok(pairs.into_iter().map(|p| p.scaled(&back)).collect());
-        }
-    }
-    scene_pairs_as_given(scene)
+    penumbra::at_kernel_scale(scene, scene_pairs_as_given)
 }
 
 fn scene_pairs_as_given<N: Scalar>(scene: &Scene<N>) -> Result<Vec<PairShadow<N>>, String> {

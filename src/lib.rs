@@ -66,8 +66,8 @@ pub use scene::{
     Surface,
 };
 pub use shadow::{
-    lift_canonical, occluder_view, pair_shadow, pencil_centre, scene_shadows, Case, Construction,
-    OccluderView, PairDetail, PairShadow, ShadowError,
+    at_kernel_scale, lift_canonical, occluder_view, pair_shadow, pencil_centre, scene_shadows,
+    Case, Construction, OccluderView, PairDetail, PairShadow, ShadowError,
 };
 pub use silhouette::{classify_faces, silhouette, FaceClass, Silhouette, SilhouetteError};
 pub use strings::{string_loops, StringError, StringInput};

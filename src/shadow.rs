@@ -519,13 +519,23 @@ pub fn scene_shadows<N: Scalar>(
     scene: &Scene<N>,
     construction: Construction,
 ) -> Result<Vec<PairShadow<N>>, ShadowError> {
+    at_kernel_scale(scene, |s| scene_shadows_as_given(s, construction))
+}
+
+/// Runs `pairs` on the scene, or, for a kernel with [`Scalar::UNIT_SCALE`],
+/// on [`Scene::unit_scaled`] with the results scaled back (identical
+/// shadows, see there).
+pub fn at_kernel_scale<N: Scalar, E>(
+    scene: &Scene<N>,
+    pairs: impl Fn(&Scene<N>) -> Result<Vec<PairShadow<N>>, E>,
+) -> Result<Vec<PairShadow<N>>, E> {
     if N::UNIT_SCALE {
         if let Some((unit, back)) = scene.unit_scaled() {
-            let pairs = scene_shadows_as_given(&unit, construction)?;
-            return Ok(pairs.into_iter().map(|p| p.scaled(&back)).collect());
+            let out = pairs(&unit)?;
+            return Ok(out.into_iter().map(|p| p.scaled(&back)).collect());
         }
     }
-    scene_shadows_as_given(scene, construction)
+    pairs(scene)
 }
 
 fn scene_shadows_as_given<N: Scalar>(

@@ -953,6 +953,14 @@ fn scale_exponent<'a>(ivs: impl Iterator<Item = &'a Interval>) -> i32 {
     }
 }
 
+/// The enclosure of `a0 b0 + a1 b1 + a2 b2` from the operands' intervals.
+fn dot3_interval(a: [&Filtered; 3], b: [&Filtered; 3]) -> Interval {
+    a[0].interval
+        .mul(b[0].interval)
+        .add(a[1].interval.mul(b[1].interval))
+        .add(a[2].interval.mul(b[2].interval))
+}
+
 /// The sign of an exact value.
 fn sign_of(q: Fraction) -> Sign {
     match q.signum() {
@@ -1072,11 +1080,7 @@ impl Scalar for Filtered {
     }
 
     fn dot3(a: [&Self; 3], b: [&Self; 3]) -> Self {
-        let iv = a[0]
-            .interval
-            .mul(b[0].interval)
-            .add(a[1].interval.mul(b[1].interval))
-            .add(a[2].interval.mul(b[2].interval));
+        let iv = dot3_interval(a, b);
         Filtered::fused([a[0], a[1], a[2], b[0], b[1], b[2]], iv, Op::Dot3)
     }
 
@@ -1145,12 +1149,7 @@ impl Scalar for Filtered {
     }
 
     fn dot3_minus_sign(a: [&Self; 3], b: [&Self; 3], c: &Self) -> Sign {
-        let iv = a[0]
-            .interval
-            .mul(b[0].interval)
-            .add(a[1].interval.mul(b[1].interval))
-            .add(a[2].interval.mul(b[2].interval))
-            .sub(c.interval);
+        let iv = dot3_interval(a, b).sub(c.interval);
         if let Some(s) = iv.sign() {
             count_interval();
             return s;
