@@ -1195,24 +1195,27 @@ impl Scalar for Filtered {
             // robust's orient2d is positive for a counter-clockwise a, b, c.
             return Sign::of_f64(robust::orient2d(coord(a), coord(b), coord(c)));
         }
-        // scaled by a power of two when far from 1 (see `orient3d`)
-        let k = scale_exponent(
-            [&a.x, &a.y, &b.x, &b.y, &c.x, &c.y]
-                .iter()
-                .map(|v| &v.interval),
-        );
-        let (ax, ay) = (a.x.interval.scaled(k), a.y.interval.scaled(k));
-        let (ux, uy) = (
-            b.x.interval.scaled(k).sub(ax),
-            b.y.interval.scaled(k).sub(ay),
-        );
-        let (vx, vy) = (
-            c.x.interval.scaled(k).sub(ax),
-            c.y.interval.scaled(k).sub(ay),
-        );
-        // (b - a) x (c - a), as the default evaluates it, with no DAG nodes.
-        let det = ux.mul(vy).sub(uy.mul(vx));
-        if let Some(s) = det.sign() {
+        // (b - a) x (c - a), as the default evaluates it, with no DAG nodes;
+        // if undecided, again with the coordinates scaled by a power of two
+        // when they are far from 1 (see `orient3d`)
+        let det = |k: i32| {
+            let (ax, ay) = (a.x.interval.scaled(k), a.y.interval.scaled(k));
+            let (ux, uy) = (
+                b.x.interval.scaled(k).sub(ax),
+                b.y.interval.scaled(k).sub(ay),
+            );
+            let (vx, vy) = (
+                c.x.interval.scaled(k).sub(ax),
+                c.y.interval.scaled(k).sub(ay),
+            );
+            ux.mul(vy).sub(uy.mul(vx)).sign()
+        };
+        let decided = det(0).or_else(|| {
+            let coords = [&a.x, &a.y, &b.x, &b.y, &c.x, &c.y];
+            let k = scale_exponent(coords.iter().map(|v| &v.interval));
+            (k != 0).then(|| det(k)).flatten()
+        });
+        if let Some(s) = decided {
             count_interval();
             return s;
         }
@@ -1238,22 +1241,27 @@ impl Scalar for Filtered {
                 return s;
             }
         }
-        // Orientation is invariant under scaling by a power of two: far from
-        // 1 (coordinates near 2^±400), the products would overflow or
-        // underflow and the intervals decide nothing.
-        let k = scale_exponent(ia.iter().chain(&ib).chain(&ic).chain(&id));
-        let sc = |p: [Interval; 3]| p.map(|x| x.scaled(k));
-        let (sa, sb, scc, sd) = (sc(ia), sc(ib), sc(ic), sc(id));
-        let diff = |p: [Interval; 3]| [p[0].sub(sa[0]), p[1].sub(sa[1]), p[2].sub(sa[2])];
-        let (u, v, w) = (diff(sb), diff(scc), diff(sd));
-        // (u x v) . w, as orient3d_by_determinant evaluates it
-        let det = u[1]
-            .mul(v[2])
-            .sub(u[2].mul(v[1]))
-            .mul(w[0])
-            .add(u[2].mul(v[0]).sub(u[0].mul(v[2])).mul(w[1]))
-            .add(u[0].mul(v[1]).sub(u[1].mul(v[0])).mul(w[2]));
-        if let Some(s) = det.sign() {
+        // (u x v) . w, as orient3d_by_determinant evaluates it. Orientation
+        // is invariant under scaling by a power of two: if undecided and the
+        // coordinates are far from 1 (near 2^±400), where the products
+        // overflow or underflow, again on scaled intervals.
+        let det = |k: i32| {
+            let sc = |p: [Interval; 3]| p.map(|x| x.scaled(k));
+            let (sa, sb, scc, sd) = (sc(ia), sc(ib), sc(ic), sc(id));
+            let diff = |p: [Interval; 3]| [p[0].sub(sa[0]), p[1].sub(sa[1]), p[2].sub(sa[2])];
+            let (u, v, w) = (diff(sb), diff(scc), diff(sd));
+            u[1].mul(v[2])
+                .sub(u[2].mul(v[1]))
+                .mul(w[0])
+                .add(u[2].mul(v[0]).sub(u[0].mul(v[2])).mul(w[1]))
+                .add(u[0].mul(v[1]).sub(u[1].mul(v[0])).mul(w[2]))
+                .sign()
+        };
+        let decided = det(0).or_else(|| {
+            let k = scale_exponent(ia.iter().chain(&ib).chain(&ic).chain(&id));
+            (k != 0).then(|| det(k)).flatten()
+        });
+        if let Some(s) = decided {
             count_interval();
             return s;
         }
