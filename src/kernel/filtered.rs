@@ -953,16 +953,13 @@ fn scale_exponent<'a>(ivs: impl Iterator<Item = &'a Interval>) -> i32 {
     }
 }
 
-/// The enclosure of `a0 b0 + a1 b1 + a2 b2` from the operands' intervals.
-fn dot3_interval(a: [&Filtered; 3], b: [&Filtered; 3]) -> Interval {
-    a[0].interval
-        .mul(b[0].interval)
-        .add(a[1].interval.mul(b[1].interval))
-        .add(a[2].interval.mul(b[2].interval))
+/// The enclosure of `a0 b0 + a1 b1 + a2 b2` from the operands' enclosures.
+fn dot3_interval(a: [Interval; 3], b: [Interval; 3]) -> Interval {
+    a[0].mul(b[0]).add(a[1].mul(b[1])).add(a[2].mul(b[2]))
 }
 
 /// The sign of an exact value.
-fn sign_of(q: Fraction) -> Sign {
+fn sign_of(q: &Fraction) -> Sign {
     match q.signum() {
         Ordering::Greater => Sign::Positive,
         Ordering::Less => Sign::Negative,
@@ -1062,11 +1059,7 @@ impl Scalar for Filtered {
             return s;
         }
         count_exact();
-        match self.exact().signum() {
-            Ordering::Greater => Sign::Positive,
-            Ordering::Less => Sign::Negative,
-            Ordering::Equal => Sign::Zero,
-        }
+        sign_of(&self.exact())
     }
 
     fn apart(&self, other: &Self) -> bool {
@@ -1080,7 +1073,7 @@ impl Scalar for Filtered {
     }
 
     fn dot3(a: [&Self; 3], b: [&Self; 3]) -> Self {
-        let iv = dot3_interval(a, b);
+        let iv = dot3_interval(a.map(|v| v.interval), b.map(|v| v.interval));
         Filtered::fused([a[0], a[1], a[2], b[0], b[1], b[2]], iv, Op::Dot3)
     }
 
@@ -1123,7 +1116,7 @@ impl Scalar for Filtered {
         let qi = [&q.x, &q.y, &q.z].map(|v| v.interval);
         let xi = [&x.x, &x.y, &x.z].map(|v| v.interval);
         let dir = [0, 1, 2].map(|i| xi[i].sub(qi[i]));
-        let dot = |u: [Interval; 3]| n[0].mul(u[0]).add(n[1].mul(u[1])).add(n[2].mul(u[2]));
+        let dot = |u: [Interval; 3]| dot3_interval(n, u);
         let den = dot(dir);
         match den.sign() {
             Some(Sign::Zero) => return None,
@@ -1149,7 +1142,7 @@ impl Scalar for Filtered {
     }
 
     fn dot3_minus_sign(a: [&Self; 3], b: [&Self; 3], c: &Self) -> Sign {
-        let iv = dot3_interval(a, b).sub(c.interval);
+        let iv = dot3_interval(a.map(|v| v.interval), b.map(|v| v.interval)).sub(c.interval);
         if let Some(s) = iv.sign() {
             count_interval();
             return s;
@@ -1224,7 +1217,7 @@ impl Scalar for Filtered {
         let (ax, ay) = (e(&a.x), e(&a.y));
         let (ux, uy) = (e(&b.x).sub(&ax), e(&b.y).sub(&ay));
         let (vx, vy) = (e(&c.x).sub(&ax), e(&c.y).sub(&ay));
-        sign_of(ux.mul(&vy).sub(&uy.mul(&vx)))
+        sign_of(&ux.mul(&vy).sub(&uy.mul(&vx)))
     }
 
     fn orient3d(a: &Point3<Self>, b: &Point3<Self>, c: &Point3<Self>, d: &Point3<Self>) -> Sign {
@@ -1293,7 +1286,7 @@ impl Scalar for Filtered {
             u[2].mul(&v[0]).sub(&u[0].mul(&v[2])),
             u[0].mul(&v[1]).sub(&u[1].mul(&v[0])),
         ];
-        sign_of(n[0].mul(&w[0]).add(&n[1].mul(&w[1])).add(&n[2].mul(&w[2])))
+        sign_of(&n[0].mul(&w[0]).add(&n[1].mul(&w[1])).add(&n[2].mul(&w[2])))
     }
 }
 
