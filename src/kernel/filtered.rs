@@ -46,8 +46,12 @@
 
 use super::constructions::{self, Plane};
 use super::fraction::Fraction;
+use super::interval::{
+    dot3_interval, orient2d_enclosed, orient2d_points, orient3d_adaptive, orient3d_enclosed,
+    orient3d_static, robust_points, Interval,
+};
 use super::{Point2, Point3, Rational, Scalar, Sign};
-use crate::io::number::{exactly_f64, nearest_f64};
+use crate::io::number::nearest_f64;
 use std::borrow::Cow;
 use std::cmp::Ordering;
 use std::fmt;
@@ -59,9 +63,6 @@ use std::sync::{Arc, OnceLock};
 /// Evaluation and dropping are iterative, so the bound only limits how much
 /// work one undecided sign can trigger.
 const MAX_DEPTH: u32 = 1 << 16;
-
-/// Exponent bound of the adaptive predicates (the exact kernel's safe range).
-const ROBUST_EXP: i32 = 150;
 
 static BY_INTERVAL: AtomicU64 = AtomicU64::new(0);
 static BY_EXACT: AtomicU64 = AtomicU64::new(0);
@@ -99,311 +100,6 @@ fn count_exact() {
 
 fn count_robust() {
     BY_ROBUST.fetch_add(1, AtomicOrdering::Relaxed);
-}
-
-// ---------------------------------------------------------------------------
-// Directed rounding on binary64
-
-/// The least binary64 value greater than `x` (`+inf` and NaN are kept).
-fn next_up(x: f64) -> f64 {
-    if x.is_nan() || x == f64::INFINITY {
-        return x;
-    }
-    if x == 0.0 {
-        return f64::from_bits(1); // also for -0
-    }
-    let bits = x.to_bits();
-    if x > 0.0 {
-        f64::from_bits(bits + 1)
-    } else {
-        f64::from_bits(bits - 1)
-    }
-}
-
-/// The greatest binary64 value less than `x` (`-inf` and NaN are kept).
-fn next_down(x: f64) -> f64 {
-    -next_up(-x)
-}
-
-/// A step outward from a rounded result `x` (to nearest) that is at least
-/// one ulp, without branches: `x + (|x| 2^-52 + 2^-1074)`. For a normal `x`,
-/// `|x| 2^-52` is at least `ulp(x)` (and exact), and for smaller ones the
-/// smallest subnormal is the ulp; the neighbour `x + ulp(x)` is representable,
-/// so rounding the sum to nearest cannot fall below it. A rounded sum or
-/// product is within half an ulp of the exact one, so `[down(x), up(x)]`
-/// encloses it. Overflow gives an infinite bound (the whole line).
-#[inline]
-fn up(x: f64) -> f64 {
-    x + (x.abs() * (1.0 / 4_503_599_627_370_496.0) + f64::from_bits(1))
-}
-
-/// The step outward below `x` (see [`up`]).
-#[inline]
-fn down(x: f64) -> f64 {
-    x - (x.abs() * (1.0 / 4_503_599_627_370_496.0) + f64::from_bits(1))
-}
-
-/// `2^-900`: above this magnitude the residuals of products and quotients are
-/// representable (they cannot underflow); below it both bounds are widened.
-fn tiny() -> f64 {
-    f64::from_bits(((1023 - 900) as u64) << 52)
-}
-
-/// Error of the rounded sum `s = a + b` (TwoSum): `a + b - s`, exact unless an
-/// intermediate overflows (then non-finite).
-fn two_sum_err(a: f64, b: f64, s: f64) -> f64 {
-    let bb = s - a;
-    (a - (s - bb)) + (b - bb)
-}
-
-/// Lower and upper bounds of `a + b`.
-fn add_bounds(a: f64, b: f64) -> (f64, f64) {
-    let s = a + b;
-    let e = two_sum_err(a, b, s);
-    if !e.is_finite() {
-        return (next_down(s), next_up(s)); // an intermediate overflowed
-    }
-    // e >= 0: s <= a + b; e <= 0: s >= a + b.
-    let lo = if e >= 0.0 { s } else { next_down(s) };
-    let hi = if e <= 0.0 { s } else { next_up(s) };
-    (lo, hi)
-}
-
-/// Number of significant bits of a normal binary64 value (1 to 53), or
-/// `None` for zero, subnormal and non-finite values.
-fn significant_bits(x: f64) -> Option<u32> {
-    let bits = x.to_bits();
-    let exp = (bits >> 52) & 0x7ff;
-    if exp == 0 || exp == 0x7ff {
-        return None;
-    }
-    let mantissa = (bits & ((1u64 << 52) - 1)) | (1u64 << 52);
-    Some(53 - mantissa.trailing_zeros())
-}
-
-/// Lower and upper bounds of `x * y` (finite operands).
-///
-/// The rounded product `p` is within half an ulp of `x y`, so `x y` lies in
-/// `[next_down(p), next_up(p)]` (also when `p` is subnormal, where the
-/// spacing is the smallest subnormal). The product is exact, and the bounds
-/// are `[p, p]`, when the significands have at most 53 bits between them
-/// and `p` is normal. (No fused multiply-add: on the baseline x86-64 target
-/// it is a library call.)
-fn mul_bounds(x: f64, y: f64) -> (f64, f64) {
-    if x == 0.0 || y == 0.0 {
-        return (0.0, 0.0);
-    }
-    let p = x * y;
-    if let (Some(a), Some(b), Some(_)) = (
-        significant_bits(x),
-        significant_bits(y),
-        significant_bits(p),
-    ) {
-        if a + b <= 53 {
-            return (p, p);
-        }
-    }
-    (next_down(p), next_up(p))
-}
-
-/// A lower bound of `x y` (finite operands): the rounded product one step
-/// down, or exactly 0 when a factor is 0.
-fn mul_down(x: f64, y: f64) -> f64 {
-    if x == 0.0 || y == 0.0 {
-        0.0
-    } else {
-        down(x * y)
-    }
-}
-
-/// An upper bound of `x y` (finite operands), as [`mul_down`].
-fn mul_up(x: f64, y: f64) -> f64 {
-    if x == 0.0 || y == 0.0 {
-        0.0
-    } else {
-        up(x * y)
-    }
-}
-
-/// The product of two intervals with finite bounds: only the end products
-/// that the signs of the bounds select, each rounded outward.
-fn mul_intervals(a: Interval, b: Interval) -> (f64, f64) {
-    if a.lo >= 0.0 {
-        if b.lo >= 0.0 {
-            (mul_down(a.lo, b.lo), mul_up(a.hi, b.hi))
-        } else if b.hi <= 0.0 {
-            (mul_down(a.hi, b.lo), mul_up(a.lo, b.hi))
-        } else {
-            (mul_down(a.hi, b.lo), mul_up(a.hi, b.hi))
-        }
-    } else if a.hi <= 0.0 {
-        if b.lo >= 0.0 {
-            (mul_down(a.lo, b.hi), mul_up(a.hi, b.lo))
-        } else if b.hi <= 0.0 {
-            (mul_down(a.hi, b.hi), mul_up(a.lo, b.lo))
-        } else {
-            (mul_down(a.lo, b.hi), mul_up(a.lo, b.lo))
-        }
-    } else if b.lo >= 0.0 {
-        (mul_down(a.lo, b.hi), mul_up(a.hi, b.hi))
-    } else if b.hi <= 0.0 {
-        (mul_down(a.hi, b.lo), mul_up(a.lo, b.lo))
-    } else {
-        (
-            mul_down(a.lo, b.hi).min(mul_down(a.hi, b.lo)),
-            mul_up(a.lo, b.lo).max(mul_up(a.hi, b.hi)),
-        )
-    }
-}
-
-/// Lower and upper bounds of `x / y` (finite operands, `y != 0`).
-fn div_bounds(x: f64, y: f64) -> (f64, f64) {
-    if x == 0.0 {
-        return (0.0, 0.0);
-    }
-    let q = x / y;
-    if q.is_finite() && x.abs() >= tiny() && q.abs() >= tiny() {
-        // The remainder x - q y of a correctly rounded quotient is representable.
-        let r = (-q).mul_add(y, x);
-        // sign(x / y - q) = sign(r / y)
-        let d = if y > 0.0 { r } else { -r };
-        let lo = if d >= 0.0 { q } else { next_down(q) };
-        let hi = if d <= 0.0 { q } else { next_up(q) };
-        (lo, hi)
-    } else {
-        (next_down(q), next_up(q))
-    }
-}
-
-// ---------------------------------------------------------------------------
-// Intervals
-
-/// A closed interval with binary64 bounds; either both bounds are finite or it
-/// is the whole line.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Interval {
-    lo: f64,
-    hi: f64,
-}
-
-impl Interval {
-    const ENTIRE: Interval = Interval {
-        lo: f64::NEG_INFINITY,
-        hi: f64::INFINITY,
-    };
-
-    /// The interval `[lo, hi]`, or the whole line if a bound is not finite.
-    fn new(lo: f64, hi: f64) -> Interval {
-        if lo.is_finite() && hi.is_finite() {
-            // +0 for a zero bound, so that points compare and print uniformly
-            Interval {
-                lo: lo + 0.0,
-                hi: hi + 0.0,
-            }
-        } else {
-            Interval::ENTIRE
-        }
-    }
-
-    fn point(v: f64) -> Interval {
-        Interval::new(v, v)
-    }
-
-    /// An enclosure of an exact rational.
-    fn of_rational(q: &Rational) -> Interval {
-        match exactly_f64(q) {
-            Some(v) => Interval::point(v),
-            None => {
-                let v = nearest_f64(q);
-                Interval::new(next_down(v), next_up(v))
-            }
-        }
-    }
-
-    fn is_point(self) -> bool {
-        self.lo == self.hi
-    }
-
-    fn is_finite(self) -> bool {
-        self.lo.is_finite() // both bounds are finite or neither is
-    }
-
-    /// The sign of every value in the interval, if it is the same for all.
-    fn sign(self) -> Option<Sign> {
-        if self.lo > 0.0 {
-            Some(Sign::Positive)
-        } else if self.hi < 0.0 {
-            Some(Sign::Negative)
-        } else if self.lo == 0.0 && self.hi == 0.0 {
-            Some(Sign::Zero)
-        } else {
-            None
-        }
-    }
-
-    fn intersect(self, o: Interval) -> Interval {
-        Interval::new(self.lo.max(o.lo), self.hi.min(o.hi))
-    }
-
-    fn neg(self) -> Interval {
-        Interval::new(-self.hi, -self.lo)
-    }
-
-    fn add(self, o: Interval) -> Interval {
-        if !self.is_finite() || !o.is_finite() {
-            return Interval::ENTIRE;
-        }
-        if self.is_point() && o.is_point() {
-            // keep exact sums exact (TwoSum tells)
-            let (lo, hi) = add_bounds(self.lo, o.lo);
-            return Interval::new(lo, hi);
-        }
-        // The rounded sum is within half an ulp: one step outward encloses
-        // the exact one (a sum of binary64 values cannot underflow).
-        Interval::new(down(self.lo + o.lo), up(self.hi + o.hi))
-    }
-
-    fn sub(self, o: Interval) -> Interval {
-        self.add(o.neg())
-    }
-
-    fn mul(self, o: Interval) -> Interval {
-        if !self.is_finite() || !o.is_finite() {
-            return Interval::ENTIRE;
-        }
-        if self.is_point() && o.is_point() {
-            let (lo, hi) = mul_bounds(self.lo, o.lo);
-            return Interval::new(lo, hi);
-        }
-        let (lo, hi) = mul_intervals(self, o);
-        Interval::new(lo, hi)
-    }
-
-    /// An enclosure of the interval times `2^k` (`|k| <= 1022`): exact
-    /// unless a bound becomes subnormal, so the bounds are stepped outward.
-    fn scaled(self, k: i32) -> Interval {
-        if k == 0 || !self.is_finite() {
-            return self;
-        }
-        let f = 2f64.powi(k);
-        Interval::new(down(self.lo * f), up(self.hi * f))
-    }
-
-    fn div(self, o: Interval) -> Interval {
-        if !self.is_finite() || !o.is_finite() || (o.lo <= 0.0 && o.hi >= 0.0) {
-            return Interval::ENTIRE;
-        }
-        let mut lo = f64::INFINITY;
-        let mut hi = f64::NEG_INFINITY;
-        for x in [self.lo, self.hi] {
-            for y in [o.lo, o.hi] {
-                let (l, h) = div_bounds(x, y);
-                lo = lo.min(l);
-                hi = hi.max(h);
-            }
-        }
-        Interval::new(lo, hi)
-    }
 }
 
 // ---------------------------------------------------------------------------
@@ -933,93 +629,12 @@ impl PartialEq for Filtered {
     }
 }
 
-/// The power of two that brings the largest finite bound among `ivs` near 1
-/// when it is far from it (beyond 2^±200), else 0; a predicate of degree 3 on
-/// the scaled values then neither overflows nor, for its largest terms,
-/// underflows.
-fn scale_exponent<'a>(ivs: impl Iterator<Item = &'a Interval>) -> i32 {
-    let m = ivs
-        .filter(|x| x.is_finite())
-        .map(|x| x.lo.abs().max(x.hi.abs()))
-        .fold(0.0, f64::max);
-    if m == 0.0 {
-        return 0;
-    }
-    let e = ((m.to_bits() >> 52) & 0x7ff) as i32 - 1023; // -1023 for subnormals
-    if e.abs() > 200 {
-        (-e).clamp(-1022, 1022)
-    } else {
-        0
-    }
-}
-
-/// The enclosure of `a0 b0 + a1 b1 + a2 b2` from the operands' enclosures.
-fn dot3_interval(a: [Interval; 3], b: [Interval; 3]) -> Interval {
-    a[0].mul(b[0]).add(a[1].mul(b[1])).add(a[2].mul(b[2]))
-}
-
 /// The sign of an exact value.
 fn sign_of(q: &Fraction) -> Sign {
     match q.signum() {
         Ordering::Greater => Sign::Positive,
         Ordering::Less => Sign::Negative,
         Ordering::Equal => Sign::Zero,
-    }
-}
-
-/// Whether `v` lies in the safe range of the adaptive predicates (the binary64
-/// counterpart of the exact kernel's `robust_safe_f64`).
-fn robust_safe(v: f64) -> bool {
-    if v == 0.0 {
-        return true;
-    }
-    let a = v.abs();
-    a >= 2f64.powi(-ROBUST_EXP) && a < 2f64.powi(ROBUST_EXP)
-}
-
-/// Half an ulp of 1: Shewchuk's `epsilon`.
-const HALF_ULP: f64 = 1.0 / 9_007_199_254_740_992.0; // 2^-53
-
-/// Shewchuk's first-stage filter for `orient2d` on binary64 points in the
-/// safe range ("Adaptive precision floating-point arithmetic and fast robust
-/// geometric predicates", 1997: `ccwerrboundA`): the rounded determinant's
-/// sign when it exceeds the error bound, else `None`. Positive for a
-/// counter-clockwise a, b, c.
-fn orient2d_static(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> Option<Sign> {
-    let detleft = (a[0] - c[0]) * (b[1] - c[1]);
-    let detright = (a[1] - c[1]) * (b[0] - c[0]);
-    let det = detleft - detright;
-    let bound = (3.0 + 16.0 * HALF_ULP) * HALF_ULP * (detleft.abs() + detright.abs());
-    if det > bound {
-        Some(Sign::Positive)
-    } else if -det > bound {
-        Some(Sign::Negative)
-    } else {
-        None
-    }
-}
-
-/// Shewchuk's first-stage filter for `orient3d` (`o3derrboundA`), in this
-/// crate's convention: positive when `d` is on the side of the right-hand
-/// normal of (a, b, c) (Shewchuk's determinant has the opposite sign).
-fn orient3d_static(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]) -> Option<Sign> {
-    let (adx, ady, adz) = (a[0] - d[0], a[1] - d[1], a[2] - d[2]);
-    let (bdx, bdy, bdz) = (b[0] - d[0], b[1] - d[1], b[2] - d[2]);
-    let (cdx, cdy, cdz) = (c[0] - d[0], c[1] - d[1], c[2] - d[2]);
-    let (bdxcdy, cdxbdy) = (bdx * cdy, cdx * bdy);
-    let (cdxady, adxcdy) = (cdx * ady, adx * cdy);
-    let (adxbdy, bdxady) = (adx * bdy, bdx * ady);
-    let det = adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
-    let permanent = (bdxcdy.abs() + cdxbdy.abs()) * adz.abs()
-        + (cdxady.abs() + adxcdy.abs()) * bdz.abs()
-        + (adxbdy.abs() + bdxady.abs()) * cdz.abs();
-    let bound = (7.0 + 56.0 * HALF_ULP) * HALF_ULP * permanent;
-    if det > bound {
-        Some(Sign::Negative)
-    } else if -det > bound {
-        Some(Sign::Positive)
-    } else {
-        None
     }
 }
 
@@ -1169,46 +784,20 @@ impl Scalar for Filtered {
     }
 
     fn orient2d(a: &Point2<Self>, b: &Point2<Self>, c: &Point2<Self>) -> Sign {
-        let coords = [&a.x, &a.y, &b.x, &b.y, &c.x, &c.y];
-        if coords
-            .iter()
-            .all(|v| v.interval.is_point() && robust_safe(v.interval.lo))
-        {
-            let p = |q: &Point2<Filtered>| [q.x.interval.lo, q.y.interval.lo];
-            if let Some(s) = orient2d_static(p(a), p(b), p(c)) {
+        let iv = |p: &Point2<Filtered>| [p.x.interval, p.y.interval];
+        let p = [iv(a), iv(b), iv(c)];
+        if robust_points(&[p[0][0], p[0][1], p[1][0], p[1][1], p[2][0], p[2][1]]) {
+            let (s, by_filter) = orient2d_points(p.map(|q| q.map(|x| x.lo)));
+            if by_filter {
                 count_interval();
-                return s;
+            } else {
+                count_exact();
+                count_robust();
             }
-            count_exact();
-            count_robust();
-            let coord = |q: &Point2<Filtered>| robust::Coord {
-                x: q.x.interval.lo,
-                y: q.y.interval.lo,
-            };
-            // robust's orient2d is positive for a counter-clockwise a, b, c.
-            return Sign::of_f64(robust::orient2d(coord(a), coord(b), coord(c)));
+            return s;
         }
-        // (b - a) x (c - a), as the default evaluates it, with no DAG nodes;
-        // if undecided, again with the coordinates scaled by a power of two
-        // when they are far from 1 (see `orient3d`)
-        let det = |k: i32| {
-            let (ax, ay) = (a.x.interval.scaled(k), a.y.interval.scaled(k));
-            let (ux, uy) = (
-                b.x.interval.scaled(k).sub(ax),
-                b.y.interval.scaled(k).sub(ay),
-            );
-            let (vx, vy) = (
-                c.x.interval.scaled(k).sub(ax),
-                c.y.interval.scaled(k).sub(ay),
-            );
-            ux.mul(vy).sub(uy.mul(vx)).sign()
-        };
-        let decided = det(0).or_else(|| {
-            let coords = [&a.x, &a.y, &b.x, &b.y, &c.x, &c.y];
-            let k = scale_exponent(coords.iter().map(|v| &v.interval));
-            (k != 0).then(|| det(k)).flatten()
-        });
-        if let Some(s) = decided {
+        // (b - a) x (c - a), as the default evaluates it, with no DAG nodes
+        if let Some(s) = orient2d_enclosed(p) {
             count_interval();
             return s;
         }
@@ -1222,58 +811,25 @@ impl Scalar for Filtered {
 
     fn orient3d(a: &Point3<Self>, b: &Point3<Self>, c: &Point3<Self>, d: &Point3<Self>) -> Sign {
         let iv = |p: &Point3<Filtered>| [p.x.interval, p.y.interval, p.z.interval];
-        let (ia, ib, ic, id) = (iv(a), iv(b), iv(c), iv(d));
-        let safe = [ia, ib, ic, id]
-            .iter()
-            .flatten()
-            .all(|x| x.is_point() && robust_safe(x.lo));
-        if safe {
-            let p = |q: [Interval; 3]| [q[0].lo, q[1].lo, q[2].lo];
-            if let Some(s) = orient3d_static(p(ia), p(ib), p(ic), p(id)) {
+        let p = [iv(a), iv(b), iv(c), iv(d)];
+        let flat: [Interval; 12] = std::array::from_fn(|i| p[i / 3][i % 3]);
+        let points = robust_points(&flat);
+        if points {
+            let [pa, pb, pc, pd] = p.map(|q| q.map(|x| x.lo));
+            if let Some(s) = orient3d_static(pa, pb, pc, pd) {
                 count_interval();
                 return s;
             }
         }
-        // (u x v) . w, as orient3d_by_determinant evaluates it. Orientation
-        // is invariant under scaling by a power of two: if undecided and the
-        // coordinates are far from 1 (near 2^±400), where the products
-        // overflow or underflow, again on scaled intervals.
-        let det = |k: i32| {
-            let sc = |p: [Interval; 3]| p.map(|x| x.scaled(k));
-            let (sa, sb, scc, sd) = (sc(ia), sc(ib), sc(ic), sc(id));
-            let diff = |p: [Interval; 3]| [p[0].sub(sa[0]), p[1].sub(sa[1]), p[2].sub(sa[2])];
-            let (u, v, w) = (diff(sb), diff(scc), diff(sd));
-            u[1].mul(v[2])
-                .sub(u[2].mul(v[1]))
-                .mul(w[0])
-                .add(u[2].mul(v[0]).sub(u[0].mul(v[2])).mul(w[1]))
-                .add(u[0].mul(v[1]).sub(u[1].mul(v[0])).mul(w[2]))
-                .sign()
-        };
-        let decided = det(0).or_else(|| {
-            let k = scale_exponent(ia.iter().chain(&ib).chain(&ic).chain(&id));
-            (k != 0).then(|| det(k)).flatten()
-        });
-        if let Some(s) = decided {
+        // (u x v) . w, as orient3d_by_determinant evaluates it
+        if let Some(s) = orient3d_enclosed(p) {
             count_interval();
             return s;
         }
         count_exact();
-        let safe = [ia, ib, ic, id]
-            .iter()
-            .flatten()
-            .all(|x| x.is_point() && robust_safe(x.lo));
-        if safe {
+        if points {
             count_robust();
-            let coord = |p: [Interval; 3]| robust::Coord3D {
-                x: p[0].lo,
-                y: p[1].lo,
-                z: p[2].lo,
-            };
-            // robust's orient3d is positive when d lies below the plane (a, b, c),
-            // that is opposite to our right-hand convention.
-            let r = robust::orient3d(coord(ia), coord(ib), coord(ic), coord(id));
-            return Sign::of_f64(r).flip();
+            return orient3d_adaptive(p.map(|q| q.map(|x| x.lo)));
         }
         // det[b - a, c - a, d - a] = ((b - a) x (c - a)) . (d - a), exactly
         let e = |p: &Point3<Filtered>| [&p.x, &p.y, &p.z].map(|v| v.exact().into_owned());
@@ -1292,6 +848,7 @@ impl Scalar for Filtered {
 
 #[cfg(test)]
 mod tests {
+    use super::super::interval::*;
     use super::*;
     use num_bigint::BigInt;
 

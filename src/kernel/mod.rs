@@ -20,6 +20,7 @@ mod exact;
 mod filtered;
 mod float;
 mod fraction;
+mod interval;
 mod point;
 mod predicates;
 mod small;

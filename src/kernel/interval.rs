@@ -1,0 +1,495 @@
+//! Binary64 enclosures: directed rounding without changing the rounding
+//! mode, closed intervals, and the orientation filters on them.
+//!
+//! Shared by the two interval-based scalars: [`super::Filtered`] (intervals
+//! plus an exact DAG) and [`super::Probe`] (intervals alone, for the
+//! pipeline's first pass). Results are computed in round-to-nearest and then
+//! stepped outward by at least one ulp (`x ± (|x| 2^-52 + 2^-1074)`), which
+//! encloses the exact result because IEEE operations are correctly rounded.
+//! Operations on two points (`[v, v]`) keep exact results exact: TwoSum
+//! proves a sum exact, and a product is exact when the significands have at
+//! most 53 bits between them. Non-finite bounds (overflow, division by an
+//! interval containing zero, NaN) widen the interval to `(-inf, +inf)`.
+//! Products take only the end products that the signs of the bounds select.
+
+use super::Rational;
+use super::Sign;
+use crate::io::number::{exactly_f64, nearest_f64};
+
+/// Exponent bound of the adaptive predicates (the exact kernel's safe range).
+const ROBUST_EXP: i32 = 150;
+
+// ---------------------------------------------------------------------------
+// Directed rounding on binary64
+
+/// The least binary64 value greater than `x` (`+inf` and NaN are kept).
+pub(super) fn next_up(x: f64) -> f64 {
+    if x.is_nan() || x == f64::INFINITY {
+        return x;
+    }
+    if x == 0.0 {
+        return f64::from_bits(1); // also for -0
+    }
+    let bits = x.to_bits();
+    if x > 0.0 {
+        f64::from_bits(bits + 1)
+    } else {
+        f64::from_bits(bits - 1)
+    }
+}
+
+/// The greatest binary64 value less than `x` (`-inf` and NaN are kept).
+pub(super) fn next_down(x: f64) -> f64 {
+    -next_up(-x)
+}
+
+/// A step outward from a rounded result `x` (to nearest) that is at least
+/// one ulp, without branches: `x + (|x| 2^-52 + 2^-1074)`. For a normal `x`,
+/// `|x| 2^-52` is at least `ulp(x)` (and exact), and for smaller ones the
+/// smallest subnormal is the ulp; the neighbour `x + ulp(x)` is representable,
+/// so rounding the sum to nearest cannot fall below it. A rounded sum or
+/// product is within half an ulp of the exact one, so `[down(x), up(x)]`
+/// encloses it. Overflow gives an infinite bound (the whole line).
+#[inline]
+pub(super) fn up(x: f64) -> f64 {
+    x + (x.abs() * (1.0 / 4_503_599_627_370_496.0) + f64::from_bits(1))
+}
+
+/// The step outward below `x` (see [`up`]).
+#[inline]
+pub(super) fn down(x: f64) -> f64 {
+    x - (x.abs() * (1.0 / 4_503_599_627_370_496.0) + f64::from_bits(1))
+}
+
+/// `2^-900`: above this magnitude the residuals of products and quotients are
+/// representable (they cannot underflow); below it both bounds are widened.
+pub(super) fn tiny() -> f64 {
+    f64::from_bits(((1023 - 900) as u64) << 52)
+}
+
+/// Error of the rounded sum `s = a + b` (TwoSum): `a + b - s`, exact unless an
+/// intermediate overflows (then non-finite).
+#[inline]
+pub(super) fn two_sum_err(a: f64, b: f64, s: f64) -> f64 {
+    let bb = s - a;
+    (a - (s - bb)) + (b - bb)
+}
+
+/// Lower and upper bounds of `a + b`.
+#[inline]
+pub(super) fn add_bounds(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    let e = two_sum_err(a, b, s);
+    if !e.is_finite() {
+        return (next_down(s), next_up(s)); // an intermediate overflowed
+    }
+    // e >= 0: s <= a + b; e <= 0: s >= a + b.
+    let lo = if e >= 0.0 { s } else { next_down(s) };
+    let hi = if e <= 0.0 { s } else { next_up(s) };
+    (lo, hi)
+}
+
+/// Number of significant bits of a normal binary64 value (1 to 53), or
+/// `None` for zero, subnormal and non-finite values.
+#[inline]
+pub(super) fn significant_bits(x: f64) -> Option<u32> {
+    let bits = x.to_bits();
+    let exp = (bits >> 52) & 0x7ff;
+    if exp == 0 || exp == 0x7ff {
+        return None;
+    }
+    let mantissa = (bits & ((1u64 << 52) - 1)) | (1u64 << 52);
+    Some(53 - mantissa.trailing_zeros())
+}
+
+/// Lower and upper bounds of `x * y` (finite operands).
+///
+/// The rounded product `p` is within half an ulp of `x y`, so `x y` lies in
+/// `[next_down(p), next_up(p)]` (also when `p` is subnormal, where the
+/// spacing is the smallest subnormal). The product is exact, and the bounds
+/// are `[p, p]`, when the significands have at most 53 bits between them
+/// and `p` is normal. (No fused multiply-add: on the baseline x86-64 target
+/// it is a library call.)
+#[inline]
+pub(super) fn mul_bounds(x: f64, y: f64) -> (f64, f64) {
+    if x == 0.0 || y == 0.0 {
+        return (0.0, 0.0);
+    }
+    let p = x * y;
+    if let (Some(a), Some(b), Some(_)) = (
+        significant_bits(x),
+        significant_bits(y),
+        significant_bits(p),
+    ) {
+        if a + b <= 53 {
+            return (p, p);
+        }
+    }
+    (next_down(p), next_up(p))
+}
+
+/// A lower bound of `x y` (finite operands): the rounded product one step
+/// down, or exactly 0 when a factor is 0.
+#[inline]
+pub(super) fn mul_down(x: f64, y: f64) -> f64 {
+    if x == 0.0 || y == 0.0 {
+        0.0
+    } else {
+        down(x * y)
+    }
+}
+
+/// An upper bound of `x y` (finite operands), as [`mul_down`].
+#[inline]
+pub(super) fn mul_up(x: f64, y: f64) -> f64 {
+    if x == 0.0 || y == 0.0 {
+        0.0
+    } else {
+        up(x * y)
+    }
+}
+
+/// The product of two intervals with finite bounds: only the end products
+/// that the signs of the bounds select, each rounded outward.
+#[inline]
+pub(super) fn mul_intervals(a: Interval, b: Interval) -> (f64, f64) {
+    if a.lo >= 0.0 {
+        if b.lo >= 0.0 {
+            (mul_down(a.lo, b.lo), mul_up(a.hi, b.hi))
+        } else if b.hi <= 0.0 {
+            (mul_down(a.hi, b.lo), mul_up(a.lo, b.hi))
+        } else {
+            (mul_down(a.hi, b.lo), mul_up(a.hi, b.hi))
+        }
+    } else if a.hi <= 0.0 {
+        if b.lo >= 0.0 {
+            (mul_down(a.lo, b.hi), mul_up(a.hi, b.lo))
+        } else if b.hi <= 0.0 {
+            (mul_down(a.hi, b.hi), mul_up(a.lo, b.lo))
+        } else {
+            (mul_down(a.lo, b.hi), mul_up(a.lo, b.lo))
+        }
+    } else if b.lo >= 0.0 {
+        (mul_down(a.lo, b.hi), mul_up(a.hi, b.hi))
+    } else if b.hi <= 0.0 {
+        (mul_down(a.hi, b.lo), mul_up(a.lo, b.lo))
+    } else {
+        (
+            mul_down(a.lo, b.hi).min(mul_down(a.hi, b.lo)),
+            mul_up(a.lo, b.lo).max(mul_up(a.hi, b.hi)),
+        )
+    }
+}
+
+/// Lower and upper bounds of `x / y` (finite operands, `y != 0`).
+pub(super) fn div_bounds(x: f64, y: f64) -> (f64, f64) {
+    if x == 0.0 {
+        return (0.0, 0.0);
+    }
+    let q = x / y;
+    if q.is_finite() && x.abs() >= tiny() && q.abs() >= tiny() {
+        // The remainder x - q y of a correctly rounded quotient is representable.
+        let r = (-q).mul_add(y, x);
+        // sign(x / y - q) = sign(r / y)
+        let d = if y > 0.0 { r } else { -r };
+        let lo = if d >= 0.0 { q } else { next_down(q) };
+        let hi = if d <= 0.0 { q } else { next_up(q) };
+        (lo, hi)
+    } else {
+        (next_down(q), next_up(q))
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Intervals
+
+/// A closed interval with binary64 bounds; either both bounds are finite or it
+/// is the whole line.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Interval {
+    pub(super) lo: f64,
+    pub(super) hi: f64,
+}
+
+impl Interval {
+    pub(super) const ENTIRE: Interval = Interval {
+        lo: f64::NEG_INFINITY,
+        hi: f64::INFINITY,
+    };
+
+    /// The interval `[lo, hi]`, or the whole line if a bound is not finite.
+    #[inline]
+    pub(super) fn new(lo: f64, hi: f64) -> Interval {
+        if lo.is_finite() && hi.is_finite() {
+            // +0 for a zero bound, so that points compare and print uniformly
+            Interval {
+                lo: lo + 0.0,
+                hi: hi + 0.0,
+            }
+        } else {
+            Interval::ENTIRE
+        }
+    }
+
+    #[inline]
+    pub(super) fn point(v: f64) -> Interval {
+        Interval::new(v, v)
+    }
+
+    /// An enclosure of an exact rational.
+    pub(super) fn of_rational(q: &Rational) -> Interval {
+        match exactly_f64(q) {
+            Some(v) => Interval::point(v),
+            None => {
+                let v = nearest_f64(q);
+                Interval::new(next_down(v), next_up(v))
+            }
+        }
+    }
+
+    #[inline]
+    pub(super) fn is_point(self) -> bool {
+        self.lo == self.hi
+    }
+
+    #[inline]
+    pub(super) fn is_finite(self) -> bool {
+        self.lo.is_finite() // both bounds are finite or neither is
+    }
+
+    /// The sign of every value in the interval, if it is the same for all.
+    #[inline]
+    pub(super) fn sign(self) -> Option<Sign> {
+        if self.lo > 0.0 {
+            Some(Sign::Positive)
+        } else if self.hi < 0.0 {
+            Some(Sign::Negative)
+        } else if self.lo == 0.0 && self.hi == 0.0 {
+            Some(Sign::Zero)
+        } else {
+            None
+        }
+    }
+
+    pub(super) fn intersect(self, o: Interval) -> Interval {
+        Interval::new(self.lo.max(o.lo), self.hi.min(o.hi))
+    }
+
+    #[inline]
+    pub(super) fn neg(self) -> Interval {
+        Interval::new(-self.hi, -self.lo)
+    }
+
+    #[inline]
+    pub(super) fn add(self, o: Interval) -> Interval {
+        if !self.is_finite() || !o.is_finite() {
+            return Interval::ENTIRE;
+        }
+        if self.is_point() && o.is_point() {
+            // keep exact sums exact (TwoSum tells)
+            let (lo, hi) = add_bounds(self.lo, o.lo);
+            return Interval::new(lo, hi);
+        }
+        // The rounded sum is within half an ulp: one step outward encloses
+        // the exact one (a sum of binary64 values cannot underflow).
+        Interval::new(down(self.lo + o.lo), up(self.hi + o.hi))
+    }
+
+    #[inline]
+    pub(super) fn sub(self, o: Interval) -> Interval {
+        self.add(o.neg())
+    }
+
+    #[inline]
+    pub(super) fn mul(self, o: Interval) -> Interval {
+        if !self.is_finite() || !o.is_finite() {
+            return Interval::ENTIRE;
+        }
+        if self.is_point() && o.is_point() {
+            let (lo, hi) = mul_bounds(self.lo, o.lo);
+            return Interval::new(lo, hi);
+        }
+        let (lo, hi) = mul_intervals(self, o);
+        Interval::new(lo, hi)
+    }
+
+    /// An enclosure of the interval times `2^k` (`|k| <= 1022`): exact
+    /// unless a bound becomes subnormal, so the bounds are stepped outward.
+    pub(super) fn scaled(self, k: i32) -> Interval {
+        if k == 0 || !self.is_finite() {
+            return self;
+        }
+        let f = 2f64.powi(k);
+        Interval::new(down(self.lo * f), up(self.hi * f))
+    }
+
+    pub(super) fn div(self, o: Interval) -> Interval {
+        if !self.is_finite() || !o.is_finite() || (o.lo <= 0.0 && o.hi >= 0.0) {
+            return Interval::ENTIRE;
+        }
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        for x in [self.lo, self.hi] {
+            for y in [o.lo, o.hi] {
+                let (l, h) = div_bounds(x, y);
+                lo = lo.min(l);
+                hi = hi.max(h);
+            }
+        }
+        Interval::new(lo, hi)
+    }
+}
+
+/// The power of two that brings the largest finite bound among `ivs` near 1
+/// when it is far from it (beyond 2^±200), else 0; a predicate of degree 3 on
+/// the scaled values then neither overflows nor, for its largest terms,
+/// underflows.
+pub(super) fn scale_exponent<'a>(ivs: impl Iterator<Item = &'a Interval>) -> i32 {
+    let m = ivs
+        .filter(|x| x.is_finite())
+        .map(|x| x.lo.abs().max(x.hi.abs()))
+        .fold(0.0, f64::max);
+    if m == 0.0 {
+        return 0;
+    }
+    let e = ((m.to_bits() >> 52) & 0x7ff) as i32 - 1023; // -1023 for subnormals
+    if e.abs() > 200 {
+        (-e).clamp(-1022, 1022)
+    } else {
+        0
+    }
+}
+
+/// The enclosure of `a0 b0 + a1 b1 + a2 b2` from the operands' enclosures.
+#[inline]
+pub(super) fn dot3_interval(a: [Interval; 3], b: [Interval; 3]) -> Interval {
+    a[0].mul(b[0]).add(a[1].mul(b[1])).add(a[2].mul(b[2]))
+}
+
+/// Whether `v` lies in the safe range of the adaptive predicates (the binary64
+/// counterpart of the exact kernel's `robust_safe_f64`).
+pub(super) fn robust_safe(v: f64) -> bool {
+    if v == 0.0 {
+        return true;
+    }
+    let a = v.abs();
+    a >= 2f64.powi(-ROBUST_EXP) && a < 2f64.powi(ROBUST_EXP)
+}
+
+/// Half an ulp of 1: Shewchuk's `epsilon`.
+pub(super) const HALF_ULP: f64 = 1.0 / 9_007_199_254_740_992.0; // 2^-53
+
+/// Shewchuk's first-stage filter for `orient2d` on binary64 points in the
+/// safe range ("Adaptive precision floating-point arithmetic and fast robust
+/// geometric predicates", 1997: `ccwerrboundA`): the rounded determinant's
+/// sign when it exceeds the error bound, else `None`. Positive for a
+/// counter-clockwise a, b, c.
+pub(super) fn orient2d_static(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> Option<Sign> {
+    let detleft = (a[0] - c[0]) * (b[1] - c[1]);
+    let detright = (a[1] - c[1]) * (b[0] - c[0]);
+    let det = detleft - detright;
+    let bound = (3.0 + 16.0 * HALF_ULP) * HALF_ULP * (detleft.abs() + detright.abs());
+    if det > bound {
+        Some(Sign::Positive)
+    } else if -det > bound {
+        Some(Sign::Negative)
+    } else {
+        None
+    }
+}
+
+/// Shewchuk's first-stage filter for `orient3d` (`o3derrboundA`), in this
+/// crate's convention: positive when `d` is on the side of the right-hand
+/// normal of (a, b, c) (Shewchuk's determinant has the opposite sign).
+pub(super) fn orient3d_static(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]) -> Option<Sign> {
+    let (adx, ady, adz) = (a[0] - d[0], a[1] - d[1], a[2] - d[2]);
+    let (bdx, bdy, bdz) = (b[0] - d[0], b[1] - d[1], b[2] - d[2]);
+    let (cdx, cdy, cdz) = (c[0] - d[0], c[1] - d[1], c[2] - d[2]);
+    let (bdxcdy, cdxbdy) = (bdx * cdy, cdx * bdy);
+    let (cdxady, adxcdy) = (cdx * ady, adx * cdy);
+    let (adxbdy, bdxady) = (adx * bdy, bdx * ady);
+    let det = adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
+    let permanent = (bdxcdy.abs() + cdxbdy.abs()) * adz.abs()
+        + (cdxady.abs() + adxcdy.abs()) * bdz.abs()
+        + (adxbdy.abs() + bdxady.abs()) * cdz.abs();
+    let bound = (7.0 + 56.0 * HALF_ULP) * HALF_ULP * permanent;
+    if det > bound {
+        Some(Sign::Negative)
+    } else if -det > bound {
+        Some(Sign::Positive)
+    } else {
+        None
+    }
+}
+
+/// Where the static filters and Shewchuk's adaptive predicates apply: every
+/// coordinate is a binary64 point in their safe range.
+pub(super) fn robust_points<const K: usize>(coords: &[Interval; K]) -> bool {
+    coords.iter().all(|x| x.is_point() && robust_safe(x.lo))
+}
+
+/// `orient2d` of three binary64 points (see [`robust_points`]): the static
+/// filter, then the adaptive predicate; the flag tells whether the filter
+/// decided.
+pub(super) fn orient2d_points(p: [[f64; 2]; 3]) -> (Sign, bool) {
+    if let Some(s) = orient2d_static(p[0], p[1], p[2]) {
+        return (s, true);
+    }
+    let c = |q: [f64; 2]| robust::Coord { x: q[0], y: q[1] };
+    // robust's orient2d is positive for a counter-clockwise a, b, c.
+    (
+        Sign::of_f64(robust::orient2d(c(p[0]), c(p[1]), c(p[2]))),
+        false,
+    )
+}
+
+/// Shewchuk's adaptive `orient3d` on binary64 points (see [`robust_points`]),
+/// in this crate's convention.
+pub(super) fn orient3d_adaptive(p: [[f64; 3]; 4]) -> Sign {
+    let c = |q: [f64; 3]| robust::Coord3D {
+        x: q[0],
+        y: q[1],
+        z: q[2],
+    };
+    // robust's orient3d is positive when d lies below the plane (a, b, c),
+    // that is opposite to our right-hand convention.
+    Sign::of_f64(robust::orient3d(c(p[0]), c(p[1]), c(p[2]), c(p[3]))).flip()
+}
+
+/// `(b - a) x (c - a)` on enclosures, if its sign is certain; if not, again
+/// with the coordinates scaled by a power of two when they are far from 1
+/// (orientation is invariant under such scaling, and near 2^±400 the
+/// products overflow or underflow).
+pub(super) fn orient2d_enclosed(p: [[Interval; 2]; 3]) -> Option<Sign> {
+    let det = |k: i32| {
+        let [a, b, c] = p.map(|q| q.map(|x| x.scaled(k)));
+        let (ux, uy) = (b[0].sub(a[0]), b[1].sub(a[1]));
+        let (vx, vy) = (c[0].sub(a[0]), c[1].sub(a[1]));
+        ux.mul(vy).sub(uy.mul(vx)).sign()
+    };
+    det(0).or_else(|| {
+        let k = scale_exponent(p.iter().flatten());
+        (k != 0).then(|| det(k)).flatten()
+    })
+}
+
+/// `det[b - a, c - a, d - a] = ((b - a) x (c - a)) . (d - a)` on enclosures,
+/// as `orient3d_by_determinant` evaluates it, with the scaled retry of
+/// [`orient2d_enclosed`].
+pub(super) fn orient3d_enclosed(p: [[Interval; 3]; 4]) -> Option<Sign> {
+    let det = |k: i32| {
+        let [a, b, c, d] = p.map(|q| q.map(|x| x.scaled(k)));
+        let diff = |q: [Interval; 3]| [q[0].sub(a[0]), q[1].sub(a[1]), q[2].sub(a[2])];
+        let (u, v, w) = (diff(b), diff(c), diff(d));
+        u[1].mul(v[2])
+            .sub(u[2].mul(v[1]))
+            .mul(w[0])
+            .add(u[2].mul(v[0]).sub(u[0].mul(v[2])).mul(w[1]))
+            .add(u[0].mul(v[1]).sub(u[1].mul(v[0])).mul(w[2]))
+            .sign()
+    };
+    det(0).or_else(|| {
+        let k = scale_exponent(p.iter().flatten());
+        (k != 0).then(|| det(k)).flatten()
+    })
+}
