@@ -29,9 +29,8 @@ use penumbra::kernel::{
 };
 use penumbra::progress::Progress;
 use penumbra::{
-    convex_hull_3d, intersect_convex, is_canonical_convex, occluder_view, pair_shadow,
-    twice_signed_area, validate_receiver, Construction, HullFaces, Light, Occluder, PairShadow,
-    Scene,
+    convex_hull_3d, intersect_convex, is_canonical_convex, twice_signed_area, validate_receiver,
+    Construction, HullFaces, Light, Occluder, PairShadow, Scene,
 };
 use std::fmt::Write as _;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -648,19 +647,7 @@ pub fn scene_pairs<N: Scalar>(scene: &Scene<N>) -> Result<Vec<PairShadow<N>>, St
 }
 
 fn scene_pairs_as_given<N: Scalar>(scene: &Scene<N>) -> Result<Vec<PairShadow<N>>, String> {
-    let mut views = Vec::with_capacity(scene.occluders.len());
-    for (i, o) in scene.occluders.iter().enumerate() {
-        views.push(occluder_view(i, &o.polyhedron, &scene.light).map_err(|e| e.to_string())?);
-    }
-    let mut out = Vec::with_capacity(scene.receivers.len() * views.len());
-    for ri in 0..scene.receivers.len() {
-        for (oi, v) in views.iter().enumerate() {
-            let p = pair_shadow(scene, ri, oi, v, Construction::HullIntersection)
-                .map_err(|e| e.to_string())?;
-            out.push(p);
-        }
-    }
-    Ok(out)
+    penumbra::scene_pairs(scene, Construction::HullIntersection, false).map_err(|e| e.to_string())
 }
 
 enum Outcome<N> {

@@ -48,6 +48,7 @@ mod silhouette;
 #[cfg(feature = "proptest")]
 pub mod strategies;
 mod strings;
+mod two_pass;
 mod visibility;
 mod volumes;
 
@@ -71,6 +72,7 @@ pub use shadow::{
 };
 pub use silhouette::{classify_faces, silhouette, FaceClass, Silhouette, SilhouetteError};
 pub use strings::{string_loops, StringError, StringInput};
+pub use two_pass::{scene_pairs, take_pass_stats};
 pub use visibility::{
     back_interval, hidden_interval, shadow_function, Hidden, PointVolume, ShadowFunction,
 };

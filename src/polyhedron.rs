@@ -26,6 +26,7 @@
 use crate::kernel::constructions::{Chart, Plane};
 use crate::kernel::{orient2d, orient3d, Point3, Rational, Scalar, Sign};
 use std::collections::HashMap;
+use std::sync::Arc;
 
 /// Why a set of vertices and faces is not a valid convex polyhedron.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -205,7 +206,8 @@ pub struct ConvexPolyhedron<N> {
     vertices: Vec<Point3<N>>,
     faces: Vec<Face<N>>,
     /// Directed edge `(a, b)` -> the face whose loop contains `a -> b`.
-    edge_face: HashMap<(usize, usize), usize>,
+    /// (Shared by copies over other scalars: it is combinatorial.)
+    edge_face: Arc<HashMap<(usize, usize), usize>>,
 }
 
 impl ConvexPolyhedron<Rational> {
@@ -266,6 +268,24 @@ impl ConvexPolyhedron<Rational> {
 }
 
 impl<N: Scalar> ConvexPolyhedron<N> {
+    /// The same polyhedron with `f` applied to every number (vertex
+    /// coordinates and face planes), nothing rebuilt or decided again.
+    pub fn map<M: Scalar>(&self, mut f: impl FnMut(&N) -> M) -> ConvexPolyhedron<M> {
+        ConvexPolyhedron {
+            vertices: self.vertices.iter().map(|v| v.map(&mut f)).collect(),
+            faces: self
+                .faces
+                .iter()
+                .map(|face| Face {
+                    vertices: face.vertices.clone(),
+                    triple: face.triple,
+                    plane: face.plane.map(&mut f),
+                })
+                .collect(),
+            edge_face: Arc::clone(&self.edge_face),
+        }
+    }
+
     /// The polyhedron scaled by `f > 0` about the origin: vertices times `f`,
     /// face planes rebuilt through the scaled vertices (same topology).
     pub fn scaled(&self, f: &N) -> ConvexPolyhedron<N> {
@@ -293,7 +313,7 @@ impl<N: Scalar> ConvexPolyhedron<N> {
         ConvexPolyhedron {
             vertices,
             faces,
-            edge_face: self.edge_face.clone(),
+            edge_face: Arc::clone(&self.edge_face),
         }
     }
 
@@ -664,7 +684,7 @@ fn build_unchecked(
     Ok(ConvexPolyhedron {
         vertices,
         faces: built,
-        edge_face,
+        edge_face: Arc::new(edge_face),
     })
 }
 

@@ -357,6 +357,37 @@ impl<N: Scalar> Receiver<N> {
 }
 
 impl<N: Scalar> Scene<N> {
+    /// The same scene with `f` applied to every number (points, planes and
+    /// charts), nothing rebuilt or decided again: for a kernel's first pass
+    /// on enclosures of the same values.
+    pub fn map<M: Scalar>(&self, mut f: impl FnMut(&N) -> M) -> Scene<M> {
+        Scene {
+            light: Light {
+                q1: self.light.q1.map(&mut f),
+                q2: self.light.q2.map(&mut f),
+            },
+            occluders: self
+                .occluders
+                .iter()
+                .map(|o| Occluder {
+                    name: o.name.clone(),
+                    polyhedron: o.polyhedron.map(&mut f),
+                })
+                .collect(),
+            receivers: self
+                .receivers
+                .iter()
+                .map(|r| Receiver {
+                    name: r.name.clone(),
+                    vertices: r.vertices.iter().map(|v| v.map(&mut f)).collect(),
+                    chart: r.chart.map(&mut f),
+                    polygon: r.polygon.iter().map(|v| v.map(&mut f)).collect(),
+                })
+                .collect(),
+            optics: self.optics.clone(),
+        }
+    }
+
     /// A copy scaled by the power of two `2^-e` that brings the largest
     /// coordinate magnitude near 1, with the factor `2^e` that scales results
     /// back; `None` when that magnitude is already within 2^±100 of 1 (or

@@ -182,27 +182,43 @@ pub struct PairShadow<N> {
 }
 
 impl<N: Scalar> PairShadow<N> {
+    /// The same shadow with `f` applied to every number, in a fixed order
+    /// (chart loops, space loops, then the detail's contours and loops;
+    /// points in order, coordinates in order).
+    pub fn map<M: Scalar>(&self, mut f: impl FnMut(&N) -> M) -> PairShadow<M> {
+        let mut f2 = |v: &[Point2<N>]| v.iter().map(|p| p.map(&mut f)).collect::<Vec<_>>();
+        let penumbra_chart = f2(&self.penumbra_chart);
+        let umbra_chart = f2(&self.umbra_chart);
+        let detail = self.detail.as_ref().map(|d| {
+            let mut contour = |c: &ProjectedContour<N>| ProjectedContour {
+                points: f2(&c.points),
+                sources: c.sources.clone(),
+            };
+            let (c1, c2) = (contour(&d.c1), contour(&d.c2));
+            PairDetail {
+                c1,
+                c2,
+                penumbra: f2(&d.penumbra),
+                umbra: f2(&d.umbra),
+            }
+        });
+        let mut f3 = |v: &[Point3<N>]| v.iter().map(|p| p.map(&mut f)).collect::<Vec<_>>();
+        PairShadow {
+            receiver: self.receiver,
+            occluder: self.occluder,
+            case: self.case,
+            reason: self.reason.clone(),
+            penumbra_chart,
+            umbra_chart,
+            penumbra: f3(&self.penumbra),
+            umbra: f3(&self.umbra),
+            detail,
+        }
+    }
+
     /// The shadow scaled by `f` about the origin (every point of it).
     pub fn scaled(self, f: &N) -> PairShadow<N> {
-        let s2 = |v: Vec<Point2<N>>| v.iter().map(|p| p.scale(f)).collect::<Vec<_>>();
-        let s3 = |v: Vec<Point3<N>>| v.iter().map(|p| p.scale(f)).collect::<Vec<_>>();
-        let contour = |c: ProjectedContour<N>| ProjectedContour {
-            points: s2(c.points),
-            sources: c.sources,
-        };
-        PairShadow {
-            penumbra_chart: s2(self.penumbra_chart),
-            umbra_chart: s2(self.umbra_chart),
-            penumbra: s3(self.penumbra),
-            umbra: s3(self.umbra),
-            detail: self.detail.map(|d| PairDetail {
-                c1: contour(d.c1),
-                c2: contour(d.c2),
-                penumbra: s2(d.penumbra),
-                umbra: s2(d.umbra),
-            }),
-            ..self
-        }
+        self.map(|v| v.clone() * f.clone())
     }
 }
 
@@ -542,18 +558,8 @@ fn scene_shadows_as_given<N: Scalar>(
     scene: &Scene<N>,
     construction: Construction,
 ) -> Result<Vec<PairShadow<N>>, ShadowError> {
-    use rayon::prelude::*;
     // Per-occluder work once, shared by all receivers; then every pair, in
-    // parallel, collected in scene order (receivers major).
-    let views = scene
-        .occluders
-        .par_iter()
-        .enumerate()
-        .map(|(i, o)| occluder_view(i, &o.polyhedron, &scene.light))
-        .collect::<Result<Vec<_>, _>>()?;
-    let no = views.len();
-    (0..scene.receivers.len() * no)
-        .into_par_iter()
-        .map(|k| pair_shadow(scene, k / no, k % no, &views[k % no], construction))
-        .collect()
+    // parallel, collected in scene order (receivers major); in two passes
+    // for the filtered kernel.
+    crate::two_pass::scene_pairs(scene, construction, true)
 }

@@ -21,6 +21,14 @@ impl<N: Scalar> PartialEq for Plane<N> {
 }
 
 impl<N: Scalar> Plane<N> {
+    /// The plane with `f` applied to every coefficient.
+    pub fn map<M: Scalar>(&self, mut f: impl FnMut(&N) -> M) -> Plane<M> {
+        Plane {
+            normal: self.normal.map(&mut f),
+            offset: f(&self.offset),
+        }
+    }
+
     /// The plane through `a`, `b`, `c` with normal `(b - a) x (c - a)`.
     pub fn through(a: &Point3<N>, b: &Point3<N>, c: &Point3<N>) -> Self {
         let normal = b.sub(a).cross(&c.sub(a));
@@ -141,6 +149,17 @@ pub struct Chart<N> {
 }
 
 impl<N: Scalar> Chart<N> {
+    /// The same chart (same axes) with `f` applied to the plane's
+    /// coefficients: no decision is taken again.
+    pub fn map<M: Scalar>(&self, f: impl FnMut(&N) -> M) -> Chart<M> {
+        Chart {
+            plane: self.plane.map(f),
+            drop: self.drop,
+            u: self.u,
+            v: self.v,
+        }
+    }
+
     /// The chart of `plane`, or `None` if its normal is zero.
     pub fn new(plane: Plane<N>) -> Option<Self> {
         let n = &plane.normal;

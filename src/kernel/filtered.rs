@@ -47,60 +47,21 @@
 use super::constructions::{self, Plane};
 use super::fraction::Fraction;
 use super::interval::{
-    dot3_interval, orient2d_enclosed, orient2d_points, orient3d_adaptive, orient3d_enclosed,
-    orient3d_static, robust_points, Interval,
+    count_exact, count_interval, dot3_interval, orient2d_enclosed, orient2d_points,
+    orient3d_adaptive, orient3d_enclosed, orient3d_static, robust_points, Interval,
 };
-use super::{Point2, Point3, Rational, Scalar, Sign};
+use super::{Deferred, Point2, Point3, Probe, Rational, Scalar, Sign};
 use crate::io::number::nearest_f64;
 use std::borrow::Cow;
 use std::cmp::Ordering;
 use std::fmt;
 use std::ops::{Add, Div, Mul, Neg, Sub};
-use std::sync::atomic::{AtomicU64, Ordering as AtomicOrdering};
 use std::sync::{Arc, OnceLock};
 
 /// Largest depth of an expression DAG; deeper nodes are evaluated eagerly.
 /// Evaluation and dropping are iterative, so the bound only limits how much
 /// work one undecided sign can trigger.
 const MAX_DEPTH: u32 = 1 << 16;
-
-static BY_INTERVAL: AtomicU64 = AtomicU64::new(0);
-static BY_EXACT: AtomicU64 = AtomicU64::new(0);
-/// The part of `BY_EXACT` decided by the adaptive predicate.
-static BY_ROBUST: AtomicU64 = AtomicU64::new(0);
-
-/// Counters of the sign decisions of [`Filtered`] (signs, comparisons,
-/// equality tests, `orient2d` and `orient3d`) since the last
-/// [`reset_filter_stats`]: `(decided by the floating-point filters, not
-/// decided by them)`. The filters are the intervals and, for orientations
-/// of binary64 points, Shewchuk's static error bound. The second number counts decisions that needed the exact
-/// values, or, for orientations of binary64 inputs, Shewchuk's adaptive
-/// predicate. Counters are global and shared by all threads.
-pub fn filter_stats() -> (u64, u64) {
-    (
-        BY_INTERVAL.load(AtomicOrdering::Relaxed),
-        BY_EXACT.load(AtomicOrdering::Relaxed),
-    )
-}
-
-/// Resets the counters of [`filter_stats`].
-pub fn reset_filter_stats() {
-    BY_INTERVAL.store(0, AtomicOrdering::Relaxed);
-    BY_EXACT.store(0, AtomicOrdering::Relaxed);
-    BY_ROBUST.store(0, AtomicOrdering::Relaxed);
-}
-
-fn count_interval() {
-    BY_INTERVAL.fetch_add(1, AtomicOrdering::Relaxed);
-}
-
-fn count_exact() {
-    BY_EXACT.fetch_add(1, AtomicOrdering::Relaxed);
-}
-
-fn count_robust() {
-    BY_ROBUST.fetch_add(1, AtomicOrdering::Relaxed);
-}
 
 // ---------------------------------------------------------------------------
 // The expression DAG
@@ -145,6 +106,8 @@ enum Op {
     MulAdd([Child; 3]),
     /// Coordinate `i` of a construction shared with its other coordinates.
     Coord(Arc<Construction>, usize),
+    /// Value `i` of a certified first pass, recomputed on demand.
+    Deferred(Arc<Deferred<Filtered>>, usize),
 }
 
 /// What a [`Construction`] computes.
@@ -272,7 +235,7 @@ impl Op {
     fn operands(&self) -> [Option<&Child>; 6] {
         let mut out = [None; 6];
         let cs: &[Child] = match self {
-            Op::Known | Op::Coord(..) => &[],
+            Op::Known | Op::Coord(..) | Op::Deferred(..) => &[],
             Op::Neg(a) => std::slice::from_ref(a),
             Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => {
                 out[0] = Some(a);
@@ -318,7 +281,7 @@ fn take_children(op: &mut Op, stack: &mut Vec<Arc<Node>>) {
         }
     };
     match std::mem::replace(op, Op::Known) {
-        Op::Known => {}
+        Op::Known | Op::Deferred(..) => {}
         Op::Neg(a) => push(a),
         Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => {
             push(a);
@@ -365,6 +328,13 @@ fn evaluate(op: &Op) -> Fraction {
             a.exact().add(&b.exact().mul(&x.exact()))
         }
         Op::Coord(c, i) => c.coordinate(*i),
+        Op::Deferred(d, i) => match d.get(*i) {
+            Some(v) => v.exact().into_owned(),
+            // The first pass was certified, so the filtered kernel takes
+            // the same branches and yields as many values; anything else
+            // is a bug in a kernel, not a property of the input.
+            None => panic!("internal error: a certified first pass and its recomputation differ"),
+        },
     }
 }
 
@@ -644,6 +614,30 @@ impl Scalar for Filtered {
 
     const UNIT_SCALE: bool = true;
 
+    type Probe = Probe;
+
+    const PROBE_FIRST: bool = true;
+
+    fn to_probe(&self) -> Probe {
+        Probe::new(self.interval.lo, self.interval.hi)
+    }
+
+    fn from_probe(p: &Probe, later: &Arc<Deferred<Filtered>>, index: usize) -> Filtered {
+        let (lo, hi) = p.interval();
+        let interval = Interval::new(lo, hi);
+        if interval.is_point() {
+            return Filtered::point(lo);
+        }
+        Filtered {
+            interval,
+            node: Some(Arc::new(Node {
+                op: Op::Deferred(Arc::clone(later), index),
+                depth: 1,
+                exact: OnceLock::new(),
+            })),
+        }
+    }
+
     fn zero() -> Self {
         Filtered::point(0.0)
     }
@@ -792,7 +786,6 @@ impl Scalar for Filtered {
                 count_interval();
             } else {
                 count_exact();
-                count_robust();
             }
             return s;
         }
@@ -828,7 +821,6 @@ impl Scalar for Filtered {
         }
         count_exact();
         if points {
-            count_robust();
             return orient3d_adaptive(p.map(|q| q.map(|x| x.lo)));
         }
         // det[b - a, c - a, d - a] = ((b - a) x (c - a)) . (d - a), exactly
@@ -1341,27 +1333,19 @@ mod tests {
     }
 
     #[test]
-    fn default_scene_filter_share() {
+    fn default_scene_equals_the_exact_kernel() {
         use crate::{scene_shadows, Construction, Scene};
         let scene = Scene::from_json(crate::DEFAULT_SCENE).unwrap();
         let filtered = scene.convert::<Filtered>();
-        let before = filter_stats();
-        let robust = BY_ROBUST.load(AtomicOrdering::Relaxed);
         let out = scene_shadows(&filtered, Construction::HullIntersection).unwrap();
-        let after = filter_stats();
-        let robust = BY_ROBUST.load(AtomicOrdering::Relaxed) - robust;
         let exact = scene_shadows(&scene, Construction::HullIntersection).unwrap();
         assert_eq!(out.len(), exact.len());
         for (a, b) in out.iter().zip(&exact) {
             assert_eq!(a.case, b.case);
             let pa: Vec<Point3<Rational>> = a.penumbra.iter().map(exact_point).collect();
             assert_eq!(pa, b.penumbra);
+            let ua: Vec<Point3<Rational>> = a.umbra.iter().map(exact_point).collect();
+            assert_eq!(ua, b.umbra);
         }
-        // other tests run concurrently, so these counts are approximate
-        println!(
-            "default scene: {} signs by intervals, {} not ({robust} by robust::orient3d)",
-            after.0 - before.0,
-            after.1 - before.1
-        );
     }
 }

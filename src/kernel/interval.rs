@@ -16,6 +16,47 @@ use super::Rational;
 use super::Sign;
 use crate::io::number::{exactly_f64, nearest_f64};
 
+thread_local! {
+    /// Sign decisions `(by the filters, not by them)`: see [`filter_stats`].
+    static STATS: std::cell::Cell<(u64, u64)> = const { std::cell::Cell::new((0, 0)) };
+}
+
+/// Counters of the sign decisions of the interval-based scalars
+/// ([`super::Filtered`] and [`super::Probe`]: signs, comparisons, equality
+/// tests, `orient2d` and `orient3d`) on the calling thread since its last
+/// [`reset_filter_stats`]: `(decided by the floating-point filters, not
+/// decided by them)`. The filters are the intervals and, for orientations of
+/// binary64 points, Shewchuk's static error bound. The second number counts
+/// the decisions that needed the exact values or, for orientations of
+/// binary64 points, Shewchuk's adaptive predicate. A probe's undecided
+/// decisions are not counted: the filtered kernel redoes them.
+pub fn filter_stats() -> (u64, u64) {
+    STATS.with(|c| c.get())
+}
+
+/// Resets the calling thread's counters of [`filter_stats`].
+pub fn reset_filter_stats() {
+    STATS.with(|c| c.set((0, 0)));
+}
+
+/// Counts a decision of the filters.
+#[inline]
+pub(super) fn count_interval() {
+    STATS.with(|c| {
+        let (a, b) = c.get();
+        c.set((a + 1, b));
+    });
+}
+
+/// Counts a decision that the filters could not take.
+#[inline]
+pub(super) fn count_exact() {
+    STATS.with(|c| {
+        let (a, b) = c.get();
+        c.set((a, b + 1));
+    });
+}
+
 /// Exponent bound of the adaptive predicates (the exact kernel's safe range).
 const ROBUST_EXP: i32 = 150;
 
@@ -50,13 +91,13 @@ pub(super) fn next_down(x: f64) -> f64 {
 /// so rounding the sum to nearest cannot fall below it. A rounded sum or
 /// product is within half an ulp of the exact one, so `[down(x), up(x)]`
 /// encloses it. Overflow gives an infinite bound (the whole line).
-#[inline]
+#[inline(always)]
 pub(super) fn up(x: f64) -> f64 {
     x + (x.abs() * (1.0 / 4_503_599_627_370_496.0) + f64::from_bits(1))
 }
 
 /// The step outward below `x` (see [`up`]).
-#[inline]
+#[inline(always)]
 pub(super) fn down(x: f64) -> f64 {
     x - (x.abs() * (1.0 / 4_503_599_627_370_496.0) + f64::from_bits(1))
 }
@@ -69,14 +110,14 @@ pub(super) fn tiny() -> f64 {
 
 /// Error of the rounded sum `s = a + b` (TwoSum): `a + b - s`, exact unless an
 /// intermediate overflows (then non-finite).
-#[inline]
+#[inline(always)]
 pub(super) fn two_sum_err(a: f64, b: f64, s: f64) -> f64 {
     let bb = s - a;
     (a - (s - bb)) + (b - bb)
 }
 
 /// Lower and upper bounds of `a + b`.
-#[inline]
+#[inline(always)]
 pub(super) fn add_bounds(a: f64, b: f64) -> (f64, f64) {
     let s = a + b;
     let e = two_sum_err(a, b, s);
@@ -91,7 +132,7 @@ pub(super) fn add_bounds(a: f64, b: f64) -> (f64, f64) {
 
 /// Number of significant bits of a normal binary64 value (1 to 53), or
 /// `None` for zero, subnormal and non-finite values.
-#[inline]
+#[inline(always)]
 pub(super) fn significant_bits(x: f64) -> Option<u32> {
     let bits = x.to_bits();
     let exp = (bits >> 52) & 0x7ff;
@@ -110,7 +151,7 @@ pub(super) fn significant_bits(x: f64) -> Option<u32> {
 /// are `[p, p]`, when the significands have at most 53 bits between them
 /// and `p` is normal. (No fused multiply-add: on the baseline x86-64 target
 /// it is a library call.)
-#[inline]
+#[inline(always)]
 pub(super) fn mul_bounds(x: f64, y: f64) -> (f64, f64) {
     if x == 0.0 || y == 0.0 {
         return (0.0, 0.0);
@@ -130,7 +171,7 @@ pub(super) fn mul_bounds(x: f64, y: f64) -> (f64, f64) {
 
 /// A lower bound of `x y` (finite operands): the rounded product one step
 /// down, or exactly 0 when a factor is 0.
-#[inline]
+#[inline(always)]
 pub(super) fn mul_down(x: f64, y: f64) -> f64 {
     if x == 0.0 || y == 0.0 {
         0.0
@@ -140,7 +181,7 @@ pub(super) fn mul_down(x: f64, y: f64) -> f64 {
 }
 
 /// An upper bound of `x y` (finite operands), as [`mul_down`].
-#[inline]
+#[inline(always)]
 pub(super) fn mul_up(x: f64, y: f64) -> f64 {
     if x == 0.0 || y == 0.0 {
         0.0
@@ -151,7 +192,7 @@ pub(super) fn mul_up(x: f64, y: f64) -> f64 {
 
 /// The product of two intervals with finite bounds: only the end products
 /// that the signs of the bounds select, each rounded outward.
-#[inline]
+#[inline(always)]
 pub(super) fn mul_intervals(a: Interval, b: Interval) -> (f64, f64) {
     if a.lo >= 0.0 {
         if b.lo >= 0.0 {
@@ -218,7 +259,7 @@ impl Interval {
     };
 
     /// The interval `[lo, hi]`, or the whole line if a bound is not finite.
-    #[inline]
+    #[inline(always)]
     pub(super) fn new(lo: f64, hi: f64) -> Interval {
         if lo.is_finite() && hi.is_finite() {
             // +0 for a zero bound, so that points compare and print uniformly
@@ -231,7 +272,7 @@ impl Interval {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     pub(super) fn point(v: f64) -> Interval {
         Interval::new(v, v)
     }
@@ -247,18 +288,18 @@ impl Interval {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     pub(super) fn is_point(self) -> bool {
         self.lo == self.hi
     }
 
-    #[inline]
+    #[inline(always)]
     pub(super) fn is_finite(self) -> bool {
         self.lo.is_finite() // both bounds are finite or neither is
     }
 
     /// The sign of every value in the interval, if it is the same for all.
-    #[inline]
+    #[inline(always)]
     pub(super) fn sign(self) -> Option<Sign> {
         if self.lo > 0.0 {
             Some(Sign::Positive)
@@ -275,12 +316,12 @@ impl Interval {
         Interval::new(self.lo.max(o.lo), self.hi.min(o.hi))
     }
 
-    #[inline]
+    #[inline(always)]
     pub(super) fn neg(self) -> Interval {
         Interval::new(-self.hi, -self.lo)
     }
 
-    #[inline]
+    #[inline(always)]
     pub(super) fn add(self, o: Interval) -> Interval {
         if !self.is_finite() || !o.is_finite() {
             return Interval::ENTIRE;
@@ -295,12 +336,12 @@ impl Interval {
         Interval::new(down(self.lo + o.lo), up(self.hi + o.hi))
     }
 
-    #[inline]
+    #[inline(always)]
     pub(super) fn sub(self, o: Interval) -> Interval {
         self.add(o.neg())
     }
 
-    #[inline]
+    #[inline(always)]
     pub(super) fn mul(self, o: Interval) -> Interval {
         if !self.is_finite() || !o.is_finite() {
             return Interval::ENTIRE;
@@ -361,7 +402,7 @@ pub(super) fn scale_exponent<'a>(ivs: impl Iterator<Item = &'a Interval>) -> i32
 }
 
 /// The enclosure of `a0 b0 + a1 b1 + a2 b2` from the operands' enclosures.
-#[inline]
+#[inline(always)]
 pub(super) fn dot3_interval(a: [Interval; 3], b: [Interval; 3]) -> Interval {
     a[0].mul(b[0]).add(a[1].mul(b[1])).add(a[2].mul(b[2]))
 }

@@ -23,17 +23,21 @@ mod fraction;
 mod interval;
 mod point;
 mod predicates;
+mod probe;
 mod small;
 
 pub use exact::Rational;
-pub use filtered::{filter_stats, reset_filter_stats, Filtered};
+pub use filtered::Filtered;
+pub use interval::{filter_stats, reset_filter_stats};
 pub use point::{Point2, Point3};
 pub use predicates::{orient2d, orient2d_homogeneous, Homogeneous2};
+pub use probe::{certified, Deferred, Probe};
 pub use small::SmallPoint;
 
 use std::cmp::Ordering;
 use std::fmt::Debug;
 use std::ops::{Add, Div, Mul, Neg, Sub};
+use std::sync::Arc;
 
 /// The sign of a predicate: the result of every predicate in the kernel.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -115,6 +119,23 @@ pub trait Scalar:
     /// filtered kernel's binary64 intervals) then stays in range on scenes at
     /// 2^±400. `false` by default.
     const UNIT_SCALE: bool = false;
+
+    /// The scalar of a cheaper first pass: [`Probe`] for the filtered
+    /// kernel, the scalar itself for the others.
+    type Probe: Scalar;
+
+    /// Whether the shadow pipeline runs each pair in [`Scalar::Probe`] first
+    /// and keeps the result when every decision in it was certain
+    /// ([`certified`]); see `crate::two_pass`. `false` by default.
+    const PROBE_FIRST: bool = false;
+
+    /// The value in the first-pass scalar (an enclosure of it).
+    fn to_probe(&self) -> Self::Probe;
+
+    /// The value of a certified first pass that `p` encloses, whose exact
+    /// value is value `index` of `later` (computed only if asked for). For
+    /// a scalar that is its own probe, `p` itself.
+    fn from_probe(p: &Self::Probe, later: &Arc<Deferred<Self>>, index: usize) -> Self;
 
     /// Zero.
     fn zero() -> Self;

@@ -50,6 +50,13 @@ impl<N: Scalar> Point3<N> {
         Point3 { x, y, z }
     }
 
+    /// The point with `f` applied to every coordinate.
+    pub fn map<M: Scalar>(&self, mut f: impl FnMut(&N) -> M) -> Point3<M> {
+        let x = f(&self.x);
+        let y = f(&self.y);
+        Point3::new(x, y, f(&self.z))
+    }
+
     /// Coordinate `i` (0, 1 or 2; anything else is z).
     pub fn coord(&self, i: usize) -> &N {
         match i {
@@ -142,6 +149,12 @@ impl<N: Scalar> Point3<N> {
 }
 
 impl<N: Scalar> Point2<N> {
+    /// The point with `f` applied to every coordinate.
+    pub fn map<M: Scalar>(&self, mut f: impl FnMut(&N) -> M) -> Point2<M> {
+        let x = f(&self.x);
+        Point2::new(x, f(&self.y))
+    }
+
     /// A chart point from its coordinates.
     pub fn new(x: N, y: N) -> Self {
         Point2 { x, y }

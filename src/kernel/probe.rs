@@ -1,0 +1,290 @@
+//! The probe scalar: binary64 intervals alone, for the filtered kernel's
+//! first pass.
+//!
+//! A [`Probe`] is a certified enclosure `[lo, hi]` of an exact value, with
+//! the interval arithmetic of [`super::Filtered`] but no expression DAG: it is
+//! `Copy`, allocates nothing, and cannot fall back to exact arithmetic. A
+//! sign, comparison or equality that its intervals decide is the exact
+//! answer; one they cannot decide is *reported* (a per-thread count read by
+//! [`certified`]) and answered by the midpoints, as the f64 kernel would.
+//! Orientations of binary64 points are always decided exactly (Shewchuk's
+//! static filter, then his adaptive predicate).
+//!
+//! So a computation run inside [`certified`] that reports no undecided
+//! decision took every branch exactly as the exact kernel would: it built
+//! the same combinatorial result, and every number in it encloses the exact
+//! one. The shadow pipeline uses this to run each pair of the filtered
+//! kernel in probes first and to keep the exact values for later
+//! ([`Deferred`]): they are recomputed, by the whole filtered kernel, only
+//! when a predicate or a caller asks for them (`crate::two_pass`).
+
+use super::interval::{
+    count_exact, count_interval, dot3_interval, orient2d_enclosed, orient2d_points,
+    orient3d_adaptive, orient3d_enclosed, orient3d_static, robust_points, Interval,
+};
+use super::{Point2, Point3, Rational, Scalar, Sign};
+use std::cell::Cell;
+use std::cmp::Ordering;
+use std::ops::{Add, Div, Mul, Neg, Sub};
+use std::sync::OnceLock;
+
+thread_local! {
+    static UNDECIDED: Cell<u64> = const { Cell::new(0) };
+}
+
+fn undecided() {
+    UNDECIDED.with(|c| c.set(c.get() + 1));
+}
+
+/// Runs `f` on this thread and tells whether every decision that [`Probe`]
+/// values took inside it was certain (decided by the intervals or exactly).
+/// Nested calls are counted in the outer one too.
+pub fn certified<T>(f: impl FnOnce() -> T) -> (T, bool) {
+    let outer = UNDECIDED.with(|c| c.replace(0));
+    let out = f();
+    let inner = UNDECIDED.with(|c| c.replace(outer));
+    UNDECIDED.with(|c| c.set(outer + inner));
+    (out, inner == 0)
+}
+
+/// A certified binary64 enclosure of an exact value, without an exact
+/// fallback (see the module documentation).
+#[derive(Clone, Copy, Debug)]
+pub struct Probe(Interval);
+
+impl Probe {
+    /// The enclosure `[lo, hi]` (both finite, or the whole line when a bound
+    /// is not finite).
+    pub fn new(lo: f64, hi: f64) -> Probe {
+        Probe(Interval::new(lo, hi))
+    }
+
+    /// The bounds `(lo, hi)`.
+    pub fn interval(&self) -> (f64, f64) {
+        (self.0.lo, self.0.hi)
+    }
+
+    /// Whether the value is the binary64 number `lo == hi` exactly.
+    pub fn is_point(&self) -> bool {
+        self.0.is_point()
+    }
+
+    /// The answer when the intervals cannot decide: the midpoint's.
+    fn guess(self) -> f64 {
+        if self.0.is_point() {
+            self.0.lo
+        } else {
+            0.5 * self.0.lo + 0.5 * self.0.hi
+        }
+    }
+}
+
+impl PartialEq for Probe {
+    fn eq(&self, o: &Probe) -> bool {
+        let (a, b) = (self.0, o.0);
+        if a.hi < b.lo || b.hi < a.lo {
+            count_interval();
+            return false;
+        }
+        if a.is_point() && a == b {
+            count_interval();
+            return true;
+        }
+        undecided();
+        self.guess() == o.guess()
+    }
+}
+
+impl Add for Probe {
+    type Output = Probe;
+    fn add(self, o: Probe) -> Probe {
+        Probe(self.0.add(o.0))
+    }
+}
+
+impl Sub for Probe {
+    type Output = Probe;
+    fn sub(self, o: Probe) -> Probe {
+        Probe(self.0.sub(o.0))
+    }
+}
+
+impl Mul for Probe {
+    type Output = Probe;
+    fn mul(self, o: Probe) -> Probe {
+        Probe(self.0.mul(o.0))
+    }
+}
+
+impl Div for Probe {
+    type Output = Probe;
+    fn div(self, o: Probe) -> Probe {
+        Probe(self.0.div(o.0))
+    }
+}
+
+impl Neg for Probe {
+    type Output = Probe;
+    fn neg(self) -> Probe {
+        Probe(self.0.neg())
+    }
+}
+
+impl Scalar for Probe {
+    const EXACT: bool = false;
+    const NAME: &'static str = "probe";
+
+    type Probe = Probe;
+
+    fn to_probe(&self) -> Probe {
+        *self
+    }
+
+    fn from_probe(p: &Probe, _later: &std::sync::Arc<Deferred<Probe>>, _index: usize) -> Probe {
+        *p
+    }
+
+    fn zero() -> Self {
+        Probe(Interval::point(0.0))
+    }
+
+    fn one() -> Self {
+        Probe(Interval::point(1.0))
+    }
+
+    fn from_rational(q: &Rational) -> Self {
+        Probe(Interval::of_rational(q))
+    }
+
+    /// The midpoint (the value itself for a point).
+    fn to_f64(&self) -> f64 {
+        self.guess()
+    }
+
+    /// The midpoint's value (not exact: a probe has no exact value).
+    fn to_rational(&self) -> Option<Rational> {
+        Rational::from_float(self.guess())
+    }
+
+    fn sign(&self) -> Sign {
+        if let Some(s) = self.0.sign() {
+            count_interval();
+            return s;
+        }
+        undecided();
+        Sign::of_f64(self.guess())
+    }
+
+    fn apart(&self, other: &Self) -> bool {
+        let (a, b) = (self.0, other.0);
+        a.hi < b.lo || b.hi < a.lo
+    }
+
+    fn det2(a: &Self, b: &Self, c: &Self, d: &Self) -> Self {
+        Probe(a.0.mul(d.0).sub(b.0.mul(c.0)))
+    }
+
+    fn dot3(a: [&Self; 3], b: [&Self; 3]) -> Self {
+        Probe(dot3_interval(a.map(|v| v.0), b.map(|v| v.0)))
+    }
+
+    fn mul_add(a: &Self, b: &Self, c: &Self) -> Self {
+        Probe(a.0.add(b.0.mul(c.0)))
+    }
+
+    fn cmp_to(&self, other: &Self) -> Ordering {
+        let (a, b) = (self.0, other.0);
+        let decided = if a.hi < b.lo {
+            Ordering::Less
+        } else if a.lo > b.hi {
+            Ordering::Greater
+        } else if a.is_point() && a == b {
+            Ordering::Equal
+        } else {
+            undecided();
+            return self
+                .guess()
+                .partial_cmp(&other.guess())
+                .unwrap_or(Ordering::Equal);
+        };
+        count_interval();
+        decided
+    }
+    fn orient2d(a: &Point2<Self>, b: &Point2<Self>, c: &Point2<Self>) -> Sign {
+        let p = [a, b, c].map(|q| [q.x.0, q.y.0]);
+        if robust_points(&[p[0][0], p[0][1], p[1][0], p[1][1], p[2][0], p[2][1]]) {
+            let (s, by_filter) = orient2d_points(p.map(|q| q.map(|x| x.lo)));
+            if by_filter {
+                count_interval();
+            } else {
+                count_exact();
+            }
+            return s;
+        }
+        if let Some(s) = orient2d_enclosed(p) {
+            count_interval();
+            return s;
+        }
+        undecided();
+        let g = |q: &Point2<Probe>| Point2::new(q.x.guess(), q.y.guess());
+        f64::orient2d(&g(a), &g(b), &g(c))
+    }
+
+    fn orient3d(a: &Point3<Self>, b: &Point3<Self>, c: &Point3<Self>, d: &Point3<Self>) -> Sign {
+        let p = [a, b, c, d].map(|q| [q.x.0, q.y.0, q.z.0]);
+        let flat: [Interval; 12] = std::array::from_fn(|i| p[i / 3][i % 3]);
+        if robust_points(&flat) {
+            let pts = p.map(|q| q.map(|x| x.lo));
+            if let Some(s) = orient3d_static(pts[0], pts[1], pts[2], pts[3]) {
+                count_interval();
+                return s;
+            }
+            count_exact();
+            return orient3d_adaptive(pts);
+        }
+        if let Some(s) = orient3d_enclosed(p) {
+            count_interval();
+            return s;
+        }
+        undecided();
+        let g = |q: &Point3<Probe>| Point3::new(q.x.guess(), q.y.guess(), q.z.guess());
+        f64::orient3d(&g(a), &g(b), &g(c), &g(d))
+    }
+}
+
+/// Exact values computed later, all at once, on first demand: the values of
+/// a certified first pass, recomputed by the kernel that needs them exactly
+/// (see [`Scalar::from_probe`]).
+pub struct Deferred<N> {
+    compute: Box<dyn Fn() -> Vec<N> + Send + Sync>,
+    values: OnceLock<Vec<N>>,
+}
+
+impl<N> Deferred<N> {
+    /// Values that `compute` will produce, in the order of their indices.
+    pub fn new(compute: impl Fn() -> Vec<N> + Send + Sync + 'static) -> Deferred<N> {
+        Deferred {
+            compute: Box::new(compute),
+            values: OnceLock::new(),
+        }
+    }
+
+    /// Value `index`, computing all of them on the first call (`None` if
+    /// the computation gave fewer values).
+    pub fn get(&self, index: usize) -> Option<&N> {
+        self.values.get_or_init(|| (self.compute)()).get(index)
+    }
+
+    /// Whether the values have been computed.
+    pub fn is_computed(&self) -> bool {
+        self.values.get().is_some()
+    }
+}
+
+impl<N> std::fmt::Debug for Deferred<N> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Deferred")
+            .field("computed", &self.is_computed())
+            .finish()
+    }
+}

@@ -1,0 +1,149 @@
+//! All pairs of a scene, in two passes for a kernel that has a cheaper
+//! first-pass scalar (the filtered kernel: [`Scalar::PROBE_FIRST`]).
+//!
+//! Pass one runs the occluder's view and the pair in [`Scalar::Probe`]
+//! (binary64 intervals without an exact DAG: `kernel::Probe`) inside
+//! [`certified`]. If every decision was certain, the probe took the branches
+//! of the exact kernel, so its result is the exact result up to its numbers,
+//! which enclose the exact ones. The pair is then returned in the kernel's
+//! own scalar with those enclosures and with exact values deferred
+//! ([`Deferred`]): asked for, they are recomputed by pass two on this one
+//! pair, all at once. If some decision was not certain (a degeneracy or a
+//! near one), pass two runs on the pair at once and its result is returned.
+//! Either way the result is identical to the exact kernel's.
+//!
+//! Other kernels run the single pass directly.
+
+use crate::kernel::{certified, Deferred, Scalar};
+use crate::scene::Scene;
+use crate::shadow::{
+    occluder_view, pair_shadow, Construction, OccluderView, PairShadow, ShadowError,
+};
+use std::cell::Cell;
+use std::sync::{Arc, OnceLock};
+
+thread_local! {
+    static PAIRS: Cell<(u64, u64)> = const { Cell::new((0, 0)) };
+}
+
+/// Pairs computed by [`scene_pairs`] in two passes on the calling thread
+/// since the last call: `(certified by the first pass, redone by the
+/// second)`. (With `parallel`, pairs run on the rayon pool's threads.)
+pub fn take_pass_stats() -> (u64, u64) {
+    PAIRS.with(|c| c.replace((0, 0)))
+}
+
+fn count_pair(certified: bool) {
+    PAIRS.with(|c| {
+        let (a, b) = c.get();
+        c.set(if certified { (a + 1, b) } else { (a, b + 1) });
+    });
+}
+
+/// The view of one occluder for the pairs: from a certified first pass, or
+/// (when none was certified) in the kernel's own scalar.
+enum View<N: Scalar> {
+    Probe(OccluderView<N::Probe>),
+    Own(OccluderView<N>),
+}
+
+/// Every pair of `scene`, receivers major, in scene order (on the rayon
+/// pool when `parallel`), by one pass or, for a kernel with
+/// [`Scalar::PROBE_FIRST`], by the two passes of the module documentation.
+pub fn scene_pairs<N: Scalar>(
+    scene: &Scene<N>,
+    construction: Construction,
+    parallel: bool,
+) -> Result<Vec<PairShadow<N>>, ShadowError> {
+    let no = scene.occluders.len();
+    let own_view = |i: usize| occluder_view(i, &scene.occluders[i].polyhedron, &scene.light);
+    if !N::PROBE_FIRST {
+        let views = indexed(no, parallel, own_view)
+            .into_iter()
+            .collect::<Result<Vec<_>, _>>()?;
+        return indexed(scene.receivers.len() * no, parallel, |k| {
+            pair_shadow(scene, k / no, k % no, &views[k % no], construction)
+        })
+        .into_iter()
+        .collect();
+    }
+    let probe = scene.map(|v| v.to_probe());
+    let views = indexed(no, parallel, |i| {
+        let (v, sure) =
+            certified(|| occluder_view(i, &probe.occluders[i].polyhedron, &probe.light));
+        match v {
+            Ok(v) if sure => Ok(View::<N>::Probe(v)),
+            _ => own_view(i).map(View::Own),
+        }
+    })
+    .into_iter()
+    .collect::<Result<Vec<_>, _>>()?;
+    // Views in the kernel's own scalar for occluders whose pairs need pass
+    // two, computed once each on first need.
+    let own_views: Vec<OnceLock<Result<OccluderView<N>, ShadowError>>> =
+        (0..no).map(|_| OnceLock::new()).collect();
+    let shared = OnceLock::new();
+    indexed(scene.receivers.len() * no, parallel, |k| {
+        let (ri, oi) = (k / no, k % no);
+        let view = match &views[oi] {
+            View::Own(v) => v,
+            View::Probe(pv) => {
+                let (p, sure) = certified(|| pair_shadow(&probe, ri, oi, pv, construction));
+                count_pair(sure && p.is_ok());
+                if let (Ok(p), true) = (&p, sure) {
+                    let shared = shared.get_or_init(|| Arc::new(scene.clone()));
+                    return Ok(deferred_pair(p, shared, ri, oi, construction));
+                }
+                match own_views[oi].get_or_init(|| own_view(oi)) {
+                    Ok(v) => v,
+                    Err(e) => return Err(e.clone()),
+                }
+            }
+        };
+        pair_shadow(scene, ri, oi, view, construction)
+    })
+    .into_iter()
+    .collect()
+}
+
+/// `f(0), ..., f(n - 1)`, in order, computed on the rayon pool when
+/// `parallel`.
+fn indexed<T: Send>(n: usize, parallel: bool, f: impl Fn(usize) -> T + Sync) -> Vec<T> {
+    use rayon::prelude::*;
+    if parallel {
+        (0..n).into_par_iter().map(&f).collect()
+    } else {
+        (0..n).map(f).collect()
+    }
+}
+
+/// A certified first-pass pair in the kernel's scalar: the probe's
+/// enclosures, with exact values deferred to a recomputation of the pair.
+fn deferred_pair<N: Scalar>(
+    p: &PairShadow<N::Probe>,
+    scene: &Arc<Scene<N>>,
+    ri: usize,
+    oi: usize,
+    construction: Construction,
+) -> PairShadow<N> {
+    let scene = Arc::clone(scene);
+    let later = Arc::new(Deferred::new(move || {
+        let s = &*scene;
+        let pair = occluder_view(oi, &s.occluders[oi].polyhedron, &s.light)
+            .and_then(|v| pair_shadow(s, ri, oi, &v, construction));
+        let mut values = Vec::new();
+        if let Ok(pair) = pair {
+            pair.map(|v| {
+                values.push(v.clone());
+                v.clone()
+            });
+        }
+        values
+    }));
+    let mut index = 0;
+    p.map(|v| {
+        let out = N::from_probe(v, &later, index);
+        index += 1;
+        out
+    })
+}
