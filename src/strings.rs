@@ -179,6 +179,13 @@ fn between<N: Scalar>(
                 "the strings do not start on the same pencil line".into(),
             ));
         }
+        if (!take_f && j >= b) || (!take_n && i >= a) {
+            // (consistent predicates never get here: both strings end on the
+            // same pencil line; inexact kernels may)
+            return Err(StringError(
+                "the strings do not end on the same pencil line".into(),
+            ));
+        }
         let sigma = if take_n && take_f {
             let (s, e) = near_seg(i);
             orient2d(&nn[s], &nn[e], &ff[j])

@@ -88,9 +88,9 @@ pub fn scene_pairs<N: Scalar>(
         let view = match &views[oi] {
             View::Own(v) => v,
             View::Probe(pv) => {
-                let (p, sure) = certified(|| pair_shadow(&probe, ri, oi, pv, construction));
-                count_pair(sure && p.is_ok());
-                if let (Ok(p), true) = (&p, sure) {
+                let p = first_pass(|| pair_shadow(&probe, ri, oi, pv, construction));
+                count_pair(matches!(p, Some(Ok(_))));
+                if let Some(Ok(p)) = &p {
                     let shared = shared.get_or_init(|| Arc::new(scene.clone()));
                     return Ok(deferred_pair(p, shared, ri, oi, construction));
                 }
@@ -104,6 +104,20 @@ pub fn scene_pairs<N: Scalar>(
     })
     .into_iter()
     .collect()
+}
+
+/// `f()` in the first pass: its result if every decision in it was certain.
+///
+/// After an uncertain decision the probe answers like the f64 kernel and
+/// goes on, so the algorithms may meet inconsistent answers. They are
+/// written to return errors then, not to panic; should one still panic, the
+/// pair is redone by the second pass (where unwinding is available: fuzz
+/// builds abort on any panic, so the fuzzers still report it).
+fn first_pass<T>(f: impl FnOnce() -> T) -> Option<T> {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| certified(f))) {
+        Ok((out, true)) => Some(out),
+        _ => None,
+    }
 }
 
 /// `f(0), ..., f(n - 1)`, in order, computed on the rayon pool when

@@ -8,10 +8,11 @@ use common::kernels::{assert_same, compare_scene, CONSTRUCTIONS};
 use penumbra::io::number::{parse_exact_str, to_exact_string};
 use penumbra::kernel::{filter_stats, reset_filter_stats, Filtered, Point3, Rational};
 use penumbra::kernel::{Scalar, Sign};
-use penumbra::{scene_shadows, Construction, Scene};
+use penumbra::{scene_pairs, scene_shadows, take_pass_stats, Construction, PairShadow, Scene};
 use std::sync::Mutex;
 
-/// The filter counters are global: tests of this file run one at a time.
+/// The filter counters are per thread, but some tests read global state of
+/// the process (panic hooks, timing): tests of this file run one at a time.
 static SERIAL: Mutex<()> = Mutex::new(());
 
 fn serial() -> std::sync::MutexGuard<'static, ()> {
@@ -453,7 +454,8 @@ fn default_scene_matches_exact_kernel() {
     let scene = Scene::from_json(penumbra::DEFAULT_SCENE).unwrap();
     let filtered = scene.convert::<Filtered>();
     reset_filter_stats();
-    let f = scene_shadows(&filtered, Construction::HullIntersection).unwrap();
+    // serial, so that this thread's counters see every decision
+    let f = scene_pairs(&filtered, Construction::HullIntersection, false).unwrap();
     let (by_interval, by_exact) = filter_stats();
     let e = scene_shadows(&scene, Construction::HullIntersection).unwrap();
     assert_same("default scene", &f, &e);
@@ -536,4 +538,68 @@ fn exact_shadows_commute_with_power_of_two_scaling() {
         }
     }
     assert!(compared > 100, "{compared}");
+}
+
+/// Coordinates of every number of the pairs: `(not yet evaluated, all)`.
+fn evaluated_counts(pairs: &[PairShadow<Filtered>]) -> (usize, usize) {
+    let (mut lazy, mut all) = (0, 0);
+    for p in pairs {
+        p.map(|v| {
+            all += 1;
+            if !v.is_evaluated() {
+                lazy += 1;
+            }
+            v.clone()
+        });
+    }
+    (lazy, all)
+}
+
+/// The filtered kernel's two passes (src/two_pass.rs): pairs whose interval
+/// pass was certified come back with exact values deferred, the others are
+/// redone at once; both agree with the exact kernel, and deferred values are
+/// computed only when asked for.
+#[test]
+fn two_passes_defer_exact_values_and_redo_uncertain_pairs() {
+    let _g = serial();
+    let (mut certified, mut redone, mut lazy_before) = (0, 0, 0);
+    let mut scenes = vec![(
+        "default".to_string(),
+        Scene::from_json(penumbra::DEFAULT_SCENE).unwrap(),
+    )];
+    for spec in degenerate_scenes() {
+        scenes.push((spec.name.clone(), Scene::from_json(&spec.json()).unwrap()));
+    }
+    for (name, scene) in &scenes {
+        let filtered = scene.convert::<Filtered>();
+        for c in CONSTRUCTIONS {
+            take_pass_stats();
+            let f = scene_pairs(&filtered, c, false);
+            let (yes, no) = take_pass_stats();
+            certified += yes;
+            redone += no;
+            let e = scene_pairs(scene, c, false);
+            match (f, e) {
+                (Ok(f), Ok(e)) => {
+                    lazy_before += evaluated_counts(&f).0;
+                    assert_same(&format!("{name} ({c:?})"), &f, &e);
+                    let (lazy_after, all) = evaluated_counts(&f);
+                    assert_eq!(
+                        lazy_after, 0,
+                        "{name}: {all} numbers compared, some not evaluated"
+                    );
+                }
+                (Err(fe), Err(ee)) => assert_eq!(fe, ee, "{name} ({c:?})"),
+                (f, e) => panic!("{name} ({c:?}): {:?} vs {:?}", f.is_ok(), e.is_ok()),
+            }
+        }
+    }
+    println!(
+        "two passes: {certified} pairs certified, {redone} redone, {lazy_before} numbers deferred"
+    );
+    assert!(
+        certified > 0 && redone > 0,
+        "{certified} certified, {redone} redone"
+    );
+    assert!(lazy_before > 0);
 }

@@ -67,17 +67,18 @@ const MAX_DEPTH: u32 = 1 << 16;
 // The expression DAG
 
 /// An operand of a DAG node: a binary64 value (exact as it is, no node
-/// needed) or a shared node.
+/// needed), a shared node, or a deferred value.
 enum Child {
     Float(f64),
     Node(Arc<Node>),
+    Deferred(Arc<Deferred<Filtered>>, u32),
 }
 
 impl Child {
     fn node(&self) -> Option<&Node> {
         match self {
-            Child::Float(_) => None,
             Child::Node(n) => Some(n),
+            _ => None,
         }
     }
 
@@ -86,7 +87,30 @@ impl Child {
         match self {
             Child::Float(v) => Cow::Owned(Fraction::from_f64(*v)),
             Child::Node(n) => Cow::Borrowed(n.exact()),
+            Child::Deferred(d, i) => deferred_value(d, *i as usize).exact(),
         }
+    }
+}
+
+/// What a value has besides its interval.
+#[derive(Clone)]
+enum Lazy {
+    /// Nothing: the interval is a point, the exact value.
+    Point,
+    /// A DAG node for the exact value.
+    Node(Arc<Node>),
+    /// Value `i` of a certified first pass, recomputed on demand.
+    Deferred(Arc<Deferred<Filtered>>, u32),
+}
+
+/// Value `i` of a deferred recomputation.
+fn deferred_value(d: &Deferred<Filtered>, i: usize) -> &Filtered {
+    match d.get(i) {
+        Some(v) => v,
+        // The first pass was certified, so the filtered kernel takes the
+        // same branches and yields as many values; anything else is a bug in
+        // a kernel, not a property of the input.
+        None => panic!("internal error: a certified first pass and its recomputation differ"),
     }
 }
 
@@ -226,7 +250,7 @@ impl Node {
             .into_iter()
             .flatten()
             .filter_map(Child::node)
-            .chain(inputs.iter().filter_map(|f| f.node.as_deref()))
+            .chain(inputs.iter().filter_map(|f| f.node().map(|n| &**n)))
     }
 }
 
@@ -292,11 +316,11 @@ fn take_children(op: &mut Op, stack: &mut Vec<Arc<Node>>) {
         Op::MulAdd(c) => c.into_iter().for_each(push),
         Op::Coord(c, _) => {
             if let Some(c) = Arc::into_inner(c) {
-                c.inputs
-                    .into_iter()
-                    .chain(c.t.into_inner())
-                    .filter_map(|f| f.node)
-                    .for_each(|n| stack.push(n));
+                c.inputs.into_iter().chain(c.t.into_inner()).for_each(|f| {
+                    if let Lazy::Node(n) = f.lazy {
+                        stack.push(n);
+                    }
+                });
             }
         }
     }
@@ -328,13 +352,7 @@ fn evaluate(op: &Op) -> Fraction {
             a.exact().add(&b.exact().mul(&x.exact()))
         }
         Op::Coord(c, i) => c.coordinate(*i),
-        Op::Deferred(d, i) => match d.get(*i) {
-            Some(v) => v.exact().into_owned(),
-            // The first pass was certified, so the filtered kernel takes
-            // the same branches and yields as many values; anything else
-            // is a bug in a kernel, not a property of the input.
-            None => panic!("internal error: a certified first pass and its recomputation differ"),
-        },
+        Op::Deferred(d, i) => deferred_value(d, *i).exact().into_owned(),
     }
 }
 
@@ -347,17 +365,19 @@ fn evaluate(op: &Op) -> Fraction {
 #[derive(Clone)]
 pub struct Filtered {
     interval: Interval,
-    node: Option<Arc<Node>>,
+    lazy: Lazy,
 }
 
 impl Filtered {
     /// A leaf holding an exact value.
     fn leaf(q: Rational) -> Filtered {
         let interval = Interval::of_rational(&q);
+        if interval.is_point() {
+            return Filtered::point(interval.lo);
+        }
         Filtered {
             interval,
-            node: (!interval.is_point())
-                .then(|| Arc::new(Node::known(Fraction::from_rational(&q)))),
+            lazy: Lazy::Node(Arc::new(Node::known(Fraction::from_rational(&q)))),
         }
     }
 
@@ -365,29 +385,29 @@ impl Filtered {
     fn point(v: f64) -> Filtered {
         Filtered {
             interval: Interval::point(v),
-            node: None,
+            lazy: Lazy::Point,
         }
     }
 
     /// The result of an operation with enclosure `interval`.
     fn build(interval: Interval, op: Op, depth: u32) -> Filtered {
         if interval.is_point() {
-            return Filtered {
-                interval,
-                node: None,
-            };
+            return Filtered::point(interval.lo);
         }
         if depth > MAX_DEPTH {
             let q = evaluate(&op);
             let leaf_interval = Interval::of_rational(&q.to_rational()).intersect(interval);
+            if leaf_interval.is_point() {
+                return Filtered::point(leaf_interval.lo);
+            }
             return Filtered {
                 interval: leaf_interval,
-                node: (!leaf_interval.is_point()).then(|| Arc::new(Node::known(q))),
+                lazy: Lazy::Node(Arc::new(Node::known(q))),
             };
         }
         Filtered {
             interval,
-            node: Some(Arc::new(Node {
+            lazy: Lazy::Node(Arc::new(Node {
                 op,
                 depth,
                 exact: OnceLock::new(),
@@ -404,10 +424,7 @@ impl Filtered {
         op: fn([Child; K]) -> Op,
     ) -> Filtered {
         if interval.is_point() {
-            return Filtered {
-                interval,
-                node: None,
-            };
+            return Filtered::point(interval.lo);
         }
         let depth = 1 + operands.iter().map(|o| o.depth()).max().unwrap_or(0);
         let children = operands.map(|o| o.clone().into_child());
@@ -442,9 +459,18 @@ impl Filtered {
     }
 
     fn into_child(self) -> Child {
-        match self.node {
-            None => Child::Float(self.interval.lo),
-            Some(n) => Child::Node(n),
+        match self.lazy {
+            Lazy::Point => Child::Float(self.interval.lo),
+            Lazy::Node(n) => Child::Node(n),
+            Lazy::Deferred(d, i) => Child::Deferred(d, i),
+        }
+    }
+
+    /// The DAG node, if the value has one.
+    fn node(&self) -> Option<&Arc<Node>> {
+        match &self.lazy {
+            Lazy::Node(n) => Some(n),
+            _ => None,
         }
     }
 
@@ -455,16 +481,18 @@ impl Filtered {
 
     /// The exact value (computed on first use).
     fn exact(&self) -> Cow<'_, Fraction> {
-        match &self.node {
-            None => Cow::Owned(Fraction::from_f64(self.interval.lo)),
-            Some(n) => Cow::Borrowed(n.exact()),
+        match &self.lazy {
+            Lazy::Point => Cow::Owned(Fraction::from_f64(self.interval.lo)),
+            Lazy::Node(n) => Cow::Borrowed(n.exact()),
+            Lazy::Deferred(d, i) => deferred_value(d, *i as usize).exact(),
         }
     }
 
-    /// Whether both values are the same DAG node.
+    /// Whether both values are the same DAG node (or deferred value).
     fn same_node(&self, other: &Filtered) -> bool {
-        match (&self.node, &other.node) {
-            (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+        match (&self.lazy, &other.lazy) {
+            (Lazy::Node(a), Lazy::Node(b)) => Arc::ptr_eq(a, b),
+            (Lazy::Deferred(a, i), Lazy::Deferred(b, j)) => Arc::ptr_eq(a, b) && i == j,
             _ => false,
         }
     }
@@ -486,7 +514,7 @@ impl Filtered {
         if cheap_eq(self, other) {
             return true;
         }
-        let (Some(a), Some(b)) = (&self.node, &other.node) else {
+        let (Some(a), Some(b)) = (self.node(), other.node()) else {
             return false;
         };
         let (Op::Coord(ca, i), Op::Coord(cb, j)) = (&a.op, &b.op) else {
@@ -519,12 +547,22 @@ impl Filtered {
     /// Whether the exact value has been computed (or was given, or is the
     /// binary64 value of a point interval).
     pub fn is_evaluated(&self) -> bool {
-        self.node.as_ref().is_none_or(|n| n.exact.get().is_some())
+        match &self.lazy {
+            Lazy::Point => true,
+            Lazy::Node(n) => n.exact.get().is_some(),
+            Lazy::Deferred(d, i) => {
+                d.is_computed() && d.get(*i as usize).is_none_or(|v| v.is_evaluated())
+            }
+        }
     }
 
     /// Depth of the expression DAG (0 for a leaf).
     pub fn depth(&self) -> u32 {
-        self.node.as_ref().map_or(0, |n| n.depth)
+        match &self.lazy {
+            Lazy::Point => 0,
+            Lazy::Node(n) => n.depth,
+            Lazy::Deferred(..) => 1,
+        }
     }
 }
 
@@ -628,14 +666,15 @@ impl Scalar for Filtered {
         if interval.is_point() {
             return Filtered::point(lo);
         }
-        Filtered {
-            interval,
-            node: Some(Arc::new(Node {
+        let lazy = match u32::try_from(index) {
+            Ok(i) => Lazy::Deferred(Arc::clone(later), i),
+            Err(_) => Lazy::Node(Arc::new(Node {
                 op: Op::Deferred(Arc::clone(later), index),
                 depth: 1,
                 exact: OnceLock::new(),
             })),
-        }
+        };
+        Filtered { interval, lazy }
     }
 
     fn zero() -> Self {

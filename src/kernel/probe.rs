@@ -40,10 +40,17 @@ fn undecided() {
 /// values took inside it was certain (decided by the intervals or exactly).
 /// Nested calls are counted in the outer one too.
 pub fn certified<T>(f: impl FnOnce() -> T) -> (T, bool) {
-    let outer = UNDECIDED.with(|c| c.replace(0));
+    /// Adds the outer count back, also when `f` unwinds.
+    struct Restore(u64);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            UNDECIDED.with(|c| c.set(self.0 + c.get()));
+        }
+    }
+    let restore = Restore(UNDECIDED.with(|c| c.replace(0)));
     let out = f();
-    let inner = UNDECIDED.with(|c| c.replace(outer));
-    UNDECIDED.with(|c| c.set(outer + inner));
+    let inner = UNDECIDED.with(|c| c.get());
+    drop(restore);
     (out, inner == 0)
 }
 
@@ -286,5 +293,137 @@ impl<N> std::fmt::Debug for Deferred<N> {
         f.debug_struct("Deferred")
             .field("computed", &self.is_computed())
             .finish()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use num_bigint::BigInt;
+
+    fn r(n: i64, d: i64) -> Rational {
+        Rational::new(BigInt::from(n), BigInt::from(d))
+    }
+
+    fn contains(p: Probe, q: &Rational) -> bool {
+        let (lo, hi) = p.interval();
+        let lo_ok = Rational::from_float(lo).is_none_or(|l| l <= *q) || lo == f64::NEG_INFINITY;
+        let hi_ok = Rational::from_float(hi).is_none_or(|h| h >= *q) || hi == f64::INFINITY;
+        lo_ok && hi_ok
+    }
+
+    /// A small xorshift stream of rationals with assorted denominators.
+    fn rationals(seed: u64, n: usize) -> Vec<Rational> {
+        let mut s = seed;
+        (0..n)
+            .map(|_| {
+                s ^= s << 13;
+                s ^= s >> 7;
+                s ^= s << 17;
+                let num = (s % 20001) as i64 - 10000;
+                let den = [1, 3, 10, 64, 1000, 7919][(s >> 40) as usize % 6];
+                r(num, den)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn operations_enclose_the_exact_results() {
+        let v = rationals(0x2545f4914f6cdd1d, 400);
+        for w in v.chunks(4) {
+            let [a, b, c, d] = [&w[0], &w[1], &w[2], &w[3]];
+            let p = |q: &Rational| Probe::from_rational(q);
+            assert!(contains(p(a) + p(b), &(a + b)));
+            assert!(contains(p(a) - p(b), &(a - b)));
+            assert!(contains(p(a) * p(b), &(a * b)));
+            if *b != Rational::from_integer(0.into()) {
+                assert!(contains(p(a) / p(b), &(a / b)));
+            }
+            let det = Probe::det2(&p(a), &p(b), &p(c), &p(d));
+            assert!(contains(det, &(a * d - b * c)));
+            let dot = Probe::dot3([&p(a), &p(b), &p(c)], [&p(d), &p(a), &p(b)]);
+            assert!(contains(dot, &(a * d + b * a + c * b)));
+            assert!(contains(Probe::mul_add(&p(a), &p(b), &p(c)), &(a + b * c)));
+        }
+    }
+
+    #[test]
+    fn certain_decisions_are_exact_and_the_others_are_reported() {
+        // 1/10 + 2/10 against 3/10: equal, but no interval can show it
+        let tenth = |k: i64| Probe::from_rational(&r(k, 10));
+        let (cmp, sure) = certified(|| (tenth(1) + tenth(2)).cmp_to(&tenth(3)));
+        assert!(!sure, "an overlap must be reported ({cmp:?})");
+        let (cmp, sure) = certified(|| (tenth(1) + tenth(2)).cmp_to(&tenth(4)));
+        assert!(sure);
+        assert_eq!(cmp, Ordering::Less);
+        // binary64 points: equal exactly, decided
+        let (eq, sure) =
+            certified(|| Probe::from_rational(&r(3, 8)) == Probe::from_rational(&r(6, 16)));
+        assert!(sure && eq);
+        // nesting: the outer call sees the inner report, the inner one too
+        let ((inner, _), outer) = certified(|| certified(|| tenth(3) == tenth(1) + tenth(2)));
+        assert!(!inner && !outer);
+        let (_, after) = certified(|| tenth(1).sign());
+        assert!(after, "reports do not leak into later calls");
+    }
+
+    #[test]
+    fn certified_orientations_match_the_exact_kernel() {
+        // Near-collinear chart points built from non-binary64 rationals:
+        // the probe decides most, reports the rest, and is never wrong.
+        let v = rationals(0x9e3779b97f4a7c15, 600);
+        let (mut decided, mut reported) = (0, 0);
+        for w in v.chunks(6) {
+            let a = Point2::new(w[0].clone(), w[1].clone());
+            let b = Point2::new(w[2].clone(), w[3].clone());
+            // c on the line a b, nudged by a tiny multiple of w[4]
+            let t = &w[5] / r(997, 1);
+            let nudge = &w[4] / r(1 << 40, 1);
+            let c = Point2::new(&a.x + (&b.x - &a.x) * &t, &a.y + (&b.y - &a.y) * &t + nudge);
+            let want = Rational::orient2d(&a, &b, &c);
+            let p = |q: &Point2<Rational>| {
+                Point2::new(Probe::from_rational(&q.x), Probe::from_rational(&q.y))
+            };
+            let (got, sure) = certified(|| Probe::orient2d(&p(&a), &p(&b), &p(&c)));
+            if sure {
+                decided += 1;
+                assert_eq!(got, want);
+            } else {
+                reported += 1;
+            }
+            let lift = |q: &Point2<Rational>, z: &Rational| {
+                Point3::new(q.x.clone(), q.y.clone(), z.clone())
+            };
+            let z = r(0, 1);
+            let (a3, b3, c3) = (lift(&a, &z), lift(&b, &r(1, 3)), lift(&c, &z));
+            let d3 = lift(&c, &r(2, 7));
+            let want = Rational::orient3d(&a3, &b3, &c3, &d3);
+            let q = |x: &Point3<Rational>| x.map(Probe::from_rational);
+            let (got, sure) = certified(|| Probe::orient3d(&q(&a3), &q(&b3), &q(&c3), &q(&d3)));
+            if sure {
+                assert_eq!(got, want);
+            }
+        }
+        assert!(
+            decided > 0 && reported > 0,
+            "{decided} decided, {reported} reported"
+        );
+    }
+
+    #[test]
+    fn deferred_values_are_computed_once_on_demand() {
+        use std::sync::atomic::{AtomicUsize, Ordering as O};
+        use std::sync::Arc;
+        let calls = Arc::new(AtomicUsize::new(0));
+        let c = Arc::clone(&calls);
+        let d = Deferred::new(move || {
+            c.fetch_add(1, O::SeqCst);
+            vec![1.5f64, 2.5]
+        });
+        assert!(!d.is_computed());
+        assert_eq!(d.get(1), Some(&2.5));
+        assert_eq!(d.get(0), Some(&1.5));
+        assert_eq!(d.get(2), None);
+        assert_eq!(calls.load(O::SeqCst), 1);
     }
 }
