@@ -29,8 +29,8 @@ use penumbra::kernel::{
 };
 use penumbra::progress::Progress;
 use penumbra::{
-    convex_hull_3d, intersect_convex, is_canonical_convex, twice_signed_area, validate_receiver,
-    Construction, HullFaces, Light, Occluder, PairShadow, Scene,
+    convex_hull_3d, intersect_convex, is_canonical_convex, take_pass_stats, twice_signed_area,
+    validate_receiver, Construction, HullFaces, Light, Occluder, PairShadow, Scene,
 };
 use std::fmt::Write as _;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -952,6 +952,9 @@ struct KernelResult {
     errors: Errors,
     /// Filter decisions (by interval, not by interval), filtered kernel only.
     stats: (u64, u64),
+    /// Pairs (certified by the first pass, redone by the second), filtered
+    /// kernel only (`penumbra::take_pass_stats`).
+    passes: (u64, u64),
     /// Output chart coordinates of the first run: (count, already evaluated
     /// exactly, largest DAG depth), filtered kernel only.
     outputs: (usize, usize, u32),
@@ -1050,15 +1053,19 @@ fn measure(w: Workload, cfg: &Config, progress: &mut Progress) -> Measured {
         .unwrap_or(0);
     let mut times: [Vec<Duration>; 3] = Default::default();
     let mut stats = (0u64, 0u64);
+    let mut passes = (0u64, 0u64);
     // First repetition: keep the outputs for the error pass.
     progress.show(0.0, &format!("{label}: f64"));
     let (t, out_f) = run_all(&float, true);
     times[0].push(t);
     progress.show(0.05, &format!("{label}: filtered"));
     reset_filter_stats();
+    take_pass_stats();
     let (t, out_l) = run_all(&filtered, true);
     let s = filter_stats();
     stats = (stats.0 + s.0, stats.1 + s.1);
+    let p = take_pass_stats();
+    passes = (passes.0 + p.0, passes.1 + p.1);
     times[1].push(t);
     progress.show(0.2, &format!("{label}: exact"));
     let (t, out_e) = run_all(exact, true);
@@ -1080,9 +1087,12 @@ fn measure(w: Workload, cfg: &Config, progress: &mut Progress) -> Measured {
                 0 => times[0].push(run_all(&float, false).0),
                 1 => {
                     reset_filter_stats();
+                    take_pass_stats();
                     times[1].push(run_all(&filtered, false).0);
                     let s = filter_stats();
                     stats = (stats.0 + s.0, stats.1 + s.1);
+                    let p = take_pass_stats();
+                    passes = (passes.0 + p.0, passes.1 + p.1);
                 }
                 _ => times[2].push(run_all(exact, false).0),
             }
@@ -1102,6 +1112,7 @@ fn measure(w: Workload, cfg: &Config, progress: &mut Progress) -> Measured {
         kr.errors = errors[i].clone();
     }
     k[1].stats = stats;
+    k[1].passes = passes;
     k[1].outputs = outputs;
     progress.step(&label);
     Measured {
@@ -1326,6 +1337,15 @@ fn evaluated_share(m: &Measured) -> String {
     }
 }
 
+fn first_pass_share(m: &Measured) -> String {
+    let (a, b) = m.k[1].passes;
+    if a + b == 0 {
+        "-".into()
+    } else {
+        format!("{:.0}%", 100.0 * a as f64 / (a + b) as f64)
+    }
+}
+
 fn exact_share(m: &Measured) -> String {
     let (a, b) = m.k[1].stats;
     if a + b == 0 {
@@ -1419,11 +1439,11 @@ fn verdict(ms: &[Measured]) -> Verdict {
 fn table(ms: &[Measured], group: Group, out: &mut String) {
     let _ = writeln!(
         out,
-        "| workload | scenes | pairs | f64 µs/pair | filtered | exact | filtered: undecided signs | filtered: outputs evaluated | f64 wrong pairs | f64 errors | f64 worst vertex distance | f64 worst area error | filtered = exact |"
+        "| workload | scenes | pairs | f64 µs/pair | filtered | exact | filtered: first pass | filtered: undecided signs | filtered: outputs evaluated | f64 wrong pairs | f64 errors | f64 worst vertex distance | f64 worst area error | filtered = exact |"
     );
     let _ = writeln!(
         out,
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---|"
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---|"
     );
     for m in ms.iter().filter(|m| m.group == group) {
         let (f, l) = (&m.k[0].errors, &m.k[1].errors);
@@ -1439,12 +1459,13 @@ fn table(ms: &[Measured], group: Group, out: &mut String) {
         };
         let _ = writeln!(
             out,
-            "| {name} | {} | {} | {} | {} | {} | {} | {} | {} ({} scenes) | {} | {} | {} | {same} |",
+            "| {name} | {} | {} | {} | {} | {} | {} | {} | {} | {} ({} scenes) | {} | {} | {} | {same} |",
             m.scenes,
             m.pairs,
             fmt_us(per_pair(m, 0)),
             fmt_ratio(ratio(m, 1)),
             fmt_ratio(ratio(m, 2)),
+            first_pass_share(m),
             exact_share(m),
             evaluated_share(m),
             f.wrong_pairs,
@@ -1629,10 +1650,15 @@ fn report_markdown(
     let _ = writeln!(
         o,
         "Measured by probes in this run (medians of repeated runs) and by the counters of the filtered kernel:\n\n\
-         1. **Every operation.** Each `Filtered` operation computes an outward-rounded interval (the rounded bound \
-         stepped out by `|x| 2^-52 + 2^-1074`, at least one ulp; sums and products of binary64 values that are exact stay \
-         points) where f64 does one instruction, and, unless the result is a binary64 point, allocates one \
-         reference-counted DAG node. Frequent expressions are one node each: 2x2 determinants, dot products, `a + b c`, \
+         1. **Every operation.** The filtered pipeline runs each pair twice at most. The first pass uses `Probe`s: \
+         binary64 intervals alone, no DAG, no allocation; when every decision in it was certain (column *first pass*), \
+         it took the exact kernel's branches, and its result is kept, with each exact value deferred to a \
+         recomputation of that pair on demand (one reference count per value). Otherwise the second pass redoes the \
+         pair in `Filtered` values. Occluders with two vertices on a common coordinate (boxes) skip the first pass, \
+         whose ties no interval decides. In either pass each operation computes an outward-rounded interval (the \
+         rounded bound stepped out by `|x| 2^-52 + 2^-1074`, at least one ulp; sums and products of binary64 values \
+         that are exact stay points) where f64 does one instruction; in the second, unless the result is a binary64 \
+         point, it also allocates one reference-counted DAG node. Frequent expressions are one node each: 2x2 determinants, dot products, `a + b c`, \
          and whole constructions (a line intersection or a central projection is one shared record, one node per \
          coordinate). The orientation predicates build no nodes (Shewchuk's static error bound on binary64 points, \
          intervals otherwise), yet one `orient2d` on three binary64 points costs {:.1} ns in f64 and {:.0} ns in the \
@@ -1762,8 +1788,10 @@ fn report_markdown(
     }
     let _ = writeln!(
         o,
-        "Columns: *filtered*, *exact*: median time per pair as a ratio to f64. *undecided*: share of the filtered kernel's sign \
-         decisions that the intervals could not decide (exact or adaptive-predicate fallback). *outputs evaluated*: share of the \
+        "Columns: *filtered*, *exact*: median time per pair as a ratio to f64. *first pass*: share of the filtered kernel's pairs \
+         that its interval-only first pass certified (the others were redone with the exact DAG; `-`: no pair tried it, because \
+         every occluder has two vertices with an equal coordinate, whose images tie). *undecided*: share of the filtered kernel's sign \
+         decisions (of both passes) that the intervals could not decide (exact or adaptive-predicate fallback). *outputs evaluated*: share of the \
          filtered kernel's constructed output chart coordinates (not binary64 values) whose exact value had been computed by the end of the run (by an undecided sign, \
          or eagerly at the depth cap, which the decision counters do not count), and the largest DAG depth among them. *f64 wrong pairs*: pairs with a wrong case \
          label, a loop whose vertex count differs from the exact loop's (*topo*), an invalid loop (not canonical convex in exact \

@@ -69,17 +69,19 @@ pub fn scene_pairs<N: Scalar>(
     }
     let probe = scene.map(|v| v.to_probe());
     let views = indexed(no, parallel, |i| {
-        let (v, sure) =
-            certified(|| occluder_view(i, &probe.occluders[i].polyhedron, &probe.light));
-        match v {
-            Ok(v) if sure => Ok(View::<N>::Probe(v)),
-            _ => own_view(i).map(View::Own),
+        let poly = &probe.occluders[i].polyhedron;
+        if !shares_coordinates(poly.vertices()) {
+            if let Some(Ok(v)) = first_pass(|| occluder_view(i, poly, &probe.light)) {
+                return Ok(View::<N>::Probe(v));
+            }
         }
+        own_view(i).map(View::Own)
     })
     .into_iter()
     .collect::<Result<Vec<_>, _>>()?;
     // Views in the kernel's own scalar for occluders whose pairs need pass
-    // two, computed once each on first need.
+    // two, computed once each on first need; after one pair of an occluder
+    // needed it, its other pairs skip the first pass.
     let own_views: Vec<OnceLock<Result<OccluderView<N>, ShadowError>>> =
         (0..no).map(|_| OnceLock::new()).collect();
     let shared = OnceLock::new();
@@ -88,11 +90,13 @@ pub fn scene_pairs<N: Scalar>(
         let view = match &views[oi] {
             View::Own(v) => v,
             View::Probe(pv) => {
-                let p = first_pass(|| pair_shadow(&probe, ri, oi, pv, construction));
-                count_pair(matches!(p, Some(Ok(_))));
-                if let Some(Ok(p)) = &p {
-                    let shared = shared.get_or_init(|| Arc::new(scene.clone()));
-                    return Ok(deferred_pair(p, shared, ri, oi, construction));
+                if own_views[oi].get().is_none() {
+                    let p = first_pass(|| pair_shadow(&probe, ri, oi, pv, construction));
+                    count_pair(matches!(p, Some(Ok(_))));
+                    if let Some(Ok(p)) = &p {
+                        let shared = shared.get_or_init(|| Arc::new(scene.clone()));
+                        return Ok(deferred_pair(p, shared, ri, oi, construction));
+                    }
                 }
                 match own_views[oi].get_or_init(|| own_view(oi)) {
                     Ok(v) => v,
@@ -104,6 +108,23 @@ pub fn scene_pairs<N: Scalar>(
     })
     .into_iter()
     .collect()
+}
+
+/// Whether two vertices have an equal binary64 coordinate on one axis (an
+/// axis-aligned box, a lattice): their images then tie exactly, which no
+/// interval can decide, so the first pass would be wasted on such an
+/// occluder. (A choice of speed only; either pass gives the same result.)
+fn shares_coordinates<P: Scalar>(vertices: &[crate::kernel::Point3<P>]) -> bool {
+    (0..3).any(|axis| {
+        let mut bits: Vec<u64> = vertices
+            .iter()
+            .map(|v| v.coord(axis).to_f64())
+            .filter(|x| x.is_finite())
+            .map(|x| (x + 0.0).to_bits())
+            .collect();
+        bits.sort_unstable();
+        bits.windows(2).any(|w| w[0] == w[1])
+    })
 }
 
 /// `f()` in the first pass: its result if every decision in it was certain.

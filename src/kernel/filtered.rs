@@ -8,15 +8,9 @@
 //! the exact value otherwise, so every predicate has the same answer as in the
 //! exact kernel, usually at floating-point cost.
 //!
-//! Intervals are computed in round-to-nearest and then stepped outward by at
-//! least one ulp (`x ± (|x| 2^-52 + 2^-1074)`), which encloses the exact
-//! result because IEEE operations are correctly rounded. Operations on two
-//! points (`[v, v]`) keep exact results exact: TwoSum proves a sum exact, and
-//! a product is exact when the significands have at most 53 bits between
-//! them. A result that is a point needs no DAG: its exact value is `v`.
-//! Non-finite bounds (overflow, division by an interval containing zero,
-//! NaN) widen the interval to `(-inf, +inf)`. Products take only the end
-//! products that the signs of the bounds select.
+//! The intervals are those of `super::interval` (outward-rounded binary64
+//! bounds; exact results of operations on two points stay points). A result
+//! that is a point needs no DAG: its exact value is `v`.
 //!
 //! Nodes are built per *expression*, not per operation, where the algorithms
 //! use one: the [`Scalar`] hooks `det2`, `dot3` and `mul_add` are one node
@@ -36,6 +30,12 @@
 //! would be deeper is evaluated at once and stored as a leaf, which bounds
 //! the work a single undecided sign can trigger. (An earlier cap of 48 forced
 //! most clipping outputs into rationals; see docs/speed-vs-error.md.)
+//!
+//! A value may also be *deferred* (`Lazy::Deferred`): its interval comes
+//! from a certified first pass in [`Probe`]s (see `crate::two_pass`), and its
+//! exact value is value `i` of a [`Deferred`] recomputation of the whole pair
+//! in this kernel, made on first demand. Such values cost one reference
+//! count each, no node.
 //!
 //! `orient2d` and `orient3d` are filtered without building DAG nodes. On
 //! binary64 points (in the adaptive predicates' safe range) the rounded
