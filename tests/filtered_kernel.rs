@@ -8,7 +8,9 @@ use common::kernels::{assert_same, compare_scene, CONSTRUCTIONS};
 use penumbra::io::number::{parse_exact_str, to_exact_string};
 use penumbra::kernel::{filter_stats, reset_filter_stats, Filtered, Point3, Rational};
 use penumbra::kernel::{Scalar, Sign};
-use penumbra::{scene_pairs, scene_shadows, take_pass_stats, Construction, PairShadow, Scene};
+use penumbra::{
+    scene_pairs, scene_shadows, take_pass_stats, Construction, ConvexPolyhedron, PairShadow, Scene,
+};
 use std::sync::Mutex;
 
 /// The filter counters are per thread, but some tests read global state of
@@ -540,19 +542,53 @@ fn exact_shadows_commute_with_power_of_two_scaling() {
     assert!(compared > 100, "{compared}");
 }
 
-/// Coordinates of every number of the pairs: `(not yet evaluated, all)`.
-fn evaluated_counts(pairs: &[PairShadow<Filtered>]) -> (usize, usize) {
-    let (mut lazy, mut all) = (0, 0);
+/// Numbers of the pairs: `(deferred and not yet computed, not evaluated, all)`.
+fn evaluated_counts(pairs: &[PairShadow<Filtered>]) -> (usize, usize, usize) {
+    let (mut deferred, mut lazy, mut all) = (0, 0, 0);
     for p in pairs {
         p.map(|v| {
             all += 1;
             if !v.is_evaluated() {
                 lazy += 1;
+                if v.is_deferred() {
+                    deferred += 1;
+                }
             }
             v.clone()
         });
     }
-    (lazy, all)
+    (deferred, lazy, all)
+}
+
+/// The scene with every occluder sheared by a fixed exact linear map of
+/// positive determinant (faces stay planar and outward; coordinates stop
+/// being shared, so the filtered kernel's first pass applies).
+fn sheared(scene: &Scene<Rational>) -> Scene<Rational> {
+    let m = [
+        [q("1"), q("1/7"), q("1/5")],
+        [q("1/3"), q("1"), q("1/11")],
+        [q("1/13"), q("1/17"), q("1")],
+    ];
+    let mut out = scene.clone();
+    for o in &mut out.occluders {
+        let vertices = o
+            .polyhedron
+            .vertices()
+            .iter()
+            .map(|v| {
+                let row = |r: &[Rational; 3]| &r[0] * &v.x + &r[1] * &v.y + &r[2] * &v.z;
+                Point3::new(row(&m[0]), row(&m[1]), row(&m[2]))
+            })
+            .collect();
+        let faces = o
+            .polyhedron
+            .faces()
+            .iter()
+            .map(|f| f.vertices.clone())
+            .collect();
+        o.polyhedron = ConvexPolyhedron::new(vertices, faces).expect("a sheared box is valid");
+    }
+    out
 }
 
 /// The filtered kernel's two passes (src/two_pass.rs): pairs whose interval
@@ -562,13 +598,12 @@ fn evaluated_counts(pairs: &[PairShadow<Filtered>]) -> (usize, usize) {
 #[test]
 fn two_passes_defer_exact_values_and_redo_uncertain_pairs() {
     let _g = serial();
-    let (mut certified, mut redone, mut lazy_before) = (0, 0, 0);
-    let mut scenes = vec![(
-        "default".to_string(),
-        Scene::from_json(penumbra::DEFAULT_SCENE).unwrap(),
-    )];
+    let (mut certified, mut redone, mut deferred_before) = (0, 0, 0);
+    let default = Scene::from_json(penumbra::DEFAULT_SCENE).unwrap();
+    let mut scenes = vec![("default".to_string(), sheared(&default))];
     for spec in degenerate_scenes() {
-        scenes.push((spec.name.clone(), Scene::from_json(&spec.json()).unwrap()));
+        let scene = Scene::from_json(&spec.json()).unwrap();
+        scenes.push((format!("{} (sheared)", spec.name), sheared(&scene)));
     }
     for (name, scene) in &scenes {
         let filtered = scene.convert::<Filtered>();
@@ -581,9 +616,9 @@ fn two_passes_defer_exact_values_and_redo_uncertain_pairs() {
             let e = scene_pairs(scene, c, false);
             match (f, e) {
                 (Ok(f), Ok(e)) => {
-                    lazy_before += evaluated_counts(&f).0;
+                    deferred_before += evaluated_counts(&f).0;
                     assert_same(&format!("{name} ({c:?})"), &f, &e);
-                    let (lazy_after, all) = evaluated_counts(&f);
+                    let (_, lazy_after, all) = evaluated_counts(&f);
                     assert_eq!(
                         lazy_after, 0,
                         "{name}: {all} numbers compared, some not evaluated"
@@ -594,12 +629,10 @@ fn two_passes_defer_exact_values_and_redo_uncertain_pairs() {
             }
         }
     }
-    println!(
-        "two passes: {certified} pairs certified, {redone} redone, {lazy_before} numbers deferred"
-    );
+    println!("two passes: {certified} pairs certified, {redone} redone, {deferred_before} numbers deferred");
     assert!(
         certified > 0 && redone > 0,
         "{certified} certified, {redone} redone"
     );
-    assert!(lazy_before > 0);
+    assert!(deferred_before > 0);
 }

@@ -556,6 +556,16 @@ impl Filtered {
         }
     }
 
+    /// Whether the exact value waits for the recomputation of a certified
+    /// first pass (see `crate::two_pass`) that has not been made yet.
+    pub fn is_deferred(&self) -> bool {
+        match &self.lazy {
+            Lazy::Deferred(d, _) => !d.is_computed(),
+            Lazy::Node(n) => matches!(&n.op, Op::Deferred(d, _) if !d.is_computed()),
+            Lazy::Point => false,
+        }
+    }
+
     /// Depth of the expression DAG (0 for a leaf).
     pub fn depth(&self) -> u32 {
         match &self.lazy {
@@ -1107,7 +1117,6 @@ mod tests {
         assert!(next_up(f64::NAN).is_nan());
         assert_eq!(next_up(-1.0), -1.0 + f64::EPSILON / 2.0);
         assert_eq!(next_down(f64::MIN_POSITIVE), f64::MIN_POSITIVE - 5e-324);
-        assert_eq!(tiny(), 2f64.powi(-900));
     }
 
     fn contains(iv: Interval, q: &Rational) -> bool {

@@ -102,12 +102,6 @@ pub(super) fn down(x: f64) -> f64 {
     x - (x.abs() * (1.0 / 4_503_599_627_370_496.0) + f64::from_bits(1))
 }
 
-/// `2^-900`: above this magnitude the residuals of products and quotients are
-/// representable (they cannot underflow); below it both bounds are widened.
-pub(super) fn tiny() -> f64 {
-    f64::from_bits(((1023 - 900) as u64) << 52)
-}
-
 /// Error of the rounded sum `s = a + b` (TwoSum): `a + b - s`, exact unless an
 /// intermediate overflows (then non-finite).
 #[inline(always)]
@@ -157,16 +151,27 @@ pub(super) fn mul_bounds(x: f64, y: f64) -> (f64, f64) {
         return (0.0, 0.0);
     }
     let p = x * y;
-    if let (Some(a), Some(b), Some(_)) = (
+    if exact_product(x, y, p) {
+        return (p, p);
+    }
+    (next_down(p), next_up(p))
+}
+
+/// Whether the rounded product `p = x * y` is exact: a factor is zero, or
+/// the significands have at most 53 bits between them and `p` is normal.
+#[inline(always)]
+pub(super) fn exact_product(x: f64, y: f64, p: f64) -> bool {
+    if x == 0.0 || y == 0.0 {
+        return p == 0.0;
+    }
+    match (
         significant_bits(x),
         significant_bits(y),
         significant_bits(p),
     ) {
-        if a + b <= 53 {
-            return (p, p);
-        }
+        (Some(a), Some(b), Some(_)) => a + b <= 53,
+        _ => false,
     }
-    (next_down(p), next_up(p))
 }
 
 /// A lower bound of `x y` (finite operands): the rounded product one step
@@ -222,23 +227,23 @@ pub(super) fn mul_intervals(a: Interval, b: Interval) -> (f64, f64) {
     }
 }
 
-/// Lower and upper bounds of `x / y` (finite operands, `y != 0`).
+/// Lower and upper bounds of `x / y` (finite operands, `y != 0`): the
+/// rounded quotient `q` itself when `q y == x` exactly, else its two
+/// neighbours (the exact quotient is within half an ulp of `q`, also when
+/// `q` is subnormal). No fused multiply-add for the remainder: on the
+/// baseline x86-64 target it is a library call.
 pub(super) fn div_bounds(x: f64, y: f64) -> (f64, f64) {
     if x == 0.0 {
         return (0.0, 0.0);
     }
     let q = x / y;
-    if q.is_finite() && x.abs() >= tiny() && q.abs() >= tiny() {
-        // The remainder x - q y of a correctly rounded quotient is representable.
-        let r = (-q).mul_add(y, x);
-        // sign(x / y - q) = sign(r / y)
-        let d = if y > 0.0 { r } else { -r };
-        let lo = if d >= 0.0 { q } else { next_down(q) };
-        let hi = if d <= 0.0 { q } else { next_up(q) };
-        (lo, hi)
-    } else {
-        (next_down(q), next_up(q))
+    if q.is_finite() {
+        let p = q * y;
+        if exact_product(q, y, p) && p == x {
+            return (q, q);
+        }
     }
+    (next_down(q), next_up(q))
 }
 
 // ---------------------------------------------------------------------------
@@ -502,6 +507,9 @@ pub(super) fn orient3d_adaptive(p: [[f64; 3]; 4]) -> Sign {
 /// (orientation is invariant under such scaling, and near 2^±400 the
 /// products overflow or underflow).
 pub(super) fn orient2d_enclosed(p: [[Interval; 2]; 3]) -> Option<Sign> {
+    if let Some(s) = orient2d_centred(p.map(|q| q.map(centred))) {
+        return Some(s);
+    }
     let det = |k: i32| {
         let [a, b, c] = p.map(|q| q.map(|x| x.scaled(k)));
         let (ux, uy) = (b[0].sub(a[0]), b[1].sub(a[1]));
@@ -533,4 +541,157 @@ pub(super) fn orient3d_enclosed(p: [[Interval; 3]; 4]) -> Option<Sign> {
         let k = scale_exponent(p.iter().flatten());
         (k != 0).then(|| det(k)).flatten()
     })
+}
+
+/// `u = 2^-53`, the unit roundoff.
+pub(super) const U: f64 = HALF_ULP;
+
+/// `2^-1060`: covers the absolute error of the few operations of a bound
+/// whose results may be subnormal (each loses at most `2^-1075`).
+pub(super) const ETA: f64 = f64::from_bits(1 << 14);
+
+/// Centre and radius of an interval with finite bounds: `|x - c| <= r` for
+/// every `x` in it.
+///
+/// `c = lo/2 + hi/2` rounded lies in `[lo, hi]` and within `u |c| + 2^-1074`
+/// of the midpoint, so the distance to a bound is at most
+/// `(hi - lo) / 2 + u |c| + 2^-1074`; every rounding in computing that is
+/// covered by the factor `1 + 8u` and `ETA`.
+#[inline(always)]
+pub(super) fn centred(x: Interval) -> (f64, f64) {
+    let c = 0.5 * x.lo + 0.5 * x.hi;
+    let r = ((x.hi - x.lo) * 0.5 + U * c.abs()) * (1.0 + 8.0 * U) + ETA;
+    (c, r)
+}
+
+/// A branch-free first try for [`orient2d_enclosed`] on coordinates in
+/// centre-radius form `(c, r)` (see [`centred`]): the determinant of the centres and a bound on its distance to the
+/// determinant of any points of the intervals, by first-order error
+/// analysis. `None` when the bound does not exclude zero or a value is not
+/// finite (the caller then uses interval arithmetic).
+///
+/// With `u~ = fl(b~ - a~)` for centres `a~, b~` (radii `ra, rb`), the exact
+/// difference of any points is within `e_u = ra + rb + u |u~|` of `u~`; for
+/// the products `|x y - x~ y~| <= |x~| e_y + |y~| e_x + e_x e_y`, and each
+/// rounded product or difference adds at most `u` times its magnitude. The
+/// bound is computed in round-to-nearest, on non-negative terms, about 20
+/// operations each rounding down by at most a factor `1 - u`: the factor
+/// `1 + 32u` and `ETA` cover them and any underflow.
+#[inline(always)]
+pub(super) fn orient2d_centred(p: [[(f64, f64); 2]; 3]) -> Option<Sign> {
+    let [a, b, c] = p;
+    let diff = |x: (f64, f64), y: (f64, f64)| {
+        let d = x.0 - y.0;
+        (d, x.1 + y.1 + U * d.abs())
+    };
+    let (ux, uy) = (diff(b[0], a[0]), diff(b[1], a[1]));
+    let (vx, vy) = (diff(c[0], a[0]), diff(c[1], a[1]));
+    let p1 = ux.0 * vy.0;
+    let p2 = uy.0 * vx.0;
+    let det = p1 - p2;
+    let e1 = ux.0.abs() * vy.1 + vy.0.abs() * ux.1 + ux.1 * vy.1;
+    let e2 = uy.0.abs() * vx.1 + vx.0.abs() * uy.1 + uy.1 * vx.1;
+    let err = (e1 + e2 + U * (p1.abs() + p2.abs() + det.abs())) * (1.0 + 32.0 * U) + ETA;
+    // NaN or infinite values fail both comparisons
+    if det > err {
+        Some(Sign::Positive)
+    } else if -det > err {
+        Some(Sign::Negative)
+    } else {
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use num_bigint::BigInt;
+
+    fn rat(x: f64) -> Rational {
+        Rational::from_float(x).unwrap()
+    }
+
+    /// The exact orientation of three points given by rationals.
+    fn exact_orient(p: [[Rational; 2]; 3]) -> Sign {
+        let d = (&p[1][0] - &p[0][0]) * (&p[2][1] - &p[0][1])
+            - (&p[1][1] - &p[0][1]) * (&p[2][0] - &p[0][0]);
+        Sign::of_f64(if d > Rational::from_integer(BigInt::from(0)) {
+            1.0
+        } else if d < Rational::from_integer(BigInt::from(0)) {
+            -1.0
+        } else {
+            0.0
+        })
+    }
+
+    #[test]
+    fn centred_orientation_is_never_wrong() {
+        // Near-collinear points, each coordinate an interval of random
+        // width around a binary64 centre; the decision must hold for the
+        // interval's corners and for its centre.
+        let mut s = 0x853c49e6748fea9bu64;
+        let mut next = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            s
+        };
+        let (mut decided, mut total) = (0, 0);
+        for round in 0..20000 {
+            let f = |k: u64| (k % 2_000_001) as f64 / 1000.0 - 1000.0;
+            let (ax, ay, bx, by) = (f(next()), f(next()), f(next()), f(next()));
+            let t = f(next()) / 1000.0;
+            let scale = [1.0, 1e-8, 1e-30, 1e200, 1e-300][round % 5];
+            let off = f(next()) * [1e-12, 1e-6, 1e-2][round % 3];
+            let pts = [
+                [ax, ay],
+                [bx, by],
+                [ax + t * (bx - ax), ay + t * (by - ay) + off],
+            ]
+            .map(|q| q.map(|x| x * scale));
+            let widths = [0.0, 1e-16, 1e-13, 1e-9];
+            let iv = pts.map(|q| {
+                q.map(|x| {
+                    let w = widths[(next() % 4) as usize] * x.abs();
+                    Interval::new(x - w, x + w)
+                })
+            });
+            total += 1;
+            let Some(sign) = orient2d_centred(iv.map(|q| q.map(centred))) else {
+                continue;
+            };
+            decided += 1;
+            for corner in 0..64u32 {
+                let pick = |i: usize, j: usize| {
+                    let x = iv[i][j];
+                    rat(if corner >> (2 * i + j) & 1 == 1 {
+                        x.hi
+                    } else {
+                        x.lo
+                    })
+                };
+                let p = [0, 1, 2].map(|i| [pick(i, 0), pick(i, 1)]);
+                assert_eq!(
+                    exact_orient(p),
+                    sign,
+                    "round {round}, corner {corner}: {iv:?}"
+                );
+            }
+            let centre = [0, 1, 2].map(|i| [rat(pts[i][0]), rat(pts[i][1])]);
+            assert_eq!(exact_orient(centre), sign, "round {round}");
+            // the interval method agrees wherever it decides
+            if let Some(s2) = {
+                let [a, b, c] = iv;
+                let (ux, uy) = (b[0].sub(a[0]), b[1].sub(a[1]));
+                let (vx, vy) = (c[0].sub(a[0]), c[1].sub(a[1]));
+                ux.mul(vy).sub(uy.mul(vx)).sign()
+            } {
+                assert_eq!(s2, sign);
+            }
+        }
+        assert!(
+            decided > total / 5 && decided < total,
+            "{decided} of {total}"
+        );
+    }
 }

@@ -19,8 +19,9 @@
 //! when a predicate or a caller asks for them (`crate::two_pass`).
 
 use super::interval::{
-    count_exact, count_interval, dot3_interval, orient2d_enclosed, orient2d_points,
-    orient3d_adaptive, orient3d_enclosed, orient3d_static, robust_points, Interval,
+    centred, count_exact, count_interval, down, exact_product, orient2d_centred, orient2d_enclosed,
+    orient2d_points, orient3d_adaptive, orient3d_enclosed, orient3d_static, robust_safe,
+    two_sum_err, up, Interval, ETA, U,
 };
 use super::{Point2, Point3, Rational, Scalar, Sign};
 use std::cell::Cell;
@@ -55,85 +56,182 @@ pub fn certified<T>(f: impl FnOnce() -> T) -> (T, bool) {
 }
 
 /// A certified binary64 enclosure of an exact value, without an exact
-/// fallback (see the module documentation).
+/// fallback (see the module documentation), in centre-radius form: the
+/// exact value `x` satisfies `|x - c| <= r`.
+///
+/// `r == 0` exactly when the value is known to be the binary64 number `c`
+/// (then operations keep it exact where they can: a sum's rounding error is
+/// known exactly by TwoSum, a product is exact when the significands have at
+/// most 53 bits between them). A non-finite `c` or `r` means "unknown": every
+/// comparison with it fails, so nothing is decided on it.
+///
+/// Centre-radius arithmetic needs no branch on the signs of bounds (interval
+/// products do), which is why the probe uses it; bounds are first-order
+/// error analysis, each rounding in computing `r` covered by a factor
+/// `1 + k u` (`u = 2^-53`) and a subnormal allowance (`ETA`, see
+/// `super::interval`).
 #[derive(Clone, Copy, Debug)]
-pub struct Probe(Interval);
+pub struct Probe {
+    c: f64,
+    r: f64,
+}
 
 impl Probe {
-    /// The enclosure `[lo, hi]` (both finite, or the whole line when a bound
-    /// is not finite).
+    /// The enclosure `[lo, hi]` (the whole line when a bound is not finite).
     pub fn new(lo: f64, hi: f64) -> Probe {
-        Probe(Interval::new(lo, hi))
+        Probe::of_interval(Interval::new(lo, hi))
     }
 
-    /// The bounds `(lo, hi)`.
-    pub fn interval(&self) -> (f64, f64) {
-        (self.0.lo, self.0.hi)
-    }
-
-    /// Whether the value is the binary64 number `lo == hi` exactly.
-    pub fn is_point(&self) -> bool {
-        self.0.is_point()
-    }
-
-    /// The answer when the intervals cannot decide: the midpoint's.
-    fn guess(self) -> f64 {
-        if self.0.is_point() {
-            self.0.lo
+    fn of_interval(x: Interval) -> Probe {
+        if x.is_point() {
+            Probe { c: x.lo, r: 0.0 }
         } else {
-            0.5 * self.0.lo + 0.5 * self.0.hi
+            let (c, r) = centred(x);
+            Probe { c, r }
         }
+    }
+
+    fn to_interval(self) -> Interval {
+        if self.r == 0.0 {
+            Interval::point(self.c)
+        } else {
+            Interval::new(down(self.c - self.r), up(self.c + self.r))
+        }
+    }
+
+    /// The bounds `(lo, hi)` of an interval that encloses the value (both
+    /// finite, or the whole line).
+    pub fn interval(&self) -> (f64, f64) {
+        let x = self.to_interval();
+        (x.lo, x.hi)
+    }
+
+    /// Whether the value is the binary64 number `c` exactly.
+    pub fn is_point(&self) -> bool {
+        self.r == 0.0
+    }
+
+    /// The sign of every value within the enclosure, if it is the same.
+    #[inline(always)]
+    fn certain_sign(self) -> Option<Sign> {
+        if self.c > self.r {
+            Some(Sign::Positive)
+        } else if -self.c > self.r {
+            Some(Sign::Negative)
+        } else if self.c == 0.0 && self.r == 0.0 {
+            Some(Sign::Zero)
+        } else {
+            None
+        }
+    }
+
+    /// The answer when nothing can be decided: the centre's.
+    fn guess(self) -> f64 {
+        self.c
     }
 }
 
 impl PartialEq for Probe {
     fn eq(&self, o: &Probe) -> bool {
-        let (a, b) = (self.0, o.0);
-        if a.hi < b.lo || b.hi < a.lo {
+        if self.r == 0.0 && o.r == 0.0 {
             count_interval();
-            return false;
+            return self.c == o.c;
         }
-        if a.is_point() && a == b {
-            count_interval();
-            return true;
+        match (*self - *o).certain_sign() {
+            Some(Sign::Zero) | None => {
+                undecided();
+                self.guess() == o.guess()
+            }
+            Some(_) => {
+                count_interval();
+                false
+            }
         }
-        undecided();
-        self.guess() == o.guess()
     }
 }
 
 impl Add for Probe {
     type Output = Probe;
+    #[inline(always)]
     fn add(self, o: Probe) -> Probe {
-        Probe(self.0.add(o.0))
+        let c = self.c + o.c;
+        // the rounding error of the sum, exactly (NaN on overflow)
+        let e = two_sum_err(self.c, o.c, c).abs();
+        let r = self.r + o.r;
+        // exact radii stay exact; others grow by the roundings of `r`
+        let k = if r == 0.0 { 1.0 } else { 1.0 + 4.0 * U };
+        Probe { c, r: (r + e) * k }
     }
 }
 
 impl Sub for Probe {
     type Output = Probe;
+    #[inline(always)]
     fn sub(self, o: Probe) -> Probe {
-        Probe(self.0.sub(o.0))
+        self + (-o)
     }
 }
 
 impl Mul for Probe {
     type Output = Probe;
+    #[inline(always)]
     fn mul(self, o: Probe) -> Probe {
-        Probe(self.0.mul(o.0))
+        let c = self.c * o.c;
+        if self.r == 0.0 && o.r == 0.0 && exact_product(self.c, o.c, c) {
+            return Probe { c, r: 0.0 };
+        }
+        // |x y - c| <= |a| r_b + |b| r_a + r_a r_b + (rounding of c)
+        let r = self.c.abs() * o.r + o.c.abs() * self.r + self.r * o.r + U * c.abs();
+        Probe {
+            c,
+            r: r * (1.0 + 8.0 * U) + ETA,
+        }
     }
 }
 
 impl Div for Probe {
     type Output = Probe;
+    /// For `x` within `r_a` of `a` and `y` within `r_b` of `b`, `|b| > r_b`:
+    /// `x / y - a / b = ((x - a) b - a (y - b)) / (y b)`, so
+    /// `|x / y - a / b| <= (r_a |b| + |a| r_b) / ((|b| - r_b) |b|)`; the
+    /// rounded quotient adds at most `u |q|`. The denominator is rounded
+    /// down (each step by a factor `1 - 2u`), the rest up; a denominator
+    /// that is not safely positive and normal gives "unknown".
+    #[inline(always)]
     fn div(self, o: Probe) -> Probe {
-        Probe(self.0.div(o.0))
+        let q = self.c / o.c;
+        if self.r == 0.0 && o.r == 0.0 {
+            let p = q * o.c;
+            if q.is_finite() && exact_product(q, o.c, p) && p == self.c {
+                return Probe { c: q, r: 0.0 };
+            }
+        }
+        let b = o.c.abs();
+        let low = ((b - o.r) * (1.0 - 2.0 * U)) * b * (1.0 - 2.0 * U);
+        let num = (self.r * b + self.c.abs() * o.r) * (1.0 + 4.0 * U) + ETA;
+        let r = (num / low + U * q.abs()) * (1.0 + 4.0 * U) + ETA;
+        // not safely away from zero (or not finite): unknown
+        let r = if low >= TINY && q.is_finite() {
+            r
+        } else {
+            f64::INFINITY
+        };
+        Probe { c: q, r }
     }
 }
 
+/// `2^-1000`: a denominator bound below it may have lost its relative
+/// accuracy to underflow.
+const TINY: f64 = 9.332636185032189e-302;
+
 impl Neg for Probe {
     type Output = Probe;
+    #[inline(always)]
     fn neg(self) -> Probe {
-        Probe(self.0.neg())
+        Probe {
+            c: -self.c,
+            r: self.r,
+        }
     }
 }
 
@@ -152,29 +250,29 @@ impl Scalar for Probe {
     }
 
     fn zero() -> Self {
-        Probe(Interval::point(0.0))
+        Probe { c: 0.0, r: 0.0 }
     }
 
     fn one() -> Self {
-        Probe(Interval::point(1.0))
+        Probe { c: 1.0, r: 0.0 }
     }
 
     fn from_rational(q: &Rational) -> Self {
-        Probe(Interval::of_rational(q))
+        Probe::of_interval(Interval::of_rational(q))
     }
 
-    /// The midpoint (the value itself for a point).
+    /// The centre (the value itself for a point).
     fn to_f64(&self) -> f64 {
         self.guess()
     }
 
-    /// The midpoint's value (not exact: a probe has no exact value).
+    /// The centre's value (not exact: a probe has no exact value).
     fn to_rational(&self) -> Option<Rational> {
         Rational::from_float(self.guess())
     }
 
     fn sign(&self) -> Sign {
-        if let Some(s) = self.0.sign() {
+        if let Some(s) = self.certain_sign() {
             count_interval();
             return s;
         }
@@ -183,44 +281,36 @@ impl Scalar for Probe {
     }
 
     fn apart(&self, other: &Self) -> bool {
-        let (a, b) = (self.0, other.0);
-        a.hi < b.lo || b.hi < a.lo
-    }
-
-    fn det2(a: &Self, b: &Self, c: &Self, d: &Self) -> Self {
-        Probe(a.0.mul(d.0).sub(b.0.mul(c.0)))
-    }
-
-    fn dot3(a: [&Self; 3], b: [&Self; 3]) -> Self {
-        Probe(dot3_interval(a.map(|v| v.0), b.map(|v| v.0)))
-    }
-
-    fn mul_add(a: &Self, b: &Self, c: &Self) -> Self {
-        Probe(a.0.add(b.0.mul(c.0)))
+        matches!(
+            (*self - *other).certain_sign(),
+            Some(Sign::Positive | Sign::Negative)
+        )
     }
 
     fn cmp_to(&self, other: &Self) -> Ordering {
-        let (a, b) = (self.0, other.0);
-        let decided = if a.hi < b.lo {
-            Ordering::Less
-        } else if a.lo > b.hi {
-            Ordering::Greater
-        } else if a.is_point() && a == b {
-            Ordering::Equal
-        } else {
-            undecided();
-            return self
-                .guess()
-                .partial_cmp(&other.guess())
-                .unwrap_or(Ordering::Equal);
-        };
-        count_interval();
-        decided
+        if self.r == 0.0 && other.r == 0.0 {
+            if let Some(o) = self.c.partial_cmp(&other.c) {
+                count_interval();
+                return o;
+            }
+        }
+        if let Some(s) = (*self - *other).certain_sign() {
+            count_interval();
+            return s.as_ordering();
+        }
+        undecided();
+        self.guess()
+            .partial_cmp(&other.guess())
+            .unwrap_or(Ordering::Equal)
     }
+
     fn orient2d(a: &Point2<Self>, b: &Point2<Self>, c: &Point2<Self>) -> Sign {
-        let p = [a, b, c].map(|q| [q.x.0, q.y.0]);
-        if robust_points(&[p[0][0], p[0][1], p[1][0], p[1][1], p[2][0], p[2][1]]) {
-            let (s, by_filter) = orient2d_points(p.map(|q| q.map(|x| x.lo)));
+        let pts = [a, b, c];
+        if pts
+            .iter()
+            .all(|q| q.x.r == 0.0 && q.y.r == 0.0 && robust_safe(q.x.c) && robust_safe(q.y.c))
+        {
+            let (s, by_filter) = orient2d_points(pts.map(|q| [q.x.c, q.y.c]));
             if by_filter {
                 count_interval();
             } else {
@@ -228,7 +318,9 @@ impl Scalar for Probe {
             }
             return s;
         }
-        if let Some(s) = orient2d_enclosed(p) {
+        let decided = orient2d_centred(pts.map(|q| [(q.x.c, q.x.r), (q.y.c, q.y.r)]))
+            .or_else(|| orient2d_enclosed(pts.map(|q| [q.x.to_interval(), q.y.to_interval()])));
+        if let Some(s) = decided {
             count_interval();
             return s;
         }
@@ -238,23 +330,41 @@ impl Scalar for Probe {
     }
 
     fn orient3d(a: &Point3<Self>, b: &Point3<Self>, c: &Point3<Self>, d: &Point3<Self>) -> Sign {
-        let p = [a, b, c, d].map(|q| [q.x.0, q.y.0, q.z.0]);
-        let flat: [Interval; 12] = std::array::from_fn(|i| p[i / 3][i % 3]);
-        if robust_points(&flat) {
-            let pts = p.map(|q| q.map(|x| x.lo));
-            if let Some(s) = orient3d_static(pts[0], pts[1], pts[2], pts[3]) {
+        let pts = [a, b, c, d];
+        let coords = |q: &Point3<Probe>| [q.x, q.y, q.z];
+        if pts
+            .iter()
+            .flat_map(|q| coords(q))
+            .all(|v| v.r == 0.0 && robust_safe(v.c))
+        {
+            let p = pts.map(|q| coords(q).map(|v| v.c));
+            if let Some(s) = orient3d_static(p[0], p[1], p[2], p[3]) {
                 count_interval();
                 return s;
             }
             count_exact();
-            return orient3d_adaptive(pts);
+            return orient3d_adaptive(p);
         }
-        if let Some(s) = orient3d_enclosed(p) {
+        // ((b - a) x (c - a)) . (d - a) in centre-radius arithmetic, then on
+        // intervals (with the power-of-two retry)
+        let (u, v, w) = (b.sub(a), c.sub(a), d.sub(a));
+        let det = Probe::dot3(
+            [&u.x, &u.y, &u.z],
+            [
+                &(v.y * w.z - v.z * w.y),
+                &(v.z * w.x - v.x * w.z),
+                &(v.x * w.y - v.y * w.x),
+            ],
+        );
+        let decided = det
+            .certain_sign()
+            .or_else(|| orient3d_enclosed(pts.map(|q| coords(q).map(|v| v.to_interval()))));
+        if let Some(s) = decided {
             count_interval();
             return s;
         }
         undecided();
-        let g = |q: &Point3<Probe>| Point3::new(q.x.guess(), q.y.guess(), q.z.guess());
+        let g = |q: &Point3<Probe>| q.map(|v| v.guess());
         f64::orient3d(&g(a), &g(b), &g(c), &g(d))
     }
 }
