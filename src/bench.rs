@@ -1654,8 +1654,10 @@ fn report_markdown(
          binary64 intervals alone, no DAG, no allocation; when every decision in it was certain (column *first pass*), \
          it took the exact kernel's branches, and its result is kept, with each exact value deferred to a \
          recomputation of that pair on demand (one reference count per value). Otherwise the second pass redoes the \
-         pair in `Filtered` values. Occluders with two vertices on a common coordinate (boxes) skip the first pass, \
-         whose ties no interval decides. In either pass each operation computes an outward-rounded interval (the \
+         pair in `Filtered` values (and the occluder's later pairs skip the first pass). Probes are centre-radius \
+         pairs (branch-free arithmetic; exact binary64 results stay exact), and a coordinate of a central projection \
+         fixed by binary64 inputs carries a tag naming them, so the ties of box vertices' images are decided in the \
+         first pass too. In either pass each operation computes an outward-rounded interval (the \
          rounded bound stepped out by `|x| 2^-52 + 2^-1074`, at least one ulp; sums and products of binary64 values \
          that are exact stay points) where f64 does one instruction; in the second, unless the result is a binary64 \
          point, it also allocates one reference-counted DAG node. Frequent expressions are one node each: 2x2 determinants, dot products, `a + b c`, \
@@ -1789,8 +1791,8 @@ fn report_markdown(
     let _ = writeln!(
         o,
         "Columns: *filtered*, *exact*: median time per pair as a ratio to f64. *first pass*: share of the filtered kernel's pairs \
-         that its interval-only first pass certified (the others were redone with the exact DAG; `-`: no pair tried it, because \
-         every occluder has two vertices with an equal coordinate, whose images tie). *undecided*: share of the filtered kernel's sign \
+         that its interval-only first pass certified (the others were redone with the exact DAG; after one pair of an occluder \
+         was redone, its later pairs skip the first pass). *undecided*: share of the filtered kernel's sign \
          decisions (of both passes) that the intervals could not decide (exact or adaptive-predicate fallback). *outputs evaluated*: share of the \
          filtered kernel's constructed output chart coordinates (not binary64 values) whose exact value had been computed by the end of the run (by an undecided sign, \
          or eagerly at the depth cap, which the decision counters do not count), and the largest DAG depth among them. *f64 wrong pairs*: pairs with a wrong case \

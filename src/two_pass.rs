@@ -70,10 +70,8 @@ pub fn scene_pairs<N: Scalar>(
     let probe = scene.map(|v| v.to_probe());
     let views = indexed(no, parallel, |i| {
         let poly = &probe.occluders[i].polyhedron;
-        if !shares_coordinates(poly.vertices()) {
-            if let Some(Ok(v)) = first_pass(|| occluder_view(i, poly, &probe.light)) {
-                return Ok(View::<N>::Probe(v));
-            }
+        if let Some(Ok(v)) = first_pass(|| occluder_view(i, poly, &probe.light)) {
+            return Ok(View::<N>::Probe(v));
         }
         own_view(i).map(View::Own)
     })
@@ -108,23 +106,6 @@ pub fn scene_pairs<N: Scalar>(
     })
     .into_iter()
     .collect()
-}
-
-/// Whether two vertices have an equal binary64 coordinate on one axis (an
-/// axis-aligned box, a lattice): their images then tie exactly, which no
-/// interval can decide, so the first pass would be wasted on such an
-/// occluder. (A choice of speed only; either pass gives the same result.)
-fn shares_coordinates<P: Scalar>(vertices: &[crate::kernel::Point3<P>]) -> bool {
-    (0..3).any(|axis| {
-        let mut bits: Vec<u64> = vertices
-            .iter()
-            .map(|v| v.coord(axis).to_f64())
-            .filter(|x| x.is_finite())
-            .map(|x| (x + 0.0).to_bits())
-            .collect();
-        bits.sort_unstable();
-        bits.windows(2).any(|w| w[0] == w[1])
-    })
 }
 
 /// `f()` in the first pass: its result if every decision in it was certain.

@@ -24,13 +24,20 @@ use super::interval::{
     two_sum_err, up, Interval, ETA, U,
 };
 use super::{Point2, Point3, Rational, Scalar, Sign};
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 use std::cmp::Ordering;
+use std::collections::HashMap;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 use std::sync::OnceLock;
 
 thread_local! {
     static UNDECIDED: Cell<u64> = const { Cell::new(0) };
+    /// Nesting depth of [`certified`] calls.
+    static DEPTH: Cell<u32> = const { Cell::new(0) };
+    /// Tags of projected coordinates (see [`Probe::project`]): the last tag
+    /// given (tags are never reused on a thread), and the tag of each key
+    /// seen since the outermost [`certified`] call began.
+    static TAGS: RefCell<(u64, HashMap<[u64; 10], u64>)> = RefCell::new((0, HashMap::new()));
 }
 
 fn undecided() {
@@ -41,6 +48,13 @@ fn undecided() {
 /// values took inside it was certain (decided by the intervals or exactly).
 /// Nested calls are counted in the outer one too.
 pub fn certified<T>(f: impl FnOnce() -> T) -> (T, bool) {
+    /// Leaves the nesting level, also when `f` unwinds.
+    struct Depth;
+    impl Drop for Depth {
+        fn drop(&mut self) {
+            DEPTH.with(|d| d.set(d.get().saturating_sub(1)));
+        }
+    }
     /// Adds the outer count back, also when `f` unwinds.
     struct Restore(u64);
     impl Drop for Restore {
@@ -49,7 +63,14 @@ pub fn certified<T>(f: impl FnOnce() -> T) -> (T, bool) {
         }
     }
     let restore = Restore(UNDECIDED.with(|c| c.replace(0)));
+    let outermost = DEPTH.with(|d| d.replace(d.get() + 1)) == 0;
+    if outermost {
+        // the keys of earlier runs are forgotten, their tags are not reused
+        TAGS.with(|t| t.borrow_mut().1.clear());
+    }
+    let depth = Depth;
     let out = f();
+    drop(depth);
     let inner = UNDECIDED.with(|c| c.get());
     drop(restore);
     (out, inner == 0)
@@ -74,6 +95,9 @@ pub fn certified<T>(f: impl FnOnce() -> T) -> (T, bool) {
 pub struct Probe {
     c: f64,
     r: f64,
+    /// Nonzero for a coordinate of a central projection whose value is
+    /// fixed by binary64 inputs: equal tags mean equal exact values.
+    tag: u64,
 }
 
 impl Probe {
@@ -84,11 +108,23 @@ impl Probe {
 
     fn of_interval(x: Interval) -> Probe {
         if x.is_point() {
-            Probe { c: x.lo, r: 0.0 }
+            Probe::of(x.lo, 0.0)
         } else {
             let (c, r) = centred(x);
-            Probe { c, r }
+            Probe::of(c, r)
         }
+    }
+
+    #[inline(always)]
+    fn of(c: f64, r: f64) -> Probe {
+        Probe { c, r, tag: 0 }
+    }
+
+    /// Whether the values are known to be equal: the same binary64 point,
+    /// or the same tag.
+    #[inline(always)]
+    fn known_equal(&self, o: &Probe) -> bool {
+        (self.r == 0.0 && o.r == 0.0 && self.c == o.c) || (self.tag != 0 && self.tag == o.tag)
     }
 
     fn to_interval(self) -> Interval {
@@ -133,9 +169,13 @@ impl Probe {
 
 impl PartialEq for Probe {
     fn eq(&self, o: &Probe) -> bool {
+        if self.known_equal(o) {
+            count_interval();
+            return true;
+        }
         if self.r == 0.0 && o.r == 0.0 {
             count_interval();
-            return self.c == o.c;
+            return false;
         }
         match (*self - *o).certain_sign() {
             Some(Sign::Zero) | None => {
@@ -160,7 +200,7 @@ impl Add for Probe {
         let r = self.r + o.r;
         // exact radii stay exact; others grow by the roundings of `r`
         let k = if r == 0.0 { 1.0 } else { 1.0 + 4.0 * U };
-        Probe { c, r: (r + e) * k }
+        Probe::of(c, (r + e) * k)
     }
 }
 
@@ -177,15 +217,14 @@ impl Mul for Probe {
     #[inline(always)]
     fn mul(self, o: Probe) -> Probe {
         let c = self.c * o.c;
-        if self.r == 0.0 && o.r == 0.0 && exact_product(self.c, o.c, c) {
-            return Probe { c, r: 0.0 };
+        let zero = |v: &Probe| v.c == 0.0 && v.r == 0.0;
+        if (self.r == 0.0 && o.r == 0.0 && exact_product(self.c, o.c, c)) || zero(&self) || zero(&o)
+        {
+            return Probe::of(c + 0.0, 0.0);
         }
         // |x y - c| <= |a| r_b + |b| r_a + r_a r_b + (rounding of c)
         let r = self.c.abs() * o.r + o.c.abs() * self.r + self.r * o.r + U * c.abs();
-        Probe {
-            c,
-            r: r * (1.0 + 8.0 * U) + ETA,
-        }
+        Probe::of(c, r * (1.0 + 8.0 * U) + ETA)
     }
 }
 
@@ -203,7 +242,7 @@ impl Div for Probe {
         if self.r == 0.0 && o.r == 0.0 {
             let p = q * o.c;
             if q.is_finite() && exact_product(q, o.c, p) && p == self.c {
-                return Probe { c: q, r: 0.0 };
+                return Probe::of(q, 0.0);
             }
         }
         let b = o.c.abs();
@@ -216,7 +255,7 @@ impl Div for Probe {
         } else {
             f64::INFINITY
         };
-        Probe { c: q, r }
+        Probe::of(q, r)
     }
 }
 
@@ -228,10 +267,7 @@ impl Neg for Probe {
     type Output = Probe;
     #[inline(always)]
     fn neg(self) -> Probe {
-        Probe {
-            c: -self.c,
-            r: self.r,
-        }
+        Probe::of(-self.c, self.r)
     }
 }
 
@@ -250,11 +286,11 @@ impl Scalar for Probe {
     }
 
     fn zero() -> Self {
-        Probe { c: 0.0, r: 0.0 }
+        Probe::of(0.0, 0.0)
     }
 
     fn one() -> Self {
-        Probe { c: 1.0, r: 0.0 }
+        Probe::of(1.0, 0.0)
     }
 
     fn from_rational(q: &Rational) -> Self {
@@ -287,7 +323,47 @@ impl Scalar for Probe {
         )
     }
 
+    /// Central projection by the plain formula. A coordinate `i` whose
+    /// value is fixed by binary64 inputs gets a tag: with `t = (o - n . q) /
+    /// (n . x - n . q)`, coordinate `i` is `q_i + t (x_i - q_i)`, so it is
+    /// fixed by `n`, `o`, `q`, `x_i` and `n . x`; when these are binary64
+    /// points (`n . x` computed exactly), the tag names their bits. Images of
+    /// box vertices that share a coordinate and a height tie like this, and
+    /// equal tags decide the tie.
+    fn project(
+        plane: &super::constructions::Plane<Self>,
+        q: &Point3<Self>,
+        x: &Point3<Self>,
+    ) -> Option<Point3<Self>> {
+        let mut p = super::constructions::projection_formula(plane, q, x)?;
+        let n = &plane.normal;
+        let fixed = [n.x, n.y, n.z, plane.offset, q.x, q.y, q.z];
+        if fixed.iter().all(|v| v.r == 0.0) {
+            let nx = Probe::dot3([&n.x, &n.y, &n.z], [&x.x, &x.y, &x.z]);
+            if nx.r == 0.0 {
+                let mut key = [0u64; 10];
+                for (k, v) in key.iter_mut().zip(fixed) {
+                    *k = (v.c + 0.0).to_bits();
+                }
+                key[8] = (nx.c + 0.0).to_bits();
+                for (i, coord) in [&mut p.x, &mut p.y, &mut p.z].into_iter().enumerate() {
+                    let xi = x.coord(i);
+                    if xi.r == 0.0 {
+                        key[7] = (xi.c + 0.0).to_bits();
+                        key[9] = i as u64;
+                        coord.tag = tag_of(key);
+                    }
+                }
+            }
+        }
+        Some(p)
+    }
+
     fn cmp_to(&self, other: &Self) -> Ordering {
+        if self.known_equal(other) {
+            count_interval();
+            return Ordering::Equal;
+        }
         if self.r == 0.0 && other.r == 0.0 {
             if let Some(o) = self.c.partial_cmp(&other.c) {
                 count_interval();
@@ -367,6 +443,22 @@ impl Scalar for Probe {
         let g = |q: &Point3<Probe>| q.map(|v| v.guess());
         f64::orient3d(&g(a), &g(b), &g(c), &g(d))
     }
+}
+
+/// The tag of a projection key (a new one for a key not seen since the
+/// outermost [`certified`] call began).
+fn tag_of(key: [u64; 10]) -> u64 {
+    TAGS.with(|t| {
+        let mut t = t.borrow_mut();
+        let (last, map) = &mut *t;
+        if map.len() >= 1 << 16 {
+            map.clear(); // outside `certified`: forgetting keys is always safe
+        }
+        *map.entry(key).or_insert_with(|| {
+            *last += 1;
+            *last
+        })
+    })
 }
 
 /// Exact values computed later, all at once, on first demand: the values of
@@ -517,6 +609,68 @@ mod tests {
         assert!(
             decided > 0 && reported > 0,
             "{decided} decided, {reported} reported"
+        );
+    }
+
+    #[test]
+    fn projection_tags_decide_real_ties_only() {
+        use crate::kernel::constructions::{central_projection, Plane};
+        // Box-like vertices on a small lattice, projected from lattice light
+        // points onto lattice planes: every certified equality of two
+        // coordinates must be an exact equality, and the ties of vertices
+        // that share a coordinate and a height must be decided.
+        let mut s = 0x9e3779b97f4a7c15u64;
+        let mut next = |m: u64| {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s % m) as i64
+        };
+        let (mut tied, mut decided_ties) = (0, 0);
+        for _ in 0..300 {
+            let normal = [[0, 0, 1], [0, 1, 1], [1, 2, 3]][next(3) as usize];
+            let plane = Plane {
+                normal: Point3::new(r(normal[0], 1), r(normal[1], 1), r(normal[2], 1)),
+                offset: r(next(3) - 1, 1),
+            };
+            let q = Point3::new(r(next(9) - 4, 2), r(next(9) - 4, 2), r(20 + next(5), 1));
+            let pts: Vec<Point3<Rational>> = (0..6)
+                .map(|_| Point3::new(r(next(3), 1), r(next(3), 1), r(5 + next(2), 1)))
+                .collect();
+            let exact: Vec<Option<Point3<Rational>>> = pts
+                .iter()
+                .map(|x| central_projection(&plane, &q, x))
+                .collect();
+            let pp = plane.map(Probe::from_rational);
+            let pq = q.map(Probe::from_rational);
+            let probe: Vec<Option<Point3<Probe>>> = pts
+                .iter()
+                .map(|x| central_projection(&pp, &pq, &x.map(Probe::from_rational)))
+                .collect();
+            for i in 0..pts.len() {
+                for j in 0..pts.len() {
+                    let (Some(a), Some(b), Some(ea), Some(eb)) =
+                        (&probe[i], &probe[j], &exact[i], &exact[j])
+                    else {
+                        continue;
+                    };
+                    for k in 0..3 {
+                        let (got, sure) = certified(|| a.coord(k).cmp_to(b.coord(k)));
+                        let want = ea.coord(k).cmp(eb.coord(k));
+                        if sure {
+                            assert_eq!(got, want, "{:?} {:?}", pts[i], pts[j]);
+                        }
+                        if want == Ordering::Equal && i != j {
+                            tied += 1;
+                            decided_ties += sure as usize;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(
+            tied > 0 && decided_ties * 2 > tied,
+            "{decided_ties} of {tied} ties decided"
         );
     }
 
