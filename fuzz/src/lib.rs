@@ -1226,11 +1226,33 @@ pub fn check_hull(scene: &Scene<Rational>) -> Vec<PairShadow<Rational>> {
     hull
 }
 
+/// The filtered kernel (its interval-only first pass, and the second pass
+/// where the first was not certain) gives exactly the exact kernel's pairs.
+pub fn check_filtered(scene: &Scene<Rational>, exact: &[PairShadow<Rational>]) {
+    use penumbra::kernel::Filtered;
+    let filtered = scene_shadows(&scene.convert::<Filtered>(), Construction::HullIntersection)
+        .unwrap_or_else(|e| panic!("filtered kernel failed on a validated scene: {e}"));
+    assert_eq!(filtered.len(), exact.len());
+    let rational = |v: &[Point3<Filtered>]| -> Vec<Point3<Rational>> {
+        v.iter()
+            .map(|p| p.convert().expect("a filtered value is finite"))
+            .collect()
+    };
+    for (f, e) in filtered.iter().zip(exact) {
+        let at = format!("receiver {}, occluder {}", e.receiver, e.occluder);
+        assert_eq!(f.case, e.case, "{at}: filtered case");
+        assert_eq!(f.reason, e.reason, "{at}: filtered reason");
+        assert_eq!(rational(&f.penumbra), e.penumbra, "{at}: filtered penumbra");
+        assert_eq!(rational(&f.umbra), e.umbra, "{at}: filtered umbra");
+    }
+}
+
 /// The three constructions on a validated scene: no error, identical pairs
 /// (hull vs strings including the unclipped detail; volumes on the loops), and
 /// the per-pair invariants of [`check_pair`]. Returns the pairs.
 pub fn check_scene(scene: &Scene<Rational>) -> Vec<PairShadow<Rational>> {
     let hull = check_hull(scene);
+    check_filtered(scene, &hull);
     let strings = scene_shadows(scene, Construction::Strings)
         .unwrap_or_else(|e| panic!("string construction failed on a validated scene: {e}"));
     let volumes = scene_shadows(scene, Construction::Volumes)

@@ -26,7 +26,6 @@ use super::interval::{
 use super::{Point2, Point3, Rational, Scalar, Sign};
 use std::cell::{Cell, RefCell};
 use std::cmp::Ordering;
-use std::collections::HashMap;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 use std::sync::OnceLock;
 
@@ -34,10 +33,11 @@ thread_local! {
     static UNDECIDED: Cell<u64> = const { Cell::new(0) };
     /// Nesting depth of [`certified`] calls.
     static DEPTH: Cell<u32> = const { Cell::new(0) };
-    /// Tags of projected coordinates (see [`Probe::project`]): the last tag
-    /// given (tags are never reused on a thread), and the tag of each key
-    /// seen since the outermost [`certified`] call began.
-    static TAGS: RefCell<(u64, HashMap<[u64; 10], u64>)> = RefCell::new((0, HashMap::new()));
+    /// Keys of tagged projected coordinates (see [`Probe::project`]): a
+    /// generation, advanced by each outermost [`certified`] call, and the
+    /// keys of its tags. A tag is `generation << 32 | (index + 1)`, so a tag
+    /// of an earlier generation is never mistaken for a current one.
+    static TAGS: RefCell<(u64, Vec<[u64; 10]>)> = const { RefCell::new((0, Vec::new())) };
 }
 
 fn undecided() {
@@ -66,7 +66,11 @@ pub fn certified<T>(f: impl FnOnce() -> T) -> (T, bool) {
     let outermost = DEPTH.with(|d| d.replace(d.get() + 1)) == 0;
     if outermost {
         // the keys of earlier runs are forgotten, their tags are not reused
-        TAGS.with(|t| t.borrow_mut().1.clear());
+        TAGS.with(|t| {
+            let mut t = t.borrow_mut();
+            t.0 += 1;
+            t.1.clear();
+        });
     }
     let depth = Depth;
     let out = f();
@@ -120,11 +124,25 @@ impl Probe {
         Probe { c, r, tag: 0 }
     }
 
-    /// Whether the values are known to be equal: the same binary64 point,
-    /// or the same tag.
-    #[inline(always)]
-    fn known_equal(&self, o: &Probe) -> bool {
-        (self.r == 0.0 && o.r == 0.0 && self.c == o.c) || (self.tag != 0 && self.tag == o.tag)
+    /// Whether the values are tagged with the same key (then they are
+    /// exactly equal; see [`Probe::project`]).
+    fn tied(&self, o: &Probe) -> bool {
+        if self.tag == 0 || o.tag == 0 {
+            return false;
+        }
+        if self.tag == o.tag {
+            return true;
+        }
+        TAGS.with(|t| {
+            let t = t.borrow();
+            let key = |tag: u64| {
+                let index = (tag & 0xffff_ffff) as usize;
+                (tag >> 32 == t.0 & 0xffff_ffff && index > 0)
+                    .then(|| t.1.get(index - 1))
+                    .flatten()
+            };
+            matches!((key(self.tag), key(o.tag)), (Some(a), Some(b)) if a == b)
+        })
     }
 
     fn to_interval(self) -> Interval {
@@ -169,22 +187,22 @@ impl Probe {
 
 impl PartialEq for Probe {
     fn eq(&self, o: &Probe) -> bool {
-        if self.known_equal(o) {
-            count_interval();
-            return true;
-        }
         if self.r == 0.0 && o.r == 0.0 {
             count_interval();
-            return false;
+            return self.c == o.c;
         }
         match (*self - *o).certain_sign() {
-            Some(Sign::Zero) | None => {
-                undecided();
-                self.guess() == o.guess()
-            }
-            Some(_) => {
+            Some(Sign::Positive | Sign::Negative) => {
                 count_interval();
                 false
+            }
+            _ if self.tied(o) => {
+                count_interval();
+                true
+            }
+            _ => {
+                undecided();
+                self.guess() == o.guess()
             }
         }
     }
@@ -360,10 +378,6 @@ impl Scalar for Probe {
     }
 
     fn cmp_to(&self, other: &Self) -> Ordering {
-        if self.known_equal(other) {
-            count_interval();
-            return Ordering::Equal;
-        }
         if self.r == 0.0 && other.r == 0.0 {
             if let Some(o) = self.c.partial_cmp(&other.c) {
                 count_interval();
@@ -373,6 +387,10 @@ impl Scalar for Probe {
         if let Some(s) = (*self - *other).certain_sign() {
             count_interval();
             return s.as_ordering();
+        }
+        if self.tied(other) {
+            count_interval();
+            return Ordering::Equal;
         }
         undecided();
         self.guess()
@@ -445,19 +463,17 @@ impl Scalar for Probe {
     }
 }
 
-/// The tag of a projection key (a new one for a key not seen since the
-/// outermost [`certified`] call began).
+/// A new tag for a projection key (see `TAGS`).
 fn tag_of(key: [u64; 10]) -> u64 {
     TAGS.with(|t| {
         let mut t = t.borrow_mut();
-        let (last, map) = &mut *t;
-        if map.len() >= 1 << 16 {
-            map.clear(); // outside `certified`: forgetting keys is always safe
+        if t.1.len() >= 1 << 20 {
+            // (only outside `certified`): a new generation, old tags void
+            t.0 += 1;
+            t.1.clear();
         }
-        *map.entry(key).or_insert_with(|| {
-            *last += 1;
-            *last
-        })
+        t.1.push(key);
+        (t.0 & 0xffff_ffff) << 32 | t.1.len() as u64
     })
 }
 
@@ -641,32 +657,35 @@ mod tests {
                 .iter()
                 .map(|x| central_projection(&plane, &q, x))
                 .collect();
-            let pp = plane.map(Probe::from_rational);
-            let pq = q.map(Probe::from_rational);
-            let probe: Vec<Option<Point3<Probe>>> = pts
-                .iter()
-                .map(|x| central_projection(&pp, &pq, &x.map(Probe::from_rational)))
-                .collect();
-            for i in 0..pts.len() {
-                for j in 0..pts.len() {
-                    let (Some(a), Some(b), Some(ea), Some(eb)) =
-                        (&probe[i], &probe[j], &exact[i], &exact[j])
-                    else {
-                        continue;
-                    };
-                    for k in 0..3 {
-                        let (got, sure) = certified(|| a.coord(k).cmp_to(b.coord(k)));
-                        let want = ea.coord(k).cmp(eb.coord(k));
-                        if sure {
-                            assert_eq!(got, want, "{:?} {:?}", pts[i], pts[j]);
-                        }
-                        if want == Ordering::Equal && i != j {
-                            tied += 1;
-                            decided_ties += sure as usize;
+            // one outer pass, as in the pipeline: tags live as long as it
+            let _ = certified(|| {
+                let pp = plane.map(Probe::from_rational);
+                let pq = q.map(Probe::from_rational);
+                let probe: Vec<Option<Point3<Probe>>> = pts
+                    .iter()
+                    .map(|x| central_projection(&pp, &pq, &x.map(Probe::from_rational)))
+                    .collect();
+                for i in 0..pts.len() {
+                    for j in 0..pts.len() {
+                        let (Some(a), Some(b), Some(ea), Some(eb)) =
+                            (&probe[i], &probe[j], &exact[i], &exact[j])
+                        else {
+                            continue;
+                        };
+                        for k in 0..3 {
+                            let (got, sure) = certified(|| a.coord(k).cmp_to(b.coord(k)));
+                            let want = ea.coord(k).cmp(eb.coord(k));
+                            if sure {
+                                assert_eq!(got, want, "{:?} {:?}", pts[i], pts[j]);
+                            }
+                            if want == Ordering::Equal && i != j {
+                                tied += 1;
+                                decided_ties += sure as usize;
+                            }
                         }
                     }
                 }
-            }
+            });
         }
         assert!(
             tied > 0 && decided_ties * 2 > tied,
