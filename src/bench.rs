@@ -181,7 +181,7 @@ fn mesh_of(points: &[P3], faces: HullFaces) -> Option<OccluderDesc> {
             .iter()
             .map(|v| [v.x.clone(), v.y.clone(), v.z.clone()])
             .collect(),
-        faces: poly.faces().iter().map(|f| f.vertices.clone()).collect(),
+        faces: poly.faces().iter().map(|f| f.vertices.to_vec()).collect(),
     })
 }
 

@@ -191,7 +191,7 @@ pub enum PolyhedronError {
 #[derive(Debug, Clone)]
 pub struct Face<N> {
     /// Vertex indices, counter-clockwise seen from outside.
-    pub vertices: Vec<usize>,
+    pub vertices: Arc<[usize]>,
     /// Three consecutive vertices `(a, b, c)` of the loop making a strict left
     /// turn: `orient3d(a, b, c, p)` is positive exactly when `p` is outside
     /// the face plane.
@@ -277,7 +277,7 @@ impl<N: Scalar> ConvexPolyhedron<N> {
                 .faces
                 .iter()
                 .map(|face| Face {
-                    vertices: face.vertices.clone(),
+                    vertices: Arc::clone(&face.vertices),
                     triple: face.triple,
                     plane: face.plane.map(&mut f),
                 })
@@ -301,7 +301,7 @@ impl<N: Scalar> ConvexPolyhedron<N> {
             .faces
             .iter()
             .map(|face| Face {
-                vertices: face.vertices.clone(),
+                vertices: Arc::clone(&face.vertices),
                 triple: face.triple,
                 plane: Plane::through(
                     &vertices[face.triple[0]],
@@ -663,7 +663,7 @@ fn build_unchecked(
         let triple = triple.ok_or(E::DegenerateFace { face: fi })?;
         let plane = Plane::through(&v[triple[0]], &v[triple[1]], &v[triple[2]]);
         built.push(Face {
-            vertices: f.clone(),
+            vertices: f.as_slice().into(),
             triple,
             plane,
         });

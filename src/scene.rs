@@ -357,10 +357,11 @@ impl<N: Scalar> Receiver<N> {
 }
 
 impl<N: Scalar> Scene<N> {
-    /// The same scene with `f` applied to every number (points, planes and
-    /// charts), nothing rebuilt or decided again: for a kernel's first pass
-    /// on enclosures of the same values.
-    pub fn map<M: Scalar>(&self, mut f: impl FnMut(&N) -> M) -> Scene<M> {
+    /// The geometry of the scene with `f` applied to every number (points,
+    /// planes and charts), nothing rebuilt or decided again: for a kernel's
+    /// first pass on enclosures of the same values. The optics are not
+    /// copied (the copy has the default ones).
+    pub fn map_geometry<M: Scalar>(&self, mut f: impl FnMut(&N) -> M) -> Scene<M> {
         Scene {
             light: Light {
                 q1: self.light.q1.map(&mut f),
@@ -384,7 +385,18 @@ impl<N: Scalar> Scene<N> {
                     polygon: r.polygon.iter().map(|v| v.map(&mut f)).collect(),
                 })
                 .collect(),
-            optics: self.optics.clone(),
+            optics: Optics::default(),
+        }
+    }
+
+    /// A copy of the geometry (light, occluders, receivers) with the
+    /// default optics.
+    pub fn geometry(&self) -> Scene<N> {
+        Scene {
+            light: self.light.clone(),
+            occluders: self.occluders.clone(),
+            receivers: self.receivers.clone(),
+            optics: Optics::default(),
         }
     }
 

@@ -237,7 +237,7 @@ fn mesh_of(points: &[[Rational; 3]], faces: HullFaces) -> Option<OccluderDesc> {
             .iter()
             .map(|v| pt(v.x.clone(), v.y.clone(), v.z.clone()))
             .collect(),
-        faces: poly.faces().iter().map(|f| f.vertices.clone()).collect(),
+        faces: poly.faces().iter().map(|f| f.vertices.to_vec()).collect(),
     })
 }
 

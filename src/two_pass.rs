@@ -67,7 +67,7 @@ pub fn scene_pairs<N: Scalar>(
         .into_iter()
         .collect();
     }
-    let probe = scene.map(|v| v.to_probe());
+    let probe = scene.map_geometry(|v| v.to_probe());
     let views = indexed(no, parallel, |i| {
         let poly = &probe.occluders[i].polyhedron;
         if let Some(Ok(v)) = first_pass(|| occluder_view(i, poly, &probe.light)) {
@@ -92,7 +92,7 @@ pub fn scene_pairs<N: Scalar>(
                     let p = first_pass(|| pair_shadow(&probe, ri, oi, pv, construction));
                     count_pair(matches!(p, Some(Ok(_))));
                     if let Some(Ok(p)) = &p {
-                        let shared = shared.get_or_init(|| Arc::new(scene.clone()));
+                        let shared = shared.get_or_init(|| Arc::new(scene.geometry()));
                         return Ok(deferred_pair(p, shared, ri, oi, construction));
                     }
                 }

@@ -584,7 +584,7 @@ fn sheared(scene: &Scene<Rational>) -> Scene<Rational> {
             .polyhedron
             .faces()
             .iter()
-            .map(|f| f.vertices.clone())
+            .map(|f| f.vertices.to_vec())
             .collect();
         o.polyhedron = ConvexPolyhedron::new(vertices, faces).expect("a sheared box is valid");
     }

@@ -323,8 +323,8 @@ fn hull_method_is_merged() {
     let a = ConvexPolyhedron::hull(&pts).unwrap();
     let b = convex_hull_3d(&pts, HullFaces::Merged).unwrap();
     assert_eq!(a.vertices(), b.vertices());
-    let fa: Vec<_> = a.faces().iter().map(|f| f.vertices.clone()).collect();
-    let fb: Vec<_> = b.faces().iter().map(|f| f.vertices.clone()).collect();
+    let fa: Vec<_> = a.faces().iter().map(|f| f.vertices.to_vec()).collect();
+    let fb: Vec<_> = b.faces().iter().map(|f| f.vertices.to_vec()).collect();
     assert_eq!(fa, fb);
 }
 

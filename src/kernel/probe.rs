@@ -1,14 +1,16 @@
-//! The probe scalar: binary64 intervals alone, for the filtered kernel's
-//! first pass.
+//! The probe scalar: certified binary64 enclosures alone, for the filtered
+//! kernel's first pass.
 //!
-//! A [`Probe`] is a certified enclosure `[lo, hi]` of an exact value, with
-//! the interval arithmetic of [`super::Filtered`] but no expression DAG: it is
-//! `Copy`, allocates nothing, and cannot fall back to exact arithmetic. A
-//! sign, comparison or equality that its intervals decide is the exact
-//! answer; one they cannot decide is *reported* (a per-thread count read by
-//! [`certified`]) and answered by the midpoints, as the f64 kernel would.
-//! Orientations of binary64 points are always decided exactly (Shewchuk's
-//! static filter, then his adaptive predicate).
+//! A [`Probe`] is a centre `c` and a radius `r` with the exact value within
+//! `r` of `c`. It has no expression DAG: it is `Copy`, allocates nothing, and
+//! cannot fall back to exact arithmetic. A sign, comparison or equality that
+//! the enclosures decide is the exact answer; one they cannot decide is
+//! *reported* (a per-thread count read by [`certified`]) and answered by the
+//! centres, as the f64 kernel would. Orientations of binary64 points are
+//! always decided exactly (Shewchuk's static filter, then his adaptive
+//! predicate). Coordinates of central projections fixed by binary64 inputs
+//! carry a tag, so that the exact ties between images of box vertices are
+//! decided too (see [`Probe::project`]).
 //!
 //! So a computation run inside [`certified`] that reports no undecided
 //! decision took every branch exactly as the exact kernel would: it built
