@@ -1081,7 +1081,7 @@ pub fn check_polyhedron(poly: &ConvexPolyhedron<Rational>) {
         for &t in &face.triple {
             assert!(face.vertices.contains(&t), "face {f}: triple not in face");
         }
-        for &v in &face.vertices {
+        for &v in face.vertices.iter() {
             assert_eq!(
                 poly.face_side(f, &poly.vertices()[v]),
                 Sign::Zero,
