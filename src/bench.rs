@@ -1651,16 +1651,16 @@ fn report_markdown(
         o,
         "Measured by probes in this run (medians of repeated runs) and by the counters of the filtered kernel:\n\n\
          1. **Every operation.** The filtered pipeline runs each pair twice at most. The first pass uses `Probe`s: \
-         binary64 intervals alone, no DAG, no allocation; when every decision in it was certain (column *first pass*), \
+         certified binary64 enclosures alone, no DAG, no allocation; when every decision in it was certain (column *first pass*), \
          it took the exact kernel's branches, and its result is kept, with each exact value deferred to a \
          recomputation of that pair on demand (one reference count per value). Otherwise the second pass redoes the \
          pair in `Filtered` values (and the occluder's later pairs skip the first pass). Probes are centre-radius \
          pairs (branch-free arithmetic; exact binary64 results stay exact), and a coordinate of a central projection \
          fixed by binary64 inputs carries a tag naming them, so the ties of box vertices' images are decided in the \
-         first pass too. In either pass each operation computes an outward-rounded interval (the \
-         rounded bound stepped out by `|x| 2^-52 + 2^-1074`, at least one ulp; sums and products of binary64 values \
-         that are exact stay points) where f64 does one instruction; in the second, unless the result is a binary64 \
-         point, it also allocates one reference-counted DAG node. Frequent expressions are one node each: 2x2 determinants, dot products, `a + b c`, \
+         first pass too. Either way each operation costs several where f64 does one instruction: \
+         in the first pass a centre and a radius; in the second an outward-rounded interval (the rounded bound \
+         stepped out by `|x| 2^-52 + 2^-1074`, at least one ulp; sums and products of binary64 values that are exact \
+         stay points) and, unless the result is a binary64 point, one reference-counted DAG node. Frequent expressions are one node each: 2x2 determinants, dot products, `a + b c`, \
          and whole constructions (a line intersection or a central projection is one shared record, one node per \
          coordinate). The orientation predicates build no nodes (Shewchuk's static error bound on binary64 points, \
          intervals otherwise), yet one `orient2d` on three binary64 points costs {:.1} ns in f64 and {:.0} ns in the \
