@@ -1337,22 +1337,23 @@ fn evaluated_share(m: &Measured) -> String {
     }
 }
 
-fn first_pass_share(m: &Measured) -> String {
-    let (a, b) = m.k[1].passes;
-    if a + b == 0 {
+/// `part` as a percentage of `total` with `digits` decimals, `-` for none.
+fn percent(part: u64, total: u64, digits: usize) -> String {
+    if total == 0 {
         "-".into()
     } else {
-        format!("{:.0}%", 100.0 * a as f64 / (a + b) as f64)
+        format!("{:.*}%", digits, 100.0 * part as f64 / total as f64)
     }
+}
+
+fn first_pass_share(m: &Measured) -> String {
+    let (a, b) = m.k[1].passes;
+    percent(a, a + b, 0)
 }
 
 fn exact_share(m: &Measured) -> String {
     let (a, b) = m.k[1].stats;
-    if a + b == 0 {
-        "-".into()
-    } else {
-        format!("{:.2}%", 100.0 * b as f64 / (a + b) as f64)
-    }
+    percent(b, a + b, 2)
 }
 
 fn err_cell(e: &Errors) -> String {
