@@ -667,14 +667,13 @@ impl Scalar for Filtered {
     const PROBE_FIRST: bool = true;
 
     fn to_probe(&self) -> Probe {
-        Probe::new(self.interval.lo, self.interval.hi)
+        Probe::of_interval(self.interval)
     }
 
     fn from_probe(p: &Probe, later: &Arc<Deferred<Filtered>>, index: usize) -> Filtered {
-        let (lo, hi) = p.interval();
-        let interval = Interval::new(lo, hi);
+        let interval = p.to_interval();
         if interval.is_point() {
-            return Filtered::point(lo);
+            return Filtered::point(interval.lo);
         }
         let lazy = match u32::try_from(index) {
             Ok(i) => Lazy::Deferred(Arc::clone(later), i),

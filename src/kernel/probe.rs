@@ -112,7 +112,8 @@ impl Probe {
         Probe::of_interval(Interval::new(lo, hi))
     }
 
-    fn of_interval(x: Interval) -> Probe {
+    /// The centre-radius form of an interval (exact for a point).
+    pub(super) fn of_interval(x: Interval) -> Probe {
         if x.is_point() {
             Probe::of(x.lo, 0.0)
         } else {
@@ -147,7 +148,8 @@ impl Probe {
         })
     }
 
-    fn to_interval(self) -> Interval {
+    /// An interval enclosing the value (a point for a point).
+    pub(super) fn to_interval(self) -> Interval {
         if self.r == 0.0 {
             Interval::point(self.c)
         } else {
