@@ -217,12 +217,15 @@ impl Add for Probe {
     #[inline(always)]
     fn add(self, o: Probe) -> Probe {
         let c = self.c + o.c;
-        // the rounding error of the sum, exactly (NaN on overflow)
-        let e = two_sum_err(self.c, o.c, c).abs();
         let r = self.r + o.r;
-        // exact radii stay exact; others grow by the roundings of `r`
-        let k = if r == 0.0 { 1.0 } else { 1.0 + 4.0 * U };
-        Probe::of(c, (r + e) * k)
+        if r == 0.0 {
+            // two points: the rounding error of the sum, exactly (TwoSum;
+            // NaN on overflow), so an exact sum stays a point
+            return Probe::of(c, two_sum_err(self.c, o.c, c).abs());
+        }
+        // the rounded sum is within u |c| of the exact sum of the centres
+        // (sums do not underflow); the factor covers rounding `r`
+        Probe::of(c, (r + U * c.abs()) * (1.0 + 4.0 * U))
     }
 }
 
