@@ -1670,7 +1670,7 @@ fn report_markdown(
         op.1,
         fmt_ratio(op_ratio),
         if op_ratio > 3.0 {
-            " This constant factor alone is above the 3x target."
+            " A whole pair comes much closer than this factor, because much of its time (allocation, control flow, the hash maps of the silhouette) is the same in both kernels."
         } else {
             ""
         }
