@@ -2,15 +2,16 @@
 //! first-pass scalar (the filtered kernel: [`Scalar::PROBE_FIRST`]).
 //!
 //! Pass one runs the occluder's view and the pair in [`Scalar::Probe`]
-//! (binary64 intervals without an exact DAG: `kernel::Probe`) inside
+//! (certified binary64 enclosures without an exact DAG: `kernel::Probe`) inside
 //! [`certified`]. If every decision was certain, the probe took the branches
 //! of the exact kernel, so its result is the exact result up to its numbers,
 //! which enclose the exact ones. The pair is then returned in the kernel's
 //! own scalar with those enclosures and with exact values deferred
 //! ([`Deferred`]): asked for, they are recomputed by pass two on this one
 //! pair, all at once. If some decision was not certain (a degeneracy or a
-//! near one), pass two runs on the pair at once and its result is returned.
-//! Either way the result is identical to the exact kernel's.
+//! near one), pass two runs on the pair at once and its result is returned,
+//! and the occluder's later pairs skip pass one. Either way the result is
+//! identical to the exact kernel's.
 //!
 //! Other kernels run the single pass directly.
 
