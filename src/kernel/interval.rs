@@ -507,9 +507,12 @@ pub(super) fn orient3d_adaptive(p: [[f64; 3]; 4]) -> Sign {
 /// (orientation is invariant under such scaling, and near 2^±400 the
 /// products overflow or underflow).
 pub(super) fn orient2d_enclosed(p: [[Interval; 2]; 3]) -> Option<Sign> {
-    if let Some(s) = orient2d_centred(p.map(|q| q.map(centred))) {
-        return Some(s);
-    }
+    orient2d_centred(p.map(|q| q.map(centred))).or_else(|| orient2d_intervals(p))
+}
+
+/// The interval part of [`orient2d_enclosed`]: the determinant in interval
+/// arithmetic, then on coordinates scaled by a power of two.
+pub(super) fn orient2d_intervals(p: [[Interval; 2]; 3]) -> Option<Sign> {
     let det = |k: i32| {
         let [a, b, c] = p.map(|q| q.map(|x| x.scaled(k)));
         let (ux, uy) = (b[0].sub(a[0]), b[1].sub(a[1]));
@@ -680,12 +683,7 @@ mod tests {
             let centre = [0, 1, 2].map(|i| [rat(pts[i][0]), rat(pts[i][1])]);
             assert_eq!(exact_orient(centre), sign, "round {round}");
             // the interval method agrees wherever it decides
-            if let Some(s2) = {
-                let [a, b, c] = iv;
-                let (ux, uy) = (b[0].sub(a[0]), b[1].sub(a[1]));
-                let (vx, vy) = (c[0].sub(a[0]), c[1].sub(a[1]));
-                ux.mul(vy).sub(uy.mul(vx)).sign()
-            } {
+            if let Some(s2) = orient2d_intervals(iv) {
                 assert_eq!(s2, sign);
             }
         }

@@ -21,9 +21,9 @@
 //! when a predicate or a caller asks for them (`crate::two_pass`).
 
 use super::interval::{
-    centred, count_exact, count_interval, down, exact_product, orient2d_centred, orient2d_enclosed,
-    orient2d_points, orient3d_adaptive, orient3d_enclosed, orient3d_static, robust_safe,
-    two_sum_err, up, Interval, ETA, U,
+    centred, count_exact, count_interval, down, exact_product, orient2d_centred,
+    orient2d_intervals, orient2d_points, orient3d_adaptive, orient3d_enclosed, orient3d_static,
+    robust_safe, two_sum_err, up, Interval, ETA, U,
 };
 use super::{Point2, Point3, Rational, Scalar, Sign};
 use std::cell::{Cell, RefCell};
@@ -420,7 +420,7 @@ impl Scalar for Probe {
             return s;
         }
         let decided = orient2d_centred(pts.map(|q| [(q.x.c, q.x.r), (q.y.c, q.y.r)]))
-            .or_else(|| orient2d_enclosed(pts.map(|q| [q.x.to_interval(), q.y.to_interval()])));
+            .or_else(|| orient2d_intervals(pts.map(|q| [q.x.to_interval(), q.y.to_interval()])));
         if let Some(s) = decided {
             count_interval();
             return s;
