@@ -59,14 +59,10 @@ pub fn scene_pairs<N: Scalar>(
     let no = scene.occluders.len();
     let own_view = |i: usize| occluder_view(i, &scene.occluders[i].polyhedron, &scene.light);
     if !N::PROBE_FIRST {
-        let views = indexed(no, parallel, own_view)
-            .into_iter()
-            .collect::<Result<Vec<_>, _>>()?;
+        let views = indexed(no, parallel, own_view)?;
         return indexed(scene.receivers.len() * no, parallel, |k| {
             pair_shadow(scene, k / no, k % no, &views[k % no], construction)
-        })
-        .into_iter()
-        .collect();
+        });
     }
     let probe = scene.map_geometry(|v| v.to_probe());
     let views = indexed(no, parallel, |i| {
@@ -75,9 +71,7 @@ pub fn scene_pairs<N: Scalar>(
             return Ok(View::<N>::Probe(v));
         }
         own_view(i).map(View::Own)
-    })
-    .into_iter()
-    .collect::<Result<Vec<_>, _>>()?;
+    })?;
     // Views in the kernel's own scalar for occluders whose pairs need pass
     // two, computed once each on first need; after one pair of an occluder
     // needed it, its other pairs skip the first pass.
@@ -105,8 +99,6 @@ pub fn scene_pairs<N: Scalar>(
         };
         pair_shadow(scene, ri, oi, view, construction)
     })
-    .into_iter()
-    .collect()
 }
 
 /// `f()` in the first pass: its result if every decision in it was certain.
@@ -124,11 +116,17 @@ fn first_pass<T>(f: impl FnOnce() -> T) -> Option<T> {
 }
 
 /// `f(0), ..., f(n - 1)`, in order, computed on the rayon pool when
-/// `parallel`.
-fn indexed<T: Send>(n: usize, parallel: bool, f: impl Fn(usize) -> T + Sync) -> Vec<T> {
+/// `parallel`; or the first error in that order (the serial loop stops at
+/// it).
+fn indexed<T: Send, E: Send>(
+    n: usize,
+    parallel: bool,
+    f: impl Fn(usize) -> Result<T, E> + Sync,
+) -> Result<Vec<T>, E> {
     use rayon::prelude::*;
     if parallel {
-        (0..n).into_par_iter().map(&f).collect()
+        let all: Vec<Result<T, E>> = (0..n).into_par_iter().map(&f).collect();
+        all.into_iter().collect()
     } else {
         (0..n).map(f).collect()
     }
