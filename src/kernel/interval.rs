@@ -414,12 +414,25 @@ pub(super) fn dot3_interval(a: [Interval; 3], b: [Interval; 3]) -> Interval {
 
 /// Whether `v` lies in the safe range of the adaptive predicates (the binary64
 /// counterpart of the exact kernel's `robust_safe_f64`).
+/// Decided on the bits, without branches: zero, or a biased exponent in
+/// `[1023 - ROBUST_EXP, 1023 + ROBUST_EXP)` (so `2^-ROBUST_EXP <= |v| <
+/// 2^ROBUST_EXP`; NaN and infinities have exponent 2047).
+#[inline(always)]
 pub(super) fn robust_safe(v: f64) -> bool {
-    if v == 0.0 {
-        return true;
-    }
-    let a = v.abs();
-    a >= 2f64.powi(-ROBUST_EXP) && a < 2f64.powi(ROBUST_EXP)
+    let bits = v.to_bits();
+    let exp = (bits >> 52) & 0x7ff;
+    let low = (1023 - ROBUST_EXP) as u64;
+    (bits << 1 == 0) | (exp.wrapping_sub(low) < 2 * ROBUST_EXP as u64)
+}
+
+/// Whether every value is a binary64 point in the safe range of the
+/// adaptive predicates, given the values and the bitwise or of their
+/// radii (zero exactly when every radius is zero); without branches.
+#[inline(always)]
+pub(super) fn robust_safe_points(values: &[f64], radius_bits: u64) -> bool {
+    values
+        .iter()
+        .fold(radius_bits << 1 == 0, |ok, &v| ok & robust_safe(v))
 }
 
 /// Half an ulp of 1: Shewchuk's `epsilon`.

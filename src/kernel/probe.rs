@@ -23,7 +23,7 @@
 use super::interval::{
     centred, count_exact, count_interval, down, exact_product, orient2d_centred,
     orient2d_intervals, orient2d_points, orient3d_adaptive, orient3d_enclosed, orient3d_static,
-    robust_safe, two_sum_err, up, Interval, ETA, U,
+    robust_safe_points, two_sum_err, up, Interval, ETA, U,
 };
 use super::{Point2, Point3, Rational, Scalar, Sign};
 use std::cell::{Cell, RefCell};
@@ -37,8 +37,9 @@ thread_local! {
     static DEPTH: Cell<u32> = const { Cell::new(0) };
     /// Keys of tagged projected coordinates (see [`Probe::project`]): a
     /// generation, advanced by each outermost [`certified`] call, and the
-    /// keys of its tags. A tag is `generation << 32 | (index + 1)`, so a tag
-    /// of an earlier generation is never mistaken for a current one.
+    /// keys of its tags. A tag is `generation << 20 | (index + 1)` (the
+    /// generation's low 32 bits, see [`Probe`]), so a tag of an earlier
+    /// generation is never mistaken for a current one.
     static TAGS: RefCell<(u64, Vec<[u64; 10]>)> = const { RefCell::new((0, Vec::new())) };
 }
 
@@ -97,14 +98,25 @@ pub fn certified<T>(f: impl FnOnce() -> T) -> (T, bool) {
 /// error analysis, each rounding in computing `r` covered by a factor
 /// `1 + k u` (`u = 2^-53`) and a subnormal allowance (`ETA`, see
 /// `super::interval`).
+///
+/// A probe is two binary64 numbers (16 bytes: the size matters, since the
+/// algorithms copy points of them around). The radius field `rt` also
+/// carries the tag of a projected coordinate (see [`Probe::project`]): a
+/// tagged value has the sign bit of `rt` set and the tag in its 52 fraction
+/// bits, so its radius `|rt|` is the power of two at or above the computed
+/// radius, times `1 + tag / 2^52`: at most four times the computed radius.
+/// Only inexact values are tagged (`rt != 0`), and every operation returns
+/// an untagged value.
 #[derive(Clone, Copy, Debug)]
 pub struct Probe {
     c: f64,
-    r: f64,
-    /// Nonzero for a coordinate of a central projection whose value is
-    /// fixed by binary64 inputs: equal tags mean equal exact values.
-    tag: u64,
+    rt: f64,
 }
+
+/// The sign bit of a binary64 number.
+const SIGN_BIT: u64 = 1 << 63;
+/// The fraction bits of a binary64 number.
+const FRACTION: u64 = (1 << 52) - 1;
 
 impl Probe {
     /// The enclosure `[lo, hi]` (the whole line when a bound is not finite).
@@ -124,36 +136,71 @@ impl Probe {
 
     #[inline(always)]
     fn of(c: f64, r: f64) -> Probe {
-        Probe { c, r, tag: 0 }
+        Probe { c, rt: r }
+    }
+
+    /// The radius.
+    #[inline(always)]
+    fn r(self) -> f64 {
+        self.rt.abs()
+    }
+
+    /// The tag (`0` for none).
+    #[inline(always)]
+    fn tag(self) -> u64 {
+        let bits = self.rt.to_bits();
+        if bits & SIGN_BIT == 0 {
+            0
+        } else {
+            bits & FRACTION
+        }
+    }
+
+    /// The value with tag `tag` (a nonzero 52-bit number), if it is inexact
+    /// and its radius leaves room (see [`Probe`]); else the value itself.
+    fn tagged(self, tag: u64) -> Probe {
+        let bits = self.rt.to_bits();
+        // the power of two at or above r: its biased exponent
+        let exp = (bits >> 52) + u64::from(bits & FRACTION != 0);
+        if self.rt == 0.0 || tag == 0 || tag > FRACTION || exp >= 0x7ff || bits & SIGN_BIT != 0 {
+            return self;
+        }
+        let exp = exp.max(1);
+        Probe {
+            c: self.c,
+            rt: f64::from_bits(SIGN_BIT | exp << 52 | tag),
+        }
     }
 
     /// Whether the values are tagged with the same key (then they are
     /// exactly equal; see [`Probe::project`]).
     fn tied(&self, o: &Probe) -> bool {
-        if self.tag == 0 || o.tag == 0 {
+        let (ta, tb) = (self.tag(), o.tag());
+        if ta == 0 || tb == 0 {
             return false;
         }
-        if self.tag == o.tag {
+        if ta == tb {
             return true;
         }
         TAGS.with(|t| {
             let t = t.borrow();
             let key = |tag: u64| {
-                let index = (tag & 0xffff_ffff) as usize;
-                (tag >> 32 == t.0 & 0xffff_ffff && index > 0)
+                let index = (tag & INDEX) as usize;
+                (tag >> 20 == t.0 & 0xffff_ffff && index > 0)
                     .then(|| t.1.get(index - 1))
                     .flatten()
             };
-            matches!((key(self.tag), key(o.tag)), (Some(a), Some(b)) if a == b)
+            matches!((key(ta), key(tb)), (Some(a), Some(b)) if a == b)
         })
     }
 
     /// An interval enclosing the value (a point for a point).
     pub(super) fn to_interval(self) -> Interval {
-        if self.r == 0.0 {
+        if self.rt == 0.0 {
             Interval::point(self.c)
         } else {
-            Interval::new(down(self.c - self.r), up(self.c + self.r))
+            let r = self.r();
+            Interval::new(down(self.c - r), up(self.c + r))
         }
     }
 
@@ -166,17 +213,18 @@ impl Probe {
 
     /// Whether the value is the binary64 number `c` exactly.
     pub fn is_point(&self) -> bool {
-        self.r == 0.0
+        self.rt == 0.0
     }
 
     /// The sign of every value within the enclosure, if it is the same.
     #[inline(always)]
     fn certain_sign(self) -> Option<Sign> {
-        if self.c > self.r {
+        let r = self.r();
+        if self.c > r {
             Some(Sign::Positive)
-        } else if -self.c > self.r {
+        } else if -self.c > r {
             Some(Sign::Negative)
-        } else if self.c == 0.0 && self.r == 0.0 {
+        } else if self.c == 0.0 && r == 0.0 {
             Some(Sign::Zero)
         } else {
             None
@@ -191,7 +239,7 @@ impl Probe {
 
 impl PartialEq for Probe {
     fn eq(&self, o: &Probe) -> bool {
-        if self.r == 0.0 && o.r == 0.0 {
+        if self.rt == 0.0 && o.rt == 0.0 {
             count_interval();
             return self.c == o.c;
         }
@@ -217,7 +265,7 @@ impl Add for Probe {
     #[inline(always)]
     fn add(self, o: Probe) -> Probe {
         let c = self.c + o.c;
-        let r = self.r + o.r;
+        let r = self.r() + o.r();
         if r == 0.0 {
             // two points: the rounding error of the sum, exactly (TwoSum;
             // NaN on overflow), so an exact sum stays a point
@@ -242,13 +290,16 @@ impl Mul for Probe {
     #[inline(always)]
     fn mul(self, o: Probe) -> Probe {
         let c = self.c * o.c;
-        let zero = |v: &Probe| v.c == 0.0 && v.r == 0.0;
-        if (self.r == 0.0 && o.r == 0.0 && exact_product(self.c, o.c, c)) || zero(&self) || zero(&o)
+        let zero = |v: &Probe| v.c == 0.0 && v.rt == 0.0;
+        if (self.rt == 0.0 && o.rt == 0.0 && exact_product(self.c, o.c, c))
+            || zero(&self)
+            || zero(&o)
         {
             return Probe::of(c + 0.0, 0.0);
         }
         // |x y - c| <= |a| r_b + |b| r_a + r_a r_b + (rounding of c)
-        let r = self.c.abs() * o.r + o.c.abs() * self.r + self.r * o.r + U * c.abs();
+        let (ra, rb) = (self.r(), o.r());
+        let r = self.c.abs() * rb + o.c.abs() * ra + ra * rb + U * c.abs();
         Probe::of(c, r * (1.0 + 8.0 * U) + ETA)
     }
 }
@@ -264,15 +315,15 @@ impl Div for Probe {
     #[inline(always)]
     fn div(self, o: Probe) -> Probe {
         let q = self.c / o.c;
-        if self.r == 0.0 && o.r == 0.0 {
+        if self.rt == 0.0 && o.rt == 0.0 {
             let p = q * o.c;
             if q.is_finite() && exact_product(q, o.c, p) && p == self.c {
                 return Probe::of(q, 0.0);
             }
         }
-        let b = o.c.abs();
-        let low = ((b - o.r) * (1.0 - 2.0 * U)) * b * (1.0 - 2.0 * U);
-        let num = (self.r * b + self.c.abs() * o.r) * (1.0 + 4.0 * U) + ETA;
+        let (b, ra, rb) = (o.c.abs(), self.r(), o.r());
+        let low = ((b - rb) * (1.0 - 2.0 * U)) * b * (1.0 - 2.0 * U);
+        let num = (ra * b + self.c.abs() * rb) * (1.0 + 4.0 * U) + ETA;
         let r = (num / low + U * q.abs()) * (1.0 + 4.0 * U) + ETA;
         // not safely away from zero (or not finite): unknown
         let r = if low >= TINY && q.is_finite() {
@@ -292,7 +343,7 @@ impl Neg for Probe {
     type Output = Probe;
     #[inline(always)]
     fn neg(self) -> Probe {
-        Probe::of(-self.c, self.r)
+        Probe::of(-self.c, self.r())
     }
 }
 
@@ -363,9 +414,9 @@ impl Scalar for Probe {
         let mut p = super::constructions::projection_formula(plane, q, x)?;
         let n = &plane.normal;
         let fixed = [n.x, n.y, n.z, plane.offset, q.x, q.y, q.z];
-        if fixed.iter().all(|v| v.r == 0.0) {
+        if fixed.iter().all(|v| v.rt == 0.0) {
             let nx = Probe::dot3([&n.x, &n.y, &n.z], [&x.x, &x.y, &x.z]);
-            if nx.r == 0.0 {
+            if nx.rt == 0.0 {
                 let mut key = [0u64; 10];
                 for (k, v) in key.iter_mut().zip(fixed) {
                     *k = (v.c + 0.0).to_bits();
@@ -373,10 +424,10 @@ impl Scalar for Probe {
                 key[8] = (nx.c + 0.0).to_bits();
                 for (i, coord) in [&mut p.x, &mut p.y, &mut p.z].into_iter().enumerate() {
                     let xi = x.coord(i);
-                    if xi.r == 0.0 {
+                    if xi.rt == 0.0 {
                         key[7] = (xi.c + 0.0).to_bits();
                         key[9] = i as u64;
-                        coord.tag = tag_of(key);
+                        *coord = coord.tagged(tag_of(key));
                     }
                 }
             }
@@ -385,7 +436,7 @@ impl Scalar for Probe {
     }
 
     fn cmp_to(&self, other: &Self) -> Ordering {
-        if self.r == 0.0 && other.r == 0.0 {
+        if self.rt == 0.0 && other.rt == 0.0 {
             if let Some(o) = self.c.partial_cmp(&other.c) {
                 count_interval();
                 return o;
@@ -407,11 +458,12 @@ impl Scalar for Probe {
 
     fn orient2d(a: &Point2<Self>, b: &Point2<Self>, c: &Point2<Self>) -> Sign {
         let pts = [a, b, c];
-        if pts
+        let radii = pts
             .iter()
-            .all(|q| q.x.r == 0.0 && q.y.r == 0.0 && robust_safe(q.x.c) && robust_safe(q.y.c))
-        {
-            let (s, by_filter) = orient2d_points(pts.map(|q| [q.x.c, q.y.c]));
+            .fold(0, |bits, q| bits | q.x.rt.to_bits() | q.y.rt.to_bits());
+        let centres = pts.map(|q| [q.x.c, q.y.c]);
+        if robust_safe_points(centres.as_flattened(), radii) {
+            let (s, by_filter) = orient2d_points(centres);
             if by_filter {
                 count_interval();
             } else {
@@ -419,7 +471,7 @@ impl Scalar for Probe {
             }
             return s;
         }
-        let decided = orient2d_centred(pts.map(|q| [(q.x.c, q.x.r), (q.y.c, q.y.r)]))
+        let decided = orient2d_centred(pts.map(|q| [(q.x.c, q.x.r()), (q.y.c, q.y.r())]))
             .or_else(|| orient2d_intervals(pts.map(|q| [q.x.to_interval(), q.y.to_interval()])));
         if let Some(s) = decided {
             count_interval();
@@ -433,12 +485,12 @@ impl Scalar for Probe {
     fn orient3d(a: &Point3<Self>, b: &Point3<Self>, c: &Point3<Self>, d: &Point3<Self>) -> Sign {
         let pts = [a, b, c, d];
         let coords = |q: &Point3<Probe>| [q.x, q.y, q.z];
-        if pts
-            .iter()
-            .flat_map(|q| coords(q))
-            .all(|v| v.r == 0.0 && robust_safe(v.c))
-        {
-            let p = pts.map(|q| coords(q).map(|v| v.c));
+        let radii = pts.iter().fold(0, |bits, q| {
+            bits | q.x.rt.to_bits() | q.y.rt.to_bits() | q.z.rt.to_bits()
+        });
+        let centres = pts.map(|q| coords(q).map(|v| v.c));
+        if robust_safe_points(centres.as_flattened(), radii) {
+            let p = centres;
             if let Some(s) = orient3d_static(p[0], p[1], p[2], p[3]) {
                 count_interval();
                 return s;
@@ -470,17 +522,20 @@ impl Scalar for Probe {
     }
 }
 
+/// The index bits of a tag (see `TAGS`).
+const INDEX: u64 = (1 << 20) - 1;
+
 /// A new tag for a projection key (see `TAGS`).
 fn tag_of(key: [u64; 10]) -> u64 {
     TAGS.with(|t| {
         let mut t = t.borrow_mut();
-        if t.1.len() >= 1 << 20 {
+        if t.1.len() >= INDEX as usize {
             // (only outside `certified`): a new generation, old tags void
             t.0 += 1;
             t.1.clear();
         }
         t.1.push(key);
-        (t.0 & 0xffff_ffff) << 32 | t.1.len() as u64
+        (t.0 & 0xffff_ffff) << 20 | t.1.len() as u64
     })
 }
 
@@ -550,6 +605,40 @@ mod tests {
                 r(num, den)
             })
             .collect()
+    }
+
+    #[test]
+    fn tags_widen_the_radius_only_and_do_not_survive_operations() {
+        for (i, q) in rationals(0x5851f42d4c957f2d, 200).iter().enumerate() {
+            let p = Probe::from_rational(q) * Probe::from_rational(&r(1, 3));
+            let tag = 1 + (i as u64 * 0x9e37_79b9) % FRACTION;
+            let t = p.tagged(tag);
+            let exact = q * r(1, 3);
+            if p.is_point() {
+                // exact values are never tagged
+                assert_eq!(t.tag(), 0);
+                continue;
+            }
+            assert_eq!(t.tag(), tag);
+            assert_eq!(t.c, p.c);
+            // the tagged radius is at least the computed one, at most 4 times it
+            assert!(t.r() >= p.r() && t.r() <= 4.0 * p.r(), "{:?} {:?}", p, t);
+            assert!(contains(t, &exact));
+            // every operation gives an untagged value (so -t is not "tied" to t)
+            for v in [
+                -t,
+                t + Probe::zero(),
+                t * Probe::one(),
+                t - t,
+                t / Probe::one(),
+            ] {
+                assert_eq!(v.tag(), 0);
+            }
+            assert!(contains(-t, &-exact.clone()));
+            assert!(contains(t + t, &(&exact + &exact)));
+            // a tag that does not fit is not set
+            assert_eq!(p.tagged(FRACTION + 1).tag(), 0);
+        }
     }
 
     #[test]
