@@ -425,14 +425,11 @@ pub(super) fn robust_safe(v: f64) -> bool {
     (bits << 1 == 0) | (exp.wrapping_sub(low) < 2 * ROBUST_EXP as u64)
 }
 
-/// Whether every value is a binary64 point in the safe range of the
-/// adaptive predicates, given the values and the bitwise or of their
-/// radii (zero exactly when every radius is zero); without branches.
+/// Whether every value is in the safe range of the adaptive predicates
+/// (see [`robust_safe`]), without branches.
 #[inline(always)]
-pub(super) fn robust_safe_points(values: &[f64], radius_bits: u64) -> bool {
-    values
-        .iter()
-        .fold(radius_bits << 1 == 0, |ok, &v| ok & robust_safe(v))
+pub(super) fn all_robust_safe(values: &[f64]) -> bool {
+    values.iter().fold(true, |ok, &v| ok & robust_safe(v))
 }
 
 /// Half an ulp of 1: Shewchuk's `epsilon`.

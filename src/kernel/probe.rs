@@ -21,9 +21,9 @@
 //! when a predicate or a caller asks for them (`crate::two_pass`).
 
 use super::interval::{
-    centred, count_exact, count_interval, down, exact_product, orient2d_centred,
+    all_robust_safe, centred, count_exact, count_interval, down, exact_product, orient2d_centred,
     orient2d_intervals, orient2d_points, orient3d_adaptive, orient3d_enclosed, orient3d_static,
-    robust_safe_points, two_sum_err, up, Interval, ETA, U,
+    two_sum_err, up, Interval, ETA, U,
 };
 use super::{Point2, Point3, Rational, Scalar, Sign};
 use std::cell::{Cell, RefCell};
@@ -462,7 +462,8 @@ impl Scalar for Probe {
             .iter()
             .fold(0, |bits, q| bits | q.x.rt.to_bits() | q.y.rt.to_bits());
         let centres = pts.map(|q| [q.x.c, q.y.c]);
-        if robust_safe_points(centres.as_flattened(), radii) {
+        // binary64 points (every radius +0) in the safe range
+        if radii << 1 == 0 && all_robust_safe(centres.as_flattened()) {
             let (s, by_filter) = orient2d_points(centres);
             if by_filter {
                 count_interval();
@@ -489,7 +490,8 @@ impl Scalar for Probe {
             bits | q.x.rt.to_bits() | q.y.rt.to_bits() | q.z.rt.to_bits()
         });
         let centres = pts.map(|q| coords(q).map(|v| v.c));
-        if robust_safe_points(centres.as_flattened(), radii) {
+        // binary64 points (every radius +0) in the safe range
+        if radii << 1 == 0 && all_robust_safe(centres.as_flattened()) {
             let p = centres;
             if let Some(s) = orient3d_static(p[0], p[1], p[2], p[3]) {
                 count_interval();
