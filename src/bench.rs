@@ -18,8 +18,10 @@
 //! time on one thread (the pairs of a scene in the order of
 //! `scene_shadows`: occluder views first, then receiver-major pairs); the time
 //! per pair is the median over the repetitions, reported as a ratio to the
-//! `f64` kernel of the same run. The outputs of the first repetition are
-//! compared with the exact kernel's, exactly (rational arithmetic on the
+//! `f64` kernel of the same run. A timed run includes dropping the results,
+//! and a run shorter than a second is timed on its immediate repetition (a
+//! warm run, as criterion measures). The outputs of a first, untimed run
+//! are compared with the exact kernel's, exactly (rational arithmetic on the
 //! binary64 outputs taken as their exact values).
 
 use penumbra::io::output::sqrt_nearest;
@@ -658,33 +660,44 @@ enum Outcome<N> {
 
 static PANIC_MESSAGE: Mutex<Option<String>> = Mutex::new(None);
 
-/// Runs a scene, timing it; panics are caught (the hook is silenced in `run`).
-fn run_scene<N: Scalar>(scene: &Scene<N>) -> (Duration, Outcome<N>) {
-    let t = Instant::now();
+/// Runs a scene; panics are caught (the hook is silenced in `run`).
+fn run_scene<N: Scalar>(scene: &Scene<N>) -> Outcome<N> {
     let r = catch_unwind(AssertUnwindSafe(|| scene_pairs(scene)));
-    let dt = t.elapsed();
-    let o = match r {
+    match r {
         Ok(Ok(p)) => Outcome::Ok(p),
         Ok(Err(e)) => Outcome::Err(e),
         Err(_) => {
             let m = PANIC_MESSAGE.lock().map(|mut g| g.take()).ok().flatten();
             Outcome::Panic(m.unwrap_or_else(|| "panic".into()))
         }
-    };
-    (dt, o)
+    }
 }
 
-fn run_all<N: Scalar>(scenes: &[Scene<N>], keep: bool) -> (Duration, Vec<Outcome<N>>) {
-    let mut total = Duration::ZERO;
-    let mut out = Vec::new();
-    for s in scenes {
-        let (dt, o) = run_scene(s);
-        total += dt;
-        if keep {
-            out.push(o);
+/// Runs every scene, keeping the outcomes (untimed: the outputs for the
+/// error pass).
+fn outcomes<N: Scalar>(scenes: &[Scene<N>]) -> Vec<Outcome<N>> {
+    scenes.iter().map(run_scene).collect()
+}
+
+/// The time of one run of every scene, each result dropped inside the
+/// timing (as a caller pays for it). A run that took less than a second is
+/// repeated at once and the repetition is timed: the other kernels ran just
+/// before, so the first run finds the caches and the allocator in their
+/// state, which costs a fast kernel relatively more than a slow one.
+fn timed_run<N: Scalar>(scenes: &[Scene<N>]) -> Duration {
+    let once = || {
+        let t = Instant::now();
+        for s in scenes {
+            drop(run_scene(s));
         }
+        t.elapsed()
+    };
+    let first = once();
+    if first < Duration::from_secs(1) {
+        once()
+    } else {
+        first
     }
-    (total, out)
 }
 
 // ------------------------------------------------------------ error metrics
@@ -1052,49 +1065,36 @@ fn measure(w: Workload, cfg: &Config, progress: &mut Progress) -> Measured {
         .max()
         .unwrap_or(0);
     let mut times: [Vec<Duration>; 3] = Default::default();
-    let mut stats = (0u64, 0u64);
-    let mut passes = (0u64, 0u64);
-    // First repetition: keep the outputs for the error pass.
+    // A first, untimed run of each kernel: the outputs for the error pass,
+    // the filter counters, and the length of a round.
+    let t = Instant::now();
     progress.show(0.0, &format!("{label}: f64"));
-    let (t, out_f) = run_all(&float, true);
-    times[0].push(t);
+    let out_f = outcomes(&float);
     progress.show(0.05, &format!("{label}: filtered"));
     reset_filter_stats();
     take_pass_stats();
-    let (t, out_l) = run_all(&filtered, true);
-    let s = filter_stats();
-    stats = (stats.0 + s.0, stats.1 + s.1);
-    let p = take_pass_stats();
-    passes = (passes.0 + p.0, passes.1 + p.1);
-    times[1].push(t);
+    let out_l = outcomes(&filtered);
+    let (stats, passes) = (filter_stats(), take_pass_stats());
     progress.show(0.2, &format!("{label}: exact"));
-    let (t, out_e) = run_all(exact, true);
-    times[2].push(t);
-    let round: Duration = times.iter().map(|v| v[0]).sum();
+    let out_e = outcomes(exact);
+    let round = t.elapsed();
+    // (a timed run of a short round is two runs)
     let reps = if round.is_zero() {
         cfg.max_reps
     } else {
-        ((cfg.budget.as_secs_f64() / round.as_secs_f64()) as usize)
+        ((cfg.budget.as_secs_f64() / (2.0 * round.as_secs_f64())) as usize)
             .clamp(cfg.min_reps, cfg.max_reps)
     };
-    for rep in 1..reps {
+    for rep in 0..reps {
         progress.show(
             0.3 + 0.5 * rep as f64 / reps as f64,
             &format!("{label}: rep {}/{reps}", rep + 1),
         );
         for j in 0..3 {
             match (rep + j) % 3 {
-                0 => times[0].push(run_all(&float, false).0),
-                1 => {
-                    reset_filter_stats();
-                    take_pass_stats();
-                    times[1].push(run_all(&filtered, false).0);
-                    let s = filter_stats();
-                    stats = (stats.0 + s.0, stats.1 + s.1);
-                    let p = take_pass_stats();
-                    passes = (passes.0 + p.0, passes.1 + p.1);
-                }
-                _ => times[2].push(run_all(exact, false).0),
+                0 => times[0].push(timed_run(&float)),
+                1 => times[1].push(timed_run(&filtered)),
+                _ => times[2].push(timed_run(exact)),
             }
         }
     }
@@ -1610,7 +1610,10 @@ fn report_markdown(
          Machine: {} cores, shared and noisy (other jobs run beside it), so ratios measured in the same run matter, \
          not absolute times. Each workload is run by the three kernels interleaved, one scene at a time on one thread \
          (occluder views, then every pair, in the order of `scene_shadows`, with `Construction::HullIntersection`); \
-         time per pair is the median of the repetitions (at least {}), ratios are to the f64 kernel of the same run.\n",
+         time per pair is the median of the repetitions (at least {}), ratios are to the f64 kernel of the same run. \
+         A timed run includes dropping its results; a run shorter than a second is timed on its immediate repetition, \
+         so that it finds warm caches as in a criterion loop (an earlier version timed first runs after the other kernels, \
+         which slowed the fast kernels most and understated the ratios to f64 by up to a third).\n",
         cfg.report,
         if cfg.quick { " --quick" } else { "" },
         cfg.seed,
