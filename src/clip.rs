@@ -61,13 +61,19 @@ enum Line {
 /// clipping steps, which keeps the filtered kernel's intervals tight and its
 /// exact fallbacks cheap. The result is simplified once, at the end.
 pub fn intersect_convex<N: Scalar>(subject: &[Point2<N>], clipper: &[Point2<N>]) -> Vec<Point2<N>> {
-    let base = simplify_convex(subject);
+    intersect_canonical(&simplify_convex(subject), clipper)
+}
+
+/// [`intersect_convex`] for a `subject` that already has the canonical shape
+/// (as [`simplify_convex`], the convex hull and the intersections return
+/// it), which saves simplifying it again.
+pub fn intersect_canonical<N: Scalar>(base: &[Point2<N>], clipper: &[Point2<N>]) -> Vec<Point2<N>> {
     let (nb, m) = (base.len(), clipper.len());
     let ends = |l: Line| match l {
         Line::Subject(i) => (&base[i], &base[(i + 1) % nb]),
         Line::Clipper(i) => (&clipper[i], &clipper[(i + 1) % m]),
     };
-    let mut verts: Vec<Point2<N>> = base.clone();
+    let mut verts: Vec<Point2<N>> = base.to_vec();
     let mut lines: Vec<Line> = (0..nb).map(Line::Subject).collect();
     for i in 0..m {
         if verts.is_empty() {

@@ -41,3 +41,54 @@ pub fn convex_hull<N: Scalar>(points: &[Point2<N>]) -> Vec<Point2<N>> {
     }
     hull
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::clip::{intersect_canonical, intersect_convex};
+    use crate::kernel::Rational;
+    use crate::polygon::simplify_convex;
+
+    /// Points of a small lattice (so duplicates and collinear triples are
+    /// frequent), from a xorshift stream.
+    fn lattice_points(s: &mut u64, n: usize) -> Vec<Point2<Rational>> {
+        (0..n)
+            .map(|_| {
+                let mut next = || {
+                    *s ^= *s << 13;
+                    *s ^= *s >> 7;
+                    *s ^= *s << 17;
+                    Rational::from_integer(((*s % 7) as i64 - 3).into())
+                };
+                Point2::new(next(), next())
+            })
+            .collect()
+    }
+
+    /// The shadow pipeline passes the hull and the intersection on without
+    /// simplifying them again, so both must already have the canonical
+    /// shape that `simplify_convex` gives.
+    #[test]
+    fn hull_and_intersection_are_already_canonical() {
+        let mut s = 0x9e3779b97f4a7c15u64;
+        let mut shapes = [0usize; 4];
+        for round in 0..400 {
+            let a = lattice_points(&mut s, 1 + round % 9);
+            let b = lattice_points(&mut s, 3 + round % 7);
+            let ha = convex_hull(&a);
+            let hb = convex_hull(&b);
+            assert_eq!(simplify_convex(&ha), ha, "hull of {a:?}");
+            shapes[ha.len().min(3)] += 1;
+            if hb.len() >= 3 {
+                let i = intersect_canonical(&ha, &hb);
+                assert_eq!(simplify_convex(&i), i);
+                assert_eq!(i, intersect_convex(&ha, &hb));
+            }
+        }
+        // points, segments and polygons all occurred
+        assert!(
+            shapes[1] > 0 && shapes[2] > 0 && shapes[3] > 0,
+            "{shapes:?}"
+        );
+    }
+}

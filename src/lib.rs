@@ -52,7 +52,7 @@ mod two_pass;
 mod visibility;
 mod volumes;
 
-pub use clip::{clip_half_plane, intersect_convex};
+pub use clip::{clip_half_plane, intersect_canonical, intersect_convex};
 pub use direct::{classify_direct, segment_meets, triangle_meets, PointClass};
 pub use halfplanes::{clip_to, trace, HalfPlane, Trace};
 pub use hull::convex_hull;

@@ -24,7 +24,7 @@
 //! (counter-clockwise seen from the lit side) and lifted to space, starting at
 //! the lexicographically smallest vertex.
 
-use crate::clip::intersect_convex;
+use crate::clip::{intersect_canonical, intersect_convex};
 use crate::halfplanes::{arrangement_box, clip_all, traces, HalfPlane};
 use crate::hull::convex_hull;
 use crate::kernel::{Homogeneous2, Point2, Point3, Scalar, Sign};
@@ -457,15 +457,23 @@ fn projection_pair<N: Scalar>(
         all.extend(c2.points.iter().cloned());
         (convex_hull(&all), intersect_convex(&c1.points, &c2.points))
     };
-    let pen_clip = intersect_convex(&pen, &rec.polygon);
-    let umb_clip = intersect_convex(&umb, &rec.polygon);
+    // The loops in canonical shape: the hull and the intersection have it
+    // already; the other constructions' loops are simplified (once).
+    let umb_len = umb.len();
+    let (pen, umb) = if !point_light && construction == Construction::HullIntersection {
+        (pen, umb)
+    } else {
+        (simplify_convex(&pen), simplify_convex(&umb))
+    };
+    let pen_clip = intersect_canonical(&pen, &rec.polygon);
+    let umb_clip = intersect_canonical(&umb, &rec.polygon);
     let case = if pen_clip.is_empty() {
         Case::None
     } else if point_light {
         Case::Point
     } else if region_contains(&c1.points, &c2.points) || region_contains(&c2.points, &c1.points) {
         Case::Nested
-    } else if umb.len() < 3 {
+    } else if umb_len < 3 {
         Case::Separate
     } else {
         Case::Crossing
@@ -487,8 +495,8 @@ fn projection_pair<N: Scalar>(
         detail: Some(PairDetail {
             c1,
             c2,
-            penumbra: simplify_convex(&pen),
-            umbra: simplify_convex(&umb),
+            penumbra: pen,
+            umbra: umb,
         }),
     })
 }
