@@ -335,6 +335,29 @@ impl Div for Probe {
     }
 }
 
+/// The distance of the product of any values of `a` and `b` to the exact
+/// product of their centres, `|a_c| r_b + |b_c| r_a + r_a r_b`, rounded to
+/// nearest (see [`fused_error`]).
+#[inline(always)]
+fn product_error(a: &Probe, b: &Probe) -> f64 {
+    let (ra, rb) = (a.r(), b.r());
+    a.c.abs() * rb + b.c.abs() * ra + ra * rb
+}
+
+/// The radius of a fused operation (a short sum of products of centres,
+/// each rounded): `e`, the propagated radii (sums of [`product_error`]), plus
+/// `u m`, where `m` bounds the magnitudes the roundings of the products and
+/// the sums act on (each rounding adds at most `u` times its result, or
+/// `2^-1075` when a product underflows). The bound is computed in
+/// round-to-nearest on non-negative terms, fewer than 16 operations each
+/// rounding down by at most a factor `1 - u`; the factor `1 + 32u` and
+/// `4 ETA` cover them and any underflow. NaN or infinite terms give a
+/// radius that decides nothing.
+#[inline(always)]
+fn fused_error(e: f64, m: f64) -> f64 {
+    (e + U * m) * (1.0 + 32.0 * U) + 4.0 * ETA
+}
+
 /// `2^-1000`: a denominator bound below it may have lost its relative
 /// accuracy to underflow.
 const TINY: f64 = 9.332636185032189e-302;
@@ -390,6 +413,43 @@ impl Scalar for Probe {
         }
         undecided();
         Sign::of_f64(self.guess())
+    }
+
+    /// Fused for inexact operands (see [`fused_error`]); operations one by
+    /// one when all four are points, which keeps exact results points.
+    fn det2(a: &Self, b: &Self, c: &Self, d: &Self) -> Self {
+        if a.rt == 0.0 && b.rt == 0.0 && c.rt == 0.0 && d.rt == 0.0 {
+            return *a * *d - *b * *c;
+        }
+        let (p1, p2) = (a.c * d.c, b.c * c.c);
+        let v = p1 - p2;
+        let e = product_error(a, d) + product_error(b, c);
+        Probe::of(v, fused_error(e, p1.abs() + p2.abs() + v.abs()))
+    }
+
+    /// Fused for inexact operands, as [`Probe::det2`].
+    fn dot3(a: [&Self; 3], b: [&Self; 3]) -> Self {
+        if a.iter().chain(&b).all(|v| v.rt == 0.0) {
+            return *a[0] * *b[0] + *a[1] * *b[1] + *a[2] * *b[2];
+        }
+        let p = [a[0].c * b[0].c, a[1].c * b[1].c, a[2].c * b[2].c];
+        let v = (p[0] + p[1]) + p[2];
+        let e = product_error(a[0], b[0]) + product_error(a[1], b[1]) + product_error(a[2], b[2]);
+        // the products and the two sums: at most 3.01 u sum |p_i| (the
+        // sums' rounding is below u (1 + u) (|p_0| + |p_1|) + u sum |p_i|)
+        let m = p[0].abs() + p[1].abs() + p[2].abs();
+        Probe::of(v, fused_error(e, 4.0 * m))
+    }
+
+    /// Fused for inexact operands, as [`Probe::det2`].
+    fn mul_add(a: &Self, b: &Self, c: &Self) -> Self {
+        if a.rt == 0.0 && b.rt == 0.0 && c.rt == 0.0 {
+            return *a + *b * *c;
+        }
+        let p = b.c * c.c;
+        let v = a.c + p;
+        let e = a.r() + product_error(b, c);
+        Probe::of(v, fused_error(e, p.abs() + v.abs()))
     }
 
     fn apart(&self, other: &Self) -> bool {
@@ -640,6 +700,61 @@ mod tests {
             assert!(contains(t + t, &(&exact + &exact)));
             // a tag that does not fit is not set
             assert_eq!(p.tagged(FRACTION + 1).tag(), 0);
+        }
+    }
+
+    #[test]
+    fn fused_operations_enclose_chains_and_cancellations() {
+        // Inexact operands of several widths (quotients, then results of
+        // results), in nearly cancelling combinations: every enclosure must
+        // hold the exact value.
+        let v = rationals(0x7f4a7c159e3779b9, 600);
+        let three = r(3, 1);
+        for w in v.chunks(3) {
+            let [a, b, c] = [&w[0], &w[1], &w[2]];
+            let p = |q: &Rational| Probe::from_rational(q) / Probe::from_rational(&three);
+            let (ea, eb, ec) = (a / &three, b / &three, c / &three);
+            // a d - b c with d chosen so that the determinant nearly cancels
+            let d = &eb * &ec / &ea.clone().max(r(1, 7)) + r(1, 1 << 40);
+            let pd = Probe::from_rational(&d);
+            let det = Probe::det2(&p(a), &p(b), &p(c), &pd);
+            let edet = &ea * &d - &eb * &ec;
+            assert!(contains(det, &edet), "{det:?} {edet}");
+            let dot = Probe::dot3([&det, &p(b), &p(c)], [&p(a), &det, &pd]);
+            let edot = &edet * &ea + &eb * &edet + &ec * &d;
+            assert!(contains(dot, &edot), "{dot:?} {edot}");
+            let fma = Probe::mul_add(&dot, &det, &-p(c));
+            assert!(contains(fma, &(&edot - &edet * &ec)));
+            let again = Probe::det2(&fma, &dot, &det, &p(a));
+            assert!(contains(
+                again,
+                &((&edot - &edet * &ec) * &ea - &edot * &edet)
+            ));
+        }
+        // Two products of exact operands that round and cancel, beside one
+        // inexact operand of tiny radius: (2^27 + k)^2 - (2^27 + k - 1)(2^27
+        // + k + 1) = 1, yet both products round (k odd) to values 1 apart
+        // or equal, so only the rounding term of the radius covers the sum.
+        for k in (1..200).step_by(2) {
+            let (x, y) = ((1 << 27) + k, r(1, 3 + 2 * (k % 5)) * r(1, 1 << 20));
+            let [pa, pb, pc] = [x, -(x - 1), x + 1].map(|v| Probe::from_rational(&r(v, 1)));
+            let (px, one) = (Probe::from_rational(&y), Probe::one());
+            let dot = Probe::dot3([&pa, &pb, &px], [&pa, &pc, &one]);
+            assert!(contains(dot, &(r(1, 1) + &y)), "{dot:?}");
+        }
+        // Exact operands whose products round, beside one inexact operand:
+        // the results are enclosed.
+        for k in (1..200).step_by(2) {
+            let big = r((1 << 27) + k, 1);
+            let third = r(1, 3 + 2 * (k % 5));
+            let (pb, pt) = (Probe::from_rational(&big), Probe::from_rational(&third));
+            assert!(!pt.is_point());
+            let det = Probe::det2(&pt, &pb, &pb, &pt);
+            assert!(contains(det, &(&third * &third - &big * &big)));
+            let dot = Probe::dot3([&pb, &pb, &pt], [&pb, &pb, &pt]);
+            assert!(contains(dot, &(&big * &big * r(2, 1) + &third * &third)));
+            let fma = Probe::mul_add(&pt, &pb, &pb);
+            assert!(contains(fma, &(&third + &big * &big)));
         }
     }
 
