@@ -203,8 +203,10 @@ pub struct Face<N> {
 /// A validated convex polyhedron over the scalar `N`.
 #[derive(Debug, Clone)]
 pub struct ConvexPolyhedron<N> {
-    vertices: Vec<Point3<N>>,
-    faces: Vec<Face<N>>,
+    /// (Shared by clones: copies of a scene, such as the one the filtered
+    /// kernel's deferred values keep, cost a reference count per occluder.)
+    vertices: Arc<[Point3<N>]>,
+    faces: Arc<[Face<N>]>,
     /// Directed edge `(a, b)` -> the face whose loop contains `a -> b`.
     /// (Shared by copies over other scalars: it is combinatorial.)
     edge_face: Arc<HashMap<(usize, usize), usize>>,
@@ -311,7 +313,7 @@ impl<N: Scalar> ConvexPolyhedron<N> {
             })
             .collect();
         ConvexPolyhedron {
-            vertices,
+            vertices: vertices.into(),
             faces,
             edge_face: Arc::clone(&self.edge_face),
         }
@@ -345,7 +347,7 @@ impl<N: Scalar> ConvexPolyhedron<N> {
     pub fn line_interval(&self, p: &Point3<N>, q: &Point3<N>) -> Option<(Option<N>, Option<N>)> {
         let mut lo: Option<N> = None;
         let mut hi: Option<N> = None;
-        for f in &self.faces {
+        for f in self.faces.iter() {
             // g(t) = a + t (b - a) <= 0 is the constraint of this face.
             let a = f.plane.eval(p);
             let b = f.plane.eval(q);
@@ -682,8 +684,8 @@ fn build_unchecked(
         return Err(E::InwardOrientation);
     }
     Ok(ConvexPolyhedron {
-        vertices,
-        faces: built,
+        vertices: vertices.into(),
+        faces: built.into(),
         edge_face: Arc::new(edge_face),
     })
 }
