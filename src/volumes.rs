@@ -108,8 +108,9 @@ pub fn tangency<N: Scalar>(
             }
         }
         // verify: every vertex on the `want` side of (or on) the plane.
+        // (w = c lies on its own plane)
         (0..v.len())
-            .all(|w| orient3d(q1, q2, &v[c], &v[w]) != want.flip())
+            .all(|w| w == c || orient3d(q1, q2, &v[c], &v[w]) != want.flip())
             .then_some(c)
     };
     let cl = extreme(Sign::Positive)?;

@@ -557,6 +557,13 @@ impl Scalar for Probe {
                 count_interval();
                 return s;
             }
+            // a repeated point (frequent in the algorithms' loops): zero,
+            // without the adaptive stages
+            let repeated = (0..4).any(|i| (i + 1..4).any(|j| p[i] == p[j]));
+            if repeated {
+                count_interval();
+                return Sign::Zero;
+            }
             count_exact();
             return orient3d_adaptive(p);
         }
