@@ -1657,9 +1657,11 @@ fn report_markdown(
          1. **Every operation.** The filtered pipeline runs each pair twice at most. The first pass uses `Probe`s: \
          certified binary64 enclosures alone, no DAG, no allocation; when every decision in it was certain (column *first pass*), \
          it took the exact kernel's branches, and its result is kept, with each exact value deferred to a \
-         recomputation of that pair on demand (one reference count per value). Otherwise the second pass redoes the \
+         recomputation of that pair on demand (one reference count per value: converting the values and dropping them, \
+         atomic counts included, took about a seventh of a pair of the small sphere hulls under perf). Otherwise the second pass redoes the \
          pair in `Filtered` values (and the occluder's later pairs skip the first pass). Probes are centre-radius \
-         pairs (branch-free arithmetic; exact binary64 results stay exact), and a coordinate of a central projection \
+         pairs of 16 bytes (branch-free arithmetic; exact binary64 results stay exact; 2x2 determinants, dot products \
+         and `a + b c` of inexact values get one radius each), and a coordinate of a central projection \
          fixed by binary64 inputs carries a tag naming them, so the ties of box vertices' images are decided in the \
          first pass too. Either way each operation costs several where f64 does one instruction: \
          in the first pass a centre and a radius; in the second an outward-rounded interval (the rounded bound \
