@@ -516,8 +516,16 @@ impl Scalar for Probe {
             .unwrap_or(Ordering::Equal)
     }
 
+    /// The centre-radius filter first (for binary64 points its bound is
+    /// about Shewchuk's static one); if it cannot decide, binary64 points in
+    /// the safe range go to Shewchuk's adaptive predicate, others to interval
+    /// arithmetic.
     fn orient2d(a: &Point2<Self>, b: &Point2<Self>, c: &Point2<Self>) -> Sign {
         let pts = [a, b, c];
+        if let Some(s) = orient2d_centred(pts.map(|q| [(q.x.c, q.x.r()), (q.y.c, q.y.r())])) {
+            count_interval();
+            return s;
+        }
         let radii = pts
             .iter()
             .fold(0, |bits, q| bits | q.x.rt.to_bits() | q.y.rt.to_bits());
@@ -532,9 +540,7 @@ impl Scalar for Probe {
             }
             return s;
         }
-        let decided = orient2d_centred(pts.map(|q| [(q.x.c, q.x.r()), (q.y.c, q.y.r())]))
-            .or_else(|| orient2d_intervals(pts.map(|q| [q.x.to_interval(), q.y.to_interval()])));
-        if let Some(s) = decided {
+        if let Some(s) = orient2d_intervals(pts.map(|q| [q.x.to_interval(), q.y.to_interval()])) {
             count_interval();
             return s;
         }
