@@ -1702,13 +1702,15 @@ fn report_markdown(
          the intervals widened, signs went undecided and deep DAGs were evaluated in rationals (up to 79% of the \
          outputs on the sphere hulls, 375x f64, before this change). The DAG is evaluated and dropped with explicit \
          stacks; a node deeper than 2^16 is evaluated at once. The column shows the share of output coordinates that \
-         ended evaluated in rationals (because a sign on them was undecided): up to {:.0}% on the sphere hulls ({} \
-         vertices). `simplify_convex` takes a convex cycle's orientation from one turn, not from the sign of its area; \
+         ended evaluated in rationals (because a sign on them was undecided): {} on the sphere hulls. `simplify_convex` takes a convex cycle's orientation from one turn, not from the sign of its area; \
          that sum alone (`twice_signed_area`), on an n-gon \
          of binary64 points (leaves, so only the sum's own depth counts), against f64 (the ratio grows {:.1}x from the \
          smallest to the largest n{}):\n",
-        100.0 * worst_eval.0,
-        worst_eval.1,
+        if worst_eval.0 > 0.0 {
+            format!("up to {:.0}% ({} vertices)", 100.0 * worst_eval.0, worst_eval.1)
+        } else {
+            "none".to_string()
+        },
         growth,
         if growth > 5.0 {
             ": past the cap the sum is evaluated exactly"
