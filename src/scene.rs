@@ -359,8 +359,9 @@ impl<N: Scalar> Receiver<N> {
 impl<N: Scalar> Scene<N> {
     /// The geometry of the scene with `f` applied to every number (points,
     /// planes and charts), nothing rebuilt or decided again: for a kernel's
-    /// first pass on enclosures of the same values. The optics are not
-    /// copied (the copy has the default ones).
+    /// first pass on enclosures of the same values. The optics and the
+    /// names are not copied (the copy has the default optics and empty
+    /// names: it is for computing, and a name costs an allocation).
     pub fn map_geometry<M: Scalar>(&self, mut f: impl FnMut(&N) -> M) -> Scene<M> {
         Scene {
             light: Light {
@@ -371,7 +372,7 @@ impl<N: Scalar> Scene<N> {
                 .occluders
                 .iter()
                 .map(|o| Occluder {
-                    name: o.name.clone(),
+                    name: String::new(),
                     polyhedron: o.polyhedron.map(&mut f),
                 })
                 .collect(),
@@ -379,7 +380,7 @@ impl<N: Scalar> Scene<N> {
                 .receivers
                 .iter()
                 .map(|r| Receiver {
-                    name: r.name.clone(),
+                    name: String::new(),
                     vertices: r.vertices.iter().map(|v| v.map(&mut f)).collect(),
                     chart: r.chart.map(&mut f),
                     polygon: r.polygon.iter().map(|v| v.map(&mut f)).collect(),
@@ -390,12 +391,28 @@ impl<N: Scalar> Scene<N> {
     }
 
     /// A copy of the geometry (light, occluders, receivers) with the
-    /// default optics.
+    /// default optics and empty names (see [`Scene::map_geometry`]).
     pub fn geometry(&self) -> Scene<N> {
         Scene {
             light: self.light.clone(),
-            occluders: self.occluders.clone(),
-            receivers: self.receivers.clone(),
+            occluders: self
+                .occluders
+                .iter()
+                .map(|o| Occluder {
+                    name: String::new(),
+                    polyhedron: o.polyhedron.clone(),
+                })
+                .collect(),
+            receivers: self
+                .receivers
+                .iter()
+                .map(|r| Receiver {
+                    name: String::new(),
+                    vertices: r.vertices.clone(),
+                    chart: r.chart.clone(),
+                    polygon: r.polygon.clone(),
+                })
+                .collect(),
             optics: Optics::default(),
         }
     }
