@@ -183,7 +183,7 @@ pub struct PairShadow<N> {
 
 impl<N: Scalar> PairShadow<N> {
     /// The same shadow with `f` applied to every number, in a fixed order
-    /// (chart loops, space loops, then the detail's contours and loops;
+    /// (chart loops, the detail's contours and loops, then the space loops;
     /// points in order, coordinates in order).
     pub fn map<M: Scalar>(&self, mut f: impl FnMut(&N) -> M) -> PairShadow<M> {
         let mut f2 = |v: &[Point2<N>]| v.iter().map(|p| p.map(&mut f)).collect::<Vec<_>>();
