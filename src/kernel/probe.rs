@@ -145,11 +145,12 @@ impl Probe {
         self.rt.abs()
     }
 
-    /// The tag (`0` for none).
+    /// The tag (`0` for none). Only a finite negative `rt` carries one: a
+    /// NaN radius (from an unknown value) may have its sign bit set too.
     #[inline(always)]
     fn tag(self) -> u64 {
         let bits = self.rt.to_bits();
-        if bits & SIGN_BIT == 0 {
+        if bits & SIGN_BIT == 0 || !self.rt.is_finite() {
             0
         } else {
             bits & FRACTION
@@ -713,6 +714,20 @@ mod tests {
             assert!(contains(t + t, &(&exact + &exact)));
             // a tag that does not fit is not set
             assert_eq!(p.tagged(FRACTION + 1).tag(), 0);
+        }
+        // Unknown values: a radius that is NaN with the sign bit set (x86's
+        // default NaN, from inf * 0) is no tag, and two such values are not
+        // tied.
+        let huge = Probe::from_rational(&r(1, 1)) / Probe::new(0.0, 1e-300);
+        let unknown = huge * Probe::zero() + huge * Probe::one();
+        let nan = Probe {
+            c: f64::NAN,
+            rt: -f64::NAN,
+        };
+        for u in [unknown, nan] {
+            assert!(u.r().is_nan() || u.r().is_infinite(), "{u:?}");
+            assert_eq!(u.tag(), 0);
+            assert!(!u.tied(&u));
         }
     }
 
