@@ -430,10 +430,21 @@ impl Scalar for Probe {
 
     /// Fused for inexact operands, as [`Probe::det2`].
     fn dot3(a: [&Self; 3], b: [&Self; 3]) -> Self {
+        let p = [a[0].c * b[0].c, a[1].c * b[1].c, a[2].c * b[2].c];
         if a.iter().chain(&b).all(|v| v.rt == 0.0) {
+            let exact = |i: usize| exact_product(a[i].c, b[i].c, p[i]);
+            if exact(0) & exact(1) & exact(2) {
+                // Exact products: TwoSum gives the sums' errors exactly, so
+                // the value is s + e1 + e2 (NaN errors on overflow), a
+                // point when both are zero.
+                let s1 = p[0] + p[1];
+                let e1 = two_sum_err(p[0], p[1], s1);
+                let s = s1 + p[2];
+                let e2 = two_sum_err(s1, p[2], s);
+                return Probe::of(s, (e1.abs() + e2.abs()) * (1.0 + 2.0 * U));
+            }
             return *a[0] * *b[0] + *a[1] * *b[1] + *a[2] * *b[2];
         }
-        let p = [a[0].c * b[0].c, a[1].c * b[1].c, a[2].c * b[2].c];
         let v = (p[0] + p[1]) + p[2];
         let e = product_error(a[0], b[0]) + product_error(a[1], b[1]) + product_error(a[2], b[2]);
         // the products and the two sums: at most 3.01 u sum |p_i| (the
@@ -770,6 +781,17 @@ mod tests {
             let dot = Probe::dot3([&pa, &pb, &px], [&pa, &pc, &one]);
             assert!(contains(dot, &(r(1, 1) + &y)), "{dot:?}");
         }
+        // Exact products whose sums round, also with cancellation: the
+        // errors of the sums are kept (2^60 + 1 rounds to 2^60; then
+        // 2^60 - 2^60 leaves only that error).
+        let big = Probe::from_rational(&r(1 << 60, 1));
+        let (one, zero) = (Probe::one(), Probe::zero());
+        let sum = Probe::dot3([&big, &one, &zero], [&one, &one, &one]);
+        assert!(!sum.is_point() && contains(sum, &r((1 << 60) + 1, 1)));
+        let back = Probe::dot3([&big, &one, &-big], [&one, &one, &one]);
+        assert!(!back.is_point() && contains(back, &r(1, 1)), "{back:?}");
+        let exact = Probe::dot3([&big, &one, &-big], [&one, &zero, &one]);
+        assert!(exact.is_point() && exact.c == 0.0);
         // Exact operands whose products round, beside one inexact operand:
         // the results are enclosed.
         for k in (1..200).step_by(2) {
