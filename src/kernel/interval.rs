@@ -501,7 +501,13 @@ pub(super) fn orient2d_points(p: [[f64; 2]; 3]) -> (Sign, bool) {
 
 /// Shewchuk's adaptive `orient3d` on binary64 points (see [`robust_points`]),
 /// in this crate's convention.
+///
+/// A repeated point (frequent in the algorithms' loops) gives zero without
+/// the adaptive stages.
 pub(super) fn orient3d_adaptive(p: [[f64; 3]; 4]) -> Sign {
+    if (0..4).any(|i| (i + 1..4).any(|j| p[i] == p[j])) {
+        return Sign::Zero;
+    }
     let c = |q: [f64; 3]| robust::Coord3D {
         x: q[0],
         y: q[1],

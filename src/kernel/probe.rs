@@ -570,20 +570,13 @@ impl Scalar for Probe {
         let centres = pts.map(|q| coords(q).map(|v| v.c));
         // binary64 points (every radius +0) in the safe range
         if radii << 1 == 0 && all_robust_safe(centres.as_flattened()) {
-            let p = centres;
-            if let Some(s) = orient3d_static(p[0], p[1], p[2], p[3]) {
+            let [p0, p1, p2, p3] = centres;
+            if let Some(s) = orient3d_static(p0, p1, p2, p3) {
                 count_interval();
                 return s;
             }
-            // a repeated point (frequent in the algorithms' loops): zero,
-            // without the adaptive stages
-            let repeated = (0..4).any(|i| (i + 1..4).any(|j| p[i] == p[j]));
-            if repeated {
-                count_interval();
-                return Sign::Zero;
-            }
             count_exact();
-            return orient3d_adaptive(p);
+            return orient3d_adaptive(centres);
         }
         // ((b - a) x (c - a)) . (d - a) in centre-radius arithmetic, then on
         // intervals (with the power-of-two retry)
