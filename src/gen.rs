@@ -4,7 +4,7 @@
 use penumbra::io::{output, pretty};
 use penumbra::kernel::{Filtered, Rational};
 use penumbra::strategies::{sample, FAMILIES};
-use penumbra::{scene_shadows, Construction, Scene};
+use penumbra::{scene_shadows, Construction, PairOptions, Scene};
 use std::process::ExitCode;
 
 /// Lists the families, one line each.
@@ -44,13 +44,14 @@ pub fn run(family: &str, count: usize, seed: u64, out: &str) -> ExitCode {
                 }
             };
             let fast = scene.convert::<Filtered>();
-            let pairs = match scene_shadows(&fast, Construction::HullIntersection) {
-                Ok(p) => p,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(3);
-                }
-            };
+            let pairs =
+                match scene_shadows(&fast, PairOptions::loops(Construction::HullIntersection)) {
+                    Ok(p) => p,
+                    Err(e) => {
+                        eprintln!("error: {e}");
+                        return ExitCode::from(3);
+                    }
+                };
             let stem = format!("{out}/{name}-{:04}", i + 1);
             let scene_text = pretty::to_pretty(&g.desc.to_json());
             let shadows_text = pretty::to_pretty(&output::shadows_json(&fast, &pairs, "filtered"));

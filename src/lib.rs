@@ -68,7 +68,7 @@ pub use scene::{
 };
 pub use shadow::{
     at_kernel_scale, lift_canonical, occluder_view, pair_shadow, pencil_centre, scene_shadows,
-    Case, Construction, OccluderView, PairDetail, PairShadow, ShadowError,
+    Case, Construction, OccluderView, PairDetail, PairOptions, PairShadow, ShadowError,
 };
 pub use silhouette::{classify_faces, silhouette, FaceClass, Silhouette, SilhouetteError};
 pub use strings::{string_loops, StringError, StringInput};

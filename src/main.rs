@@ -8,7 +8,7 @@ mod gen;
 use clap::{Parser, Subcommand, ValueEnum};
 use penumbra::io::{output, report, svg};
 use penumbra::kernel::{Rational, Scalar};
-use penumbra::{scene_shadows, Construction, Scene, SceneProblem};
+use penumbra::{scene_shadows, Construction, PairOptions, Scene, SceneProblem};
 use std::process::ExitCode;
 
 /// Exact umbra and penumbra loops of convex polyhedra under a linear light.
@@ -352,7 +352,7 @@ fn run_shadow<N: Scalar>(
     svg_path: Option<&str>,
     out: Option<&str>,
 ) -> ExitCode {
-    let pairs = match scene_shadows(scene, construction) {
+    let pairs = match scene_shadows(scene, PairOptions::loops(construction)) {
         Ok(p) => p,
         Err(e) => {
             eprintln!("error: {e}");

@@ -44,7 +44,7 @@ use crate::render::{
     RenderError, ToneMap,
 };
 use crate::scene::{Scene, Surface};
-use crate::shadow::{scene_shadows, Case, Construction, PairShadow, ShadowError};
+use crate::shadow::{scene_shadows, Case, Construction, PairOptions, PairShadow, ShadowError};
 use crate::visibility::{back_interval, hidden_interval, Hidden, ShadowFunction};
 use glam::DVec3;
 
@@ -628,7 +628,7 @@ pub fn render_scene(
     }
     draw_tube(&mut image, &frame, &camera, shader.q1, shader.q2);
     if options.overlay {
-        let pairs = scene_shadows(scene, Construction::HullIntersection)?;
+        let pairs = scene_shadows(scene, PairOptions::loops(Construction::HullIntersection))?;
         for pair in drawable(&pairs) {
             for (lp, colour) in [
                 (&pair.penumbra, PENUMBRA_COLOUR),
@@ -700,7 +700,7 @@ pub fn map_receiver(
     let polygon: Vec<DVec3> = rec.vertices.iter().map(dvec).collect();
     let view = MapView::new(&polygon, width, height)?;
     let shader = Shader::new(scene, interreflection)?;
-    let pairs = scene_shadows(scene, Construction::HullIntersection)?;
+    let pairs = scene_shadows(scene, PairOptions::loops(Construction::HullIntersection))?;
     let mut loops: Vec<(Vec<DVec3>, [u8; 3])> = Vec::new();
     let mut svg_loops: Vec<(Vec<DVec3>, &str, String)> = Vec::new();
     for pair in drawable(&pairs).filter(|p| p.receiver == receiver) {

@@ -348,7 +348,10 @@ impl Discretisation {
 fn receiver_loops(scene: &Scene<Rational>) -> Vec<(Vec<Vec<DVec3>>, Vec<Region>)> {
     let mut out: Vec<(Vec<Vec<DVec3>>, Vec<Region>)> =
         vec![Default::default(); scene.receivers.len()];
-    let Ok(pairs) = crate::scene_shadows(scene, crate::Construction::HullIntersection) else {
+    let Ok(pairs) = crate::scene_shadows(
+        scene,
+        crate::PairOptions::loops(crate::Construction::HullIntersection),
+    ) else {
         return out;
     };
     for pair in pairs {

@@ -98,6 +98,42 @@ pub enum Construction {
     Volumes,
 }
 
+/// What each pair computes: the construction, and whether it keeps the
+/// unclipped construction ([`PairShadow::detail`]: C1', C2' and the loops
+/// before clipping), which only checks and diagnostics read.
+///
+/// A bare [`Construction`] converts to options that keep the detail; the
+/// shadow command, the bench and the other pipelines that read only the
+/// clipped loops use [`PairOptions::loops`], which skips copying it into
+/// the result (for the filtered kernel, about half the values of a pair).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PairOptions {
+    /// The construction of the loops.
+    pub construction: Construction,
+    /// Whether [`PairShadow::detail`] is filled for projected pairs.
+    pub detail: bool,
+}
+
+impl PairOptions {
+    /// The clipped loops alone (`detail` is `None` in every pair).
+    pub fn loops(construction: Construction) -> PairOptions {
+        PairOptions {
+            construction,
+            detail: false,
+        }
+    }
+}
+
+impl From<Construction> for PairOptions {
+    /// The loops and the detail.
+    fn from(construction: Construction) -> PairOptions {
+        PairOptions {
+            construction,
+            detail: true,
+        }
+    }
+}
+
 /// What went wrong inside the pipeline (never expected on a validated scene).
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum ShadowError {
@@ -177,7 +213,8 @@ pub struct PairShadow<N> {
     pub penumbra: Vec<Point3<N>>,
     /// Umbra in space, canonical order.
     pub umbra: Vec<Point3<N>>,
-    /// The unclipped construction, when the pair was projected.
+    /// The unclipped construction, when the pair was projected and the
+    /// options asked for it ([`PairOptions::detail`]).
     pub detail: Option<PairDetail<N>>,
 }
 
@@ -282,8 +319,9 @@ pub fn pair_shadow<N: Scalar>(
     ri: usize,
     oi: usize,
     view: &OccluderView<N>,
-    construction: Construction,
+    options: impl Into<PairOptions>,
 ) -> Result<PairShadow<N>, ShadowError> {
+    let options = options.into();
     let rec = &scene.receivers[ri];
     let poly = &scene.occluders[oi].polyhedron;
     let (q1, q2) = (&scene.light.q1, &scene.light.q2);
@@ -309,10 +347,10 @@ pub fn pair_shadow<N: Scalar>(
             Ok(empty_pair(ri, oi, Case::None, Some(reason)))
         }
         Regime::Outside(_) => Ok(volume_pair(rec, ri, oi, &view.volumes, q1 == q2)),
-        Regime::Projection if construction == Construction::Volumes => {
+        Regime::Projection if options.construction == Construction::Volumes => {
             Ok(volume_pair(rec, ri, oi, &view.volumes, q1 == q2))
         }
-        Regime::Projection => projection_pair(scene, ri, oi, view, construction, &h1, &h2),
+        Regime::Projection => projection_pair(scene, ri, oi, view, options, &h1, &h2),
     }
 }
 
@@ -422,10 +460,11 @@ fn projection_pair<N: Scalar>(
     ri: usize,
     oi: usize,
     view: &OccluderView<N>,
-    construction: Construction,
+    options: PairOptions,
     h1: &N,
     h2: &N,
 ) -> Result<PairShadow<N>, ShadowError> {
+    let construction = options.construction;
     let rec = &scene.receivers[ri];
     let poly = &scene.occluders[oi].polyhedron;
     let (q1, q2) = (&scene.light.q1, &scene.light.q2);
@@ -492,7 +531,7 @@ fn projection_pair<N: Scalar>(
         umbra: lift_canonical(rec, &umb_clip),
         penumbra_chart: pen_clip,
         umbra_chart: umb_clip,
-        detail: Some(PairDetail {
+        detail: options.detail.then_some(PairDetail {
             c1,
             c2,
             penumbra: pen,
@@ -541,9 +580,10 @@ pub fn pencil_centre<N: Scalar>(
 /// gives identical shadows.
 pub fn scene_shadows<N: Scalar>(
     scene: &Scene<N>,
-    construction: Construction,
+    options: impl Into<PairOptions>,
 ) -> Result<Vec<PairShadow<N>>, ShadowError> {
-    at_kernel_scale(scene, |s| scene_shadows_as_given(s, construction))
+    let options = options.into();
+    at_kernel_scale(scene, |s| scene_shadows_as_given(s, options))
 }
 
 /// Runs `pairs` on the scene, or, for a kernel with [`Scalar::UNIT_SCALE`],
@@ -564,10 +604,10 @@ pub fn at_kernel_scale<N: Scalar, E>(
 
 fn scene_shadows_as_given<N: Scalar>(
     scene: &Scene<N>,
-    construction: Construction,
+    options: PairOptions,
 ) -> Result<Vec<PairShadow<N>>, ShadowError> {
     // Per-occluder work once, shared by all receivers; then every pair, in
     // parallel, collected in scene order (receivers major); in two passes
     // for the filtered kernel.
-    crate::two_pass::scene_pairs(scene, construction, true)
+    crate::two_pass::scene_pairs(scene, options, true)
 }

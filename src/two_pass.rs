@@ -18,7 +18,7 @@
 use crate::kernel::{certified, Deferred, Scalar};
 use crate::scene::Scene;
 use crate::shadow::{
-    occluder_view, pair_shadow, Construction, OccluderView, PairShadow, ShadowError,
+    occluder_view, pair_shadow, OccluderView, PairOptions, PairShadow, ShadowError,
 };
 use std::cell::Cell;
 use std::sync::{Arc, OnceLock};
@@ -53,15 +53,16 @@ enum View<N: Scalar> {
 /// [`Scalar::PROBE_FIRST`], by the two passes of the module documentation.
 pub fn scene_pairs<N: Scalar>(
     scene: &Scene<N>,
-    construction: Construction,
+    options: impl Into<PairOptions>,
     parallel: bool,
 ) -> Result<Vec<PairShadow<N>>, ShadowError> {
+    let options = options.into();
     let no = scene.occluders.len();
     let own_view = |i: usize| occluder_view(i, &scene.occluders[i].polyhedron, &scene.light);
     if !N::PROBE_FIRST {
         let views = indexed(no, parallel, own_view)?;
         return indexed(scene.receivers.len() * no, parallel, |k| {
-            pair_shadow(scene, k / no, k % no, &views[k % no], construction)
+            pair_shadow(scene, k / no, k % no, &views[k % no], options)
         });
     }
     let probe = scene.map_geometry(|v| v.to_probe());
@@ -84,11 +85,11 @@ pub fn scene_pairs<N: Scalar>(
             View::Own(v) => v,
             View::Probe(pv) => {
                 if own_views[oi].get().is_none() {
-                    let p = first_pass(|| pair_shadow(&probe, ri, oi, pv, construction));
+                    let p = first_pass(|| pair_shadow(&probe, ri, oi, pv, options));
                     count_pair(matches!(p, Some(Ok(_))));
                     if let Some(Ok(p)) = &p {
                         let shared = shared.get_or_init(|| Arc::new(scene.geometry()));
-                        return Ok(deferred_pair(p, shared, ri, oi, construction));
+                        return Ok(deferred_pair(p, shared, ri, oi, options));
                     }
                 }
                 match own_views[oi].get_or_init(|| own_view(oi)) {
@@ -97,7 +98,7 @@ pub fn scene_pairs<N: Scalar>(
                 }
             }
         };
-        pair_shadow(scene, ri, oi, view, construction)
+        pair_shadow(scene, ri, oi, view, options)
     })
 }
 
@@ -139,13 +140,13 @@ fn deferred_pair<N: Scalar>(
     scene: &Arc<Scene<N>>,
     ri: usize,
     oi: usize,
-    construction: Construction,
+    options: PairOptions,
 ) -> PairShadow<N> {
     let scene = Arc::clone(scene);
     let later = Arc::new(Deferred::new(move || {
         let s = &*scene;
         let pair = occluder_view(oi, &s.occluders[oi].polyhedron, &s.light)
-            .and_then(|v| pair_shadow(s, ri, oi, &v, construction));
+            .and_then(|v| pair_shadow(s, ri, oi, &v, options));
         let mut values = Vec::new();
         if let Ok(pair) = pair {
             pair.map(|v| {

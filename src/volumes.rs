@@ -99,30 +99,36 @@ pub fn tangency<N: Scalar>(
     }
     let v = poly.vertices();
     // V lies in a wedge of less than half a turn around the line, where
-    // "w is clockwise of c" is a total preorder: one pass finds each extreme.
-    let extreme = |want: Sign| -> Option<usize> {
+    // "w is clockwise of c" is a total preorder: one pass finds each extreme
+    // c, and a second pass both verifies it (every vertex on the `want` side
+    // of the plane through the line and c, or on it) and collects the
+    // vertices on that plane (c among them).
+    let extreme = |want: Sign| -> Option<Vec<usize>> {
         let mut c = 0;
         for w in 1..v.len() {
             if orient3d(q1, q2, &v[c], &v[w]) == want.flip() {
                 c = w;
             }
         }
-        // verify: every vertex on the `want` side of (or on) the plane.
-        // (w = c lies on its own plane)
-        (0..v.len())
-            .all(|w| w == c || orient3d(q1, q2, &v[c], &v[w]) != want.flip())
-            .then_some(c)
-    };
-    let cl = extreme(Sign::Positive)?;
-    let cr = extreme(Sign::Negative)?;
-    let on = |c: usize| -> Vec<usize> {
-        (0..v.len())
-            .filter(|&w| w == c || orient3d(q1, q2, &v[c], &v[w]) == Sign::Zero)
-            .collect()
+        let mut on = Vec::new();
+        for w in 0..v.len() {
+            let side = if w == c {
+                Sign::Zero
+            } else {
+                orient3d(q1, q2, &v[c], &v[w])
+            };
+            if side == want.flip() {
+                return None;
+            }
+            if side == Sign::Zero {
+                on.push(w);
+            }
+        }
+        Some(on)
     };
     Some(Tangency {
-        left: on(cl),
-        right: on(cr),
+        left: extreme(Sign::Positive)?,
+        right: extreme(Sign::Negative)?,
     })
 }
 

@@ -53,7 +53,7 @@ pub use sample::SampleReport;
 use crate::io::scene::{PairDoc, RegionDoc, ShadowsDoc};
 use crate::kernel::Rational;
 use crate::scene::{Receiver, Scene};
-use crate::shadow::{scene_shadows, Case, Construction, PairShadow};
+use crate::shadow::{scene_shadows, Case, Construction, PairOptions, PairShadow};
 use geom::{dist2_3, sqrt_approx, sqrt_down, sqrt_up, tolerance, Metric, P2, P3};
 use num_traits::{Signed, Zero};
 use std::collections::HashMap;
@@ -853,7 +853,7 @@ pub(crate) struct Findings {
 
 /// Checks a candidate document against the exact loops of `scene`.
 pub fn check(scene: &Scene<Rational>, candidate: &ShadowsDoc, tol: &Tolerances) -> Report {
-    match scene_shadows(scene, Construction::HullIntersection) {
+    match scene_shadows(scene, PairOptions::loops(Construction::HullIntersection)) {
         Ok(exact) => check_pairs(scene, &exact, candidate, tol),
         Err(e) => Report {
             tolerances: tol.clone(),

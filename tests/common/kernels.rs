@@ -2,7 +2,7 @@
 //! field, for every construction.
 
 use penumbra::kernel::{Filtered, Point2, Point3, Rational, Scalar};
-use penumbra::{scene_shadows, Construction, PairShadow, Scene};
+use penumbra::{scene_shadows, Construction, PairOptions, PairShadow, Scene};
 
 pub fn exact2(v: &[Point2<Filtered>]) -> Vec<Point2<Rational>> {
     v.iter()
@@ -63,6 +63,21 @@ pub fn compare_scene(what: &str, scene: &Scene<Rational>) -> Vec<String> {
             (Ok(f), Ok(e)) => {
                 assert_same(&format!("{what} ({c:?})"), f, e);
                 cases.extend(e.iter().map(|p| p.case.as_str().to_string()));
+                // The loops alone: the same pairs without the detail. (The
+                // filtered kernel then defers fewer values, indexed
+                // differently, and its recomputation must match.)
+                let loops = scene_shadows(&filtered, PairOptions::loops(c))
+                    .unwrap_or_else(|err| panic!("{what} ({c:?}), loops only: {err}"));
+                assert!(loops.iter().all(|p| p.detail.is_none()), "{what} ({c:?})");
+                let without: Vec<PairShadow<Rational>> = e
+                    .iter()
+                    .cloned()
+                    .map(|mut p| {
+                        p.detail = None;
+                        p
+                    })
+                    .collect();
+                assert_same(&format!("{what} ({c:?}), loops only"), &loops, &without);
             }
             (Err(fe), Err(ee)) => assert_eq!(fe, ee, "{what} ({c:?})"),
             _ => panic!("{what} ({c:?}): {:?} vs {:?}", f.is_ok(), e.is_ok()),
