@@ -429,9 +429,13 @@ impl<N: Scalar> Scene<N> {
     /// face planes are rebuilt through its vertices; a receiver keeps its
     /// plane's normal and scales its offset.
     pub fn unit_scaled(&self) -> Option<(Scene<N>, N)> {
+        // The magnitude needs no exactness (any power of two scales
+        // exactly), so it is read from the first-pass enclosures, which
+        // costs nothing even for values that are not binary64.
         let mut m = 0f64;
         let mut see = |p: &Point3<N>| {
-            for c in p.to_f64() {
+            for c in [&p.x, &p.y, &p.z] {
+                let c = c.to_probe().to_f64();
                 if c.is_finite() {
                     m = m.max(c.abs());
                 }
