@@ -20,7 +20,8 @@
 //! per pair is the median over the repetitions, reported as a ratio to the
 //! `f64` kernel of the same run. A timed run includes dropping the results,
 //! and a run shorter than a second is timed on its immediate repetition (a
-//! warm run, as criterion measures). The outputs of a first, untimed run
+//! warm run, as criterion measures), repeated to last at least 2 ms per
+//! sample. The outputs of a first, untimed run
 //! are compared with the exact kernel's, exactly (rational arithmetic on the
 //! binary64 outputs taken as their exact values).
 
@@ -688,22 +689,32 @@ fn outcomes<N: Scalar>(scenes: &[Scene<N>]) -> Vec<Outcome<N>> {
 /// timing (as a caller pays for it). A run that took less than a second is
 /// repeated at once and the repetition is timed: the other kernels ran just
 /// before, so the first run finds the caches and the allocator in their
-/// state, which costs a fast kernel relatively more than a slow one.
+/// state, which costs a fast kernel relatively more than a slow one. A run
+/// shorter than [`BATCH`] is repeated enough times to last about that long,
+/// and the sample is their mean (a single run of a few microseconds is
+/// mostly timer and interrupt noise).
 fn timed_run<N: Scalar>(scenes: &[Scene<N>]) -> Duration {
-    let once = || {
+    let runs = |k: u32| {
         let t = Instant::now();
-        for s in scenes {
-            drop(run_scene(s));
+        for _ in 0..k {
+            for s in scenes {
+                drop(run_scene(s));
+            }
         }
         t.elapsed()
     };
-    let first = once();
-    if first < Duration::from_secs(1) {
-        once()
-    } else {
-        first
+    let first = runs(1);
+    if first >= Duration::from_secs(1) {
+        return first;
     }
+    let k = (BATCH.as_secs_f64() / first.as_secs_f64().max(1e-9))
+        .ceil()
+        .clamp(1.0, 100_000.0) as u32;
+    runs(k) / k
 }
+
+/// The least duration of one timed sample (see [`timed_run`]).
+const BATCH: Duration = Duration::from_millis(2);
 
 // ------------------------------------------------------------ error metrics
 
@@ -1617,8 +1628,10 @@ fn report_markdown(
          (occluder views, then every pair, in the order of `scene_shadows`, with `PairOptions::loops(Construction::HullIntersection)`: the clipped loops, without the unclipped detail); \
          time per pair is the median of the repetitions (at least {}), ratios are to the f64 kernel of the same run. \
          A timed run includes dropping its results; a run shorter than a second is timed on its immediate repetition, \
-         so that it finds warm caches as in a criterion loop (an earlier version timed first runs after the other kernels, \
-         which slowed the fast kernels most and understated the ratios to f64 by up to a third).\n",
+         so that it finds warm caches as in a criterion loop, and a run shorter than 2 ms is repeated to last about 2 ms \
+         (the sample is the mean). Earlier versions timed first runs after the other kernels, which slowed the fast \
+         kernels most and understated the ratios to f64 by up to a third, and then single runs of a few microseconds \
+         on the smallest workloads, whose noise moved their ratios by up to 0.5x.\n",
         cfg.report,
         if cfg.quick { " --quick" } else { "" },
         cfg.seed,
