@@ -88,7 +88,7 @@ pub fn scene_pairs<N: Scalar>(
                     let p = first_pass(|| pair_shadow(&probe, ri, oi, pv, options));
                     count_pair(matches!(p, Some(Ok(_))));
                     if let Some(Ok(p)) = &p {
-                        let shared = shared.get_or_init(|| Arc::new(scene.geometry()));
+                        let shared = || shared.get_or_init(|| Arc::new(scene.geometry()));
                         return Ok(deferred_pair(p, shared, ri, oi, options));
                     }
                 }
@@ -134,15 +134,26 @@ fn indexed<T: Send, E: Send>(
 }
 
 /// A certified first-pass pair in the kernel's scalar: the probe's
-/// enclosures, with exact values deferred to a recomputation of the pair.
-fn deferred_pair<N: Scalar>(
+/// enclosures, with exact values deferred to a recomputation of the pair
+/// (on the copy of the scene that `scene` gives). A pair without numbers
+/// (no loops: most rejected pairs) needs no recomputation, nor the copy.
+fn deferred_pair<'a, N: Scalar>(
     p: &PairShadow<N::Probe>,
-    scene: &Arc<Scene<N>>,
+    scene: impl FnOnce() -> &'a Arc<Scene<N>>,
     ri: usize,
     oi: usize,
     options: PairOptions,
 ) -> PairShadow<N> {
-    let scene = Arc::clone(scene);
+    if p.penumbra_chart.is_empty()
+        && p.umbra_chart.is_empty()
+        && p.penumbra.is_empty()
+        && p.umbra.is_empty()
+        && p.detail.is_none()
+    {
+        // (no number to map: the closure is never called)
+        return p.map(|_| N::zero());
+    }
+    let scene = Arc::clone(scene());
     let later = Arc::new(Deferred::new(move || {
         let s = &*scene;
         let pair = occluder_view(oi, &s.occluders[oi].polyhedron, &s.light)
