@@ -443,7 +443,8 @@ impl Scalar for Probe {
                 let e2 = two_sum_err(s1, p[2], s);
                 return Probe::of(s, (e1.abs() + e2.abs()) * (1.0 + 2.0 * U));
             }
-            return *a[0] * *b[0] + *a[1] * *b[1] + *a[2] * *b[2];
+            // a rounded product: the fused bound below (with no propagated
+            // radius) encloses it as well as the separate operations would
         }
         let v = (p[0] + p[1]) + p[2];
         let e = product_error(a[0], b[0]) + product_error(a[1], b[1]) + product_error(a[2], b[2]);
