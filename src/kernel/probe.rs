@@ -36,11 +36,12 @@ thread_local! {
     /// Nesting depth of [`certified`] calls.
     static DEPTH: Cell<u32> = const { Cell::new(0) };
     /// Keys of tagged projected coordinates (see [`Probe::project`]): a
-    /// generation, advanced by each outermost [`certified`] call, and the
-    /// keys of its tags. A tag is `generation << 20 | (index + 1)` (the
-    /// generation's low 32 bits, see [`Probe`]), so a tag of an earlier
-    /// generation is never mistaken for a current one.
-    static TAGS: RefCell<(u64, Vec<[u64; 10]>)> = const { RefCell::new((0, Vec::new())) };
+    /// generation, advanced by each outermost [`certified`] call, and one
+    /// key per projection with tagged coordinates: the bits of `n`, `o`,
+    /// `q`, `n . x` and `x`. The tag of coordinate `i` is `generation << 22
+    /// | (index + 1) << 2 | i` (the generation's low 30 bits, see [`Probe`]),
+    /// so a tag of an earlier generation is never mistaken for a current one.
+    static TAGS: RefCell<(u64, Vec<[u64; 11]>)> = const { RefCell::new((0, Vec::new())) };
 }
 
 fn undecided() {
@@ -183,15 +184,22 @@ impl Probe {
         if ta == tb {
             return true;
         }
+        // the same coordinate of two projections whose keys agree on
+        // everything but the other coordinates of `x`
+        let i = (ta & 3) as usize;
+        if i != (tb & 3) as usize || i > 2 {
+            return false;
+        }
         TAGS.with(|t| {
             let t = t.borrow();
             let key = |tag: u64| {
-                let index = (tag & INDEX) as usize;
-                (tag >> 20 == t.0 & 0xffff_ffff && index > 0)
+                let index = ((tag >> 2) & INDEX) as usize;
+                (tag >> 22 == t.0 & GENERATION && index > 0)
                     .then(|| t.1.get(index - 1))
                     .flatten()
             };
-            matches!((key(ta), key(tb)), (Some(a), Some(b)) if a == b)
+            matches!((key(ta), key(tb)),
+                (Some(a), Some(b)) if a[..8] == b[..8] && a[8 + i] == b[8 + i])
         })
     }
 
@@ -487,20 +495,20 @@ impl Scalar for Probe {
         let mut p = super::constructions::projection_formula(plane, q, x)?;
         let n = &plane.normal;
         let fixed = [n.x, n.y, n.z, plane.offset, q.x, q.y, q.z];
-        if fixed.iter().all(|v| v.rt == 0.0) {
+        // the coordinates worth a tag: inexact, from a binary64 x_i
+        let wanted = [0, 1, 2].map(|i| p.coord(i).rt != 0.0 && x.coord(i).rt == 0.0);
+        if wanted.contains(&true) && fixed.iter().all(|v| v.rt == 0.0) {
             let nx = Probe::dot3([&n.x, &n.y, &n.z], [&x.x, &x.y, &x.z]);
             if nx.rt == 0.0 {
-                let mut key = [0u64; 10];
-                for (k, v) in key.iter_mut().zip(fixed) {
+                let mut key = [0u64; 11];
+                let values = fixed.iter().chain([&nx, &x.x, &x.y, &x.z]);
+                for (k, v) in key.iter_mut().zip(values) {
                     *k = (v.c + 0.0).to_bits();
                 }
-                key[8] = (nx.c + 0.0).to_bits();
+                let base = tag_of(key);
                 for (i, coord) in [&mut p.x, &mut p.y, &mut p.z].into_iter().enumerate() {
-                    let xi = x.coord(i);
-                    if xi.rt == 0.0 {
-                        key[7] = (xi.c + 0.0).to_bits();
-                        key[9] = i as u64;
-                        *coord = coord.tagged(tag_of(key));
+                    if wanted[i] {
+                        *coord = coord.tagged(base | i as u64);
                     }
                 }
             }
@@ -603,11 +611,13 @@ impl Scalar for Probe {
     }
 }
 
-/// The index bits of a tag (see `TAGS`).
+/// The index bits of a tag, above its two coordinate bits (see `TAGS`).
 const INDEX: u64 = (1 << 20) - 1;
+/// The generation bits of a tag, above its index bits (see `TAGS`).
+const GENERATION: u64 = (1 << 30) - 1;
 
-/// A new tag for a projection key (see `TAGS`).
-fn tag_of(key: [u64; 10]) -> u64 {
+/// A new tag for a projection key, coordinate bits zero (see `TAGS`).
+fn tag_of(key: [u64; 11]) -> u64 {
     TAGS.with(|t| {
         let mut t = t.borrow_mut();
         if t.1.len() >= INDEX as usize {
@@ -616,7 +626,7 @@ fn tag_of(key: [u64; 10]) -> u64 {
             t.1.clear();
         }
         t.1.push(key);
-        (t.0 & 0xffff_ffff) << 20 | t.1.len() as u64
+        (t.0 & GENERATION) << 22 | (t.1.len() as u64) << 2
     })
 }
 
