@@ -997,12 +997,26 @@ mod tests {
         };
         let q = |v: f64| Rational::from_float(v).unwrap();
         let (mut decided2, mut decided3) = (0, 0);
-        for round in 0..4000 {
-            let scale = if round % 3 == 0 { 1e-30 } else { 1e6 };
+        let (mut decided_tiny, mut decided_huge) = (0, 0);
+        for round in 0..6000 {
+            // binary64 scales, the last three outside the adaptive
+            // predicates' safe range (products underflowing to subnormals
+            // or zero, or overflowing), where only orient3d_static and the
+            // kernels are asked
+            let scales = [
+                1e-30,
+                1e6,
+                1.0,
+                2f64.powi(-345),
+                2f64.powi(-520),
+                2f64.powi(340),
+            ];
+            let scale = scales[(round / 3) % 6];
+            let extreme = (round / 3) % 6 >= 3;
             let mut p: Vec<[f64; 3]> = (0..4)
                 .map(|_| [unit() * scale, unit() * scale, unit() * scale])
                 .collect();
-            if round % 2 == 0 {
+            if round % 3 == 0 {
                 // Nearly degenerate: c (and d) on the line (plane) through
                 // the others, rounded.
                 let t = unit();
@@ -1011,12 +1025,19 @@ mod tests {
                 let p3: [f64; 3] = std::array::from_fn(|k| p2[k] + 0.5 * (p2[k] - p0[k]));
                 p[2] = p2;
                 p[3] = p3;
+            } else if round % 3 == 1 {
+                // Nearly coplanar: d on the plane through a, b, c, rounded.
+                // (Below the safe range, a static bound without an
+                // underflow term gets many of these wrong.)
+                let (s, t) = (unit(), unit());
+                let (p0, p1, p2) = (p[0], p[1], p[2]);
+                p[3] = std::array::from_fn(|k| p0[k] + s * (p1[k] - p0[k]) + t * (p2[k] - p0[k]));
             }
             let e2 = |v: [f64; 3]| Point2::new(q(v[0]), q(v[1]));
             let exact2 = orient2d(&e2(p[0]), &e2(p[1]), &e2(p[2]));
-            if let Some(s) =
-                orient2d_static([p[0][0], p[0][1]], [p[1][0], p[1][1]], [p[2][0], p[2][1]])
-            {
+            let static2 =
+                orient2d_static([p[0][0], p[0][1]], [p[1][0], p[1][1]], [p[2][0], p[2][1]]);
+            if let (Some(s), false) = (static2, extreme) {
                 decided2 += 1;
                 assert_eq!(s, exact2, "{p:?}");
             }
@@ -1024,7 +1045,21 @@ mod tests {
             let exact3 = orient3d(&e3(p[0]), &e3(p[1]), &e3(p[2]), &e3(p[3]));
             if let Some(s) = orient3d_static(p[0], p[1], p[2], p[3]) {
                 decided3 += 1;
+                match (round / 3) % 6 {
+                    3 => decided_tiny += 1,
+                    5 => decided_huge += 1,
+                    _ => {}
+                }
                 assert_eq!(s, exact3, "{p:?}");
+            }
+            // and the probe's orientation, certified or not
+            let pr = |x: f64| Probe::new(x, x);
+            let p3 = |v: [f64; 3]| Point3::new(pr(v[0]), pr(v[1]), pr(v[2]));
+            let (s, sure) = crate::kernel::certified(|| {
+                Probe::orient3d(&p3(p[0]), &p3(p[1]), &p3(p[2]), &p3(p[3]))
+            });
+            if sure {
+                assert_eq!(s, exact3, "probe {p:?}");
             }
             // And the filtered kernel as a whole.
             let f2 = |v: [f64; 3]| {
@@ -1043,7 +1078,12 @@ mod tests {
             };
             assert_eq!(orient3d(&f3(p[0]), &f3(p[1]), &f3(p[2]), &f3(p[3])), exact3);
         }
-        assert!(decided2 > 1500 && decided3 > 1500, "{decided2} {decided3}");
+        assert!(decided2 > 1000 && decided3 > 1200, "{decided2} {decided3}");
+        // the static filter decides beyond the safe range too
+        assert!(
+            decided_tiny > 300 && decided_huge > 300,
+            "{decided_tiny} {decided_huge}"
+        );
     }
 
     #[test]

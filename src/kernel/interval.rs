@@ -457,6 +457,17 @@ pub(super) fn orient2d_static(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> Option<S
 /// Shewchuk's first-stage filter for `orient3d` (`o3derrboundA`), in this
 /// crate's convention: positive when `d` is on the side of the right-hand
 /// normal of (a, b, c) (Shewchuk's determinant has the opposite sign).
+///
+/// Valid for all finite binary64 points, not only in the adaptive
+/// predicate's safe range. Shewchuk's bound covers the relative rounding
+/// errors; underflow adds at most `2^-1075` to each rounded product (sums
+/// and differences are exact when they underflow). The products of the
+/// 2x2 minors are then scaled by `|adz|`, `|bdz|`, `|cdz|` (also in the
+/// permanent, which they can make too small), and the last three products
+/// and the sums add a few more: all within `(|adz| + |bdz| + |cdz| + 1)
+/// 2^-1068`, which is added to the bound. Overflow gives an infinite or
+/// NaN determinant or bound (the computed `|det|` never exceeds the
+/// computed permanent, by monotonic rounding), and then no sign.
 pub(super) fn orient3d_static(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]) -> Option<Sign> {
     let (adx, ady, adz) = (a[0] - d[0], a[1] - d[1], a[2] - d[2]);
     let (bdx, bdy, bdz) = (b[0] - d[0], b[1] - d[1], b[2] - d[2]);
@@ -468,7 +479,8 @@ pub(super) fn orient3d_static(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]
     let permanent = (bdxcdy.abs() + cdxbdy.abs()) * adz.abs()
         + (cdxady.abs() + adxcdy.abs()) * bdz.abs()
         + (adxbdy.abs() + bdxady.abs()) * cdz.abs();
-    let bound = (7.0 + 56.0 * HALF_ULP) * HALF_ULP * permanent;
+    let heights = adz.abs() + bdz.abs() + cdz.abs();
+    let bound = (7.0 + 56.0 * HALF_ULP) * HALF_ULP * permanent + (heights + 1.0) * UNDERFLOW_3D;
     if det > bound {
         Some(Sign::Negative)
     } else if -det > bound {
@@ -477,6 +489,10 @@ pub(super) fn orient3d_static(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]
         None
     }
 }
+
+/// `2^-1068`: the underflow allowance of [`orient3d_static`], per unit of
+/// height.
+const UNDERFLOW_3D: f64 = f64::from_bits(1 << 6);
 
 /// Where the static filters and Shewchuk's adaptive predicates apply: every
 /// coordinate is a binary64 point in their safe range.

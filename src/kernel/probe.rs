@@ -577,15 +577,19 @@ impl Scalar for Probe {
             bits | q.x.rt.to_bits() | q.y.rt.to_bits() | q.z.rt.to_bits()
         });
         let centres = pts.map(|q| coords(q).map(|v| v.c));
-        // binary64 points (every radius +0) in the safe range
-        if radii << 1 == 0 && all_robust_safe(centres.as_flattened()) {
+        // binary64 points (every radius +0): the static filter (valid for
+        // any finite points), then, in the safe range, the adaptive
+        // predicate
+        if radii << 1 == 0 {
             let [p0, p1, p2, p3] = centres;
             if let Some(s) = orient3d_static(p0, p1, p2, p3) {
                 count_interval();
                 return s;
             }
-            count_exact();
-            return orient3d_adaptive(centres);
+            if all_robust_safe(centres.as_flattened()) {
+                count_exact();
+                return orient3d_adaptive(centres);
+            }
         }
         // ((b - a) x (c - a)) . (d - a) in centre-radius arithmetic, then on
         // intervals (with the power-of-two retry)
