@@ -998,21 +998,22 @@ mod tests {
         let q = |v: f64| Rational::from_float(v).unwrap();
         let (mut decided2, mut decided3) = (0, 0);
         let (mut decided_tiny, mut decided_huge) = (0, 0);
-        for round in 0..6000 {
-            // binary64 scales, the last three outside the adaptive
-            // predicates' safe range (products underflowing to subnormals
-            // or zero, or overflowing), where only orient3d_static and the
-            // kernels are asked
+        for round in 0..7000 {
+            // binary64 scales, the last four outside the adaptive
+            // predicates' safe range (no underflow yet; products
+            // underflowing to subnormals or zero; near overflow), where
+            // only orient3d_static and the kernels are asked
             let scales = [
                 1e-30,
                 1e6,
                 1.0,
+                2f64.powi(-200),
                 2f64.powi(-345),
                 2f64.powi(-520),
                 2f64.powi(340),
             ];
-            let scale = scales[(round / 3) % 6];
-            let extreme = (round / 3) % 6 >= 3;
+            let scale = scales[(round / 3) % 7];
+            let extreme = (round / 3) % 7 >= 3;
             let mut p: Vec<[f64; 3]> = (0..4)
                 .map(|_| [unit() * scale, unit() * scale, unit() * scale])
                 .collect();
@@ -1045,9 +1046,9 @@ mod tests {
             let exact3 = orient3d(&e3(p[0]), &e3(p[1]), &e3(p[2]), &e3(p[3]));
             if let Some(s) = orient3d_static(p[0], p[1], p[2], p[3]) {
                 decided3 += 1;
-                match (round / 3) % 6 {
+                match (round / 3) % 7 {
                     3 => decided_tiny += 1,
-                    5 => decided_huge += 1,
+                    6 => decided_huge += 1,
                     _ => {}
                 }
                 assert_eq!(s, exact3, "{p:?}");

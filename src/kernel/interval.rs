@@ -465,7 +465,10 @@ pub(super) fn orient2d_static(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> Option<S
 /// 2x2 minors are then scaled by `|adz|`, `|bdz|`, `|cdz|` (also in the
 /// permanent, which they can make too small), and the last three products
 /// and the sums add a few more: all within `(|adz| + |bdz| + |cdz| + 1)
-/// 2^-1068`, which is added to the bound. Overflow gives an infinite or
+/// 2^-1068`. The bound adds `(|adz| + |bdz| + |cdz| + 1) 2^-1000` instead:
+/// a subnormal constant would make every call pay for slow subnormal
+/// arithmetic, and only determinants below about 2^-990 lose their
+/// decision (they go to the next stage). Overflow gives an infinite or
 /// NaN determinant or bound (the computed `|det|` never exceeds the
 /// computed permanent, by monotonic rounding), and then no sign.
 pub(super) fn orient3d_static(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]) -> Option<Sign> {
@@ -490,9 +493,9 @@ pub(super) fn orient3d_static(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]
     }
 }
 
-/// `2^-1068`: the underflow allowance of [`orient3d_static`], per unit of
-/// height.
-const UNDERFLOW_3D: f64 = f64::from_bits(1 << 6);
+/// `2^-1000`: the underflow allowance of [`orient3d_static`] per unit of
+/// height (a normal number; see there).
+const UNDERFLOW_3D: f64 = 9.332636185032189e-302;
 
 /// Where the static filters and Shewchuk's adaptive predicates apply: every
 /// coordinate is a binary64 point in their safe range.
