@@ -99,6 +99,16 @@ pub fn project_contour<N: Scalar>(
         points.push(chart.to_chart(&p));
         sources.push(v);
     }
+    // Usually every turn is strictly to the left: then no vertex goes
+    // straight on and the contour is strictly convex (the checks below, in
+    // one pass).
+    let n = points.len();
+    let left = |i: usize| {
+        orient2d(&points[(i + n - 1) % n], &points[i], &points[(i + 1) % n]) == Sign::Positive
+    };
+    if n >= 3 && (0..n).all(left) {
+        return Some(ProjectedContour { points, sources });
+    }
     // Drop vertices where the contour goes straight on (collinear images).
     let mut changed = true;
     while changed && points.len() > 3 {

@@ -132,10 +132,11 @@ pub fn tangency<N: Scalar>(
     })
 }
 
-/// Orients `plane` so that vertex `inside` of V (not on the plane) is on the
-/// negative side.
-fn oriented<N: Scalar>(plane: Plane<N>, inside: &Point3<N>) -> Plane<N> {
-    if plane.side(inside) == Sign::Positive {
+/// Orients `plane` so that a vertex of V on side `side` of it (not zero)
+/// is on the negative side. The callers know that side already: for
+/// `Plane::through(a, b, c)`, the side of `d` is `orient3d(a, b, c, d)`.
+fn oriented<N: Scalar>(plane: Plane<N>, side: Sign) -> Plane<N> {
+    if side == Sign::Positive {
         plane.flipped()
     } else {
         plane
@@ -184,11 +185,15 @@ fn edge_plane<N: Scalar>(
 ) -> Option<Plane<N>> {
     let v = poly.vertices();
     let f = poly.face_of_edge(a, b)?;
-    let &c = poly.faces()[f]
+    // a vertex c of the edge's face off the plane, and its side:
+    // orient3d(q, a, b, c) is the sign of c for `Plane::through(q, a, b)`
+    let side = poly.faces()[f]
         .vertices
         .iter()
-        .find(|&&c| c != a && c != b && orient3d(q, &v[a], &v[b], &v[c]) != Sign::Zero)?;
-    Some(oriented(Plane::through(q, &v[a], &v[b]), &v[c]))
+        .filter(|&&c| c != a && c != b)
+        .map(|&c| orient3d(q, &v[a], &v[b], &v[c]))
+        .find(|&s| s != Sign::Zero)?;
+    Some(oriented(Plane::through(q, &v[a], &v[b]), side))
 }
 
 /// The three shadow volumes of an occluder under the light, as half-spaces.
@@ -276,10 +281,14 @@ fn penumbra_from_cones<N: Scalar>(
     if let Some(t) = tangency {
         for set in [&t.left, &t.right] {
             let Some(&c) = set.first() else { continue };
-            let inside =
-                (0..v.len()).find(|&w| w != c && orient3d(q1, q2, &v[c], &v[w]) != Sign::Zero);
-            if let Some(w) = inside {
-                let plane = oriented(Plane::through(q1, q2, &v[c]), &v[w]);
+            // a vertex w off the plane through Q1, Q2 and c, and its side
+            // (orient3d(q1, q2, c, w) is the sign of w for that plane)
+            let inside = (0..v.len())
+                .filter(|&w| w != c)
+                .map(|w| orient3d(q1, q2, &v[c], &v[w]))
+                .find(|&s| s != Sign::Zero);
+            if let Some(side) = inside {
+                let plane = oriented(Plane::through(q1, q2, &v[c]), side);
                 out.push(BoundingPlane {
                     plane,
                     source: PlaneSource::Bridge { vertex: c },
