@@ -1676,8 +1676,8 @@ fn report_markdown(
          certified binary64 enclosures alone, no DAG, no allocation; when every decision in it was certain (column *first pass*), \
          it took the exact kernel's branches, and its result is kept, with each exact value deferred to a \
          recomputation of that pair on demand (one reference count per value: converting the values and dropping them, \
-         atomic counts included, took about a twentieth of a pair of the small sphere hulls under perf, since pairs hand out their clipped loops \
-         alone, half the values they had with the unclipped detail). Otherwise the second pass redoes the \
+         atomic counts included, and the scene copies: about a twentieth of a pair of the small sphere hulls in a hot loop, since pairs \
+         hand out their clipped loops alone, half the values they had with the unclipped detail). Otherwise the second pass redoes the \
          pair in `Filtered` values (and the occluder's later pairs skip the first pass). Probes are centre-radius \
          pairs of 16 bytes (branch-free arithmetic; exact binary64 results stay exact; 2x2 determinants, dot products \
          and `a + b c` of inexact values get one radius each), and a coordinate of a central projection \
