@@ -253,6 +253,15 @@ impl<N: Scalar> PairShadow<N> {
         }
     }
 
+    /// Whether [`PairShadow::map`] visits no number (no loop, no detail).
+    pub fn has_no_numbers(&self) -> bool {
+        self.penumbra_chart.is_empty()
+            && self.umbra_chart.is_empty()
+            && self.penumbra.is_empty()
+            && self.umbra.is_empty()
+            && self.detail.is_none()
+    }
+
     /// The shadow scaled by `f` about the origin (every point of it).
     pub fn scaled(self, f: &N) -> PairShadow<N> {
         self.map(|v| v.clone() * f.clone())

@@ -144,12 +144,7 @@ fn deferred_pair<'a, N: Scalar>(
     oi: usize,
     options: PairOptions,
 ) -> PairShadow<N> {
-    if p.penumbra_chart.is_empty()
-        && p.umbra_chart.is_empty()
-        && p.penumbra.is_empty()
-        && p.umbra.is_empty()
-        && p.detail.is_none()
-    {
+    if p.has_no_numbers() {
         // (no number to map: the closure is never called)
         return p.map(|_| N::zero());
     }
