@@ -484,7 +484,16 @@ impl Filtered {
         match &self.lazy {
             Lazy::Point => Cow::Owned(Fraction::from_f64(self.interval.lo)),
             Lazy::Node(n) => Cow::Borrowed(n.exact()),
-            Lazy::Deferred(d, i) => deferred_value(d, *i as usize).exact(),
+            Lazy::Deferred(d, i) => {
+                let v = deferred_value(d, *i as usize);
+                // both enclosures hold the same exact value, so they meet
+                // (a recomputation whose values were shifted or changed
+                // would fail this, rather than answer wrongly)
+                if v.interval.lo > self.interval.hi || v.interval.hi < self.interval.lo {
+                    panic!("internal error: a deferred value left its first-pass enclosure");
+                }
+                v.exact()
+            }
         }
     }
 
@@ -983,6 +992,21 @@ mod tests {
         let pc = constructions::central_projection(&floor, &q, &c).unwrap();
         assert_ne!(pa.x.cmp_to(&pc.x), Ordering::Equal);
         assert_ne!(pa.x.to_rational(), pc.x.to_rational());
+    }
+
+    #[test]
+    #[should_panic(expected = "internal error")]
+    fn a_recomputed_value_outside_its_enclosure_is_an_internal_error() {
+        let later = Arc::new(Deferred::new(|| vec![Filtered::from_rational(&r(1, 3))]));
+        let v = Filtered::from_probe(&Probe::from_rational(&r(2, 3)), &later, 0);
+        let _ = v.to_rational();
+    }
+
+    #[test]
+    fn a_recomputed_value_inside_its_enclosure_is_the_exact_value() {
+        let later = Arc::new(Deferred::new(|| vec![Filtered::from_rational(&r(1, 3))]));
+        let v = Filtered::from_probe(&Probe::from_rational(&r(1, 3)), &later, 0);
+        assert_eq!(v.to_rational(), Some(r(1, 3)));
     }
 
     #[test]
