@@ -1,8 +1,9 @@
 //! Criterion benchmarks of the shadow pipeline, for each kernel (`f64`,
 //! `filtered`, `exact`): per occluder size (hulls of 8 to 10,000 points on a
 //! sphere over three receivers), per occluder count (1 to 10,000 small boxes
-//! over three receivers) and per hard scene family. The scenes are those of
-//! `penumbra bench` (src/bench.rs, included below), so the two agree.
+//! over three receivers) and per named scene family. The scenes are those of
+//! `penumbra bench` (both draw them from `penumbra::testing::families`), so
+//! the two agree.
 //!
 //! Each measured iteration computes every pair of the workload's scenes on
 //! one thread (`scene_pairs`, the order of `scene_shadows`); the throughput is
@@ -14,13 +15,10 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use penumbra::kernel::{Filtered, Rational, Scalar};
-use penumbra::Scene;
+use penumbra::testing::families::{boxes_scene, sample, sphere_scene, Family};
+use penumbra::{at_kernel_scale, Construction, PairOptions, Scene};
 use std::hint::black_box;
 use std::time::Duration;
-
-#[allow(dead_code)]
-#[path = "../src/bench.rs"]
-mod bench;
 
 fn limit(var: &str, default: usize) -> usize {
     std::env::var(var)
@@ -36,9 +34,14 @@ fn pairs(scenes: &[Scene<Rational>]) -> u64 {
         .sum()
 }
 
+/// Every pair of each scene on this thread, in the order of `scene_shadows`
+/// (as `penumbra bench` runs them).
 fn run<N: Scalar>(scenes: &[Scene<N>]) {
+    let options = PairOptions::loops(Construction::HullIntersection);
     for s in scenes {
-        let _ = black_box(bench::scene_pairs(black_box(s)));
+        let _ = black_box(at_kernel_scale(black_box(s), |s| {
+            penumbra::scene_pairs(s, options, false)
+        }));
     }
 }
 
@@ -70,7 +73,7 @@ fn occluder_size(c: &mut Criterion) {
         if n > max {
             continue;
         }
-        let scene = bench::sphere_scene(n);
+        let scene = sphere_scene(n);
         kernels(c, "occluder_size", &n.to_string(), &[scene], n >= 1000);
     }
 }
@@ -81,15 +84,18 @@ fn occluder_count(c: &mut Criterion) {
         if n > max {
             continue;
         }
-        let scene = bench::boxes_scene(n, 1);
+        let scene = Scene::from_desc(&boxes_scene(n, 1)).expect("a valid box scene");
         kernels(c, "occluder_count", &n.to_string(), &[scene], n >= 1000);
     }
 }
 
 fn family(c: &mut Criterion) {
-    for (name, _) in bench::FAMILIES {
-        let scenes = bench::family_scenes(name, 8, 1).unwrap_or_default();
-        kernels(c, "family", name, &scenes, false);
+    for &f in Family::ALL {
+        let scenes: Vec<Scene<Rational>> = sample(f, 8, 1)
+            .iter()
+            .map(|g| Scene::from_desc(&g.desc).expect("sample returns valid scenes"))
+            .collect();
+        kernels(c, "family", f.name(), &scenes, false);
     }
 }
 

@@ -204,12 +204,12 @@ fn check_general(occ: Mesh, light: Light<Rational>, small: (i64, i64, i64)) {
         return;
     };
     // the scene rules: light endpoints outside, segment not meeting V
-    if penumbra::silhouette(&poly, &light.q1).is_err()
-        || penumbra::silhouette(&poly, &light.q2).is_err()
+    if penumbra::shadow::silhouette(&poly, &light.q1).is_err()
+        || penumbra::shadow::silhouette(&poly, &light.q2).is_err()
     {
         return;
     }
-    if penumbra::segment_meets(&poly, &light.q1, &light.q2) {
+    if penumbra::shadow::segment_meets(&poly, &light.q1, &light.q2) {
         return;
     }
     let scene = Scene {

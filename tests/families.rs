@@ -1,14 +1,14 @@
-//! Every exported scene family (feature `proptest`) generates valid scenes,
+//! Every named scene family (through its proptest strategy, feature
+//! `proptest`) generates valid scenes,
 //! and every invariant holds on them: the constructions agree, umbra ⊆
 //! penumbra, loops canonical, the four independent paths agree on sampled
 //! points (tests/common), and the filtered kernel's pairs are identical to
 //! the exact kernel's for every construction.
 
-#![cfg(feature = "proptest")]
-
 mod common;
 
-use penumbra::strategies::{family, FAMILIES};
+use penumbra::testing::families::Family;
+use penumbra::testing::strategies::family;
 use penumbra::Scene;
 use proptest::test_runner::{Config, TestRunner};
 
@@ -33,14 +33,26 @@ fn run_family(name: &str, default_cases: u32) {
         .unwrap_or_else(|e| panic!("family {name}: {e}"));
 }
 
+/// Cases per family: fewer where one case is slow (exact arithmetic on
+/// hulls of many binary64 points: `random` takes about 15 s a case, and
+/// `penumbra bench` runs 40 more of its scenes, filtered against exact, on
+/// every report).
+fn default_cases(name: &str) -> u32 {
+    match name {
+        "random" => 2,
+        "nearly-coplanar" => 6,
+        _ => 24,
+    }
+}
+
 macro_rules! family_tests {
     ($($test:ident => $name:literal),* $(,)?) => {
-        $( #[test] fn $test() { run_family($name, if $name == "nearly-coplanar" { 6 } else { 24 }); } )*
+        $( #[test] fn $test() { run_family($name, default_cases($name)); } )*
         #[test]
         fn every_family_has_a_test() {
             let tested = [$($name),*];
-            for (n, _) in FAMILIES {
-                assert!(tested.contains(n), "family {n} has no test");
+            for f in Family::ALL {
+                assert!(tested.contains(&f.name()), "family {} has no test", f.name());
             }
         }
     };
@@ -66,4 +78,7 @@ family_tests! {
     decimal_strings => "decimal-strings",
     tall => "tall",
     crossing_floor => "crossing-floor",
+    random => "random",
+    classroom_a => "classroom-a",
+    classroom_b => "classroom-b",
 }

@@ -1,4 +1,4 @@
-//! Hand-computed scenes outside the projection regime (geometry.md, sections
+//! Hand-computed scenes outside the projection regime (docs/geometry.md, sections
 //! 1 and 4): occluders taller than the light, occluders crossing the receiver
 //! plane, receivers behind the light, a light crossing the receiver plane, and
 //! two occluders whose combined umbra is larger than the union of their
@@ -26,10 +26,10 @@ mod common;
 use common::hand::*;
 
 use penumbra::kernel::{Point2, Point3, Rational};
-use penumbra::{
-    classify_direct, hidden_interval, inside_all, occluder_view, scene_shadows, shadow_function,
-    Case, Construction, Hidden, Light, PairShadow, PointClass, Scene,
+use penumbra::shadow::{
+    classify_direct, hidden_interval, inside_all, shadow_function, Hidden, PointClass,
 };
+use penumbra::{occluder_view, scene_shadows, Case, Construction, Light, PairShadow, Scene};
 
 // ---------------------------------------------------------------------------
 // Helpers (the small ones are copied from tests/hand_scenes.rs)
@@ -696,7 +696,7 @@ fn test5_combined_umbra_exceeds_union_of_umbrae() {
 
 /// Cube V = [0,1]^2 x [1,2] above the floor [-10,10]^2, vertical light
 /// (-3,1/2,-1)-(-3,1/2,3) (and the same with the endpoints swapped). Only the
-/// part above the floor lights it (geometry.md, section 1): the clipped light
+/// part above the floor lights it (docs/geometry.md, section 1): the clipped light
 /// is Q* = (-3,1/2,0) - (-3,1/2,3), Q* on the floor plane.
 ///
 /// Umbra: a segment from Q* to a floor point lies in the floor and misses V

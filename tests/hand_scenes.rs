@@ -144,7 +144,7 @@ fn scene(q1: &str, q2: &str, occluders: &[String], receivers: &[&str]) -> String
 }
 
 // ---------------------------------------------------------------------------
-// Scene 1: the check of geometry.md section 3.
+// Scene 1: the check of docs/geometry.md section 3.
 
 /// Unit cube [0,1]^2 x [1,2] over the floor z = 0, light (0,0,10)-(4,0,10).
 ///
@@ -156,13 +156,13 @@ fn scene(q1: &str, q2: &str, occluders: &[String], receivers: &[&str]) -> String
 ///   top    (t = 5/4):  (0,0) (5/4,0)  (5/4,5/4)   (0,5/4)
 ///   Q1 lies in the planes x = 0 and y = 0 (two faces edge-on); only the top
 ///   face is front-facing. Hull: the top image, C1' = [0,5/4]^2, so C1' spans
-///   x in [0, 5/4] as geometry.md says.
+///   x in [0, 5/4] as docs/geometry.md says.
 /// From Q2 = (4,0,10): x' = 4 + t (x - 4), y' = t y.
 ///   bottom: x = 0 -> 4 - 40/9 = -4/9, x = 1 -> 4 - 30/9 = 2/3; y -> 0, 10/9
 ///   top:    x = 0 -> 4 - 5 = -1,      x = 1 -> 4 - 15/4 = 1/4; y -> 0, 5/4
 ///   Front faces: top and x = 1 (y = 0 edge-on). Hull:
 ///   C2' = (-1,0) (2/3,0) (2/3,10/9) (1/4,5/4) (-1,5/4); x in [-1, 2/3] as
-///   geometry.md says ((1/4,0) lies on the edge y = 0, (-4/9, *) inside).
+///   docs/geometry.md says ((1/4,0) lies on the edge y = 0, (-4/9, *) inside).
 /// Penumbra = conv(C1' u C2'): the extreme points are (-1,0), (5/4,0),
 ///   (5/4,5/4), (-1,5/4); (0,5/4) and (1/4,5/4) lie on the top edge y = 5/4,
 ///   (2/3,10/9) below it. Rectangle [-1,5/4] x [0,5/4].
@@ -188,7 +188,7 @@ fn scene1_cube_over_floor_crossing() {
         ["0", "5/4", "0"],
     ]);
     expect(&pairs[0], Case::Crossing, &pen, &umb);
-    // The unclipped endpoint shadows of geometry.md's check, in the chart (x, y).
+    // The unclipped endpoint shadows of docs/geometry.md's check, in the chart (x, y).
     let d = pairs[0].detail.as_ref().expect("projected pair has detail");
     same_cycle(
         "C1'",
@@ -521,11 +521,11 @@ fn scene8_none_and_facing_away() {
 /// penumbra = C1', umbra = C2' (on the floor [-20,20]^2, which clips
 /// nothing).
 ///
-/// This contradicts geometry.md section 3, which says nested happens exactly
-/// when the light's line meets V ("Otherwise exactly two pencil planes are
-/// tangent to V ... one shadow encloses the other" only in the first case):
-/// here the line misses V, two tangent pencil planes exist (touching along
-/// edges in the receiver plane), and still one shadow contains the other.
+/// This is the counterexample to the first reading of the method, that
+/// nested happens exactly when the light's line meets V (docs/geometry.md,
+/// section 3.5, the correction): here the line misses V, two tangent pencil
+/// planes exist (touching along edges in the receiver plane), and still one
+/// shadow contains the other.
 #[test]
 fn scene9_nested_although_line_misses_occluder() {
     let prism = r#"{ "name": "prism",

@@ -3,10 +3,11 @@
 //! `illuminance`, `radiosity` and `form-factor` commands.
 
 use glam::DVec3;
-use penumbra::direct_light::{direct_illuminance, line_light, unit_normal, Site};
-use penumbra::illuminance::Distribution;
 use penumbra::kernel::{Point3, Rational};
-use penumbra::{segment_meets, PointClass, Scene};
+use penumbra::light::direct_light::{direct_illuminance, line_light, unit_normal, Site};
+use penumbra::light::illuminance::Distribution;
+use penumbra::shadow::{segment_meets, PointClass};
+use penumbra::Scene;
 use std::process::Command;
 
 fn r(x: f64) -> Rational {

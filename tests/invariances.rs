@@ -5,17 +5,14 @@
 //! scaling by powers of two), shortening the light, adding an occluder, and
 //! validation of generated broken polyhedra.
 
-#![cfg(feature = "proptest")]
-
 mod common;
 
 use penumbra::io::scene::{OccluderDesc, SceneDesc};
 use penumbra::kernel::{Point3, Rational};
-use penumbra::strategies::any_scene;
-use penumbra::{
-    region_contains, scene_shadows, shadow_function, Construction, PairShadow, PolyhedronError,
-    Scene, SceneProblem,
-};
+use penumbra::model::region_contains;
+use penumbra::shadow::shadow_function;
+use penumbra::testing::strategies::any_scene;
+use penumbra::{scene_shadows, Construction, PairShadow, PolyhedronError, Scene, SceneProblem};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestCaseError, TestRunner};
 
@@ -339,9 +336,9 @@ fn validation_rejects_generated_broken_polyhedra_with_the_right_error() {
 
 #[test]
 fn a_light_line_through_the_occluder_gives_nested() {
-    // geometry.md: if the light's line meets V one shadow encloses the other.
+    // docs/geometry.md: if the light's line meets V one shadow encloses the other.
     // (The converse fails when the tangent contacts lie on the receiver plane;
-    // docs/geometry-notes.md and tests/hand_scenes.rs, scene 9.)
+    // docs/geometry.md, section 3.5, and tests/hand_scenes.rs, scene 9.)
     run("nested", 24, any_scene(), |g| {
         let scene = Scene::from_desc(&g.desc).expect("valid");
         for pair in scene_shadows(&scene, Construction::HullIntersection).expect("pipeline") {

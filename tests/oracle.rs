@@ -548,7 +548,16 @@ fn odd_candidates_never_panic() {
         set_loop(&mut doc, 0, "penumbra", l.clone());
         set_loop(&mut doc, 1, "umbra", m.clone());
         let r = run(&s, &doc, &tol);
-        let _ = (r.summary(), r.to_json());
+        // the exact penumbra of pair 0 (the floor under the floating box) is
+        // the rectangle [-3, 3] x [-1/2, 3/2], none of the loops above, so
+        // every candidate must fail, and say so in both forms of the report
+        assert!(!r.passed(), "penumbra {l}, umbra {m} passed");
+        assert_eq!(
+            r.to_json()["passed"],
+            json!(false),
+            "penumbra {l}, umbra {m}"
+        );
+        assert!(!r.summary().is_empty());
     }
 }
 

@@ -1,4 +1,4 @@
-//! The pictures of issue 8 (`penumbra render`, `penumbra map`): pixel classes
+//! The pictures (`penumbra render`, `penumbra map`): pixel classes
 //! against the exact loops, pixel radiance against an independent quadrature,
 //! determinism, and the command line.
 //!
@@ -9,17 +9,19 @@
 //! * `pixel_radiance_matches_sampled_visibility`: the radiance of chosen
 //!   pixels equals `ρ/π` times the illuminance by adaptive quadrature over
 //!   visible intervals found by sampling the light with exact segment tests
-//!   ([`penumbra::segment_meets`]) and bisection, not by the shadow volumes;
+//!   ([`penumbra::shadow::segment_meets`]) and bisection, not by the shadow volumes;
 //! * `renders_are_deterministic`: equal PNG bytes for two runs, one of them
 //!   on a one-thread pool;
 //! * the CLI tests run the real binary on the examples.
 
 use glam::DVec3;
-use penumbra::direct_light::{dvec, line_light, Site};
 use penumbra::kernel::{orient2d, Point2, Point3, Rational, Sign};
-use penumbra::picture::{default_camera, render_scene, RenderOptions, Rendered};
+use penumbra::light::direct_light::{dvec, line_light, Site};
+use penumbra::model::contains;
+use penumbra::render::picture::{default_camera, render_scene, RenderOptions, Rendered};
 use penumbra::render::Camera;
-use penumbra::{contains, scene_shadows, segment_meets, Construction, PointClass, Scene};
+use penumbra::shadow::{segment_meets, PointClass};
+use penumbra::{scene_shadows, Construction, Scene};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 

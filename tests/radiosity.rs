@@ -2,9 +2,11 @@
 //! reciprocity, the closed-box sum, the furnace test, energy, and the exact
 //! row shadow functions against a per-pair segment test.
 
-use penumbra::config_factors::{parallel_rectangles, perpendicular_rectangles_common_edge};
 use penumbra::kernel::{Point3, Rational};
-use penumbra::radiosity::{coupling, patch_form_factor, patches, solve, Discretisation, Options};
+use penumbra::light::config_factors::{parallel_rectangles, perpendicular_rectangles_common_edge};
+use penumbra::light::radiosity::{
+    coupling, patch_form_factor, patches, solve, Discretisation, Options,
+};
 use penumbra::Scene;
 
 fn scene(light: &str, occluders: &str, receivers: &[String]) -> Scene<Rational> {
@@ -253,7 +255,7 @@ fn row_shadow_functions_agree_with_per_pair_segment_tests() {
     let mut open = 0;
     for i in d.range(0) {
         for j in d.range(1) {
-            let meets = penumbra::segment_meets(poly, &exact(i), &exact(j));
+            let meets = penumbra::shadow::segment_meets(poly, &exact(i), &exact(j));
             let k = c.k[i * n + j];
             if meets {
                 blocked += 1;
@@ -335,7 +337,7 @@ fn adaptive_receiver_meshes_follow_the_exact_loops() {
     };
     let d = Discretisation::new(&s, &options, None).unwrap();
     let floor = &d.meshes[0];
-    assert_eq!(floor.kind, penumbra::mesh::MeshKind::Triangulated);
+    assert_eq!(floor.kind, penumbra::light::mesh::MeshKind::Triangulated);
     let pairs = penumbra::scene_shadows(&s, penumbra::Construction::HullIntersection).unwrap();
     let mut checked = 0;
     for pair in &pairs {

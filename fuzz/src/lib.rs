@@ -29,11 +29,9 @@ use arbitrary::{Arbitrary, Result as AResult, Unstructured};
 use penumbra::io::scene::{parse_scene, LightDesc, OccluderDesc, ReceiverDesc, SceneDesc};
 use penumbra::kernel::constructions::central_projection;
 use penumbra::kernel::{Point2, Point3, Rational, Scalar, Sign};
-use penumbra::{
-    classify_direct, contains, hidden_interval, is_canonical_convex, lift_canonical,
-    region_contains, scene_shadows, silhouette, Case, Construction, ConvexPolyhedron, Hidden,
-    PairShadow, PointClass, Scene, SceneProblem, SilhouetteError,
-};
+use penumbra::{scene_shadows, Case, Construction, ConvexPolyhedron, PairShadow, Scene, SceneProblem};
+use penumbra::model::{contains, is_canonical_convex, region_contains};
+use penumbra::shadow::{classify_direct, hidden_interval, lift_canonical, silhouette, Hidden, PointClass, SilhouetteError};
 use std::cell::RefCell;
 use std::cmp::Ordering;
 use std::fmt;
@@ -849,7 +847,7 @@ pub fn fuzz_light(data: &[u8]) {
     }
 }
 
-/// Checks of the `light` target (issue 7): direct illuminance at every
+/// Checks of the `light` target: direct illuminance at every
 /// receiver vertex and at each receiver's vertex centroid, and a coarse
 /// radiosity solve.
 ///
@@ -863,9 +861,9 @@ pub fn fuzz_light(data: &[u8]) {
 /// * The solve returns a typed error or finite, non-negative radiosities
 ///   (when every direct irradiance is finite).
 pub fn check_light(input: &SmallScene) {
-    use penumbra::direct_light::{direct_illuminance, line_light, unit_normal, Site};
+    use penumbra::light::direct_light::{direct_illuminance, line_light, unit_normal, Site};
     use penumbra::kernel::Filtered;
-    use penumbra::radiosity::{coupling, solve, Discretisation, Options};
+    use penumbra::light::radiosity::{coupling, solve, Discretisation, Options};
 
     let desc = input.desc();
     let Ok(scene) = Scene::from_desc(&desc) else {

@@ -2,8 +2,8 @@
 
 use super::number::{nearest_f64, to_exact_string};
 use crate::kernel::{Point3, Rational, Scalar};
-use crate::scene::Scene;
-use crate::shadow::{Case, PairShadow};
+use crate::model::scene::Scene;
+use crate::shadow::pipeline::{Case, PairShadow};
 use num_traits::Signed;
 use serde_json::{json, Map, Value};
 

@@ -1,10 +1,10 @@
 //! JSON reports of the `volumes` and `classify` commands (docs/formats.md).
 
 use super::number::to_exact_string;
-use crate::direct::PointClass;
 use crate::kernel::{Point3, Rational, Scalar};
-use crate::visibility::{Hidden, ShadowFunction};
-use crate::volumes::{BoundingPlane, PlaneSource, Tangency};
+use crate::shadow::direct::PointClass;
+use crate::shadow::visibility::{Hidden, ShadowFunction};
+use crate::shadow::volumes::{BoundingPlane, PlaneSource, Tangency};
 use serde_json::{json, Value};
 
 /// Format tag of `penumbra volumes`.

@@ -6,8 +6,8 @@
 //! its occluder; the coordinates are the binary64 values of the exact loops.
 
 use crate::kernel::{Point2, Scalar};
-use crate::scene::Scene;
-use crate::shadow::PairShadow;
+use crate::model::scene::Scene;
+use crate::shadow::pipeline::PairShadow;
 use std::fmt::Write;
 
 const PANEL: f64 = 480.0;

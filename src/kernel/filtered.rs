@@ -32,7 +32,7 @@
 //! most clipping outputs into rationals; see docs/speed-vs-error.md.)
 //!
 //! A value may also be *deferred* (`Lazy::Deferred`): its interval comes
-//! from a certified first pass in [`Probe`]s (see `crate::two_pass`), and its
+//! from a certified first pass in [`Probe`]s (see `crate::shadow::two_pass`), and its
 //! exact value is value `i` of a [`Deferred`] recomputation of the whole pair
 //! in this kernel, made on first demand. Such values cost one reference
 //! count each, no node.
@@ -566,7 +566,7 @@ impl Filtered {
     }
 
     /// Whether the exact value waits for the recomputation of a certified
-    /// first pass (see `crate::two_pass`) that has not been made yet.
+    /// first pass (see `crate::shadow::two_pass`) that has not been made yet.
     pub fn is_deferred(&self) -> bool {
         match &self.lazy {
             Lazy::Deferred(d, _) => !d.is_computed(),

@@ -31,6 +31,7 @@ pub use filtered::Filtered;
 pub use interval::{filter_stats, reset_filter_stats};
 pub use point::{Point2, Point3};
 pub use predicates::{orient2d, orient2d_homogeneous, Homogeneous2};
+#[doc(hidden)]
 pub use probe::{certified, Deferred, Probe};
 pub use small::SmallPoint;
 
@@ -126,7 +127,7 @@ pub trait Scalar:
 
     /// Whether the shadow pipeline runs each pair in [`Scalar::Probe`] first
     /// and keeps the result when every decision in it was certain
-    /// ([`certified`]); see `crate::two_pass`. `false` by default.
+    /// ([`certified`]); see `crate::shadow::two_pass`. `false` by default.
     const PROBE_FIRST: bool = false;
 
     /// The value in the first-pass scalar (an enclosure of it).

@@ -18,7 +18,7 @@
 //! one. The shadow pipeline uses this to run each pair of the filtered
 //! kernel in probes first and to keep the exact values for later
 //! ([`Deferred`]): they are recomputed, by the whole filtered kernel, only
-//! when a predicate or a caller asks for them (`crate::two_pass`).
+//! when a predicate or a caller asks for them (`crate::shadow::two_pass`).
 
 use super::interval::{
     all_robust_safe, centred, count_exact, count_interval, down, exact_product, orient2d_centred,

@@ -3,7 +3,7 @@
 use super::{check, Tolerances};
 use crate::io::pretty::to_pretty;
 use crate::io::scene::parse_shadows;
-use crate::scene::Scene;
+use crate::model::scene::Scene;
 use std::process::ExitCode;
 
 fn read(path: &str) -> Result<String, String> {

@@ -8,7 +8,7 @@
 
 use super::{check, Report, Tolerances};
 use crate::io::scene::parse_shadows;
-use crate::scene::Scene;
+use crate::model::scene::Scene;
 use std::collections::BTreeMap;
 
 /// One row of the summary: a family.

@@ -26,7 +26,7 @@ use super::geom::{in_candidate, mid, on_segment, segments_meet, winding, Metric,
 use super::slabs::{decompose, Piece};
 use crate::kernel::constructions::line_intersection;
 use crate::kernel::{orient2d, Rational, Sign};
-use crate::polygon::contains;
+use crate::model::polygon::contains;
 use num_traits::Zero;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;

@@ -52,8 +52,8 @@ pub use sample::SampleReport;
 
 use crate::io::scene::{PairDoc, RegionDoc, ShadowsDoc};
 use crate::kernel::Rational;
-use crate::scene::{Receiver, Scene};
-use crate::shadow::{scene_shadows, Case, Construction, PairOptions, PairShadow};
+use crate::model::scene::{Receiver, Scene};
+use crate::shadow::pipeline::{scene_shadows, Case, Construction, PairOptions, PairShadow};
 use geom::{dist2_3, sqrt_approx, sqrt_down, sqrt_up, tolerance, Metric, P2, P3};
 use num_traits::{Signed, Zero};
 use std::collections::HashMap;

@@ -9,7 +9,7 @@
 
 use super::geom::{in_candidate, twice_area, BBox, P2};
 use crate::kernel::Rational;
-use crate::polygon::contains;
+use crate::model::polygon::contains;
 use num_bigint::BigInt;
 use num_traits::Signed;
 

@@ -8,7 +8,7 @@ use super::geom::{point3, segments_meet, twice_area, Metric, P2, P3};
 use super::{Defect, Findings, Note, Orientation, Region};
 use crate::io::output::area_squared;
 use crate::kernel::{orient2d, Rational, Sign};
-use crate::scene::Receiver;
+use crate::model::scene::Receiver;
 use num_traits::{Signed, Zero};
 
 /// What the validity checks found about one candidate loop.

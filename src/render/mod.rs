@@ -28,6 +28,7 @@ pub mod colour;
 pub mod draw;
 pub mod image;
 pub mod map;
+pub mod picture;
 pub mod png;
 pub mod raster;
 

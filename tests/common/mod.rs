@@ -8,10 +8,9 @@ pub mod hand;
 pub mod kernels;
 
 use penumbra::kernel::{Point2, Rational, Sign};
-use penumbra::{
-    classify_direct, contains, hidden_interval, inside_all, is_canonical_convex, occluder_view,
-    region_contains, scene_shadows, Case, Construction, Hidden, PairShadow, PointClass, Scene,
-};
+use penumbra::model::{contains, is_canonical_convex, region_contains};
+use penumbra::shadow::{classify_direct, hidden_interval, inside_all, Hidden, PointClass};
+use penumbra::{occluder_view, scene_shadows, Case, Construction, PairShadow, Scene};
 
 /// Rational n/d.
 pub fn q(n: i64, d: i64) -> Rational {

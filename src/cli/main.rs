@@ -1,0 +1,786 @@
+//! The `penumbra` command line.
+
+mod bench;
+mod commands;
+mod gen;
+
+use clap::{Parser, Subcommand, ValueEnum};
+use penumbra::io::{output, report, svg};
+use penumbra::kernel::{Rational, Scalar};
+use penumbra::{scene_shadows, Construction, PairOptions, Scene, SceneProblem};
+use std::process::ExitCode;
+
+/// Exact umbra and penumbra loops of convex polyhedra under a linear light.
+///
+/// Exit codes: 0 success; 1 `validate` found problems (bad JSON included);
+/// 2 unusable input for the other commands (unreadable file, bad JSON,
+/// invalid scene, bad arguments); 3 internal error.
+#[derive(Parser)]
+#[command(name = "penumbra", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Print the umbra and penumbra loops of every (receiver, occluder) pair
+    /// as penumbra-shadows/1 JSON (docs/formats.md).
+    Shadow {
+        /// Scene file (penumbra-scene/1). Without it, the embedded default
+        /// scene is used: a box resting on a floor and a box floating above it.
+        scene: Option<String>,
+        /// Also draw each receiver with its loops into this SVG file.
+        #[arg(long, value_name = "FILE")]
+        svg: Option<String>,
+        /// Write the JSON to this file instead of standard output.
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<String>,
+        /// Construction of the loops from the projected contours C1', C2'.
+        #[arg(long, value_enum, default_value_t = ConstructionArg::Hull)]
+        construction: ConstructionArg,
+        /// Number kernel: `filtered` (exact answers, floating-point intervals
+        /// with exact fallback), `exact` (rationals throughout) or `f64` (plain
+        /// binary64, no guarantees).
+        #[arg(long, value_enum, default_value_t = KernelArg::Filtered)]
+        kernel: KernelArg,
+    },
+    /// Check a scene and report every problem found, each with the JSON path
+    /// of the object at fault.
+    Validate {
+        /// Scene file (penumbra-scene/1).
+        scene: String,
+    },
+    /// Print the shadow volumes U(Q1), U(Q2) and the penumbra volume of every
+    /// occluder as tagged half-spaces (JSON, penumbra-volumes/1).
+    Volumes {
+        /// Scene file; the embedded default scene without it.
+        scene: Option<String>,
+    },
+    /// Classify points as lit, penumbra or umbra, per occluder and combined,
+    /// with the exact hidden and visible parts of the light (JSON,
+    /// penumbra-classification/1).
+    ///
+    /// Points on a receiver (`--grid`) also lose the part of the light behind
+    /// the receiver's plane. The combined class comes from the union of the
+    /// hidden intervals: two occluders can hide the whole light where neither
+    /// does alone, so the combined umbra is not the union of the umbrae.
+    Classify {
+        /// Scene file; the embedded default scene without it.
+        scene: Option<String>,
+        /// A JSON file with the points: `[[x, y, z], ...]` or `{"points": [...]}`.
+        #[arg(
+            long,
+            value_name = "FILE",
+            conflicts_with = "grid",
+            required_unless_present = "grid"
+        )]
+        points: Option<String>,
+        /// An N x N grid of cell centres over each receiver's bounding box in
+        /// its chart, keeping the points inside the receiver.
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=2000))]
+        grid: Option<u32>,
+        /// Write the JSON to this file instead of standard output.
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<String>,
+    },
+    /// Direct illuminance from the linear light at points: exact visible
+    /// parts of the light, then the closed-form integral over them (JSON,
+    /// penumbra-illuminance/1). The light's `intensity` and `distribution`
+    /// (lambertian: a diffuse tube, intensity ~ sin of the angle to its axis;
+    /// isotropic) come from the scene.
+    ///
+    /// A point on a receiver is oriented by it and loses the light behind
+    /// its plane; other points need `--normal`.
+    Illuminance {
+        /// Scene file; the embedded default scene without it.
+        scene: Option<String>,
+        /// A JSON file with the points: `[[x, y, z], ...]` or `{"points": [...]}`.
+        #[arg(
+            long,
+            value_name = "FILE",
+            conflicts_with = "grid",
+            required_unless_present = "grid"
+        )]
+        points: Option<String>,
+        /// An N x N grid of cell centres over each receiver (as `classify`).
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=2000))]
+        grid: Option<u32>,
+        /// Unit normal `X,Y,Z` for points that lie on no receiver.
+        #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+        normal: Option<String>,
+        /// Write the JSON to this file instead of standard output.
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<String>,
+    },
+    /// Interreflection (Nishita-Nakamae): mesh every receiver and occluder
+    /// face into subfaces of size H, decide the shadow functions between
+    /// corner points exactly, and solve for the radiosity of every corner
+    /// point (JSON, penumbra-radiosity/1, with the energy bookkeeping).
+    /// Exit 1 when the sweeps do not converge.
+    Radiosity {
+        /// Scene file; the embedded default scene without it.
+        scene: Option<String>,
+        /// Subface size.
+        #[arg(long, value_name = "H")]
+        size: f64,
+        /// Mesh receivers adaptively: shadow loops as constraint edges,
+        /// penumbrae refined to this size.
+        #[arg(long, value_name = "H2")]
+        refine: Option<f64>,
+        /// Stop when a sweep changes no radiosity by more than this times the
+        /// largest radiosity.
+        #[arg(long, default_value_t = 1e-9)]
+        tolerance: f64,
+        /// Largest number of Gauss-Seidel sweeps.
+        #[arg(long, default_value_t = 10_000)]
+        max_iterations: usize,
+        /// Write the JSON to this file instead of standard output.
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<String>,
+    },
+    /// The form factor between two faces (seed Eq. 9.1 summed over corner
+    /// points, exact shadow functions), both ways (JSON,
+    /// penumbra-form-factor/1). A face is a receiver's name or
+    /// `OCCLUDER/INDEX` for an occluder's face.
+    FormFactor {
+        /// Scene file.
+        scene: String,
+        /// The face the factor is from.
+        face_a: String,
+        /// The face the factor is to.
+        face_b: String,
+        /// Subface size.
+        #[arg(long, value_name = "H")]
+        size: f64,
+        /// Write the JSON to this file instead of standard output.
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<String>,
+    },
+    /// Render the scene to a PNG: perspective camera (the scene's `camera`,
+    /// or a default framing every object), z-buffer hidden-surface removal,
+    /// each visible pixel shaded with the exact direct illuminance (closed
+    /// form over the visible parts of the light) times reflectance / pi,
+    /// plus interpolated interreflection with `--interreflection H`.
+    Render {
+        /// Scene file; the embedded default scene without it.
+        scene: Option<String>,
+        /// Output PNG file.
+        #[arg(short, long, value_name = "FILE")]
+        output: String,
+        /// Image width in pixels (overrides the camera's).
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=8192))]
+        width: Option<u32>,
+        /// Image height in pixels (overrides the camera's).
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=8192))]
+        height: Option<u32>,
+        /// Draw the exact umbra (red) and penumbra (yellow) loops over the
+        /// receivers.
+        #[arg(long)]
+        overlay: bool,
+        /// Add interreflection from a radiosity solve with subfaces of size H.
+        #[arg(long, value_name = "H")]
+        interreflection: Option<f64>,
+        /// Tone-mapping exposure (default: automatic, see docs/pictures.md).
+        #[arg(long)]
+        exposure: Option<f64>,
+    },
+    /// A false-colour illuminance map of one receiver seen from its lit side,
+    /// with a colour bar and the exact loops drawn on top (PNG; `--svg` also
+    /// writes the loops as vectors over the PNG).
+    Map {
+        /// Scene file.
+        scene: String,
+        /// The receiver's name.
+        receiver: String,
+        /// Output PNG file.
+        #[arg(short, long, value_name = "FILE")]
+        output: String,
+        /// Also write an SVG with the loops.
+        #[arg(long, value_name = "FILE")]
+        svg: Option<String>,
+        /// Image width in pixels.
+        #[arg(long, default_value_t = 800, value_parser = clap::value_parser!(u32).range(64..=8192))]
+        width: u32,
+        /// Image height in pixels.
+        #[arg(long, default_value_t = 600, value_parser = clap::value_parser!(u32).range(64..=8192))]
+        height: u32,
+        /// Add interreflection from a radiosity solve with subfaces of size H.
+        #[arg(long, value_name = "H")]
+        interreflection: Option<f64>,
+    },
+    /// Regenerate the interreflection accuracy report (docs/interreflection.md
+    /// and its plots): form factors against closed-form configuration
+    /// factors, direct illuminance against quadrature and Monte Carlo.
+    Accuracy {
+        /// Write the Markdown report to this file (plots next to it).
+        #[arg(long, value_name = "FILE")]
+        report: Option<String>,
+        /// A short run (CI smoke test).
+        #[arg(long)]
+        quick: bool,
+    },
+    /// Write a corpus of hard scenes with their exact expected shadows: for
+    /// each scene FAMILY-NNNN.scene.json and FAMILY-NNNN.shadows.json.
+    Gen {
+        /// Family name (see `--list`), or `all`.
+        family: Option<String>,
+        /// List the families, one line each.
+        #[arg(long)]
+        list: bool,
+        /// Scenes per family.
+        #[arg(long, default_value_t = 10)]
+        count: usize,
+        /// Seed (the corpus is the same for the same seed on every machine).
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Output directory.
+        #[arg(long, value_name = "DIR", default_value = "corpus")]
+        out: String,
+    },
+    /// Judge another implementation's shadows (penumbra-shadows/1, plain
+    /// numbers allowed) against the exact ones: case agreement, loop validity,
+    /// exact symmetric-difference area, certified Hausdorff distance, vertex
+    /// deviation, sampled misclassification (docs/oracle.md). With two
+    /// directories, checks a corpus (`penumbra gen`) and prints a per-family
+    /// table. Exit 0 within tolerance, 1 not, 2 unusable input.
+    Check {
+        /// Scene file (or a corpus directory of FAMILY-NNNN.scene.json).
+        scene: String,
+        /// Candidate shadows (or a directory of FAMILY-NNNN.shadows.json).
+        candidate: String,
+        /// Largest relative symmetric-difference area.
+        #[arg(long, default_value_t = 1e-9)]
+        area_rel: f64,
+        /// Largest absolute symmetric-difference area.
+        #[arg(long, default_value_t = 0.0)]
+        area_abs: f64,
+        /// Largest Hausdorff distance (also the off-plane limit).
+        #[arg(long, default_value_t = 1e-9)]
+        dist: f64,
+        /// Largest vertex deviation (not judged unless given).
+        #[arg(long)]
+        vertex_dist: Option<f64>,
+        /// Largest fraction of misclassified samples (not judged unless given).
+        #[arg(long)]
+        sample_fraction: Option<f64>,
+        /// Sampled points per receiver.
+        #[arg(long, default_value_t = 1000)]
+        samples: usize,
+        /// Seed of the samples.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Work limit of the Hausdorff branch and bound for non-convex candidates.
+        #[arg(long, default_value_t = 2000)]
+        hausdorff_budget: usize,
+        /// Write the JSON report (penumbra-check/1) to this file (`-`: stdout).
+        #[arg(long, value_name = "FILE")]
+        report: Option<String>,
+    },
+    /// Measure speed against error of the three kernels (f64, filtered,
+    /// exact) on sphere hulls of growing size, growing occluder counts and the
+    /// hard families; with `--report FILE`, write the markdown report (and an
+    /// SVG plot beside it), as docs/speed-vs-error.md was made.
+    Bench {
+        /// Write the markdown report here.
+        #[arg(long, value_name = "FILE")]
+        report: Option<String>,
+        /// Small sizes and few repeats (a smoke run of about a minute).
+        #[arg(long)]
+        quick: bool,
+        /// Seed of the generated workloads.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
+    /// Print the embedded default scene.
+    DefaultScene,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ConstructionArg {
+    /// Convex hull of C1' and C2' (penumbra) and their intersection (umbra).
+    Hull,
+    /// The seed's P_L / P_R strings.
+    Strings,
+    /// The shadow volumes traced on the receiver plane, for every pair.
+    Volumes,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum KernelArg {
+    /// Certified floating-point intervals, exact rationals when undecided.
+    Filtered,
+    /// Exact rationals.
+    Exact,
+    /// Plain binary64.
+    F64,
+}
+
+fn read_scene(path: Option<&str>) -> Result<String, String> {
+    match path {
+        None => Ok(penumbra::DEFAULT_SCENE.to_string()),
+        Some("-") => {
+            let mut s = String::new();
+            std::io::Read::read_to_string(&mut std::io::stdin(), &mut s)
+                .map_err(|e| format!("standard input: {e}"))?;
+            Ok(s)
+        }
+        Some(p) => std::fs::read_to_string(p).map_err(|e| format!("{p}: {e}")),
+    }
+}
+
+fn report_problems(file: &str, problems: &[SceneProblem]) {
+    for p in problems {
+        eprintln!("error: {file}: {p}");
+    }
+}
+
+fn write_out(path: Option<&str>, text: &str) -> Result<(), String> {
+    match path {
+        None => {
+            println!("{text}");
+            Ok(())
+        }
+        Some(p) => std::fs::write(p, format!("{text}\n")).map_err(|e| format!("{p}: {e}")),
+    }
+}
+
+fn run_shadow<N: Scalar>(
+    scene: &Scene<N>,
+    construction: Construction,
+    svg_path: Option<&str>,
+    out: Option<&str>,
+) -> ExitCode {
+    let pairs = match scene_shadows(scene, PairOptions::loops(construction)) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(3);
+        }
+    };
+    let doc = output::shadows_json(scene, &pairs, N::NAME);
+    let code = print_json(&doc, out);
+    if code != ExitCode::SUCCESS {
+        return code;
+    }
+    if let Some(p) = svg_path {
+        if let Err(e) = std::fs::write(p, svg::render(scene, &pairs)) {
+            eprintln!("error: {p}: {e}");
+            return ExitCode::from(2);
+        }
+    }
+    ExitCode::SUCCESS
+}
+
+fn run_gen(family: Option<&str>, list: bool, count: usize, seed: u64, out: &str) -> ExitCode {
+    match (list, family) {
+        (true, _) => gen::list(),
+        (false, Some(f)) => gen::run(f, count, seed, out),
+        (false, None) => {
+            eprintln!("error: name a family (or `all`), or pass --list");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run_check_corpus(
+    scenes: &str,
+    candidates: &str,
+    tol: &penumbra::oracle::Tolerances,
+) -> ExitCode {
+    if let Err(e) = tol.validate() {
+        eprintln!("error: {e}");
+        return ExitCode::from(2);
+    }
+    match penumbra::oracle::corpus::check_corpus(scenes, candidates, tol) {
+        Ok(summary) => {
+            print!("{}", summary.table());
+            for (file, why) in &summary.unusable {
+                eprintln!("unusable: {file}: {why}");
+            }
+            if summary.passed() {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(1)
+            }
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// Reads and validates a scene, reporting problems on stderr.
+fn load(path: Option<&str>) -> Result<Scene<Rational>, ExitCode> {
+    let name = path.unwrap_or("<default scene>");
+    let text = read_scene(path).map_err(|e| {
+        eprintln!("error: {e}");
+        ExitCode::from(2)
+    })?;
+    Scene::from_json(&text).map_err(|problems| {
+        report_problems(name, &problems);
+        ExitCode::from(2)
+    })
+}
+
+fn print_json(doc: &serde_json::Value, out: Option<&str>) -> ExitCode {
+    let text = penumbra::io::pretty::to_pretty(doc);
+    match write_out(out, &text) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run_volumes(scene: &Scene<Rational>) -> ExitCode {
+    let mut occ = Vec::new();
+    for (i, o) in scene.occluders.iter().enumerate() {
+        let view = match penumbra::occluder_view(i, &o.polyhedron, &scene.light) {
+            Ok(v) => v,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(3);
+            }
+        };
+        occ.push(serde_json::json!({
+            "name": o.name,
+            "silhouette_q1": view.sil1.loop_vertices,
+            "silhouette_q2": view.sil2.loop_vertices,
+            "tangency": report::tangency_json(view.tangency.as_ref()),
+            "u1": report::planes_json(&view.volumes.u1),
+            "u2": report::planes_json(&view.volumes.u2),
+            "penumbra": report::planes_json(&view.volumes.penumbra),
+        }));
+    }
+    let doc = serde_json::json!({
+        "format": report::VOLUMES_FORMAT,
+        "light": { "q1": report::point_json(&scene.light.q1), "q2": report::point_json(&scene.light.q2) },
+        "inside": "a point p is inside a volume when normal . p <= offset for every plane; the umbra volume is u1 and u2 together",
+        "occluders": occ,
+    });
+    print_json(&doc, None)
+}
+
+/// Reads a point list file (`--points`), reporting problems on stderr.
+fn read_points(path: &str) -> Result<Vec<penumbra::kernel::Point3<Rational>>, ExitCode> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        eprintln!("error: {path}: {e}");
+        ExitCode::from(2)
+    })?;
+    let list = penumbra::io::scene::parse_point_list(&text).map_err(|e| {
+        eprintln!("error: {path}: {e}");
+        ExitCode::from(2)
+    })?;
+    Ok(list
+        .into_iter()
+        .map(|[x, y, z]| penumbra::kernel::Point3::new(x, y, z))
+        .collect())
+}
+
+fn run_classify(
+    scene: &Scene<Rational>,
+    points: Option<&str>,
+    grid: Option<u32>,
+    out: Option<&str>,
+) -> ExitCode {
+    use penumbra::kernel::Point3;
+    // (point, receiver index)
+    let mut todo: Vec<(Point3<Rational>, Option<usize>)> = Vec::new();
+    if let Some(path) = points {
+        match read_points(path) {
+            Ok(pts) => todo.extend(pts.into_iter().map(|p| (p, None))),
+            Err(code) => return code,
+        }
+    }
+    if let Some(n) = grid {
+        for (ri, rec) in scene.receivers.iter().enumerate() {
+            for c in commands::light::grid_points(&rec.polygon, n) {
+                todo.push((rec.chart.lift(&c), Some(ri)));
+            }
+        }
+    }
+    let polys: Vec<&penumbra::ConvexPolyhedron<Rational>> =
+        scene.occluders.iter().map(|o| &o.polyhedron).collect();
+    let names: Vec<String> = scene.occluders.iter().map(|o| o.name.clone()).collect();
+    let (q1, q2) = (&scene.light.q1, &scene.light.q2);
+    let total = todo.len();
+    let progress = total >= 20_000 && std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let mut rows = Vec::with_capacity(total);
+    for (k, (p, ri)) in todo.iter().enumerate() {
+        if progress && k % (total / 20).max(1) == 0 {
+            eprint!("\rclassify: {k}/{total} points");
+        }
+        let mut sf = penumbra::shadow::shadow_function(&polys, p, q1, q2);
+        let mut direct: Vec<penumbra::shadow::PointClass> = polys
+            .iter()
+            .map(|o| penumbra::shadow::classify_direct(o, p, q1, q2))
+            .collect();
+        for (d, h) in direct.iter().zip(&sf.per_occluder) {
+            let by_interval = match h {
+                penumbra::shadow::Hidden::Nothing => penumbra::shadow::PointClass::Lit,
+                h if h.is_all() => penumbra::shadow::PointClass::Umbra,
+                _ => penumbra::shadow::PointClass::Penumbra,
+            };
+            if *d != by_interval {
+                eprintln!("error: internal disagreement at {p:?}: direct {d:?}, shadow function {by_interval:?}");
+                return ExitCode::from(3);
+            }
+        }
+        let mut row_names = names.clone();
+        if let Some(ri) = ri {
+            // The receiver's own plane hides the part of the light behind it.
+            let plane = scene.receivers[*ri].chart.plane();
+            if let Some(back) = penumbra::shadow::back_interval(plane, q1, q2) {
+                direct.push(if back.is_all() {
+                    penumbra::shadow::PointClass::Umbra
+                } else {
+                    penumbra::shadow::PointClass::Penumbra
+                });
+                let mut hidden = sf.per_occluder.clone();
+                hidden.push(back);
+                sf = penumbra::shadow::ShadowFunction::from_hidden(hidden);
+                row_names.push("(receiver back side)".to_string());
+            }
+        }
+        let rname = ri.map(|r| scene.receivers[r].name.as_str());
+        rows.push(report::classified_point_json(
+            p, rname, &row_names, &direct, &sf,
+        ));
+    }
+    if progress {
+        eprintln!("\rclassify: {total}/{total} points");
+    }
+    let doc = serde_json::json!({ "format": report::CLASSIFY_FORMAT, "points": rows });
+    print_json(&doc, out)
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let _ = e.print();
+            return if e.use_stderr() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::SUCCESS
+            };
+        }
+    };
+    match cli.command {
+        Command::Illuminance {
+            scene,
+            points,
+            grid,
+            normal,
+            output,
+        } => commands::light::run_illuminance(
+            scene.as_deref(),
+            points.as_deref(),
+            grid,
+            normal.as_deref(),
+            output.as_deref(),
+        ),
+        Command::Radiosity {
+            scene,
+            size,
+            refine,
+            tolerance,
+            max_iterations,
+            output,
+        } => commands::light::run_radiosity(
+            scene.as_deref(),
+            size,
+            refine,
+            tolerance,
+            max_iterations,
+            output.as_deref(),
+        ),
+        Command::FormFactor {
+            scene,
+            face_a,
+            face_b,
+            size,
+            output,
+        } => commands::light::run_form_factor(
+            Some(&scene),
+            &face_a,
+            &face_b,
+            size,
+            output.as_deref(),
+        ),
+        Command::Render {
+            scene,
+            output,
+            width,
+            height,
+            overlay,
+            interreflection,
+            exposure,
+        } => commands::picture::run_render(&commands::picture::RenderArgs {
+            scene: scene.as_deref(),
+            output: &output,
+            width,
+            height,
+            overlay,
+            interreflection,
+            exposure,
+        }),
+        Command::Map {
+            scene,
+            receiver,
+            output,
+            svg,
+            width,
+            height,
+            interreflection,
+        } => commands::picture::run_map(&commands::picture::MapArgs {
+            scene: &scene,
+            receiver: &receiver,
+            output: &output,
+            svg: svg.as_deref(),
+            width,
+            height,
+            interreflection,
+        }),
+        Command::Accuracy { report, quick } => {
+            commands::accuracy::run_accuracy(report.as_deref(), quick)
+        }
+        Command::DefaultScene => {
+            print!("{}", penumbra::DEFAULT_SCENE);
+            ExitCode::SUCCESS
+        }
+        Command::Validate { scene } => {
+            let text = match read_scene(Some(&scene)) {
+                Ok(t) => t,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            match Scene::from_json(&text) {
+                Ok(s) => {
+                    println!(
+                        "{scene}: valid ({} occluders, {} receivers)",
+                        s.occluders.len(),
+                        s.receivers.len()
+                    );
+                    ExitCode::SUCCESS
+                }
+                Err(problems) => {
+                    report_problems(&scene, &problems);
+                    eprintln!("{scene}: {} problem(s)", problems.len());
+                    ExitCode::from(1)
+                }
+            }
+        }
+        Command::Gen {
+            family,
+            list,
+            count,
+            seed,
+            out,
+        } => run_gen(family.as_deref(), list, count, seed, &out),
+        Command::Check {
+            scene,
+            candidate,
+            area_rel,
+            area_abs,
+            dist,
+            vertex_dist,
+            sample_fraction,
+            samples,
+            seed,
+            hausdorff_budget,
+            report,
+        } => {
+            let tol = penumbra::oracle::Tolerances {
+                area_rel,
+                area_abs,
+                dist,
+                vertex_dist,
+                sample_fraction,
+                hausdorff_budget,
+                samples,
+                seed,
+            };
+            if std::path::Path::new(&scene).is_dir() {
+                run_check_corpus(&scene, &candidate, &tol)
+            } else {
+                penumbra::oracle::cli::run_check_cli(
+                    &scene,
+                    &candidate,
+                    tol,
+                    samples,
+                    seed,
+                    report.as_deref(),
+                )
+            }
+        }
+        Command::Bench {
+            report,
+            quick,
+            seed,
+        } => bench::run(report.as_deref(), quick, seed),
+        Command::Volumes { scene } => match load(scene.as_deref()) {
+            Ok(s) => run_volumes(&s),
+            Err(code) => code,
+        },
+        Command::Classify {
+            scene,
+            points,
+            grid,
+            output,
+        } => match load(scene.as_deref()) {
+            Ok(s) => run_classify(&s, points.as_deref(), grid, output.as_deref()),
+            Err(code) => code,
+        },
+        Command::Shadow {
+            scene,
+            svg,
+            output,
+            construction,
+            kernel,
+        } => {
+            let name = scene.clone().unwrap_or_else(|| "<default scene>".into());
+            let text = match read_scene(scene.as_deref()) {
+                Ok(t) => t,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            let exact: Scene<Rational> = match Scene::from_json(&text) {
+                Ok(s) => s,
+                Err(problems) => {
+                    report_problems(&name, &problems);
+                    return ExitCode::from(2);
+                }
+            };
+            let construction = match construction {
+                ConstructionArg::Hull => Construction::HullIntersection,
+                ConstructionArg::Strings => Construction::Strings,
+                ConstructionArg::Volumes => Construction::Volumes,
+            };
+            match kernel {
+                KernelArg::Exact => {
+                    run_shadow(&exact, construction, svg.as_deref(), output.as_deref())
+                }
+                KernelArg::Filtered => run_shadow(
+                    &exact.convert::<penumbra::kernel::Filtered>(),
+                    construction,
+                    svg.as_deref(),
+                    output.as_deref(),
+                ),
+                KernelArg::F64 => run_shadow(
+                    &exact.convert::<f64>(),
+                    construction,
+                    svg.as_deref(),
+                    output.as_deref(),
+                ),
+            }
+        }
+    }
+}

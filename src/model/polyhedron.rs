@@ -1,0 +1,741 @@
+//! Convex polyhedra: the occluder model and its validation.
+//!
+//! A [`ConvexPolyhedron`] is built from vertices and faces (vertex-index loops,
+//! counter-clockwise seen from outside). Validation is exact and reports the
+//! first broken rule as a [`PolyhedronError`] naming the face, edge or vertex at
+//! fault. The rules, in the order they are checked:
+//!
+//! 1. at least 4 vertices and 4 faces; every coordinate in range
+//!    ([`crate::io::number::MAX_LOG2`]);
+//! 2. every face has at least 3 indices, all in range, none repeated;
+//! 3. no two vertices at the same position, every vertex used by a face;
+//! 4. every undirected edge in exactly two faces, traversed in opposite
+//!    directions (closed, manifold, consistently oriented), Euler's
+//!    `V - E + F = 2`;
+//! 5. not all vertices coplanar (non-zero volume);
+//! 6. every face planar (exact), of non-zero area and convex in its plane;
+//! 7. outward orientation (positive signed volume), and convexity: no vertex
+//!    strictly outside any face plane.
+//!
+//! Valid degenerate input is accepted: adjacent coplanar faces, collinear
+//! vertices on a face (and on its edges), tiny and sliver faces.
+//!
+//! Topology (indices, edges, adjacency) is checked without reading coordinates;
+//! geometry uses only the kernel's `orient3d` and exact plane evaluation.
+
+use crate::kernel::constructions::{Chart, Plane};
+use crate::kernel::{orient2d, orient3d, Point3, Rational, Scalar, Sign};
+use std::collections::HashMap;
+use std::sync::Arc;
+
+/// Why a set of vertices and faces is not a valid convex polyhedron.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum PolyhedronError {
+    /// Fewer than 4 vertices.
+    #[error("a polyhedron needs at least 4 vertices, got {count}")]
+    TooFewVertices {
+        /// Number of vertices given.
+        count: usize,
+    },
+    /// Fewer than 4 faces.
+    #[error("a polyhedron needs at least 4 faces, got {count}")]
+    TooFewFaces {
+        /// Number of faces given.
+        count: usize,
+    },
+    /// A coordinate is outside the accepted range.
+    #[error("vertex {vertex}: coordinate {axis} is out of range (0 or 2^-512 <= |x| <= 2^512)")]
+    CoordinateOutOfRange {
+        /// Vertex index.
+        vertex: usize,
+        /// Axis (0 = x, 1 = y, 2 = z).
+        axis: usize,
+    },
+    /// A coordinate is NaN or infinite.
+    #[error("vertex {vertex}: coordinate {axis} is not finite")]
+    NonFinite {
+        /// Vertex index.
+        vertex: usize,
+        /// Axis (0 = x, 1 = y, 2 = z).
+        axis: usize,
+    },
+    /// A face has fewer than 3 indices.
+    #[error("face {face} has {count} vertices; a face needs at least 3")]
+    FaceTooSmall {
+        /// Face index.
+        face: usize,
+        /// Number of indices.
+        count: usize,
+    },
+    /// A face index points past the vertex list.
+    #[error("face {face}, position {position}: vertex index {index} is out of range (there are {vertex_count} vertices)")]
+    IndexOutOfRange {
+        /// Face index.
+        face: usize,
+        /// Position in the face loop.
+        position: usize,
+        /// The offending index.
+        index: usize,
+        /// Number of vertices.
+        vertex_count: usize,
+    },
+    /// A face lists a vertex twice.
+    #[error("face {face} lists vertex {index} more than once")]
+    RepeatedIndex {
+        /// Face index.
+        face: usize,
+        /// The repeated vertex index.
+        index: usize,
+    },
+    /// Two vertices share a position.
+    #[error("vertices {first} and {second} are at the same position")]
+    DuplicateVertex {
+        /// Lower index.
+        first: usize,
+        /// Higher index.
+        second: usize,
+    },
+    /// A vertex is used by no face.
+    #[error("vertex {vertex} is not used by any face")]
+    UnusedVertex {
+        /// Vertex index.
+        vertex: usize,
+    },
+    /// An edge belongs to only one face.
+    #[error("edge {a}-{b} of face {face} is open: no other face has the edge {b}-{a}")]
+    OpenEdge {
+        /// Edge start (as traversed by `face`).
+        a: usize,
+        /// Edge end.
+        b: usize,
+        /// The only face with this edge.
+        face: usize,
+    },
+    /// An edge belongs to more than two faces.
+    #[error("edge {a}-{b} is shared by {count} faces (first: {first_face}); each edge must be in exactly two")]
+    NonManifoldEdge {
+        /// One end.
+        a: usize,
+        /// Other end.
+        b: usize,
+        /// Number of faces using it.
+        count: usize,
+        /// First face using it.
+        first_face: usize,
+    },
+    /// Two faces traverse an edge in the same direction.
+    #[error("faces {face1} and {face2} both traverse edge {a}-{b} in the same direction: inconsistent orientation")]
+    InconsistentOrientation {
+        /// Edge start.
+        a: usize,
+        /// Edge end.
+        b: usize,
+        /// First face.
+        face1: usize,
+        /// Second face.
+        face2: usize,
+    },
+    /// The surface is not a topological sphere.
+    #[error("Euler characteristic V - E + F = {vertices} - {edges} + {faces} is not 2: the surface is not a single closed sphere-like shell")]
+    EulerCharacteristic {
+        /// Vertex count.
+        vertices: usize,
+        /// Edge count.
+        edges: usize,
+        /// Face count.
+        faces: usize,
+    },
+    /// All vertices are coplanar.
+    #[error("all vertices are coplanar: the polyhedron has zero volume")]
+    ZeroVolume,
+    /// All vertices of a face are collinear.
+    #[error("face {face} has zero area (its vertices are collinear)")]
+    DegenerateFace {
+        /// Face index.
+        face: usize,
+    },
+    /// A face vertex is off the face plane.
+    #[error("face {face} is not planar: vertex {vertex} is off the plane of the others")]
+    NonPlanarFace {
+        /// Face index.
+        face: usize,
+        /// A vertex off the plane.
+        vertex: usize,
+    },
+    /// A face polygon is not convex (or self-intersecting) in its plane.
+    #[error("face {face} is not a convex polygon: vertex {vertex} lies strictly outside its edge {a}-{b}")]
+    NonConvexFace {
+        /// Face index.
+        face: usize,
+        /// A vertex on the wrong side.
+        vertex: usize,
+        /// Edge start.
+        a: usize,
+        /// Edge end.
+        b: usize,
+    },
+    /// The faces are oriented inward.
+    #[error("faces are clockwise seen from outside (the signed volume is negative); reverse every face loop")]
+    InwardOrientation,
+    /// A vertex lies strictly outside a face plane.
+    #[error("not convex: vertex {vertex} lies strictly outside the plane of face {face}")]
+    NonConvex {
+        /// Vertex index.
+        vertex: usize,
+        /// Face index.
+        face: usize,
+    },
+}
+
+/// One face: its vertex loop and its plane.
+#[derive(Debug, Clone)]
+pub struct Face<N> {
+    /// Vertex indices, counter-clockwise seen from outside.
+    pub vertices: Arc<[usize]>,
+    /// Three consecutive vertices `(a, b, c)` of the loop making a strict left
+    /// turn: `orient3d(a, b, c, p)` is positive exactly when `p` is outside
+    /// the face plane.
+    pub triple: [usize; 3],
+    /// The face plane with outward normal.
+    pub plane: Plane<N>,
+}
+
+/// A validated convex polyhedron over the scalar `N`.
+#[derive(Debug, Clone)]
+pub struct ConvexPolyhedron<N> {
+    /// (Shared by clones: copies of a scene, such as the one the filtered
+    /// kernel's deferred values keep, cost a reference count per occluder.)
+    vertices: Arc<[Point3<N>]>,
+    faces: Arc<[Face<N>]>,
+    /// Directed edge `(a, b)` -> the face whose loop contains `a -> b`.
+    /// (Shared by copies over other scalars: it is combinatorial.)
+    edge_face: Arc<HashMap<(usize, usize), usize>>,
+}
+
+impl ConvexPolyhedron<Rational> {
+    /// Validates exact vertices and faces (see the module docs for the rules).
+    pub fn new(
+        vertices: Vec<Point3<Rational>>,
+        faces: Vec<Vec<usize>>,
+    ) -> Result<Self, PolyhedronError> {
+        for (i, v) in vertices.iter().enumerate() {
+            for axis in 0..3 {
+                if crate::io::number::check_range(v.coord(axis)).is_err() {
+                    return Err(PolyhedronError::CoordinateOutOfRange { vertex: i, axis });
+                }
+            }
+        }
+        build(vertices, faces)
+    }
+
+    /// Validates binary64 vertices (each taken as its exact value).
+    pub fn from_f64(
+        vertices: &[[f64; 3]],
+        faces: Vec<Vec<usize>>,
+    ) -> Result<Self, PolyhedronError> {
+        let mut exact = Vec::with_capacity(vertices.len());
+        for (i, v) in vertices.iter().enumerate() {
+            let mut c = Vec::with_capacity(3);
+            for (axis, x) in v.iter().enumerate() {
+                match Rational::from_float(*x) {
+                    Some(q) => c.push(q),
+                    None => return Err(PolyhedronError::NonFinite { vertex: i, axis }),
+                }
+            }
+            let [x, y, z]: [Rational; 3] = c
+                .try_into()
+                .map_err(|_| PolyhedronError::NonFinite { vertex: i, axis: 0 })?;
+            exact.push(Point3::new(x, y, z));
+        }
+        Self::new(exact, faces)
+    }
+
+    /// The same polyhedron over another scalar (for the exact scalar, a copy;
+    /// for `f64`, every coordinate rounded to nearest). The topology and the
+    /// face triples are kept; planes are rebuilt in the new scalar.
+    pub fn convert<M: Scalar>(&self) -> ConvexPolyhedron<M> {
+        let vertices: Vec<Point3<M>> = self
+            .vertices
+            .iter()
+            .map(|p| {
+                Point3::new(
+                    M::from_rational(&p.x),
+                    M::from_rational(&p.y),
+                    M::from_rational(&p.z),
+                )
+            })
+            .collect();
+        self.with_vertices(vertices)
+    }
+}
+
+impl<N: Scalar> ConvexPolyhedron<N> {
+    /// The same polyhedron with `f` applied to every number (vertex
+    /// coordinates and face planes), nothing rebuilt or decided again.
+    pub fn map<M: Scalar>(&self, mut f: impl FnMut(&N) -> M) -> ConvexPolyhedron<M> {
+        ConvexPolyhedron {
+            vertices: self.vertices.iter().map(|v| v.map(&mut f)).collect(),
+            faces: self
+                .faces
+                .iter()
+                .map(|face| Face {
+                    vertices: Arc::clone(&face.vertices),
+                    triple: face.triple,
+                    plane: face.plane.map(&mut f),
+                })
+                .collect(),
+            edge_face: Arc::clone(&self.edge_face),
+        }
+    }
+
+    /// The polyhedron scaled by `f > 0` about the origin: vertices times `f`,
+    /// face planes rebuilt through the scaled vertices (same topology).
+    pub fn scaled(&self, f: &N) -> ConvexPolyhedron<N> {
+        self.with_vertices(self.vertices.iter().map(|v| v.scale(f)).collect())
+    }
+
+    /// The same topology and face triples on new vertex positions (one per
+    /// vertex, in order), face planes rebuilt through them. The caller
+    /// guarantees that the positions keep the polyhedron valid (a conversion
+    /// or a positive scaling of valid positions).
+    fn with_vertices<M: Scalar>(&self, vertices: Vec<Point3<M>>) -> ConvexPolyhedron<M> {
+        let faces = self
+            .faces
+            .iter()
+            .map(|face| Face {
+                vertices: Arc::clone(&face.vertices),
+                triple: face.triple,
+                plane: Plane::through(
+                    &vertices[face.triple[0]],
+                    &vertices[face.triple[1]],
+                    &vertices[face.triple[2]],
+                ),
+            })
+            .collect();
+        ConvexPolyhedron {
+            vertices: vertices.into(),
+            faces,
+            edge_face: Arc::clone(&self.edge_face),
+        }
+    }
+
+    /// The vertices.
+    pub fn vertices(&self) -> &[Point3<N>] {
+        &self.vertices
+    }
+
+    /// The faces.
+    pub fn faces(&self) -> &[Face<N>] {
+        &self.faces
+    }
+
+    /// The face whose loop traverses the directed edge `a -> b`.
+    pub fn face_of_edge(&self, a: usize, b: usize) -> Option<usize> {
+        self.edge_face.get(&(a, b)).copied()
+    }
+
+    /// Side of `p` against face `f`'s plane: positive outside, zero on it.
+    pub fn face_side(&self, f: usize, p: &Point3<N>) -> Sign {
+        let [a, b, c] = self.faces[f].triple;
+        orient3d(&self.vertices[a], &self.vertices[b], &self.vertices[c], p)
+    }
+
+    /// The parameter interval `{ t : p + t (q - p) in V }` of the whole line
+    /// through `p` and `q` (not only the segment), or `None` if the line misses
+    /// the closed polyhedron. Bounds are `None` when unbounded (only possible if
+    /// `p == q`). Exact for the exact scalar.
+    pub fn line_interval(&self, p: &Point3<N>, q: &Point3<N>) -> Option<(Option<N>, Option<N>)> {
+        let mut lo: Option<N> = None;
+        let mut hi: Option<N> = None;
+        for f in self.faces.iter() {
+            // g(t) = a + t (b - a) <= 0 is the constraint of this face.
+            let a = f.plane.eval(p);
+            let b = f.plane.eval(q);
+            let slope = b - a.clone();
+            match slope.sign() {
+                Sign::Zero => {
+                    if a.sign() == Sign::Positive {
+                        return None;
+                    }
+                }
+                s => {
+                    let t = -a / slope;
+                    if s == Sign::Positive {
+                        // t' <= t
+                        if hi
+                            .as_ref()
+                            .is_none_or(|h| t.cmp_to(h) == std::cmp::Ordering::Less)
+                        {
+                            hi = Some(t);
+                        }
+                    } else if lo
+                        .as_ref()
+                        .is_none_or(|l| t.cmp_to(l) == std::cmp::Ordering::Greater)
+                    {
+                        lo = Some(t);
+                    }
+                }
+            }
+        }
+        if let (Some(l), Some(h)) = (&lo, &hi) {
+            if l.cmp_to(h) == std::cmp::Ordering::Greater {
+                return None;
+            }
+        }
+        Some((lo, hi))
+    }
+}
+
+/// Convexity: no vertex strictly outside any face plane.
+///
+/// The largest value of a face's linear function over all vertices is taken
+/// at a vertex of their convex hull, and on the hull's edge graph a vertex
+/// with no strictly better neighbour is a global maximum (the simplex
+/// method's optimality rule). So each face needs only a short climb on the
+/// hull graph from one of its own vertices, instead of a scan of every vertex.
+/// On failure the reported vertex is the smallest index strictly outside the
+/// first failing face, as a full scan would report.
+fn check_convex(poly: &ConvexPolyhedron<Rational>) -> Result<(), PolyhedronError> {
+    use crate::model::hull3d::{hull_loops, HullFaces};
+    let v = &poly.vertices;
+    let Ok((hull_pts, loops)) = hull_loops(v, HullFaces::Triangulated) else {
+        return check_convex_by_scan(poly);
+    };
+    // hull vertex -> input index (hull vertices are input points)
+    let mut sorted: Vec<usize> = (0..v.len()).collect();
+    sorted.sort_by(|&a, &b| v[a].lex_cmp(&v[b]));
+    let mut to_input = Vec::with_capacity(hull_pts.len());
+    for p in &hull_pts {
+        match sorted.binary_search_by(|&i| v[i].lex_cmp(p)) {
+            Ok(k) => to_input.push(sorted[k]),
+            Err(_) => return check_convex_by_scan(poly),
+        }
+    }
+    let mut from_input: Vec<Option<usize>> = vec![None; v.len()];
+    for (h, &i) in to_input.iter().enumerate() {
+        from_input[i] = Some(h);
+    }
+    let mut adj: Vec<Vec<usize>> = vec![Vec::new(); hull_pts.len()];
+    for l in &loops {
+        for k in 0..l.len() {
+            let (a, b) = (l[k], l[(k + 1) % l.len()]);
+            if !adj[a].contains(&b) {
+                adj[a].push(b);
+                adj[b].push(a);
+            }
+        }
+    }
+    for (fi, face) in poly.faces.iter().enumerate() {
+        let normal = &face.plane.normal;
+        let mut cur = face
+            .vertices
+            .iter()
+            .find_map(|&i| from_input[i])
+            .unwrap_or(0);
+        let mut steps = 0usize;
+        loop {
+            let here = normal.dot(&hull_pts[cur]);
+            let better = adj[cur]
+                .iter()
+                .copied()
+                .find(|&n| normal.dot(&hull_pts[n]) > here);
+            match better {
+                Some(n) if steps <= hull_pts.len() => {
+                    cur = n;
+                    steps += 1;
+                }
+                // values strictly increase, so this cannot happen; stay safe
+                Some(_) => return check_convex_by_scan(poly),
+                None => break,
+            }
+        }
+        if poly.face_side(fi, &v[to_input[cur]]) == Sign::Positive {
+            let vertex = (0..v.len())
+                .find(|&i| poly.face_side(fi, &v[i]) == Sign::Positive)
+                .unwrap_or(to_input[cur]);
+            return Err(PolyhedronError::NonConvex { vertex, face: fi });
+        }
+    }
+    Ok(())
+}
+
+/// The plain O(V F) convexity check (fallback).
+fn check_convex_by_scan(poly: &ConvexPolyhedron<Rational>) -> Result<(), PolyhedronError> {
+    for fi in 0..poly.faces.len() {
+        for vi in 0..poly.vertices.len() {
+            if poly.face_side(fi, &poly.vertices[vi]) == Sign::Positive {
+                return Err(PolyhedronError::NonConvex {
+                    vertex: vi,
+                    face: fi,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+fn build(
+    vertices: Vec<Point3<Rational>>,
+    faces: Vec<Vec<usize>>,
+) -> Result<ConvexPolyhedron<Rational>, PolyhedronError> {
+    let poly = build_unchecked(vertices, faces)?;
+    check_convex(&poly)?;
+    Ok(poly)
+}
+
+/// Every rule but the last (convexity).
+fn build_unchecked(
+    vertices: Vec<Point3<Rational>>,
+    faces: Vec<Vec<usize>>,
+) -> Result<ConvexPolyhedron<Rational>, PolyhedronError> {
+    use PolyhedronError as E;
+    let nv = vertices.len();
+    if nv < 4 {
+        return Err(E::TooFewVertices { count: nv });
+    }
+    if faces.len() < 4 {
+        return Err(E::TooFewFaces { count: faces.len() });
+    }
+    // Topology: indices.
+    for (fi, f) in faces.iter().enumerate() {
+        if f.len() < 3 {
+            return Err(E::FaceTooSmall {
+                face: fi,
+                count: f.len(),
+            });
+        }
+        for (pos, &i) in f.iter().enumerate() {
+            if i >= nv {
+                return Err(E::IndexOutOfRange {
+                    face: fi,
+                    position: pos,
+                    index: i,
+                    vertex_count: nv,
+                });
+            }
+        }
+        let mut seen = f.clone();
+        seen.sort_unstable();
+        if let Some(w) = seen.windows(2).find(|w| w[0] == w[1]) {
+            return Err(E::RepeatedIndex {
+                face: fi,
+                index: w[0],
+            });
+        }
+    }
+    // Duplicate positions.
+    let mut order: Vec<usize> = (0..nv).collect();
+    order.sort_by(|&a, &b| vertices[a].lex_cmp(&vertices[b]).then(a.cmp(&b)));
+    for w in order.windows(2) {
+        if vertices[w[0]] == vertices[w[1]] {
+            return Err(E::DuplicateVertex {
+                first: w[0].min(w[1]),
+                second: w[0].max(w[1]),
+            });
+        }
+    }
+    let mut used = vec![false; nv];
+    for f in &faces {
+        for &i in f {
+            used[i] = true;
+        }
+    }
+    if let Some(v) = used.iter().position(|u| !u) {
+        return Err(E::UnusedVertex { vertex: v });
+    }
+    // Topology: edges.
+    let mut undirected: HashMap<(usize, usize), (usize, usize)> = HashMap::new(); // -> (count, first face)
+    let mut edge_face: HashMap<(usize, usize), usize> = HashMap::new();
+    for (fi, f) in faces.iter().enumerate() {
+        for k in 0..f.len() {
+            let (a, b) = (f[k], f[(k + 1) % f.len()]);
+            let e = undirected.entry((a.min(b), a.max(b))).or_insert((0, fi));
+            e.0 += 1;
+        }
+    }
+    let mut keys: Vec<_> = undirected.iter().collect();
+    keys.sort();
+    for (&(a, b), &(count, first_face)) in &keys {
+        if count > 2 {
+            return Err(E::NonManifoldEdge {
+                a,
+                b,
+                count,
+                first_face,
+            });
+        }
+    }
+    for (fi, f) in faces.iter().enumerate() {
+        for k in 0..f.len() {
+            let (a, b) = (f[k], f[(k + 1) % f.len()]);
+            if let Some(&other) = edge_face.get(&(a, b)) {
+                return Err(E::InconsistentOrientation {
+                    a,
+                    b,
+                    face1: other,
+                    face2: fi,
+                });
+            }
+            edge_face.insert((a, b), fi);
+        }
+    }
+    for (fi, f) in faces.iter().enumerate() {
+        for k in 0..f.len() {
+            let (a, b) = (f[k], f[(k + 1) % f.len()]);
+            if !edge_face.contains_key(&(b, a)) {
+                return Err(E::OpenEdge { a, b, face: fi });
+            }
+        }
+    }
+    let ne = undirected.len();
+    if nv + faces.len() != ne + 2 {
+        return Err(E::EulerCharacteristic {
+            vertices: nv,
+            edges: ne,
+            faces: faces.len(),
+        });
+    }
+    // Geometry: non-zero volume.
+    let v = &vertices;
+    let mut basis: Option<(usize, usize, usize, usize)> = None;
+    'outer: for j in 1..nv {
+        if v[j] == v[0] {
+            continue;
+        }
+        for k in j + 1..nv {
+            if v[k].sub(&v[0]).cross(&v[j].sub(&v[0])).is_zero() {
+                continue;
+            }
+            for l in 0..nv {
+                if orient3d(&v[0], &v[j], &v[k], &v[l]) != Sign::Zero {
+                    basis = Some((0, j, k, l));
+                    break 'outer;
+                }
+            }
+            break 'outer;
+        }
+    }
+    if basis.is_none() {
+        return Err(E::ZeroVolume);
+    }
+    // Geometry: faces.
+    let mut built = Vec::with_capacity(faces.len());
+    for (fi, f) in faces.iter().enumerate() {
+        let mut newell = Point3::new(
+            <Rational as Scalar>::zero(),
+            <Rational as Scalar>::zero(),
+            <Rational as Scalar>::zero(),
+        );
+        for k in 0..f.len() {
+            newell = newell.add(&v[f[k]].cross(&v[f[(k + 1) % f.len()]]));
+        }
+        if newell.is_zero() {
+            return Err(E::DegenerateFace { face: fi });
+        }
+        let plane = Plane::with_normal(newell, &v[f[0]]);
+        if let Some(&off) = f.iter().find(|&&i| plane.side(&v[i]) != Sign::Zero) {
+            return Err(E::NonPlanarFace {
+                face: fi,
+                vertex: off,
+            });
+        }
+        let chart = Chart::new(plane.clone()).ok_or(E::DegenerateFace { face: fi })?;
+        let pts: Vec<_> = f.iter().map(|&i| chart.to_chart(&v[i])).collect();
+        let n = f.len();
+        for k in 0..n {
+            for m in 0..n {
+                if orient2d(&pts[k], &pts[(k + 1) % n], &pts[m]) == Sign::Negative {
+                    return Err(E::NonConvexFace {
+                        face: fi,
+                        vertex: f[m],
+                        a: f[k],
+                        b: f[(k + 1) % n],
+                    });
+                }
+            }
+        }
+        let mut triple = None;
+        for k in 0..n {
+            let (p, q, r) = ((k + n - 1) % n, k, (k + 1) % n);
+            if orient2d(&pts[p], &pts[q], &pts[r]) == Sign::Positive {
+                triple = Some([f[p], f[q], f[r]]);
+                break;
+            }
+        }
+        let triple = triple.ok_or(E::DegenerateFace { face: fi })?;
+        let plane = Plane::through(&v[triple[0]], &v[triple[1]], &v[triple[2]]);
+        built.push(Face {
+            vertices: f.as_slice().into(),
+            triple,
+            plane,
+        });
+    }
+    // Orientation: signed volume (six times), by fans from vertex 0.
+    let mut vol = <Rational as Scalar>::zero();
+    for f in &built {
+        let a = &v[f.vertices[0]];
+        for k in 1..f.vertices.len() - 1 {
+            let b = &v[f.vertices[k]];
+            let c = &v[f.vertices[k + 1]];
+            vol += a.sub(&v[0]).cross(&b.sub(&v[0])).dot(&c.sub(&v[0]));
+        }
+    }
+    if vol.sign() == Sign::Negative {
+        return Err(E::InwardOrientation);
+    }
+    Ok(ConvexPolyhedron {
+        vertices: vertices.into(),
+        faces: built.into(),
+        edge_face: Arc::new(edge_face),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The hull-graph convexity check and the full scan agree on polyhedra
+    /// with one vertex of a triangulated hull moved (faces stay planar), and
+    /// report the same (face, vertex).
+    #[test]
+    fn convexity_by_hull_climb_equals_full_scan() {
+        let mut seed = 0x2545f4914f6cdd1du64;
+        let mut next = |m: i64| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % (2 * m as u64 + 1)) as i64 - m
+        };
+        let r = |x: i64| Rational::from_integer(x.into());
+        let mut compared = 0;
+        let mut rejected = 0;
+        for _ in 0..300 {
+            let pts: Vec<Point3<Rational>> = (0..12)
+                .map(|_| Point3::new(r(next(6)), r(next(6)), r(next(6))))
+                .collect();
+            let Ok((verts, loops)) = crate::model::hull3d::hull_loops(
+                &pts,
+                crate::model::hull3d::HullFaces::Triangulated,
+            ) else {
+                continue;
+            };
+            let mut verts = verts;
+            let k = (next(100).unsigned_abs() as usize) % verts.len();
+            verts[k] = verts[k].add(&Point3::new(r(next(3)), r(next(3)), r(next(3))));
+            let Ok(poly) = build_unchecked(verts, loops) else {
+                continue;
+            };
+            let fast = check_convex(&poly);
+            let slow = check_convex_by_scan(&poly);
+            assert_eq!(fast, slow);
+            compared += 1;
+            if slow.is_err() {
+                rejected += 1;
+            }
+        }
+        assert!(
+            compared > 50 && rejected > 10 && rejected < compared,
+            "{compared} {rejected}"
+        );
+    }
+}

@@ -1,0 +1,633 @@
+//! The validated scene: a linear light, convex occluders and convex receivers.
+//!
+//! [`Scene::from_desc`] turns the parsed JSON description
+//! ([`crate::io::scene::SceneDesc`]) into exact, validated geometry and reports
+//! every problem it finds, each with the JSON path of the object at fault.
+
+use crate::io::number::nearest_f64;
+use crate::io::scene::{
+    parse_scene, CameraDesc, OpticsDesc, PerFace, SceneDesc, SceneError, SurfaceDesc,
+};
+use crate::kernel::constructions::{Chart, Plane};
+use crate::kernel::{orient2d, Point2, Point3, Rational, Scalar, Sign};
+use crate::light::illuminance::Distribution;
+use crate::model::polyhedron::{ConvexPolyhedron, PolyhedronError};
+use crate::shadow::silhouette::{silhouette, SilhouetteError};
+
+/// The linear light source: the segment from `q1` to `q2` (a point if equal).
+#[derive(Debug, Clone)]
+pub struct Light<N> {
+    /// First endpoint.
+    pub q1: Point3<N>,
+    /// Second endpoint.
+    pub q2: Point3<N>,
+}
+
+impl<N: Scalar> PartialEq for Light<N> {
+    fn eq(&self, o: &Self) -> bool {
+        self.q1 == o.q1 && self.q2 == o.q2
+    }
+}
+
+/// A named convex occluder.
+#[derive(Debug, Clone)]
+pub struct Occluder<N> {
+    /// Unique name.
+    pub name: String,
+    /// Its validated geometry.
+    pub polyhedron: ConvexPolyhedron<N>,
+}
+
+/// A named convex receiver polygon.
+#[derive(Debug, Clone)]
+pub struct Receiver<N> {
+    /// Unique name.
+    pub name: String,
+    /// Vertices in space, counter-clockwise seen from the lit side.
+    pub vertices: Vec<Point3<N>>,
+    /// The chart of its plane (the plane's normal points to the lit side).
+    pub chart: Chart<N>,
+    /// The vertices in the chart (counter-clockwise, convex, possibly with
+    /// collinear vertices).
+    pub polygon: Vec<Point2<N>>,
+}
+
+/// A validated scene over the scalar `N`.
+#[derive(Debug, Clone)]
+pub struct Scene<N> {
+    /// The light.
+    pub light: Light<N>,
+    /// Occluders, in input order.
+    pub occluders: Vec<Occluder<N>>,
+    /// Receivers, in input order.
+    pub receivers: Vec<Receiver<N>>,
+    /// Photometry and camera (binary64: these feed the inexact radiometric
+    /// path, never a predicate).
+    pub optics: Optics,
+}
+
+/// The diffuse surface properties of one face.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Surface {
+    /// Diffuse reflectance in [0, 1] (default [`Surface::DEFAULT_REFLECTANCE`]).
+    pub reflectance: f64,
+    /// Emitted radiant exitance, >= 0 (default 0).
+    pub emission: f64,
+}
+
+impl Surface {
+    /// The reflectance of a face that gives none.
+    pub const DEFAULT_REFLECTANCE: f64 = 0.5;
+}
+
+impl Default for Surface {
+    fn default() -> Self {
+        Surface {
+            reflectance: Self::DEFAULT_REFLECTANCE,
+            emission: 0.0,
+        }
+    }
+}
+
+/// The optional photometric fields of a scene, with their defaults filled
+/// in: light intensity 1 per unit length, Lambertian distribution, every face
+/// of reflectance 1/2 and emission 0, no camera.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Optics {
+    /// The light's intensity per unit length.
+    pub intensity: f64,
+    /// The light's angular distribution.
+    pub distribution: Distribution,
+    /// Per occluder, per face (missing entries take the default).
+    pub occluder_faces: Vec<Vec<Surface>>,
+    /// Per receiver (missing entries take the default).
+    pub receivers: Vec<Surface>,
+    /// The camera, if the scene gives one.
+    pub camera: Option<CameraDesc>,
+}
+
+impl Default for Optics {
+    fn default() -> Self {
+        Optics {
+            intensity: 1.0,
+            distribution: Distribution::Lambertian,
+            occluder_faces: Vec::new(),
+            receivers: Vec::new(),
+            camera: None,
+        }
+    }
+}
+
+impl Optics {
+    /// The surface of face `face` of occluder `occluder`.
+    pub fn occluder_face(&self, occluder: usize, face: usize) -> Surface {
+        self.occluder_faces
+            .get(occluder)
+            .and_then(|f| f.get(face))
+            .copied()
+            .unwrap_or_default()
+    }
+
+    /// The surface of receiver `receiver`.
+    pub fn receiver(&self, receiver: usize) -> Surface {
+        self.receivers.get(receiver).copied().unwrap_or_default()
+    }
+
+    /// Reads the optional fields of a parsed scene; `faces[i]` is the face
+    /// count of occluder `i`, `receivers` the number of receivers.
+    pub fn from_desc(desc: &OpticsDesc, faces: &[usize], receivers: usize) -> Optics {
+        let value = |v: &Option<PerFace>, face: usize, default: f64| match v {
+            None => default,
+            Some(PerFace::All(q)) => nearest_f64(q),
+            Some(PerFace::Each(qs)) => qs.get(face).map(nearest_f64).unwrap_or(default),
+        };
+        let surface = |s: Option<&SurfaceDesc>, face: usize| match s {
+            None => Surface::default(),
+            Some(s) => Surface {
+                reflectance: value(&s.reflectance, face, Surface::DEFAULT_REFLECTANCE),
+                emission: value(&s.emission, face, 0.0),
+            },
+        };
+        Optics {
+            intensity: desc.intensity.as_ref().map(nearest_f64).unwrap_or(1.0),
+            distribution: desc
+                .distribution
+                .as_deref()
+                .and_then(Distribution::parse)
+                .unwrap_or(Distribution::Lambertian),
+            occluder_faces: faces
+                .iter()
+                .enumerate()
+                .map(|(o, &n)| (0..n).map(|f| surface(desc.occluders.get(o), f)).collect())
+                .collect(),
+            receivers: (0..receivers)
+                .map(|r| surface(desc.receivers.get(r), 0))
+                .collect(),
+            camera: desc.camera.clone(),
+        }
+    }
+}
+
+/// Why a receiver polygon is invalid.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ReceiverError {
+    /// Fewer than three vertices.
+    #[error("a receiver needs at least 3 vertices, got {count}")]
+    TooFewVertices {
+        /// Number given.
+        count: usize,
+    },
+    /// Two vertices share a position.
+    #[error("vertices {first} and {second} are at the same position")]
+    DuplicateVertex {
+        /// Lower index.
+        first: usize,
+        /// Higher index.
+        second: usize,
+    },
+    /// All vertices collinear.
+    #[error("the receiver has zero area (its vertices are collinear)")]
+    ZeroArea,
+    /// A vertex is off the plane of the others.
+    #[error("the receiver is not planar: vertex {vertex} is off the plane of the others")]
+    NonPlanar {
+        /// The vertex off the plane.
+        vertex: usize,
+    },
+    /// Not a convex polygon.
+    #[error("the receiver is not a convex polygon: vertex {vertex} lies strictly outside its edge {a}-{b}")]
+    NonConvex {
+        /// The vertex on the wrong side.
+        vertex: usize,
+        /// Edge start.
+        a: usize,
+        /// Edge end.
+        b: usize,
+    },
+}
+
+/// One problem of a scene, with the JSON path of the object at fault.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum SceneProblem {
+    /// The JSON could not be read as a scene.
+    #[error("{0}")]
+    Parse(SceneError),
+    /// An occluder is not a valid convex polyhedron.
+    #[error("occluders[{index}] ({name:?}): {error}")]
+    Occluder {
+        /// Index in `occluders`.
+        index: usize,
+        /// Its name.
+        name: String,
+        /// What is wrong.
+        error: PolyhedronError,
+    },
+    /// A receiver is not a valid convex polygon.
+    #[error("receivers[{index}] ({name:?}): {error}")]
+    Receiver {
+        /// Index in `receivers`.
+        index: usize,
+        /// Its name.
+        name: String,
+        /// What is wrong.
+        error: ReceiverError,
+    },
+    /// A light endpoint is inside or on an occluder.
+    #[error("light.{endpoint}: the light endpoint is {what} occluders[{index}] ({name:?}); the light must be outside every occluder")]
+    LightInOccluder {
+        /// "q1" or "q2".
+        endpoint: &'static str,
+        /// "inside" or "on the surface of".
+        what: &'static str,
+        /// Occluder index.
+        index: usize,
+        /// Occluder name.
+        name: String,
+    },
+    /// A light endpoint lies on a receiver polygon.
+    #[error("light.{endpoint}: the light endpoint lies on receivers[{index}] ({name:?}); a light on a receiver has no lit side")]
+    LightOnReceiver {
+        /// "q1" or "q2".
+        endpoint: &'static str,
+        /// Receiver index.
+        index: usize,
+        /// Receiver name.
+        name: String,
+    },
+    /// The light segment passes through an occluder.
+    #[error("light: the light segment passes through occluders[{index}] ({name:?}); the light must not meet any occluder")]
+    LightThroughOccluder {
+        /// Occluder index.
+        index: usize,
+        /// Occluder name.
+        name: String,
+    },
+}
+
+impl SceneProblem {
+    /// The JSON path of the object at fault (`$` for the whole document).
+    pub fn path(&self) -> String {
+        match self {
+            SceneProblem::Parse(e) => e.path.clone(),
+            SceneProblem::Occluder { index, .. } => format!("occluders[{index}]"),
+            SceneProblem::Receiver { index, .. } => format!("receivers[{index}]"),
+            SceneProblem::LightInOccluder { endpoint, .. }
+            | SceneProblem::LightOnReceiver { endpoint, .. } => {
+                format!("light.{endpoint}")
+            }
+            SceneProblem::LightThroughOccluder { .. } => "light".into(),
+        }
+    }
+}
+
+fn point(p: &[Rational; 3]) -> Point3<Rational> {
+    Point3::new(p[0].clone(), p[1].clone(), p[2].clone())
+}
+
+/// Validates a receiver polygon (exactly).
+pub fn validate_receiver(
+    name: &str,
+    vertices: Vec<Point3<Rational>>,
+) -> Result<Receiver<Rational>, ReceiverError> {
+    use ReceiverError as E;
+    let n = vertices.len();
+    if n < 3 {
+        return Err(E::TooFewVertices { count: n });
+    }
+    for i in 0..n {
+        for j in i + 1..n {
+            if vertices[i] == vertices[j] {
+                return Err(E::DuplicateVertex {
+                    first: i,
+                    second: j,
+                });
+            }
+        }
+    }
+    let mut newell = Point3::new(
+        <Rational as Scalar>::zero(),
+        <Rational as Scalar>::zero(),
+        <Rational as Scalar>::zero(),
+    );
+    for i in 0..n {
+        newell = newell.add(&vertices[i].cross(&vertices[(i + 1) % n]));
+    }
+    if newell.is_zero() {
+        return Err(E::ZeroArea);
+    }
+    let plane = Plane::with_normal(newell, &vertices[0]);
+    if let Some(v) = (0..n).find(|&i| plane.side(&vertices[i]) != Sign::Zero) {
+        return Err(E::NonPlanar { vertex: v });
+    }
+    let chart = Chart::new(plane).ok_or(E::ZeroArea)?;
+    let polygon: Vec<Point2<Rational>> = vertices.iter().map(|p| chart.to_chart(p)).collect();
+    for k in 0..n {
+        for m in 0..n {
+            if orient2d(&polygon[k], &polygon[(k + 1) % n], &polygon[m]) == Sign::Negative {
+                return Err(E::NonConvex {
+                    vertex: m,
+                    a: k,
+                    b: (k + 1) % n,
+                });
+            }
+        }
+    }
+    Ok(Receiver {
+        name: name.to_string(),
+        vertices,
+        chart,
+        polygon,
+    })
+}
+
+impl<N: Scalar> Receiver<N> {
+    /// A receiver from vertices already known to be valid on `plane` (a
+    /// conversion or scaling of a validated receiver): the chart of the plane
+    /// and the vertices in it. `None` if the plane's normal is zero.
+    fn on_plane(name: &str, vertices: Vec<Point3<N>>, plane: Plane<N>) -> Option<Receiver<N>> {
+        let chart = Chart::new(plane)?;
+        let polygon = vertices.iter().map(|v| chart.to_chart(v)).collect();
+        Some(Receiver {
+            name: name.to_string(),
+            vertices,
+            chart,
+            polygon,
+        })
+    }
+}
+
+impl<N: Scalar> Scene<N> {
+    /// The geometry of the scene with `f` applied to every number (points,
+    /// planes and charts), nothing rebuilt or decided again: for a kernel's
+    /// first pass on enclosures of the same values. The optics and the
+    /// names are not copied (the copy has the default optics and empty
+    /// names: it is for computing, and a name costs an allocation).
+    pub fn map_geometry<M: Scalar>(&self, mut f: impl FnMut(&N) -> M) -> Scene<M> {
+        Scene {
+            light: Light {
+                q1: self.light.q1.map(&mut f),
+                q2: self.light.q2.map(&mut f),
+            },
+            occluders: self
+                .occluders
+                .iter()
+                .map(|o| Occluder {
+                    name: String::new(),
+                    polyhedron: o.polyhedron.map(&mut f),
+                })
+                .collect(),
+            receivers: self
+                .receivers
+                .iter()
+                .map(|r| Receiver {
+                    name: String::new(),
+                    vertices: r.vertices.iter().map(|v| v.map(&mut f)).collect(),
+                    chart: r.chart.map(&mut f),
+                    polygon: r.polygon.iter().map(|v| v.map(&mut f)).collect(),
+                })
+                .collect(),
+            optics: Optics::default(),
+        }
+    }
+
+    /// A copy of the geometry (light, occluders, receivers) with the
+    /// default optics and empty names (see [`Scene::map_geometry`]).
+    pub fn geometry(&self) -> Scene<N> {
+        Scene {
+            light: self.light.clone(),
+            occluders: self
+                .occluders
+                .iter()
+                .map(|o| Occluder {
+                    name: String::new(),
+                    polyhedron: o.polyhedron.clone(),
+                })
+                .collect(),
+            receivers: self
+                .receivers
+                .iter()
+                .map(|r| Receiver {
+                    name: String::new(),
+                    vertices: r.vertices.clone(),
+                    chart: r.chart.clone(),
+                    polygon: r.polygon.clone(),
+                })
+                .collect(),
+            optics: Optics::default(),
+        }
+    }
+
+    /// A copy scaled by the power of two `2^-e` that brings the largest
+    /// coordinate magnitude near 1, with the factor `2^e` that scales results
+    /// back; `None` when that magnitude is already within 2^±100 of 1 (or
+    /// every coordinate is zero).
+    ///
+    /// Shadows commute with scaling about the origin: every construction
+    /// of the pipeline is homogeneous of degree 1 in the coordinates and
+    /// every predicate is a sign that a positive factor keeps. So the shadows
+    /// of the copy, times `2^e`, are exactly those of the scene. The copy's
+    /// face planes are rebuilt through its vertices; a receiver keeps its
+    /// plane's normal and scales its offset.
+    pub fn unit_scaled(&self) -> Option<(Scene<N>, N)> {
+        // The magnitude needs no exactness (any power of two scales
+        // exactly), so it is read from the first-pass enclosures, which
+        // costs nothing even for values that are not binary64.
+        let mut m = 0f64;
+        let mut see = |p: &Point3<N>| {
+            for c in [&p.x, &p.y, &p.z] {
+                let c = c.to_probe().to_f64();
+                if c.is_finite() {
+                    m = m.max(c.abs());
+                }
+            }
+        };
+        see(&self.light.q1);
+        see(&self.light.q2);
+        self.occluders
+            .iter()
+            .flat_map(|o| o.polyhedron.vertices())
+            .for_each(&mut see);
+        self.receivers
+            .iter()
+            .flat_map(|r| &r.vertices)
+            .for_each(&mut see);
+        if m == 0.0 {
+            return None;
+        }
+        let e = ((m.to_bits() >> 52) & 0x7ff) as i64 - 1023;
+        if e.abs() <= 100 {
+            return None;
+        }
+        let pow2 = |k: i64| {
+            let one = num_bigint::BigInt::from(1);
+            let p = one.clone() << k.unsigned_abs();
+            N::from_rational(&if k >= 0 {
+                Rational::from_integer(p)
+            } else {
+                Rational::new(one, p)
+            })
+        };
+        let (down, up) = (pow2(-e), pow2(e));
+        let receivers = self
+            .receivers
+            .iter()
+            .map(|r| {
+                let plane = r.chart.plane();
+                let plane = Plane {
+                    normal: plane.normal.clone(),
+                    offset: plane.offset.clone() * down.clone(),
+                };
+                let vertices = r.vertices.iter().map(|v| v.scale(&down)).collect();
+                Receiver::on_plane(&r.name, vertices, plane)
+            })
+            .collect::<Option<Vec<_>>>()?;
+        let scene = Scene {
+            light: Light {
+                q1: self.light.q1.scale(&down),
+                q2: self.light.q2.scale(&down),
+            },
+            occluders: self
+                .occluders
+                .iter()
+                .map(|o| Occluder {
+                    name: o.name.clone(),
+                    polyhedron: o.polyhedron.scaled(&down),
+                })
+                .collect(),
+            receivers,
+            optics: self.optics.clone(),
+        };
+        Some((scene, up))
+    }
+}
+
+impl Scene<Rational> {
+    /// Parses and validates a scene from JSON text.
+    pub fn from_json(text: &str) -> Result<Self, Vec<SceneProblem>> {
+        let desc = parse_scene(text).map_err(|e| vec![SceneProblem::Parse(e)])?;
+        Self::from_desc(&desc)
+    }
+
+    /// Validates a parsed scene, reporting every problem found.
+    pub fn from_desc(desc: &SceneDesc) -> Result<Self, Vec<SceneProblem>> {
+        let mut problems = Vec::new();
+        let light = Light {
+            q1: point(&desc.light.q1),
+            q2: point(&desc.light.q2),
+        };
+        let mut occluders = Vec::new();
+        for (index, o) in desc.occluders.iter().enumerate() {
+            let verts = o.vertices.iter().map(point).collect();
+            match ConvexPolyhedron::new(verts, o.faces.clone()) {
+                Ok(polyhedron) => {
+                    let mut ok = true;
+                    for (endpoint, q) in [("q1", &light.q1), ("q2", &light.q2)] {
+                        if let Err(e) = silhouette(&polyhedron, q) {
+                            let what = match e {
+                                SilhouetteError::OnSurface { .. } => "on the surface of",
+                                _ => "inside",
+                            };
+                            problems.push(SceneProblem::LightInOccluder {
+                                endpoint,
+                                what,
+                                index,
+                                name: o.name.clone(),
+                            });
+                            ok = false;
+                        }
+                    }
+                    if ok && crate::shadow::direct::segment_meets(&polyhedron, &light.q1, &light.q2)
+                    {
+                        problems.push(SceneProblem::LightThroughOccluder {
+                            index,
+                            name: o.name.clone(),
+                        });
+                    }
+                    occluders.push(Occluder {
+                        name: o.name.clone(),
+                        polyhedron,
+                    });
+                }
+                Err(error) => problems.push(SceneProblem::Occluder {
+                    index,
+                    name: o.name.clone(),
+                    error,
+                }),
+            }
+        }
+        let mut receivers = Vec::new();
+        for (index, r) in desc.receivers.iter().enumerate() {
+            match validate_receiver(&r.name, r.vertices.iter().map(point).collect()) {
+                Ok(rec) => {
+                    for (endpoint, q) in [("q1", &light.q1), ("q2", &light.q2)] {
+                        let on_plane = rec.chart.plane().side(q) == Sign::Zero;
+                        if on_plane
+                            && crate::model::polygon::contains(&rec.polygon, &rec.chart.to_chart(q))
+                        {
+                            problems.push(SceneProblem::LightOnReceiver {
+                                endpoint,
+                                index,
+                                name: r.name.clone(),
+                            });
+                        }
+                    }
+                    receivers.push(rec)
+                }
+                Err(error) => problems.push(SceneProblem::Receiver {
+                    index,
+                    name: r.name.clone(),
+                    error,
+                }),
+            }
+        }
+        if problems.is_empty() {
+            let faces: Vec<usize> = desc.occluders.iter().map(|o| o.faces.len()).collect();
+            Ok(Scene {
+                light,
+                occluders,
+                receivers,
+                optics: Optics::from_desc(&desc.optics, &faces, desc.receivers.len()),
+            })
+        } else {
+            Err(problems)
+        }
+    }
+
+    /// The same scene over another scalar (see [`ConvexPolyhedron::convert`]).
+    pub fn convert<M: Scalar>(&self) -> Scene<M> {
+        let p = |q: &Point3<Rational>| {
+            Point3::new(
+                M::from_rational(&q.x),
+                M::from_rational(&q.y),
+                M::from_rational(&q.z),
+            )
+        };
+        Scene {
+            light: Light {
+                q1: p(&self.light.q1),
+                q2: p(&self.light.q2),
+            },
+            occluders: self
+                .occluders
+                .iter()
+                .map(|o| Occluder {
+                    name: o.name.clone(),
+                    polyhedron: o.polyhedron.convert(),
+                })
+                .collect(),
+            receivers: self
+                .receivers
+                .iter()
+                .filter_map(|r| {
+                    let plane = r.chart.plane();
+                    let plane = Plane {
+                        normal: p(&plane.normal),
+                        offset: M::from_rational(&plane.offset),
+                    };
+                    Receiver::on_plane(&r.name, r.vertices.iter().map(p).collect(), plane)
+                })
+                .collect(),
+            optics: self.optics.clone(),
+        }
+    }
+}

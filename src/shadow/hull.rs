@@ -1,0 +1,94 @@
+//! Convex hull of points in a chart (Andrew's monotone chain).
+//!
+//! A. M. Andrew, "Another efficient algorithm for convex hulls in two
+//! dimensions", Information Processing Letters 9 (1979) 216-219.
+//!
+//! Output: a canonical convex region (see [`crate::model::polygon`]): strictly
+//! convex and counter-clockwise, or one or two points for degenerate input.
+//! Predicates: `orient2d` and lexicographic comparison only; no construction,
+//! so with the exact scalar the hull is exact.
+
+use crate::kernel::{orient2d, Point2, Scalar, Sign};
+
+/// The convex hull of `points`.
+pub fn convex_hull<N: Scalar>(points: &[Point2<N>]) -> Vec<Point2<N>> {
+    let mut pts: Vec<Point2<N>> = points.to_vec();
+    pts.sort_by(|a, b| a.lex_cmp(b));
+    pts.dedup();
+    if pts.len() <= 2 {
+        return pts;
+    }
+    let mut hull: Vec<Point2<N>> = Vec::with_capacity(2 * pts.len());
+    for pass in 0..2 {
+        let start = hull.len();
+        let iter: Box<dyn Iterator<Item = &Point2<N>>> = if pass == 0 {
+            Box::new(pts.iter())
+        } else {
+            Box::new(pts.iter().rev())
+        };
+        for p in iter {
+            while hull.len() >= start + 2
+                && orient2d(&hull[hull.len() - 2], &hull[hull.len() - 1], p) != Sign::Positive
+            {
+                hull.pop();
+            }
+            hull.push(p.clone());
+        }
+        hull.pop(); // the last point starts the other chain
+    }
+    if hull.len() == 2 && hull[0] == hull[1] {
+        hull.pop();
+    }
+    hull
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kernel::Rational;
+    use crate::model::polygon::simplify_convex;
+    use crate::shadow::clip::{intersect_canonical, intersect_convex};
+
+    /// Points of a small lattice (so duplicates and collinear triples are
+    /// frequent), from a xorshift stream.
+    fn lattice_points(s: &mut u64, n: usize) -> Vec<Point2<Rational>> {
+        (0..n)
+            .map(|_| {
+                let mut next = || {
+                    *s ^= *s << 13;
+                    *s ^= *s >> 7;
+                    *s ^= *s << 17;
+                    Rational::from_integer(((*s % 7) as i64 - 3).into())
+                };
+                Point2::new(next(), next())
+            })
+            .collect()
+    }
+
+    /// The shadow pipeline passes the hull and the intersection on without
+    /// simplifying them again, so both must already have the canonical
+    /// shape that `simplify_convex` gives.
+    #[test]
+    fn hull_and_intersection_are_already_canonical() {
+        let mut s = 0x9e3779b97f4a7c15u64;
+        let mut shapes = [0usize; 4];
+        for round in 0..400 {
+            let a = lattice_points(&mut s, 1 + round % 9);
+            let b = lattice_points(&mut s, 3 + round % 7);
+            let ha = convex_hull(&a);
+            let hb = convex_hull(&b);
+            assert_eq!(simplify_convex(&ha), ha, "hull of {a:?}");
+            shapes[ha.len().min(3)] += 1;
+            if hb.len() >= 3 {
+                let i = intersect_canonical(&ha, &hb);
+                assert_eq!(simplify_convex(&i), i);
+                assert_eq!(i, intersect_convex(&ha, &hb));
+            }
+        }
+        // points, segments and polygons all occurred
+        assert!(
+            shapes[1] > 0 && shapes[2] > 0 && shapes[3] > 0,
+            "{shapes:?}"
+        );
+    }
+}

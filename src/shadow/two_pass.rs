@@ -1,0 +1,171 @@
+//! All pairs of a scene, in two passes for a kernel that has a cheaper
+//! first-pass scalar (the filtered kernel: [`Scalar::PROBE_FIRST`]).
+//!
+//! Pass one runs the occluder's view and the pair in [`Scalar::Probe`]
+//! (certified binary64 enclosures without an exact DAG: `kernel::Probe`) inside
+//! [`certified`]. If every decision was certain, the probe took the branches
+//! of the exact kernel, so its result is the exact result up to its numbers,
+//! which enclose the exact ones. The pair is then returned in the kernel's
+//! own scalar with those enclosures and with exact values deferred
+//! ([`Deferred`]): asked for, they are recomputed by pass two on this one
+//! pair, all at once. If some decision was not certain (a degeneracy or a
+//! near one), pass two runs on the pair at once and its result is returned,
+//! and the occluder's later pairs skip pass one. Either way the result is
+//! identical to the exact kernel's.
+//!
+//! Other kernels run the single pass directly.
+
+use crate::kernel::{certified, Deferred, Scalar};
+use crate::model::scene::Scene;
+use crate::shadow::pipeline::{
+    occluder_view, pair_shadow, OccluderView, PairOptions, PairShadow, ShadowError,
+};
+use std::cell::Cell;
+use std::sync::{Arc, OnceLock};
+
+thread_local! {
+    static PAIRS: Cell<(u64, u64)> = const { Cell::new((0, 0)) };
+}
+
+/// Pairs computed by [`scene_pairs`] in two passes on the calling thread
+/// since the last call: `(certified by the first pass, redone by the
+/// second)`. (With `parallel`, pairs run on the rayon pool's threads.)
+pub fn take_pass_stats() -> (u64, u64) {
+    PAIRS.with(|c| c.replace((0, 0)))
+}
+
+fn count_pair(certified: bool) {
+    PAIRS.with(|c| {
+        let (a, b) = c.get();
+        c.set(if certified { (a + 1, b) } else { (a, b + 1) });
+    });
+}
+
+/// The view of one occluder for the pairs: from a certified first pass, or
+/// (when none was certified) in the kernel's own scalar.
+enum View<N: Scalar> {
+    Probe(OccluderView<N::Probe>),
+    Own(OccluderView<N>),
+}
+
+/// Every pair of `scene`, receivers major, in scene order (on the rayon
+/// pool when `parallel`), by one pass or, for a kernel with
+/// [`Scalar::PROBE_FIRST`], by the two passes of the module documentation.
+pub fn scene_pairs<N: Scalar>(
+    scene: &Scene<N>,
+    options: impl Into<PairOptions>,
+    parallel: bool,
+) -> Result<Vec<PairShadow<N>>, ShadowError> {
+    let options = options.into();
+    let no = scene.occluders.len();
+    let own_view = |i: usize| occluder_view(i, &scene.occluders[i].polyhedron, &scene.light);
+    if !N::PROBE_FIRST {
+        let views = indexed(no, parallel, own_view)?;
+        return indexed(scene.receivers.len() * no, parallel, |k| {
+            pair_shadow(scene, k / no, k % no, &views[k % no], options)
+        });
+    }
+    let probe = scene.map_geometry(|v| v.to_probe());
+    let views = indexed(no, parallel, |i| {
+        let poly = &probe.occluders[i].polyhedron;
+        if let Some(Ok(v)) = first_pass(|| occluder_view(i, poly, &probe.light)) {
+            return Ok(View::<N>::Probe(v));
+        }
+        own_view(i).map(View::Own)
+    })?;
+    // Views in the kernel's own scalar for occluders whose pairs need pass
+    // two, computed once each on first need; after one pair of an occluder
+    // needed it, its other pairs skip the first pass.
+    let own_views: Vec<OnceLock<Result<OccluderView<N>, ShadowError>>> =
+        (0..no).map(|_| OnceLock::new()).collect();
+    let shared = OnceLock::new();
+    indexed(scene.receivers.len() * no, parallel, |k| {
+        let (ri, oi) = (k / no, k % no);
+        let view = match &views[oi] {
+            View::Own(v) => v,
+            View::Probe(pv) => {
+                if own_views[oi].get().is_none() {
+                    let p = first_pass(|| pair_shadow(&probe, ri, oi, pv, options));
+                    count_pair(matches!(p, Some(Ok(_))));
+                    if let Some(Ok(p)) = &p {
+                        let shared = || shared.get_or_init(|| Arc::new(scene.geometry()));
+                        return Ok(deferred_pair(p, shared, ri, oi, options));
+                    }
+                }
+                match own_views[oi].get_or_init(|| own_view(oi)) {
+                    Ok(v) => v,
+                    Err(e) => return Err(e.clone()),
+                }
+            }
+        };
+        pair_shadow(scene, ri, oi, view, options)
+    })
+}
+
+/// `f()` in the first pass: its result if every decision in it was certain.
+///
+/// After an uncertain decision the probe answers like the f64 kernel and
+/// goes on, so the algorithms may meet inconsistent answers. They are
+/// written to return errors then, not to panic; should one still panic, the
+/// pair is redone by the second pass (where unwinding is available: fuzz
+/// builds abort on any panic, so the fuzzers still report it).
+fn first_pass<T>(f: impl FnOnce() -> T) -> Option<T> {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| certified(f))) {
+        Ok((out, true)) => Some(out),
+        _ => None,
+    }
+}
+
+/// `f(0), ..., f(n - 1)`, in order, computed on the rayon pool when
+/// `parallel`; or the first error in that order (the serial loop stops at
+/// it).
+fn indexed<T: Send, E: Send>(
+    n: usize,
+    parallel: bool,
+    f: impl Fn(usize) -> Result<T, E> + Sync,
+) -> Result<Vec<T>, E> {
+    use rayon::prelude::*;
+    if parallel {
+        let all: Vec<Result<T, E>> = (0..n).into_par_iter().map(&f).collect();
+        all.into_iter().collect()
+    } else {
+        (0..n).map(f).collect()
+    }
+}
+
+/// A certified first-pass pair in the kernel's scalar: the probe's
+/// enclosures, with exact values deferred to a recomputation of the pair
+/// (on the copy of the scene that `scene` gives). A pair without numbers
+/// (no loops: most rejected pairs) needs no recomputation, nor the copy.
+fn deferred_pair<'a, N: Scalar>(
+    p: &PairShadow<N::Probe>,
+    scene: impl FnOnce() -> &'a Arc<Scene<N>>,
+    ri: usize,
+    oi: usize,
+    options: PairOptions,
+) -> PairShadow<N> {
+    if p.has_no_numbers() {
+        // (no number to map: the closure is never called)
+        return p.map(|_| N::zero());
+    }
+    let scene = Arc::clone(scene());
+    let later = Arc::new(Deferred::new(move || {
+        let s = &*scene;
+        let pair = occluder_view(oi, &s.occluders[oi].polyhedron, &s.light)
+            .and_then(|v| pair_shadow(s, ri, oi, &v, options));
+        let mut values = Vec::new();
+        if let Ok(pair) = pair {
+            pair.map(|v| {
+                values.push(v.clone());
+                v.clone()
+            });
+        }
+        values
+    }));
+    let mut index = 0;
+    p.map(|v| {
+        let out = N::from_probe(v, &later, index);
+        index += 1;
+        out
+    })
+}
