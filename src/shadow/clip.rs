@@ -9,6 +9,11 @@
 //! expression depth does not grow with the number of clipping steps.
 //! Predicates: `orient2d`; constructions: line intersection (exact with the
 //! exact scalar).
+//!
+//! `halfplanes::clip_all` clips by half-planes too, with its own code on
+//! purpose: the projection loops (this module) and the traced volumes
+//! (`halfplanes`) are independent paths to the same loops, and the tests
+//! require them to agree exactly, which shared clipping code would weaken.
 
 use crate::kernel::constructions::line_intersection;
 use crate::kernel::{orient2d, Point2, Scalar, Sign};

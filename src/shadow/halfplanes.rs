@@ -16,6 +16,11 @@
 //! area, then meets the box in the same way, so containment and zero-area
 //! tests on the clipped regions decide the labels exactly.
 //!
+//! The clipping here (`clip_all`) repeats what [`crate::shadow::clip`] does
+//! for the projection loops, on purpose: the two are independent paths to
+//! the same loops, checked against each other by the tests, so they share no
+//! clipping code.
+//!
 //! # Invariants
 //! Regions are canonical convex regions ([`crate::model::polygon`]).
 //!
