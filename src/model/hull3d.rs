@@ -71,7 +71,7 @@
 //! [`ConvexPolyhedron::new`] then checks every vertex against every face
 //! plane (`O(V F)`), which dominates for hulls with many vertices.
 
-use crate::kernel::{orient3d, Point3, Rational, Sign, SmallPoint};
+use crate::kernel::{orient3d, Filtered, Point3, Rational, Scalar, Sign, SmallPoint};
 use crate::model::polyhedron::ConvexPolyhedron;
 use std::cmp::Ordering;
 use std::collections::HashMap;
@@ -162,8 +162,9 @@ pub(crate) fn hull_loops(
             count: distinct.len(),
         });
     }
-    let simplex = initial_simplex(points, &distinct)?;
-    let mut builder = Builder::new(points, simplex);
+    let orient = Orient::new(points);
+    let simplex = initial_simplex(&orient.pts, &distinct)?;
+    let mut builder = Builder::new(orient, simplex);
     let mut order: Vec<usize> = distinct
         .iter()
         .copied()
@@ -191,8 +192,9 @@ fn distinct_in_order(points: &[Point3<Rational>]) -> Vec<usize> {
     out
 }
 
-/// Four non-coplanar points `[a, b, c, d]` with `orient3d(a, b, c, d) < 0`.
-fn initial_simplex(pts: &[Point3<Rational>], distinct: &[usize]) -> Result<[usize; 4], HullError> {
+/// Four non-coplanar points `[a, b, c, d]` with `orient3d(a, b, c, d) < 0`
+/// (`pts` the filtered copies of the input points: every sign is exact).
+fn initial_simplex(pts: &[Point3<Filtered>], distinct: &[usize]) -> Result<[usize; 4], HullError> {
     let mut lo = distinct[0];
     let mut hi = distinct[0];
     for &i in distinct {
@@ -237,16 +239,18 @@ const NONE: usize = usize::MAX;
 
 /// `orient3d` on indexed points, with the kernel's exact small-integer fast
 /// path ([`SmallPoint`]) cached per point; anything else goes to the
-/// kernel's exact [`orient3d`].
-struct Orient<'a> {
-    pts: &'a [Point3<Rational>],
+/// filtered kernel's [`orient3d`] on the points converted once (a
+/// floating-point filter whose uncertain cases are decided exactly, so every
+/// sign is the exact one).
+struct Orient {
+    pts: Vec<Point3<Filtered>>,
     small: Vec<Option<SmallPoint>>,
 }
 
-impl<'a> Orient<'a> {
-    fn new(pts: &'a [Point3<Rational>]) -> Self {
+impl Orient {
+    fn new(pts: &[Point3<Rational>]) -> Self {
         Orient {
-            pts,
+            pts: filtered_points(pts),
             small: pts.iter().map(SmallPoint::of).collect(),
         }
     }
@@ -262,6 +266,20 @@ impl<'a> Orient<'a> {
     }
 }
 
+/// Exact points as filtered ones (each coordinate an enclosure with its
+/// exact value behind it).
+pub(crate) fn filtered_points(pts: &[Point3<Rational>]) -> Vec<Point3<Filtered>> {
+    pts.iter()
+        .map(|p| {
+            Point3::new(
+                Filtered::from_rational(&p.x),
+                Filtered::from_rational(&p.y),
+                Filtered::from_rational(&p.z),
+            )
+        })
+        .collect()
+}
+
 /// A triangle of the working hull.
 struct Tri {
     /// Point indices, counter-clockwise seen from outside.
@@ -273,8 +291,8 @@ struct Tri {
     outside: Vec<usize>,
 }
 
-struct Builder<'a> {
-    orient: Orient<'a>,
+struct Builder {
+    orient: Orient,
     simplex: [usize; 4],
     tris: Vec<Tri>,
     /// Per point: the face whose outside set holds it, or `NONE`.
@@ -288,18 +306,19 @@ struct Builder<'a> {
     start_stamp: Vec<u64>,
 }
 
-impl<'a> Builder<'a> {
-    fn new(pts: &'a [Point3<Rational>], simplex: [usize; 4]) -> Self {
+impl Builder {
+    fn new(orient: Orient, simplex: [usize; 4]) -> Self {
+        let n = orient.pts.len();
         let mut b = Builder {
-            orient: Orient::new(pts),
+            orient,
             simplex,
             tris: Vec::new(),
-            assigned: vec![NONE; pts.len()],
+            assigned: vec![NONE; n],
             seen: Vec::new(),
             visible: Vec::new(),
             stamp: 0,
-            start_at: vec![NONE; pts.len()],
-            start_stamp: vec![0; pts.len()],
+            start_at: vec![NONE; n],
+            start_stamp: vec![0; n],
         };
         let [a, bb, c, d] = simplex;
         // orient3d(a, b, c, d) < 0: d is inside the face (a, b, c).
@@ -605,7 +624,7 @@ mod tests {
         let pts = [p(0, 0, 0), p(1, 0, 0), p(0, 1, 0), p(0, 0, 1), p(0, 0, -1)];
         for order in [[0, 1, 2, 3], [0, 1, 2, 4], [3, 2, 1, 0], [4, 0, 2, 1]] {
             let sub: Vec<_> = order.iter().map(|&i| pts[i].clone()).collect();
-            let [a, b, c, d] = initial_simplex(&sub, &[0, 1, 2, 3]).unwrap();
+            let [a, b, c, d] = initial_simplex(&filtered_points(&sub), &[0, 1, 2, 3]).unwrap();
             assert_eq!(orient3d(&sub[a], &sub[b], &sub[c], &sub[d]), Sign::Negative);
         }
     }
@@ -614,12 +633,12 @@ mod tests {
     fn initial_simplex_degenerate() {
         let line: Vec<_> = (0..5).map(|i| p(i, 2 * i, 3 * i)).collect();
         assert_eq!(
-            initial_simplex(&line, &[0, 1, 2, 3, 4]),
+            initial_simplex(&filtered_points(&line), &[0, 1, 2, 3, 4]),
             Err(HullError::AllCollinear)
         );
         let plane: Vec<_> = (0..5).map(|i| p(i, i * i, 7)).collect();
         assert_eq!(
-            initial_simplex(&plane, &[0, 1, 2, 3, 4]),
+            initial_simplex(&filtered_points(&plane), &[0, 1, 2, 3, 4]),
             Err(HullError::AllCoplanar)
         );
     }
@@ -698,8 +717,9 @@ mod tests {
         };
         let pts: Vec<_> = (0..120).map(|_| p(rnd(), rnd(), rnd())).collect();
         let distinct = distinct_in_order(&pts);
-        let simplex = initial_simplex(&pts, &distinct).unwrap();
-        let mut b = Builder::new(&pts, simplex);
+        let orient = Orient::new(&pts);
+        let simplex = initial_simplex(&orient.pts, &distinct).unwrap();
+        let mut b = Builder::new(orient, simplex);
         let mut order: Vec<usize> = distinct
             .iter()
             .copied()

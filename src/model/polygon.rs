@@ -149,3 +149,127 @@ pub fn contains<N: Scalar>(region: &[Point2<N>], p: &Point2<N>) -> bool {
 pub fn region_contains<N: Scalar>(outer: &[Point2<N>], inner: &[Point2<N>]) -> bool {
     inner.iter().all(|p| contains(outer, p))
 }
+
+/// Whether every vertex of the closed loop `pts` lies in the closed left
+/// half-plane of every edge line (a convex polygon traversed once
+/// counter-clockwise, collinear vertices allowed), decided in linear time.
+/// `false` is also returned for loops this test does not vouch for
+/// (repeated consecutive points, a loop with no turn); callers that need
+/// the offending (edge, vertex) pair run the quadratic scan then, so the
+/// answer is only ever used in the direction "true: the scan finds nothing".
+///
+/// The loop is accepted when (a) every turn is to the left or straight on
+/// (`orient2d >= 0`, and a straight turn does not reverse the direction) and
+/// (b) the edge directions turn exactly once around: each turn is an angle
+/// in [0, pi), so the directions wrap past the direction +x exactly once per
+/// full turn, and a wrap is an edge going down (dy < 0) followed by one that
+/// does not. A closed polygon whose turns are all to the left and add up to
+/// one full turn is convex (the polygonal case of Fenchel's theorem: total
+/// curvature 2 pi only for convex curves), so every vertex is left of every
+/// edge. Predicates: `orient2d`, signs of coordinate differences and of a dot
+/// product.
+pub fn is_convex_loop<N: Scalar>(pts: &[Point2<N>]) -> bool {
+    let n = pts.len();
+    if n < 3 {
+        return false;
+    }
+    let d: Vec<Point2<N>> = (0..n).map(|k| pts[(k + 1) % n].sub(&pts[k])).collect();
+    let mut wraps = 0usize;
+    for k in 0..n {
+        let (prev, next) = (&d[(k + n - 1) % n], &d[k]);
+        match orient2d(&pts[(k + n - 1) % n], &pts[k], &pts[(k + 1) % n]) {
+            Sign::Negative => return false,
+            Sign::Zero if prev.dot(next).sign() != Sign::Positive => return false,
+            _ => {}
+        }
+        if prev.y.sign() == Sign::Negative && next.y.sign() != Sign::Negative {
+            wraps += 1;
+        }
+    }
+    wraps == 1
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kernel::Rational;
+
+    /// The definition: no vertex strictly right of any edge line.
+    fn convex_by_scan(pts: &[Point2<Rational>]) -> bool {
+        let n = pts.len();
+        (0..n).all(|k| {
+            (0..n).all(|m| orient2d(&pts[k], &pts[(k + 1) % n], &pts[m]) != Sign::Negative)
+        })
+    }
+
+    fn loop_of(v: &[(i64, i64)]) -> Vec<Point2<Rational>> {
+        v.iter()
+            .map(|&(x, y)| {
+                Point2::new(
+                    Rational::from_integer(x.into()),
+                    Rational::from_integer(y.into()),
+                )
+            })
+            .collect()
+    }
+
+    #[test]
+    fn named_loops() {
+        // a square, with a collinear vertex, and every rotation of its start
+        let square = [(0, 0), (2, 0), (2, 2), (0, 2)];
+        let with_mid = [(0, 0), (1, 0), (2, 0), (2, 2), (0, 2)];
+        for l in [&square[..], &with_mid[..]] {
+            for r in 0..l.len() {
+                let mut v = l.to_vec();
+                v.rotate_left(r);
+                assert!(is_convex_loop(&loop_of(&v)), "{v:?}");
+            }
+        }
+        // clockwise, a pentagram (all left turns, two full turns), a spike
+        // (a straight turn that reverses), a reflex vertex
+        let bad: [&[(i64, i64)]; 4] = [
+            &[(0, 0), (0, 2), (2, 2), (2, 0)],
+            &[(0, 0), (4, 0), (1, 3), (2, -1), (3, 3)],
+            &[(0, 0), (2, 0), (1, 0), (1, 1)],
+            &[(0, 0), (4, 0), (4, 4), (2, 1), (0, 4)],
+        ];
+        for v in bad {
+            assert!(!is_convex_loop(&loop_of(v)), "{v:?}");
+            assert!(!convex_by_scan(&loop_of(v)), "{v:?}");
+        }
+    }
+
+    /// On every loop of up to 6 vertices drawn from a small grid, the linear
+    /// test never vouches for a loop that the definition rejects, and it
+    /// accepts every convex counter-clockwise loop of distinct points and
+    /// positive area that the definition accepts.
+    #[test]
+    fn agrees_with_the_definition_on_small_loops() {
+        let mut s: u64 = 0x1234_5678_9abc_def1;
+        let mut next = move |m: u64| {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s % m) as i64
+        };
+        let (mut accepted, mut convex) = (0, 0);
+        for _ in 0..20_000 {
+            let n = 3 + next(4) as usize;
+            let v: Vec<(i64, i64)> = (0..n).map(|_| (next(4), next(4))).collect();
+            let pts = loop_of(&v);
+            let fast = is_convex_loop(&pts);
+            let slow = convex_by_scan(&pts);
+            assert!(!fast || slow, "vouched for a non-convex loop {v:?}");
+            // distinct points (as faces and receivers are): a loop that
+            // visits its points twice may pass the scan, not this test
+            let distinct = (0..n).all(|k| (k + 1..n).all(|m| pts[k] != pts[m]));
+            let area = twice_signed_area(&pts).sign() == Sign::Positive;
+            if slow && distinct && area {
+                convex += 1;
+                assert!(fast, "declined the convex loop {v:?}");
+            }
+            accepted += fast as usize;
+        }
+        assert!(accepted > 100 && convex > 100, "{accepted} {convex}");
+    }
+}

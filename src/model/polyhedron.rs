@@ -24,7 +24,10 @@
 //! geometry uses only the kernel's `orient3d` and exact plane evaluation.
 
 use crate::kernel::constructions::{Chart, Plane};
-use crate::kernel::{orient2d, orient3d, Point3, Rational, Scalar, Sign};
+use crate::kernel::{orient2d, orient3d, Filtered, Point3, Rational, Scalar, Sign};
+use crate::model::hull3d::filtered_points;
+use crate::model::polygon::is_convex_loop;
+use std::cmp::Ordering;
 use std::collections::HashMap;
 use std::sync::Arc;
 
@@ -218,6 +221,21 @@ impl ConvexPolyhedron<Rational> {
         vertices: Vec<Point3<Rational>>,
         faces: Vec<Vec<usize>>,
     ) -> Result<Self, PolyhedronError> {
+        Self::validated(vertices, faces).map(|(exact, _)| exact)
+    }
+
+    /// Validates exact vertices and faces, returning the polyhedron and its
+    /// filtered twin (the same polyhedron over [`Filtered`], for further
+    /// exact decisions at floating-point speed).
+    ///
+    /// Every rule is decided on the filtered copies (floating-point
+    /// enclosures whose uncertain signs are decided exactly, so each answer,
+    /// and the face or vertex it names, is the exact one); the exact face
+    /// planes are then evaluated once, through the validated triples.
+    pub(crate) fn validated(
+        vertices: Vec<Point3<Rational>>,
+        faces: Vec<Vec<usize>>,
+    ) -> Result<(Self, ConvexPolyhedron<Filtered>), PolyhedronError> {
         for (i, v) in vertices.iter().enumerate() {
             for axis in 0..3 {
                 if crate::io::number::check_range(v.coord(axis)).is_err() {
@@ -225,7 +243,9 @@ impl ConvexPolyhedron<Rational> {
                 }
             }
         }
-        build(vertices, faces)
+        let fast = build_unchecked(filtered_points(&vertices), faces)?;
+        check_convex(&fast, &vertices)?;
+        Ok((exact_twin(&fast, vertices), fast))
     }
 
     /// Validates binary64 vertices (each taken as its exact value).
@@ -395,18 +415,24 @@ impl<N: Scalar> ConvexPolyhedron<N> {
 /// hull graph from one of its own vertices, instead of a scan of every vertex.
 /// On failure the reported vertex is the smallest index strictly outside the
 /// first failing face, as a full scan would report.
-fn check_convex(poly: &ConvexPolyhedron<Rational>) -> Result<(), PolyhedronError> {
+///
+/// `exact` holds the exact positions of `poly`'s vertices (for the hull
+/// builder); the decisions are made on `poly`'s own numbers.
+fn check_convex<N: Scalar>(
+    poly: &ConvexPolyhedron<N>,
+    exact: &[Point3<Rational>],
+) -> Result<(), PolyhedronError> {
     use crate::model::hull3d::{hull_loops, HullFaces};
     let v = &poly.vertices;
-    let Ok((hull_pts, loops)) = hull_loops(v, HullFaces::Triangulated) else {
+    let Ok((hull_pts, loops)) = hull_loops(exact, HullFaces::Triangulated) else {
         return check_convex_by_scan(poly);
     };
     // hull vertex -> input index (hull vertices are input points)
-    let mut sorted: Vec<usize> = (0..v.len()).collect();
-    sorted.sort_by(|&a, &b| v[a].lex_cmp(&v[b]));
+    let mut sorted: Vec<usize> = (0..exact.len()).collect();
+    sorted.sort_by(|&a, &b| exact[a].lex_cmp(&exact[b]));
     let mut to_input = Vec::with_capacity(hull_pts.len());
     for p in &hull_pts {
-        match sorted.binary_search_by(|&i| v[i].lex_cmp(p)) {
+        match sorted.binary_search_by(|&i| exact[i].lex_cmp(p)) {
             Ok(k) => to_input.push(sorted[k]),
             Err(_) => return check_convex_by_scan(poly),
         }
@@ -434,11 +460,11 @@ fn check_convex(poly: &ConvexPolyhedron<Rational>) -> Result<(), PolyhedronError
             .unwrap_or(0);
         let mut steps = 0usize;
         loop {
-            let here = normal.dot(&hull_pts[cur]);
+            let here = normal.dot(&v[to_input[cur]]);
             let better = adj[cur]
                 .iter()
                 .copied()
-                .find(|&n| normal.dot(&hull_pts[n]) > here);
+                .find(|&n| normal.dot(&v[to_input[n]]).cmp_to(&here) == Ordering::Greater);
             match better {
                 Some(n) if steps <= hull_pts.len() => {
                     cur = n;
@@ -460,7 +486,7 @@ fn check_convex(poly: &ConvexPolyhedron<Rational>) -> Result<(), PolyhedronError
 }
 
 /// The plain O(V F) convexity check (fallback).
-fn check_convex_by_scan(poly: &ConvexPolyhedron<Rational>) -> Result<(), PolyhedronError> {
+fn check_convex_by_scan<N: Scalar>(poly: &ConvexPolyhedron<N>) -> Result<(), PolyhedronError> {
     for fi in 0..poly.faces.len() {
         for vi in 0..poly.vertices.len() {
             if poly.face_side(fi, &poly.vertices[vi]) == Sign::Positive {
@@ -474,20 +500,38 @@ fn check_convex_by_scan(poly: &ConvexPolyhedron<Rational>) -> Result<(), Polyhed
     Ok(())
 }
 
-fn build(
+/// The exact polyhedron of a validated filtered one: the same topology and
+/// face triples on the exact `vertices` (the values the filtered ones hold),
+/// each face plane the exact value of the filtered plane through the same
+/// triple. Each coefficient is evaluated once from its expression over the
+/// input coordinates (unreduced dyadic fractions) and reduced once, instead
+/// of reducing every intermediate product.
+fn exact_twin(
+    fast: &ConvexPolyhedron<Filtered>,
     vertices: Vec<Point3<Rational>>,
-    faces: Vec<Vec<usize>>,
-) -> Result<ConvexPolyhedron<Rational>, PolyhedronError> {
-    let poly = build_unchecked(vertices, faces)?;
-    check_convex(&poly)?;
-    Ok(poly)
+) -> ConvexPolyhedron<Rational> {
+    let exact = |x: &Filtered| x.to_rational().expect("a filtered value is finite");
+    let faces = fast
+        .faces
+        .iter()
+        .map(|face| Face {
+            vertices: Arc::clone(&face.vertices),
+            triple: face.triple,
+            plane: face.plane.map(exact),
+        })
+        .collect();
+    ConvexPolyhedron {
+        vertices: vertices.into(),
+        faces,
+        edge_face: Arc::clone(&fast.edge_face),
+    }
 }
 
-/// Every rule but the last (convexity).
-fn build_unchecked(
-    vertices: Vec<Point3<Rational>>,
+/// Every rule but the last (convexity), decided on the numbers of `N`.
+fn build_unchecked<N: Scalar>(
+    vertices: Vec<Point3<N>>,
     faces: Vec<Vec<usize>>,
-) -> Result<ConvexPolyhedron<Rational>, PolyhedronError> {
+) -> Result<ConvexPolyhedron<N>, PolyhedronError> {
     use PolyhedronError as E;
     let nv = vertices.len();
     if nv < 4 {
@@ -621,11 +665,7 @@ fn build_unchecked(
     // Geometry: faces.
     let mut built = Vec::with_capacity(faces.len());
     for (fi, f) in faces.iter().enumerate() {
-        let mut newell = Point3::new(
-            <Rational as Scalar>::zero(),
-            <Rational as Scalar>::zero(),
-            <Rational as Scalar>::zero(),
-        );
+        let mut newell = Point3::new(N::zero(), N::zero(), N::zero());
         for k in 0..f.len() {
             newell = newell.add(&v[f[k]].cross(&v[f[(k + 1) % f.len()]]));
         }
@@ -642,7 +682,9 @@ fn build_unchecked(
         let chart = Chart::new(plane.clone()).ok_or(E::DegenerateFace { face: fi })?;
         let pts: Vec<_> = f.iter().map(|&i| chart.to_chart(&v[i])).collect();
         let n = f.len();
-        for k in 0..n {
+        // linear time when the face is convex; the scan names the first
+        // (edge, vertex) at fault otherwise
+        for k in 0..if is_convex_loop(&pts) { 0 } else { n } {
             for m in 0..n {
                 if orient2d(&pts[k], &pts[(k + 1) % n], &pts[m]) == Sign::Negative {
                     return Err(E::NonConvexFace {
@@ -671,13 +713,13 @@ fn build_unchecked(
         });
     }
     // Orientation: signed volume (six times), by fans from vertex 0.
-    let mut vol = <Rational as Scalar>::zero();
+    let mut vol = N::zero();
     for f in &built {
         let a = &v[f.vertices[0]];
         for k in 1..f.vertices.len() - 1 {
             let b = &v[f.vertices[k]];
             let c = &v[f.vertices[k + 1]];
-            vol += a.sub(&v[0]).cross(&b.sub(&v[0])).dot(&c.sub(&v[0]));
+            vol = vol + a.sub(&v[0]).cross(&b.sub(&v[0])).dot(&c.sub(&v[0]));
         }
     }
     if vol.sign() == Sign::Negative {
@@ -696,7 +738,7 @@ mod tests {
 
     /// The hull-graph convexity check and the full scan agree on polyhedra
     /// with one vertex of a triangulated hull moved (faces stay planar), and
-    /// report the same (face, vertex).
+    /// report the same (face, vertex), on exact and on filtered numbers.
     #[test]
     fn convexity_by_hull_climb_equals_full_scan() {
         let mut seed = 0x2545f4914f6cdd1du64;
@@ -722,12 +764,16 @@ mod tests {
             let mut verts = verts;
             let k = (next(100).unsigned_abs() as usize) % verts.len();
             verts[k] = verts[k].add(&Point3::new(r(next(3)), r(next(3)), r(next(3))));
-            let Ok(poly) = build_unchecked(verts, loops) else {
+            let Ok(poly) = build_unchecked(verts.clone(), loops.clone()) else {
                 continue;
             };
-            let fast = check_convex(&poly);
+            let fast = check_convex(&poly, &verts);
             let slow = check_convex_by_scan(&poly);
             assert_eq!(fast, slow);
+            // the same decisions on filtered numbers (what `new` runs)
+            let filtered = build_unchecked(filtered_points(&verts), loops).expect("valid");
+            assert_eq!(check_convex(&filtered, &verts), slow);
+            assert_eq!(check_convex_by_scan(&filtered), slow);
             compared += 1;
             if slow.is_err() {
                 rejected += 1;

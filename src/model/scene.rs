@@ -9,7 +9,7 @@ use crate::io::scene::{
     parse_scene, CameraDesc, OpticsDesc, PerFace, SceneDesc, SceneError, SurfaceDesc,
 };
 use crate::kernel::constructions::{Chart, Plane};
-use crate::kernel::{orient2d, Point2, Point3, Rational, Scalar, Sign};
+use crate::kernel::{orient2d, Filtered, Point2, Point3, Rational, Scalar, Sign};
 use crate::light::illuminance::Distribution;
 use crate::model::polyhedron::{ConvexPolyhedron, PolyhedronError};
 use crate::shadow::silhouette::{silhouette, SilhouetteError};
@@ -515,14 +515,16 @@ impl Scene<Rational> {
             q1: point(&desc.light.q1),
             q2: point(&desc.light.q2),
         };
+        // the light's rules are decided on the filtered twins (exact signs)
+        let fast_light = [&light.q1, &light.q2].map(|q| q.map(Filtered::from_rational));
         let mut occluders = Vec::new();
         for (index, o) in desc.occluders.iter().enumerate() {
             let verts = o.vertices.iter().map(point).collect();
-            match ConvexPolyhedron::new(verts, o.faces.clone()) {
-                Ok(polyhedron) => {
+            match ConvexPolyhedron::validated(verts, o.faces.clone()) {
+                Ok((polyhedron, fast)) => {
                     let mut ok = true;
-                    for (endpoint, q) in [("q1", &light.q1), ("q2", &light.q2)] {
-                        if let Err(e) = silhouette(&polyhedron, q) {
+                    for (endpoint, q) in [("q1", &fast_light[0]), ("q2", &fast_light[1])] {
+                        if let Err(e) = silhouette(&fast, q) {
                             let what = match e {
                                 SilhouetteError::OnSurface { .. } => "on the surface of",
                                 _ => "inside",
@@ -536,7 +538,12 @@ impl Scene<Rational> {
                             ok = false;
                         }
                     }
-                    if ok && crate::shadow::direct::segment_meets(&polyhedron, &light.q1, &light.q2)
+                    if ok
+                        && crate::shadow::direct::segment_meets(
+                            &fast,
+                            &fast_light[0],
+                            &fast_light[1],
+                        )
                     {
                         problems.push(SceneProblem::LightThroughOccluder {
                             index,

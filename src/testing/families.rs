@@ -590,6 +590,60 @@ pub fn boxes_scene(n: usize, seed: u64) -> SceneDesc {
     }
 }
 
+/// `n` hull occluders of 22 vertices each over one floor: on a grid of
+/// cells 2 apart, each the exact hull of 22 binary64 points on a sphere of
+/// radius 0.4 to 0.7 (a Fibonacci lattice, turned and scaled per occluder)
+/// translated exactly to its cell. The translation makes most x coordinates
+/// dyadic rationals that binary64 cannot hold (about a third of all
+/// coordinates); y and z stay binary64. The light spans the grid from
+/// above.
+pub fn hulls_scene(n: usize, seed: u64) -> SceneDesc {
+    let mut r = Rng::new(seed, "hulls");
+    let side = (n as f64).sqrt().ceil().max(1.0) as i64;
+    let half = side; // cells 2 apart: the grid spans [-side, side]
+    let occluders = (0..n)
+        .map(|i| {
+            let (cx, cy) = (
+                2 * (i as i64 % side) - half + 1,
+                2 * (i as i64 / side) - half + 1,
+            );
+            let radius = r.unit(0.4, 0.7);
+            let turn = r.unit(0.0, std::f64::consts::TAU);
+            let z0 = r.unit(2.0, 4.0);
+            let pts: Vec<P3> = (0..22)
+                .map(|k| {
+                    let z = 1.0 - (2.0 * k as f64 + 1.0) / 22.0;
+                    let ring = (1.0 - z * z).sqrt();
+                    let phi = turn + k as f64 * 2.399_963_229_728_653;
+                    let (x, y) = (radius * ring * phi.cos(), radius * ring * phi.sin());
+                    // y rounded to a multiple of 2^-30 stays binary64 after the shift
+                    let y = (y * (1u64 << 30) as f64).round() / (1u64 << 30) as f64;
+                    [rf(x) + q(cx, 1), rf(y) + q(cy, 1), rf(z0 + radius * z)]
+                })
+                .collect();
+            let mut o = mesh_of(&pts, HullFaces::Merged).expect("sphere points span a volume");
+            o.name = format!("hull{i}");
+            o
+        })
+        .collect();
+    let h = (half + 2) as f64;
+    SceneDesc {
+        light: LightDesc {
+            q1: f64pt(-0.5 * h, -0.25 * h, 12.0),
+            q2: f64pt(0.5 * h, 0.25 * h, 12.5),
+        },
+        occluders,
+        receivers: vec![rect(
+            "floor",
+            q(-4 * (half + 2), 1),
+            q(-4 * (half + 2), 1),
+            q(4 * (half + 2), 1),
+            q(4 * (half + 2), 1),
+        )],
+        optics: Default::default(),
+    }
+}
+
 // ------------------------------------------------------------ building blocks
 
 type P3 = [Rational; 3];
