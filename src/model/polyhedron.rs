@@ -784,4 +784,76 @@ mod tests {
             "{compared} {rejected}"
         );
     }
+
+    /// The rules decided on filtered numbers (what `new` runs) name the same
+    /// rule, face and vertex as the same rules decided on exact rationals,
+    /// on boxes with one vertex moved by amounts from 2^-70 to 1 in every
+    /// direction (non-planar faces, reflex edges, inward turns, and moves
+    /// small enough that only the exact fallback can decide them), and with
+    /// coordinates that binary64 cannot hold.
+    #[test]
+    fn filtered_rules_answer_as_the_exact_rules() {
+        let q = |n: i64, d: i64| Rational::new(n.into(), d.into());
+        let pow2 = |k: u32| Rational::new(1.into(), num_bigint::BigInt::from(1) << k);
+        let quads: Vec<Vec<usize>> = crate::testing::families::BOX_FACES
+            .iter()
+            .map(|f| f.to_vec())
+            .collect();
+        // the same box triangulated: moving one vertex keeps every face
+        // planar, so the later rules (convexity, orientation) are reached
+        let triangles: Vec<Vec<usize>> = quads
+            .iter()
+            .flat_map(|f| [vec![f[0], f[1], f[2]], vec![f[0], f[2], f[3]]])
+            .collect();
+        let corners = |o: &Rational| -> Vec<Point3<Rational>> {
+            (0..8)
+                .map(|i| {
+                    // vertex numbering of BOX_FACES: bottom 0-3, top 4-7
+                    let (x, y) = [(0, 0), (1, 0), (1, 1), (0, 1)][i % 4];
+                    Point3::new(
+                        q(x, 1) + o.clone(),
+                        q(y, 1) + o.clone() / q(3, 1),
+                        q((i / 4) as i64, 1),
+                    )
+                })
+                .collect()
+        };
+        let mut outcomes = std::collections::HashSet::new();
+        for (faces, offset) in [
+            (&quads, q(0, 1)),
+            (&quads, q(1, 10)),
+            (&triangles, q(0, 1)),
+            (&triangles, q(1, 10)),
+        ] {
+            for k in [0u32, 1, 20, 52, 53, 70] {
+                for v in 0..8 {
+                    for axis in 0..3 {
+                        for sign in [1i64, -1] {
+                            let mut pts = corners(&offset);
+                            let d = pow2(k) * q(sign, 1);
+                            let p = &mut pts[v];
+                            match axis {
+                                0 => p.x = p.x.clone() + d,
+                                1 => p.y = p.y.clone() + d,
+                                _ => p.z = p.z.clone() + d,
+                            }
+                            let exact = build_unchecked(pts.clone(), faces.clone())
+                                .and_then(|poly| check_convex(&poly, &pts));
+                            let fast = build_unchecked(filtered_points(&pts), faces.clone())
+                                .and_then(|poly| check_convex(&poly, &pts));
+                            assert_eq!(fast, exact, "vertex {v} axis {axis} by {sign} 2^-{k}");
+                            outcomes.insert(
+                                format!("{:?}", exact.err())
+                                    .chars()
+                                    .take(12)
+                                    .collect::<String>(),
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        // accepted boxes and several kinds of rejection were compared
+        assert!(outcomes.len() >= 4, "{outcomes:?}");
+    }
 }
