@@ -460,10 +460,15 @@ fn check_convex<N: Scalar>(
             .unwrap_or(0);
         let mut steps = 0usize;
         loop {
+            // At a vertex of the face, its neighbours on the face tie with it
+            // (the face is planar) and cannot be better: they are skipped, so
+            // no exact tie is ever evaluated on a convex polyhedron.
+            let on_face = face.vertices.contains(&to_input[cur]);
             let here = normal.dot(&v[to_input[cur]]);
             let better = adj[cur]
                 .iter()
                 .copied()
+                .filter(|&n| !(on_face && face.vertices.contains(&to_input[n])))
                 .find(|&n| normal.dot(&v[to_input[n]]).cmp_to(&here) == Ordering::Greater);
             match better {
                 Some(n) if steps <= hull_pts.len() => {
@@ -673,7 +678,22 @@ fn build_unchecked<N: Scalar>(
             return Err(E::DegenerateFace { face: fi });
         }
         let plane = Plane::with_normal(newell, &v[f[0]]);
-        if let Some(&off) = f.iter().find(|&&i| plane.side(&v[i]) != Sign::Zero) {
+        // Planar when every vertex lies in the plane of three consecutive
+        // non-collinear ones (nothing to check for a triangle); the Newell
+        // plane is then that plane, so its scan below would find nothing. The
+        // scan runs otherwise, to name the first vertex off the Newell plane.
+        let planar = (0..f.len())
+            .map(|k| [f[k], f[(k + 1) % f.len()], f[(k + 2) % f.len()]])
+            .find(|&[a, b, c]| !v[b].sub(&v[a]).cross(&v[c].sub(&v[b])).is_zero())
+            .is_some_and(|[a, b, c]| {
+                f.iter().all(|&i| {
+                    i == a || i == b || i == c || orient3d(&v[a], &v[b], &v[c], &v[i]) == Sign::Zero
+                })
+            });
+        if let Some(&off) = f
+            .iter()
+            .find(|&&i| !planar && plane.side(&v[i]) != Sign::Zero)
+        {
             return Err(E::NonPlanarFace {
                 face: fi,
                 vertex: off,
