@@ -502,10 +502,21 @@ fn run_classify(
             }
         }
     }
-    let polys: Vec<&penumbra::ConvexPolyhedron<Rational>> =
-        scene.occluders.iter().map(|o| &o.polyhedron).collect();
+    // Every decision on the filtered kernel (exact signs at floating-point
+    // speed); the intervals are written as their exact values.
+    use penumbra::kernel::Filtered;
+    let fast = scene.convert::<Filtered>();
+    let polys: Vec<&penumbra::ConvexPolyhedron<Filtered>> =
+        fast.occluders.iter().map(|o| &o.polyhedron).collect();
     let names: Vec<String> = scene.occluders.iter().map(|o| o.name.clone()).collect();
-    let (q1, q2) = (&scene.light.q1, &scene.light.q2);
+    let (q1, q2) = (&fast.light.q1, &fast.light.q2);
+    let exact_hidden = |h: &penumbra::shadow::Hidden<Filtered>| match h {
+        penumbra::shadow::Hidden::Nothing => penumbra::shadow::Hidden::Nothing,
+        penumbra::shadow::Hidden::Interval(a, b) => penumbra::shadow::Hidden::Interval(
+            a.to_rational().expect("finite"),
+            b.to_rational().expect("finite"),
+        ),
+    };
     let total = todo.len();
     let progress = total >= 20_000 && std::io::IsTerminal::is_terminal(&std::io::stderr());
     let mut rows = Vec::with_capacity(total);
@@ -513,11 +524,16 @@ fn run_classify(
         if progress && k % (total / 20).max(1) == 0 {
             eprint!("\rclassify: {k}/{total} points");
         }
-        let mut sf = penumbra::shadow::shadow_function(&polys, p, q1, q2);
+        let pf = p.map(Filtered::from_rational);
+        let sf_fast = penumbra::shadow::shadow_function(&polys, &pf, q1, q2);
         let mut direct: Vec<penumbra::shadow::PointClass> = polys
             .iter()
-            .map(|o| penumbra::shadow::classify_direct(o, p, q1, q2))
+            .map(|o| penumbra::shadow::classify_direct(o, &pf, q1, q2))
             .collect();
+        let mut sf = penumbra::shadow::ShadowFunction::from_hidden(
+            sf_fast.per_occluder.iter().map(exact_hidden).collect(),
+        );
+        let (q1, q2) = (&scene.light.q1, &scene.light.q2);
         for (d, h) in direct.iter().zip(&sf.per_occluder) {
             let by_interval = match h {
                 penumbra::shadow::Hidden::Nothing => penumbra::shadow::PointClass::Lit,
