@@ -460,7 +460,7 @@ fn default_scene_matches_exact_kernel() {
     let f = scene_pairs(&filtered, Construction::HullIntersection, false).unwrap();
     let (by_interval, by_exact) = filter_stats();
     let e = scene_shadows(&scene, Construction::HullIntersection).unwrap();
-    assert_same("default scene", &f, &e);
+    assert_same("default scene", Construction::HullIntersection, &f, &e);
     let share = by_interval as f64 / (by_interval + by_exact) as f64;
     println!(
         "default scene: {by_interval} signs decided by intervals, {by_exact} not ({:.1}% filtered)",
@@ -617,7 +617,7 @@ fn two_passes_defer_exact_values_and_redo_uncertain_pairs() {
             match (f, e) {
                 (Ok(f), Ok(e)) => {
                     deferred_before += evaluated_counts(&f).0;
-                    assert_same(&format!("{name} ({c:?})"), &f, &e);
+                    assert_same(&format!("{name} ({c:?})"), c, &f, &e);
                     let (_, lazy_after, all) = evaluated_counts(&f);
                     assert_eq!(
                         lazy_after, 0,

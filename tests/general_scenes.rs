@@ -26,10 +26,9 @@ mod common;
 use common::hand::*;
 
 use penumbra::kernel::{Point2, Point3, Rational};
-use penumbra::shadow::{
-    classify_direct, hidden_interval, inside_all, shadow_function, Hidden, PointClass,
-};
-use penumbra::{occluder_view, scene_shadows, Case, Construction, Light, PairShadow, Scene};
+use penumbra::shadow::{classify_direct, hidden_interval, shadow_function, Hidden, PointClass};
+use penumbra::testing::verify;
+use penumbra::{occluder_view, Case, Light, PairShadow, Scene};
 
 // ---------------------------------------------------------------------------
 // Helpers (the small ones are copied from tests/hand_scenes.rs)
@@ -135,19 +134,8 @@ fn check_points(
             PointClass::Lit
         };
         seen.insert(from_loops);
-        let direct = classify_direct(poly, p, &direct_light.q1, &direct_light.q2);
-        let at = show(std::slice::from_ref(p));
-        assert_eq!(direct, from_loops, "{who}: direct vs loops at {at:?}");
-        assert_eq!(
-            inside_all(&view.volumes.penumbra, p),
-            in_pen,
-            "{who}: penumbra volume vs loop at {at:?}"
-        );
-        assert_eq!(
-            inside_all(view.volumes.umbra(), p),
-            in_umb,
-            "{who}: umbra volume vs loop at {at:?}"
-        );
+        verify::against_loops(pair, poly, direct_light, &view, p, (in_pen, in_umb))
+            .unwrap_or_else(|d| panic!("{who}: {d}"));
     }
     // Not vacuous: every class that the loops allow is sampled.
     assert!(seen.contains(&PointClass::Lit), "{who}: no lit sample");
@@ -166,32 +154,7 @@ fn check_points(
 /// and returns the scene and the pairs of the hull/intersection construction.
 fn shadows(json: &str) -> (Scene<Rational>, Vec<PairShadow<Rational>>) {
     let scene = Scene::from_json(json).unwrap_or_else(|e| panic!("invalid scene: {e:?}"));
-    let hull = scene_shadows(&scene, Construction::HullIntersection).expect("hull construction");
-    assert_eq!(hull.len(), scene.receivers.len() * scene.occluders.len());
-    for other in [Construction::Strings, Construction::Volumes] {
-        let o = scene_shadows(&scene, other).expect("construction");
-        assert_eq!(hull.len(), o.len());
-        for (h, s) in hull.iter().zip(&o) {
-            let who = format!(
-                "{other:?}: receiver {} / occluder {}",
-                scene.receivers[h.receiver].name, scene.occluders[h.occluder].name
-            );
-            assert_eq!((h.receiver, h.occluder), (s.receiver, s.occluder), "{who}");
-            assert_eq!(h.case, s.case, "{who}: case differs");
-            assert!(
-                h.penumbra == s.penumbra && h.umbra == s.umbra,
-                "{who}: loops differ:\n hull  pen {:?} umb {:?}\n other pen {:?} umb {:?}",
-                show(&h.penumbra),
-                show(&h.umbra),
-                show(&s.penumbra),
-                show(&s.umbra)
-            );
-            assert!(
-                h.penumbra_chart == s.penumbra_chart && h.umbra_chart == s.umbra_chart,
-                "{who}: chart loops differ"
-            );
-        }
-    }
+    let hull = verify::constructions(&scene).unwrap_or_else(|d| panic!("{d}"));
     for h in &hull {
         let who = format!(
             "receiver {} / occluder {}",

@@ -24,7 +24,8 @@ mod common;
 use common::hand::*;
 
 use penumbra::kernel::{Point2, Point3, Rational};
-use penumbra::{scene_shadows, Case, Construction, PairShadow, Scene};
+use penumbra::testing::verify;
+use penumbra::{Case, PairShadow, Scene};
 
 // ---------------------------------------------------------------------------
 // Helpers
@@ -37,32 +38,16 @@ fn show2(v: &[Point2<Rational>]) -> Vec<String> {
     v.iter().map(|p| format!("({}, {})", p.x, p.y)).collect()
 }
 
-/// Runs both constructions, checks they agree and the invariants, and returns
-/// the pairs of the hull/intersection construction.
+/// Runs the constructions, checks they agree (`verify::constructions`) and
+/// the invariants, and returns the pairs of the hull/intersection
+/// construction.
 fn shadows(json: &str) -> Vec<PairShadow<Rational>> {
     let scene = Scene::from_json(json).unwrap_or_else(|e| panic!("invalid scene: {e:?}"));
-    let hull = scene_shadows(&scene, Construction::HullIntersection).expect("hull construction");
-    let strings = scene_shadows(&scene, Construction::Strings).expect("string construction");
-    assert_eq!(hull.len(), scene.receivers.len() * scene.occluders.len());
-    assert_eq!(hull.len(), strings.len());
-    for (h, s) in hull.iter().zip(&strings) {
+    let hull = verify::constructions(&scene).unwrap_or_else(|d| panic!("{d}"));
+    for h in &hull {
         let who = format!(
             "receiver {} / occluder {}",
             scene.receivers[h.receiver].name, scene.occluders[h.occluder].name
-        );
-        assert_eq!((h.receiver, h.occluder), (s.receiver, s.occluder), "{who}");
-        assert_eq!(h.case, s.case, "{who}: case differs between constructions");
-        assert!(
-            h.penumbra == s.penumbra && h.umbra == s.umbra,
-            "{who}: constructions differ:\n hull    pen {:?} umb {:?}\n strings pen {:?} umb {:?}",
-            show(&h.penumbra),
-            show(&h.umbra),
-            show(&s.penumbra),
-            show(&s.umbra)
-        );
-        assert!(
-            h.penumbra_chart == s.penumbra_chart && h.umbra_chart == s.umbra_chart,
-            "{who}: chart loops differ between constructions"
         );
         let rec = &scene.receivers[h.receiver].vertices;
         check_loop(&format!("{who}: penumbra"), &h.penumbra, rec);

@@ -268,7 +268,10 @@ fn adding_an_occluder_never_lights_a_point() {
             if pair.receiver != 0 {
                 continue;
             }
-            for s in common::samples(&scene_a, &pair).into_iter().take(40) {
+            for s in penumbra::testing::verify::samples(&scene_a, &pair)
+                .into_iter()
+                .take(40)
+            {
                 let p = scene_a.receivers[0].chart.lift(&s);
                 let fa = shadow_function(&polys_a, &p, q1, q2);
                 let fab = shadow_function(&polys_ab, &p, q1, q2);

@@ -18,6 +18,7 @@ use glam::DVec3;
 use penumbra::kernel::{orient2d, Point2, Point3, Rational, Sign};
 use penumbra::light::direct_light::{dvec, line_light, Site};
 use penumbra::model::contains;
+use penumbra::progress::Silent;
 use penumbra::render::picture::{default_camera, render_scene, RenderOptions, Rendered};
 use penumbra::render::Camera;
 use penumbra::shadow::{segment_meets, PointClass};
@@ -62,7 +63,7 @@ fn render(scene: &Scene<Rational>, w: u32, h: u32) -> Rendered {
         interreflection: None,
         exposure: None,
     };
-    render_scene(scene, &options).unwrap()
+    render_scene(scene, &options, &Silent).unwrap()
 }
 
 /// Whether `p` (in the closed convex `region`) lies on its boundary, or the
@@ -254,12 +255,20 @@ fn renders_are_deterministic() {
         interreflection: Some(1.0),
         exposure: None,
     };
-    let a = render_scene(&scene, &options).unwrap().image.encode_png();
+    let a = render_scene(&scene, &options, &Silent)
+        .unwrap()
+        .image
+        .encode_png();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
         .unwrap();
-    let b = pool.install(|| render_scene(&scene, &options).unwrap().image.encode_png());
+    let b = pool.install(|| {
+        render_scene(&scene, &options, &Silent)
+            .unwrap()
+            .image
+            .encode_png()
+    });
     assert!(a == b, "two renders differ");
     // The default camera of a scene without one frames it.
     let cam = default_camera(&scene, Some(50), None);

@@ -7,6 +7,7 @@ use penumbra::light::config_factors::{parallel_rectangles, perpendicular_rectang
 use penumbra::light::radiosity::{
     coupling, patch_form_factor, patches, solve, Discretisation, Options,
 };
+use penumbra::progress::Silent;
 use penumbra::Scene;
 
 fn scene(light: &str, occluders: &str, receivers: &[String]) -> Scene<Rational> {
@@ -126,7 +127,7 @@ fn shared_edge_converges_at_first_order_and_reciprocity_holds() {
 /// Sum over all walls of F from the floor, at subface size 1/k.
 fn box_sum(s: &Scene<Rational>, k: f64) -> f64 {
     let d = Discretisation::new(s, &opts(1.0 / k), None).unwrap();
-    let c = coupling(s, &d, false);
+    let c = coupling(s, &d, &Silent);
     (0..6).map(|b| c.patch_factor(&d, 0, b)).sum()
 }
 
@@ -149,7 +150,7 @@ fn closed_box_sums_to_one_within_the_predicted_discretisation_error() {
     );
     // Symmetry: every wall of the cube gives the same sum.
     let d = Discretisation::new(&s, &opts(0.25), None).unwrap();
-    let c = coupling(&s, &d, false);
+    let c = coupling(&s, &d, &Silent);
     for a in 1..6 {
         let sa: f64 = (0..6).map(|b| c.patch_factor(&d, a, b)).sum();
         assert!((sa - s4).abs() < 1e-12, "wall {a}: {sa} vs {s4}");
@@ -166,10 +167,10 @@ fn furnace_closed_box_against_the_analytic_radiosity() {
     let s = closed_box(r#","reflectance":"1/2","emission":"1""#, "0");
     let mut means = Vec::new();
     for k in [8.0, 16.0] {
-        let sol = solve(&s, &opts(1.0 / k)).unwrap();
+        let sol = solve(&s, &opts(1.0 / k), &Silent).unwrap();
         assert!(sol.converged);
         let d = &sol.discretisation;
-        let c = coupling(&s, d, false);
+        let c = coupling(&s, d, &Silent);
         let n = d.len();
         let sums: Vec<f64> = (0..n)
             .map(|i| c.k[i * n..(i + 1) * n].iter().sum())
@@ -213,7 +214,7 @@ fn light_in_a_black_box_deposits_its_whole_flux() {
     let s = closed_box(r#","reflectance":"0""#, "1");
     let mut rel = Vec::new();
     for k in [4.0, 8.0] {
-        let sol = solve(&s, &opts(1.0 / k)).unwrap();
+        let sol = solve(&s, &opts(1.0 / k), &Silent).unwrap();
         let e = sol.energy;
         assert!(e.light > 0.0);
         assert_eq!(sol.irradiance, sol.direct);
@@ -243,7 +244,7 @@ fn row_shadow_functions_agree_with_per_pair_segment_tests() {
         ],
     );
     let d = Discretisation::new(&s, &opts(1.0 / 8.0), Some(&[0, 1])).unwrap();
-    let c = coupling(&s, &d, false);
+    let c = coupling(&s, &d, &Silent);
     let n = d.len();
     let exact = |i: usize| {
         let p = d.points[i];
@@ -311,14 +312,14 @@ fn coarse_meshes_of_close_faces_are_clamped_and_still_solve() {
         ],
     );
     let d = Discretisation::new(&s, &opts(1.0), None).unwrap();
-    let c = coupling(&s, &d, false);
+    let c = coupling(&s, &d, &Silent);
     assert!(c.clamped_rows > 0);
     let n = d.len();
     for i in 0..n {
         let sum: f64 = c.k[i * n..(i + 1) * n].iter().sum();
         assert!(sum <= 1.0 + 1e-12, "row {i} sums to {sum}");
     }
-    let sol = solve(&s, &opts(1.0)).unwrap();
+    let sol = solve(&s, &opts(1.0), &Silent).unwrap();
     assert!(sol.converged);
     assert_eq!(sol.clamped_rows, c.clamped_rows);
     assert!(sol.radiosity.iter().all(|m| m.is_finite() && *m >= 0.0));
@@ -362,6 +363,6 @@ fn adaptive_receiver_meshes_follow_the_exact_loops() {
     let total: f64 = floor.weights.iter().sum();
     assert!((total - 14.0 * 12.0).abs() < 1e-9 * total);
     // And the solve runs on it.
-    let sol = solve(&s, &options).unwrap();
+    let sol = solve(&s, &options, &Silent).unwrap();
     assert!(sol.converged && sol.radiosity.iter().all(|m| m.is_finite()));
 }

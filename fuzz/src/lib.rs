@@ -31,6 +31,7 @@ use penumbra::kernel::constructions::central_projection;
 use penumbra::kernel::{Point2, Point3, Rational, Scalar, Sign};
 use penumbra::{scene_shadows, Case, Construction, ConvexPolyhedron, PairShadow, Scene, SceneProblem};
 use penumbra::model::{contains, is_canonical_convex, region_contains};
+use penumbra::testing::verify;
 use penumbra::shadow::{classify_direct, hidden_interval, lift_canonical, silhouette, Hidden, PointClass, SilhouetteError};
 use std::cell::RefCell;
 use std::cmp::Ordering;
@@ -864,6 +865,7 @@ pub fn check_light(input: &SmallScene) {
     use penumbra::light::direct_light::{direct_illuminance, line_light, unit_normal, Site};
     use penumbra::kernel::Filtered;
     use penumbra::light::radiosity::{coupling, solve, Discretisation, Options};
+    use penumbra::progress::Silent;
 
     let desc = input.desc();
     let Ok(scene) = Scene::from_desc(&desc) else {
@@ -937,7 +939,7 @@ pub fn check_light(input: &SmallScene) {
     let Ok(d) = Discretisation::new(&scene, &options, None) else {
         return;
     };
-    let c = coupling(&scene, &d, false);
+    let c = coupling(&scene, &d, &Silent);
     let n = d.len();
     let sums: Vec<f64> = (0..n)
         .map(|i| c.k[i * n..(i + 1) * n].iter().sum())
@@ -962,7 +964,7 @@ pub fn check_light(input: &SmallScene) {
             );
         }
     }
-    if let Ok(sol) = solve(&scene, &options) {
+    if let Ok(sol) = solve(&scene, &options, &Silent) {
         if sol.direct.iter().all(|e| e.is_finite()) {
             for (i, m) in sol.radiosity.iter().enumerate() {
                 assert!(
@@ -1225,88 +1227,21 @@ pub fn check_hull(scene: &Scene<Rational>) -> Vec<PairShadow<Rational>> {
 }
 
 /// The filtered kernel (its interval-only first pass, and the second pass
-/// where the first was not certain) gives exactly the exact kernel's pairs.
+/// where the first was not certain) gives exactly the exact kernel's pairs,
+/// with and without the unclipped detail (`verify::filtered_against`).
 pub fn check_filtered(scene: &Scene<Rational>, exact: &[PairShadow<Rational>]) {
-    use penumbra::kernel::Filtered;
-    let filtered = scene_shadows(&scene.convert::<Filtered>(), Construction::HullIntersection)
-        .unwrap_or_else(|e| panic!("filtered kernel failed on a validated scene: {e}"));
-    assert_eq!(filtered.len(), exact.len());
-    let rational = |v: &[Point3<Filtered>]| -> Vec<Point3<Rational>> {
-        v.iter()
-            .map(|p| p.convert().expect("a filtered value is finite"))
-            .collect()
-    };
-    for (f, e) in filtered.iter().zip(exact) {
-        let at = format!("receiver {}, occluder {}", e.receiver, e.occluder);
-        assert_eq!(f.case, e.case, "{at}: filtered case");
-        assert_eq!(f.reason, e.reason, "{at}: filtered reason");
-        assert_eq!(rational(&f.penumbra), e.penumbra, "{at}: filtered penumbra");
-        assert_eq!(rational(&f.umbra), e.umbra, "{at}: filtered umbra");
-    }
+    verify::filtered_against(scene, Construction::HullIntersection, Ok(exact))
+        .unwrap_or_else(|d| panic!("filtered kernel: {d}"));
 }
 
 /// The three constructions on a validated scene: no error, identical pairs
-/// (hull vs strings including the unclipped detail; volumes on the loops), and
-/// the per-pair invariants of [`check_pair`]. Returns the pairs.
+/// (`verify::constructions`: hull vs strings including the unclipped detail;
+/// volumes on the loops), the filtered kernel, and the per-pair invariants of
+/// [`check_pair`]. Returns the pairs.
 pub fn check_scene(scene: &Scene<Rational>) -> Vec<PairShadow<Rational>> {
     let hull = check_hull(scene);
     check_filtered(scene, &hull);
-    let strings = scene_shadows(scene, Construction::Strings)
-        .unwrap_or_else(|e| panic!("string construction failed on a validated scene: {e}"));
-    let volumes = scene_shadows(scene, Construction::Volumes)
-        .unwrap_or_else(|e| panic!("volume construction failed on a validated scene: {e}"));
-    assert_eq!(hull.len(), scene.receivers.len() * scene.occluders.len());
-    assert_eq!(hull.len(), strings.len());
-    assert_eq!(hull.len(), volumes.len());
-    for (h, v) in hull.iter().zip(&volumes) {
-        let at = format!(
-            "receiver {}, occluder {}, case {:?}",
-            h.receiver, h.occluder, h.case
-        );
-        assert_eq!(
-            h.case, v.case,
-            "{at}: volume construction case {:?}",
-            v.case
-        );
-        assert_eq!(h.reason, v.reason, "{at}: volume construction reason");
-        assert_eq!(h.penumbra, v.penumbra, "{at}: volume construction penumbra");
-        assert_eq!(h.umbra, v.umbra, "{at}: volume construction umbra");
-        assert_eq!(
-            h.penumbra_chart, v.penumbra_chart,
-            "{at}: volume chart penumbra"
-        );
-        assert_eq!(h.umbra_chart, v.umbra_chart, "{at}: volume chart umbra");
-    }
-    for (h, s) in hull.iter().zip(&strings) {
-        let at = format!(
-            "receiver {}, occluder {}, case {:?}",
-            h.receiver, h.occluder, h.case
-        );
-        assert_eq!(
-            (h.receiver, h.occluder),
-            (s.receiver, s.occluder),
-            "{at}: pair order"
-        );
-        assert_eq!(h.case, s.case, "{at}: case differs (strings: {:?})", s.case);
-        assert_eq!(h.reason, s.reason, "{at}: reason differs");
-        assert_eq!(h.penumbra, s.penumbra, "{at}: penumbra differs");
-        assert_eq!(h.umbra, s.umbra, "{at}: umbra differs");
-        assert_eq!(
-            h.penumbra_chart, s.penumbra_chart,
-            "{at}: chart penumbra differs"
-        );
-        assert_eq!(h.umbra_chart, s.umbra_chart, "{at}: chart umbra differs");
-        match (&h.detail, &s.detail) {
-            (None, None) => {}
-            (Some(hd), Some(sd)) => {
-                assert_eq!(hd.c1.points, sd.c1.points, "{at}: C1' differs");
-                assert_eq!(hd.c2.points, sd.c2.points, "{at}: C2' differs");
-                assert_eq!(hd.penumbra, sd.penumbra, "{at}: unclipped penumbra differs");
-                assert_eq!(hd.umbra, sd.umbra, "{at}: unclipped umbra differs");
-            }
-            _ => panic!("{at}: one construction has detail, the other not"),
-        }
-    }
+    verify::constructions_against(scene, &hull).unwrap_or_else(|d| panic!("{d}"));
     hull
 }
 
@@ -1572,25 +1507,10 @@ pub fn check_point(
             "{p:?}: reversing the light does not mirror the hidden interval"
         );
     }
-    if !compare {
-        return;
+    if compare {
+        verify::loops_vs_hidden(pair, s, &p, &hidden)
+            .unwrap_or_else(|d| panic!("case {:?}: {d}", pair.case));
     }
-    let in_pen = contains(&pair.penumbra_chart, s);
-    let in_umb = contains(&pair.umbra_chart, s);
-    assert_eq!(
-        in_pen,
-        hidden != Hidden::Nothing,
-        "receiver {} case {:?}: penumbra membership of {s:?} is {in_pen}, hidden {hidden:?}",
-        pair.receiver,
-        pair.case
-    );
-    assert_eq!(
-        in_umb,
-        hidden.is_all(),
-        "receiver {} case {:?}: umbra membership of {s:?} is {in_umb}, hidden {hidden:?}",
-        pair.receiver,
-        pair.case
-    );
 }
 
 /// The Debug text of a target's input (what a crash prints).

@@ -24,12 +24,12 @@
 //! are compared with the exact kernel's, exactly (rational arithmetic on the
 //! binary64 outputs taken as their exact values).
 
+use crate::progress::Steps;
 use penumbra::io::output::sqrt_nearest;
 use penumbra::kernel::{
     filter_stats, orient2d, reset_filter_stats, Filtered, Point2, Point3, Rational, Scalar, Sign,
 };
 use penumbra::model::{is_canonical_convex, twice_signed_area};
-use penumbra::progress::Progress;
 use penumbra::shadow::intersect_convex;
 use penumbra::testing::families::{
     self, sample, sphere_scene, Draw, Family, Rng, CLASSROOM_UNIT as U,
@@ -482,7 +482,7 @@ impl Config {
 
 // ------------------------------------------------------------ measuring
 
-fn measure(w: Workload, cfg: &Config, progress: &mut Progress) -> Measured {
+fn measure(w: Workload, cfg: &Config, progress: &mut Steps) -> Measured {
     let label = format!("{} {}", group_name(w.group), w.name);
     progress.show(0.0, &format!("{label}: converting"));
     let exact = &w.scenes;
@@ -1447,7 +1447,7 @@ pub fn run(report: Option<&str>, quick: bool, seed: u64) -> ExitCode {
     cfg.report = report.unwrap_or_default().to_string();
     let wall = Instant::now();
     let steps = cfg.sizes.len() + cfg.counts.len() + Family::ALL.len() + 2;
-    let mut progress = Progress::new(steps as f64);
+    let mut progress = Steps::new(steps as f64);
     let previous_hook = std::panic::take_hook();
     std::panic::set_hook(Box::new(|info| {
         if let Ok(mut g) = PANIC_MESSAGE.lock() {

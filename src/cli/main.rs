@@ -3,6 +3,7 @@
 mod bench;
 mod commands;
 mod gen;
+mod progress;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use penumbra::io::{output, report, svg};

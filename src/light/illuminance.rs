@@ -90,39 +90,7 @@ use crate::light::quadrature;
 use glam::DVec3;
 use std::f64::consts::PI;
 
-/// The angular distribution of the light emitted by each element of a
-/// [`LineLight`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Distribution {
-    /// A diffuse tube: intensity `I sin φ` per unit length, φ the angle between
-    /// the ray and the light's axis (Nishita et al. 1985).
-    Lambertian,
-    /// Each element radiates `I` per unit length uniformly in all directions.
-    Isotropic,
-}
-
-impl Distribution {
-    /// The lower-case name: `"lambertian"` or `"isotropic"`.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Distribution::Lambertian => "lambertian",
-            Distribution::Isotropic => "isotropic",
-        }
-    }
-
-    /// Parses `"lambertian"` or `"isotropic"` (ASCII case-insensitive,
-    /// surrounding whitespace ignored).
-    pub fn parse(s: &str) -> Option<Self> {
-        let s = s.trim();
-        if s.eq_ignore_ascii_case("lambertian") {
-            Some(Distribution::Lambertian)
-        } else if s.eq_ignore_ascii_case("isotropic") {
-            Some(Distribution::Isotropic)
-        } else {
-            None
-        }
-    }
-}
+pub use super::distribution::Distribution;
 
 /// A linear light source: the segment `q1`–`q2` with luminous intensity
 /// `intensity` per unit length and the angular `distribution`.

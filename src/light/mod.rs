@@ -15,9 +15,29 @@
 //!   of the seed): Eq. 9.1 form factors, exact shadow functions v_ij,
 //!   Gauss-Seidel solve and energy bookkeeping.
 
+//!
+//! Everything here but the light's [`Distribution`] (scene data) needs the
+//! `light` feature.
+
+mod distribution;
+pub use distribution::Distribution;
+
+#[cfg(feature = "light")]
 pub mod config_factors;
+#[cfg(feature = "light")]
 pub mod direct_light;
+#[cfg(feature = "light")]
 pub mod illuminance;
+#[cfg(feature = "light")]
 pub mod mesh;
+#[cfg(feature = "light")]
 pub mod quadrature;
+#[cfg(feature = "light")]
 pub mod radiosity;
+
+/// Without the `light` feature, only the light's distribution, at the path
+/// the scene model uses.
+#[cfg(not(feature = "light"))]
+pub mod illuminance {
+    pub use super::distribution::Distribution;
+}

@@ -159,8 +159,6 @@ pub struct Options {
     pub tolerance: f64,
     /// Largest number of Gauss-Seidel sweeps.
     pub max_iterations: usize,
-    /// Show a progress bar on standard error.
-    pub progress: bool,
 }
 
 impl Default for Options {
@@ -170,7 +168,6 @@ impl Default for Options {
             refine: None,
             tolerance: 1e-9,
             max_iterations: 10_000,
-            progress: false,
         }
     }
 }
@@ -572,12 +569,12 @@ impl<'a> Viewer<'a> {
     }
 }
 
-/// Builds the coupling matrix. Visibility is decided exactly.
-pub fn coupling(scene: &Scene<Rational>, d: &Discretisation, progress: bool) -> Coupling {
+/// Builds the coupling matrix. Visibility is decided exactly. Reports the
+/// stage `"form factors"` to `progress`, one corner point at a time.
+pub fn coupling(scene: &Scene<Rational>, d: &Discretisation, progress: &dyn Progress) -> Coupling {
     let n = d.len();
     let fscene: Scene<Filtered> = scene.convert();
     let blockers = blockers(scene);
-    let mut bar = progress.then(|| Progress::new(n as f64));
     // For each point i: the (j, F_ij, F_ji, blocked) entries with j on a
     // later patch.
     let chunks: Vec<Vec<(usize, f64, f64, bool)>> = (0..n)
@@ -618,13 +615,9 @@ pub fn coupling(scene: &Scene<Rational>, d: &Discretisation, progress: bool) -> 
                 k[j * n + i] = fji;
             }
         }
-        if let Some(b) = bar.as_mut() {
-            b.step("form factors");
-        }
+        progress.update((i + 1) as f64 / n as f64, "form factors");
     }
-    if let Some(b) = bar.as_mut() {
-        b.finish();
-    }
+    progress.finish("form factors");
     // A point sees at most its hemisphere: sum_j F_ij <= 1. Eq. 9.1 treats
     // each subface as a point, which overestimates wildly when a subface is
     // large next to its distance (a face close to another one, on a coarse
@@ -706,10 +699,15 @@ pub fn direct_at_points(scene: &Scene<Rational>, d: &Discretisation) -> Vec<f64>
         .collect()
 }
 
-/// Meshes the scene, builds the coupling and solves for radiosity.
-pub fn solve(scene: &Scene<Rational>, options: &Options) -> Result<Solution, RadiosityError> {
+/// Meshes the scene, builds the coupling (reporting to `progress`) and
+/// solves for radiosity.
+pub fn solve(
+    scene: &Scene<Rational>,
+    options: &Options,
+    progress: &dyn Progress,
+) -> Result<Solution, RadiosityError> {
     let d = Discretisation::new(scene, options, None)?;
-    let c = coupling(scene, &d, options.progress);
+    let c = coupling(scene, &d, progress);
     let direct = direct_at_points(scene, &d);
     let light: LineLight = line_light(scene);
     Ok(solve_with(d, &c, direct, light.power(), options))
@@ -817,7 +815,7 @@ pub fn patch_form_factor(
         ..Options::default()
     };
     let d = Discretisation::new(scene, &options, Some(&[a, b]))?;
-    let c = coupling(scene, &d, false);
+    let c = coupling(scene, &d, &crate::progress::Silent);
     let area = |p: usize| d.range(p).map(|i| d.areas[i]).sum::<f64>();
     Ok(PatchFormFactor {
         ab: c.patch_factor(&d, 0, 1),

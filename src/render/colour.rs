@@ -21,6 +21,7 @@
 use super::image::Image;
 use super::par_rows;
 use super::raster::{Frame, Hit};
+use crate::progress::Progress;
 
 /// Exposure and display gamma for radiance → 8-bit grey (see the module
 /// documentation for the formula).
@@ -128,21 +129,22 @@ pub fn luma(c: [u8; 3]) -> f64 {
 }
 
 /// Shades a frame: each hit becomes the grey level of `radiance(hit)` under
-/// `tone`, each empty pixel `background`. Rows are computed in parallel; a
-/// progress bar is shown for large images. Back faces are passed to
+/// `tone`, each empty pixel `background`. Rows are computed in parallel,
+/// reported to `progress` as the stage `"shade"`. Back faces are passed to
 /// `radiance` too (`hit.front == false`); the caller decides how dark.
 pub fn shade<F: Fn(&Hit) -> f64 + Sync>(
     frame: &Frame,
     radiance: F,
     tone: &ToneMap,
     background: [u8; 3],
+    progress: &dyn Progress,
 ) -> Image {
     let mut img = Image::new(frame.width, frame.height, background);
     let w = frame.width as usize;
     if frame.hits.len() != img.rgb.len() {
         return img;
     }
-    par_rows(&mut img.rgb, w, "shade", |y, row| {
+    par_rows(&mut img.rgb, w, "shade", progress, |y, row| {
         for (x, px) in row.iter_mut().enumerate() {
             if let Some(h) = &frame.hits[y * w + x] {
                 let g = tone.grey(radiance(h));
@@ -156,6 +158,7 @@ pub fn shade<F: Fn(&Hit) -> f64 + Sync>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::progress::Silent;
     use glam::DVec3;
 
     #[test]
@@ -210,7 +213,7 @@ mod tests {
             height: 1,
             hits: vec![Some(hit), None],
         };
-        let img = shade(&frame, |_| 1e9, &ToneMap::default(), [0, 0, 200]);
+        let img = shade(&frame, |_| 1e9, &ToneMap::default(), [0, 0, 200], &Silent);
         assert_eq!(img.rgb, vec![[255; 3], [0, 0, 200]]);
     }
 }

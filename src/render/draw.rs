@@ -250,6 +250,7 @@ pub fn colour_bar(img: &mut Image, x: u32, y: u32, w: u32, h: u32, min: f64, max
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::progress::Silent;
     use crate::render::raster::{rasterize, Polygon3};
 
     fn count(img: &Image, c: [u8; 3]) -> usize {
@@ -325,7 +326,7 @@ mod tests {
         };
         let receiver = sq(0.0, 2.0, 0);
         let occluder = sq(3.0, 0.4, 1);
-        let frame = rasterize(&cam, &[receiver, occluder]);
+        let frame = rasterize(&cam, &[receiver, occluder], &Silent);
         let line = [DVec3::new(-1.5, 0.0, 0.0), DVec3::new(1.5, 0.0, 0.0)];
         let green = [0, 255, 0];
         let mut all = Image::new(80, 80, [0; 3]);

@@ -4,7 +4,7 @@
 //! Invariant: `rgb.len() == width * height`. [`Image::set`] ignores pixels
 //! outside the image, so drawing code may clip lazily.
 
-use super::png::{encode_rgb8, Compression};
+use super::png::encode_rgb8;
 use std::path::Path;
 
 /// An 8-bit RGB image.
@@ -65,15 +65,10 @@ impl Image {
         }
     }
 
-    /// The image as a PNG file (fixed-Huffman deflate).
+    /// The image as a PNG file.
     pub fn encode_png(&self) -> Vec<u8> {
-        self.encode_png_with(Compression::Fixed)
-    }
-
-    /// The image as a PNG file with the given deflate mode.
-    pub fn encode_png_with(&self, compression: Compression) -> Vec<u8> {
         let bytes: Vec<u8> = self.rgb.iter().flatten().copied().collect();
-        encode_rgb8(self.width, self.height, &bytes, compression)
+        encode_rgb8(self.width, self.height, &bytes)
     }
 
     /// Writes [`Image::encode_png`] to `path`.
@@ -97,7 +92,7 @@ mod tests {
         assert_eq!(img.get(1, 1), Some([7, 7, 7]));
         assert_eq!(img.get(2, 2), Some([1, 2, 3]));
         assert_eq!(img.get(5, 0), None);
-        let (w, h, rgb) = super::super::png::tests::decode(&img.encode_png());
+        let (w, h, rgb) = super::super::png::decode_rgb8(&img.encode_png()).unwrap();
         assert_eq!((w, h), (5, 4));
         assert_eq!(rgb, img.rgb.iter().flatten().copied().collect::<Vec<_>>());
         let dir = std::env::temp_dir().join(format!("penumbra-render-{}.png", std::process::id()));

@@ -17,6 +17,7 @@ use super::colour::false_colour;
 use super::draw::{colour_bar, draw_line};
 use super::image::Image;
 use super::{newell, par_rows, RenderError, MAX_SIDE};
+use crate::progress::Progress;
 use glam::{DVec2, DVec3};
 use std::fmt::Write as _;
 
@@ -193,8 +194,8 @@ impl MapView {
 const OUTLINE: [u8; 3] = [128, 128, 128];
 
 /// False-colour map of `value` over the view's polygon: each pixel centre
-/// inside the polygon is evaluated (rows in parallel, progress bar for large
-/// images), coloured by [`false_colour`] on `[min, max]` of the finite values,
+/// inside the polygon is evaluated (rows in parallel, reported to `progress`
+/// as the stage `"map"`), coloured by [`false_colour`] on `[min, max]` of the finite values,
 /// on a white background, with the polygon outline, the `loops` (closed
 /// polylines, each with its colour) and the colour bar. Returns the image and
 /// `(min, max)`; both are 0 when no finite value was seen.
@@ -202,10 +203,11 @@ pub fn map_image<F: Fn(DVec3) -> f64 + Sync>(
     view: &MapView,
     value: F,
     loops: &[(Vec<DVec3>, [u8; 3])],
+    progress: &dyn Progress,
 ) -> (Image, f64, f64) {
     let w = view.width as usize;
     let mut values = vec![f64::NAN; w * view.height as usize];
-    par_rows(&mut values, w, "map", |y, row| {
+    par_rows(&mut values, w, "map", progress, |y, row| {
         for (x, v) in row.iter_mut().enumerate() {
             if let Some(p) = view.pixel_point(x as u32, y as u32) {
                 *v = value(p);
@@ -344,6 +346,7 @@ pub fn map_svg(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::progress::Silent;
 
     fn tilted() -> Vec<DVec3> {
         // A pentagon in a tilted plane, counter-clockwise about +z-ish normal.
@@ -392,7 +395,7 @@ mod tests {
             poly.iter().map(|p| c + (*p - c) * 0.5).collect::<Vec<_>>(),
             [0, 200, 255],
         )];
-        let (img, min, max) = map_image(&view, |p| (p - c).length(), &loops);
+        let (img, min, max) = map_image(&view, |p| (p - c).length(), &loops, &Silent);
         assert!(
             (0.0..0.1).contains(&min) && max > 0.8 && max < 1.6,
             "{min} {max}"
@@ -402,7 +405,7 @@ mod tests {
         assert_eq!(img.get(0, 0), Some([255, 255, 255]));
         let png = img.encode_png();
         assert_eq!(
-            super::super::png::tests::decode(&png).2.len(),
+            super::super::png::decode_rgb8(&png).unwrap().2.len(),
             260 * 160 * 3
         );
         let svg_loops = vec![(loops[0].0.clone(), "#00c8ff", "umbra <1>")];
@@ -411,7 +414,7 @@ mod tests {
         assert!(svg.contains("href=\"map&amp;.png\"") && svg.contains("umbra &lt;1&gt;"));
         assert_eq!(svg.matches("<polygon").count(), 2);
         // A constant map does not divide by zero.
-        let (_, a, b) = map_image(&view, |_| 3.0, &[]);
+        let (_, a, b) = map_image(&view, |_| 3.0, &[], &Silent);
         assert_eq!((a, b), (3.0, 3.0));
     }
 

@@ -8,8 +8,8 @@
 //!   back to pixel coordinates, automatic framing);
 //! * [`raster`]: hidden-surface removal of planar convex polygons with a
 //!   z-buffer driven by exact-per-pixel ray/plane intersections ([`rasterize`]);
-//! * [`image`]: an 8-bit RGB [`Image`] and its PNG encoder ([`png`]: CRC-32,
-//!   Adler-32, zlib with stored or fixed-Huffman deflate blocks);
+//! * [`image`]: an 8-bit RGB [`Image`], written as PNG by [`png`] (the `png`
+//!   crate);
 //! * [`colour`]: tone mapping ([`ToneMap`]), the [`false_colour`] ramp and
 //!   [`shade`];
 //! * [`draw`]: clipped lines, hidden-line overlays of 3D loops and a
@@ -39,9 +39,9 @@ pub use image::Image;
 pub use map::{map_image, map_svg, MapView};
 pub use raster::{rasterize, Frame, Hit, Polygon3};
 
+use crate::progress::Progress;
 use glam::DVec3;
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
 
 /// Errors of the picture path.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -73,8 +73,8 @@ pub enum RenderError {
 /// Largest accepted image side, in pixels.
 pub const MAX_SIDE: u32 = 8192;
 
-/// Images with more pixels than this show a progress bar while they are
-/// computed.
+/// Images with more pixels than this are worth a progress bar (the binary
+/// shows one above this size).
 pub const PROGRESS_PIXELS: usize = 200_000;
 
 /// Newell's area vector of a polygon: twice its area times its unit normal,
@@ -95,10 +95,14 @@ pub(crate) fn newell(vertices: &[DVec3]) -> DVec3 {
 }
 
 /// Runs `f(y, row)` over the rows of a row-major buffer in parallel (rayon),
-/// with a progress bar on standard error when the buffer is larger than
-/// [`PROGRESS_PIXELS`].
-pub(crate) fn par_rows<T, F>(data: &mut [T], width: usize, label: &str, f: F)
-where
+/// reporting the stage `label` to `progress` (the fraction of rows done).
+pub(crate) fn par_rows<T, F>(
+    data: &mut [T],
+    width: usize,
+    label: &str,
+    progress: &dyn Progress,
+    f: F,
+) where
     T: Send,
     F: Fn(usize, &mut [T]) + Sync,
 {
@@ -107,21 +111,11 @@ where
         return;
     }
     let rows = data.len().div_ceil(width);
-    let show = data.len() > PROGRESS_PIXELS;
-    let bar = Mutex::new(crate::progress::Progress::new(1.0));
     let done = AtomicUsize::new(0);
     data.par_chunks_mut(width).enumerate().for_each(|(y, row)| {
         f(y, row);
         let d = done.fetch_add(1, Ordering::Relaxed) + 1;
-        if show {
-            if let Ok(mut b) = bar.try_lock() {
-                b.show(d as f64 / rows as f64, label);
-            }
-        }
+        progress.update(d as f64 / rows as f64, label);
     });
-    if show {
-        if let Ok(mut b) = bar.lock() {
-            b.finish();
-        }
-    }
+    progress.finish(label);
 }

@@ -39,6 +39,7 @@ use crate::light::direct_light::{dvec, line_light, site_plane, unit_normal, visi
 use crate::light::illuminance::LineLight;
 use crate::light::radiosity::{self, RadiosityError, Solution};
 use crate::model::scene::{Scene, Surface};
+use crate::progress::{Progress, Silent};
 use crate::render::{
     draw_polyline_3d, map_image, map_svg, rasterize, Camera, Frame, Image, MapView, Polygon3,
     RenderError, ToneMap,
@@ -397,6 +398,7 @@ impl<'a> Shader<'a> {
                     size,
                     ..Default::default()
                 },
+                &Silent,
             )?),
             None => None,
         };
@@ -576,10 +578,12 @@ fn drawable(pairs: &[PairShadow<Rational>]) -> impl Iterator<Item = &PairShadow<
 /// visibility of the light, closed-form direct illuminance, optional
 /// interreflection, tone mapping, the light tube, and with `overlay` the
 /// exact loops. Deterministic: the same scene and options give the same
-/// image, whatever the number of threads.
+/// image, whatever the number of threads. Reports the stages `"rasterize"`
+/// and `"shade"` to `progress`.
 pub fn render_scene(
     scene: &Scene<Rational>,
     options: &RenderOptions,
+    progress: &dyn Progress,
 ) -> Result<Rendered, PictureError> {
     let camera = options.camera;
     camera.validate().map_err(|e| match e {
@@ -595,10 +599,10 @@ pub fn render_scene(
         }
     }
     let shader = Shader::new(scene, options.interreflection)?;
-    let frame = rasterize(&camera, &scene_polygons(scene));
+    let frame = rasterize(&camera, &scene_polygons(scene), progress);
     let w = frame.width as usize;
     let mut pixels: Vec<Option<PixelInfo>> = vec![None; frame.hits.len()];
-    crate::render::par_rows(&mut pixels, w, "shade", |y, row| {
+    crate::render::par_rows(&mut pixels, w, "shade", progress, |y, row| {
         for (x, px) in row.iter_mut().enumerate() {
             if let Some(hit) = &frame.hits[y * w + x] {
                 if hit.front {
@@ -684,7 +688,8 @@ pub struct IlluminanceMap {
 /// inside the polygon is lifted to an exact point of the receiver's plane
 /// and evaluated as in [`render_scene`]. The umbra (cyan) and penumbra
 /// (green) loops of every pair on that receiver are drawn; the SVG references
-/// `png_href` (the PNG's file name, as the caller will write it).
+/// `png_href` (the PNG's file name, as the caller will write it). Reports the
+/// stage `"map"` to `progress`.
 pub fn map_receiver(
     scene: &Scene<Rational>,
     receiver: usize,
@@ -692,6 +697,7 @@ pub fn map_receiver(
     height: u32,
     interreflection: Option<f64>,
     png_href: Option<&str>,
+    progress: &dyn Progress,
 ) -> Result<IlluminanceMap, PictureError> {
     let Some(rec) = scene.receivers.get(receiver) else {
         return Err(PictureError::NoReceiver {
@@ -726,6 +732,7 @@ pub fn map_receiver(
             info.direct + info.reflected
         },
         &loops,
+        progress,
     );
     let refs: Vec<(Vec<DVec3>, &str, &str)> = svg_loops
         .iter()
@@ -768,6 +775,7 @@ mod tests {
                 interreflection: None,
                 exposure: None,
             },
+            &Silent,
         )
         .unwrap();
         let c = r.counts();
@@ -794,7 +802,7 @@ mod tests {
             interreflection: None,
             exposure: None,
         };
-        let e = render_scene(&scene, &opts).unwrap_err();
+        let e = render_scene(&scene, &opts, &Silent).unwrap_err();
         assert!(e.is_input());
         assert!(e.to_string().contains("camera.up"), "{e}");
         let e = render_scene(
@@ -804,11 +812,12 @@ mod tests {
                 exposure: Some(-1.0),
                 ..opts
             },
+            &Silent,
         )
         .unwrap_err();
         assert_eq!(e, PictureError::BadExposure(-1.0));
         let e = find_receiver(&scene, "ceiling").unwrap_err();
         assert!(e.is_input() && e.to_string().contains("floor"), "{e}");
-        assert!(map_receiver(&scene, 5, 200, 100, None, None).is_err());
+        assert!(map_receiver(&scene, 5, 200, 100, None, None, &Silent).is_err());
     }
 }

@@ -21,6 +21,7 @@
 
 use super::camera::{Basis, Camera};
 use super::{newell, par_rows};
+use crate::progress::Progress;
 use glam::DVec3;
 
 /// A planar convex polygon, counter-clockwise when seen from its front.
@@ -176,8 +177,9 @@ fn better(depth: f64, id: usize, best: &Option<Hit>) -> bool {
 
 /// Hidden-surface removal of `polys` seen by `camera` (see the module
 /// documentation). An invalid camera gives an empty frame of its (clamped)
-/// size; check [`Camera::validate`] first to get the reason.
-pub fn rasterize(camera: &Camera, polys: &[Polygon3]) -> Frame {
+/// size; check [`Camera::validate`] first to get the reason. Reports the
+/// stage `"rasterize"` to `progress`.
+pub fn rasterize(camera: &Camera, polys: &[Polygon3], progress: &dyn Progress) -> Frame {
     let width = camera.width.clamp(1, super::MAX_SIDE);
     let height = camera.height.clamp(1, super::MAX_SIDE);
     let mut hits = vec![None; width as usize * height as usize];
@@ -194,39 +196,46 @@ pub fn rasterize(camera: &Camera, polys: &[Polygon3]) -> Frame {
         .filter_map(|p| prepare(camera, &b, p))
         .collect();
     let eye = camera.eye;
-    par_rows(&mut hits, width as usize, "rasterize", |y, row| {
-        let active: Vec<&Prepared> = prepared.iter().filter(|p| p.y0 <= y && y <= p.y1).collect();
-        if active.is_empty() {
-            return;
-        }
-        let py = y as f64 + 0.5;
-        for p in active {
-            let ne = p.n.dot(eye);
-            for x in p.x0..=p.x1.min(row.len() - 1) {
-                let d = b.dir(x as f64 + 0.5, py).normalize();
-                let denom = p.n.dot(d);
-                if denom == 0.0 {
-                    continue;
-                }
-                let t = (p.offset - ne) / denom;
-                if !(t > 0.0 && t.is_finite()) {
-                    continue;
-                }
-                let q = eye + d * t;
-                if !p.edges.iter().all(|(m, c)| m.dot(q) >= *c) {
-                    continue;
-                }
-                if better(t, p.id, &row[x]) {
-                    row[x] = Some(Hit {
-                        id: p.id,
-                        point: q,
-                        depth: t,
-                        front: denom < 0.0,
-                    });
+    par_rows(
+        &mut hits,
+        width as usize,
+        "rasterize",
+        progress,
+        |y, row| {
+            let active: Vec<&Prepared> =
+                prepared.iter().filter(|p| p.y0 <= y && y <= p.y1).collect();
+            if active.is_empty() {
+                return;
+            }
+            let py = y as f64 + 0.5;
+            for p in active {
+                let ne = p.n.dot(eye);
+                for x in p.x0..=p.x1.min(row.len() - 1) {
+                    let d = b.dir(x as f64 + 0.5, py).normalize();
+                    let denom = p.n.dot(d);
+                    if denom == 0.0 {
+                        continue;
+                    }
+                    let t = (p.offset - ne) / denom;
+                    if !(t > 0.0 && t.is_finite()) {
+                        continue;
+                    }
+                    let q = eye + d * t;
+                    if !p.edges.iter().all(|(m, c)| m.dot(q) >= *c) {
+                        continue;
+                    }
+                    if better(t, p.id, &row[x]) {
+                        row[x] = Some(Hit {
+                            id: p.id,
+                            point: q,
+                            depth: t,
+                            front: denom < 0.0,
+                        });
+                    }
                 }
             }
-        }
-    });
+        },
+    );
     Frame {
         width,
         height,
@@ -237,6 +246,7 @@ pub fn rasterize(camera: &Camera, polys: &[Polygon3]) -> Frame {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::progress::Silent;
 
     /// Camera on the +z axis looking down at the origin, y up in the image.
     fn top_camera(w: u32, h: u32, dist: f64, fov: f64) -> Camera {
@@ -266,7 +276,7 @@ mod tests {
     fn square_covers_its_area() {
         let cam = top_camera(100, 80, 10.0, 30.0);
         let sq = square(DVec3::ZERO, 1.0, 7);
-        let f = rasterize(&cam, std::slice::from_ref(&sq));
+        let f = rasterize(&cam, std::slice::from_ref(&sq), &Silent);
         // Analytic projected area in pixels.
         let pts: Vec<_> = sq
             .vertices
@@ -291,7 +301,7 @@ mod tests {
         // Reversed orientation is a back face.
         let mut back = sq;
         back.vertices.reverse();
-        let fb = rasterize(&cam, &[back]);
+        let fb = rasterize(&cam, &[back], &Silent);
         assert_eq!(fb.covered(), f.covered());
         assert!(fb.hits.iter().flatten().all(|h| !h.front));
     }
@@ -302,9 +312,9 @@ mod tests {
         let far = square(DVec3::new(0.0, 0.0, 0.0), 1.5, 1);
         let near = square(DVec3::new(0.5, 0.5, 2.0), 1.0, 2);
         let polys = [far.clone(), near.clone()];
-        let f = rasterize(&cam, &polys);
-        let only_near = rasterize(&cam, &[near]);
-        let only_far = rasterize(&cam, &[far]);
+        let f = rasterize(&cam, &polys, &Silent);
+        let only_near = rasterize(&cam, &[near], &Silent);
+        let only_far = rasterize(&cam, &[far], &Silent);
         for i in 0..f.hits.len() {
             match (only_near.hits[i], only_far.hits[i]) {
                 (Some(_), _) => assert_eq!(f.hits[i].unwrap().id, 2),
@@ -313,14 +323,17 @@ mod tests {
             }
         }
         assert!(f.hits.iter().flatten().any(|h| h.id == 1));
-        assert_eq!(f, rasterize(&cam, &polys));
+        assert_eq!(f, rasterize(&cam, &polys, &Silent));
         // Order of the input does not matter here.
-        assert_eq!(f, rasterize(&cam, &[polys[1].clone(), polys[0].clone()]));
+        assert_eq!(
+            f,
+            rasterize(&cam, &[polys[1].clone(), polys[0].clone()], &Silent)
+        );
         // Coincident squares: the smaller id wins whatever the order.
         let a = square(DVec3::ZERO, 1.0, 5);
         let b = square(DVec3::ZERO, 1.0, 3);
-        let f1 = rasterize(&cam, &[a.clone(), b.clone()]);
-        let f2 = rasterize(&cam, &[b, a]);
+        let f1 = rasterize(&cam, &[a.clone(), b.clone()], &Silent);
+        let f2 = rasterize(&cam, &[b, a], &Silent);
         assert_eq!(f1, f2);
         assert!(f1.hits.iter().flatten().all(|h| h.id == 3));
     }
@@ -348,8 +361,9 @@ mod tests {
                 vertices: v.to_vec(),
                 id: 9,
             }],
+            &Silent,
         );
-        let split = rasterize(&cam, &[t1, t2]);
+        let split = rasterize(&cam, &[t1, t2], &Silent);
         assert_eq!(whole.covered(), split.covered());
     }
 
@@ -373,7 +387,7 @@ mod tests {
             ],
             id: 0,
         };
-        let f = rasterize(&cam, &[ground]);
+        let f = rasterize(&cam, &[ground], &Silent);
         // The bottom rows see the ground, the top row sees the sky.
         assert!((0..40).all(|x| f.get(x, 29).is_some()));
         assert!((0..40).all(|x| f.get(x, 0).is_none()));
@@ -398,9 +412,10 @@ mod tests {
                     id: 4,
                 },
             ],
+            &Silent,
         );
         let mut bad = cam;
         bad.target = bad.eye;
-        assert_eq!(rasterize(&bad, &[]).covered(), 0);
+        assert_eq!(rasterize(&bad, &[], &Silent).covered(), 0);
     }
 }

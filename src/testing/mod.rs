@@ -1,8 +1,10 @@
 //! Testing support for this crate and for other crates' test suites: the
 //! named scene families ([`families`], one generator for `penumbra gen`,
-//! the bench and the tests) and their proptest strategies ([`strategies`],
-//! feature `proptest`).
+//! the bench and the tests), their proptest strategies ([`strategies`],
+//! feature `proptest`) and the agreement checks of the independent paths
+//! ([`verify`]).
 
 pub mod families;
 #[cfg(feature = "proptest")]
 pub mod strategies;
+pub mod verify;

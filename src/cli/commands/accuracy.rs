@@ -15,6 +15,7 @@
 //! The Markdown is written to the report path (plots beside it, named after
 //! it) or printed to standard output.
 
+use crate::progress::Steps;
 use glam::DVec3;
 use penumbra::kernel::Rational;
 use penumbra::light::config_factors::{
@@ -22,7 +23,6 @@ use penumbra::light::config_factors::{
 };
 use penumbra::light::illuminance::{Distribution, LineLight};
 use penumbra::light::radiosity::{self, Discretisation, Options};
-use penumbra::progress::Progress;
 use penumbra::Scene;
 use std::fmt::Write as _;
 use std::hint::black_box;
@@ -234,7 +234,7 @@ impl FfCase {
 
 fn pair_case(
     plan: &Plan,
-    progress: &mut Progress,
+    progress: &mut Steps,
     name: &'static str,
     short: &'static str,
     exact: f64,
@@ -267,7 +267,7 @@ fn pair_case(
     })
 }
 
-fn point_case(plan: &Plan, progress: &mut Progress) -> Result<FfCase, String> {
+fn point_case(plan: &Plan, progress: &mut Steps) -> Result<FfCase, String> {
     let name = "differential element at distance 1 below a corner of a unit square";
     let short = "corner element";
     let scene = scene_of(&[receiver_json("b", &horizontal(1.0, 1.0, 1.0, false), "")])?;
@@ -330,7 +330,7 @@ struct Furnace {
 const RHO: f64 = 0.5;
 const EMISSION: f64 = 1.0;
 
-fn row_sums(plan: &Plan, progress: &mut Progress) -> Result<Vec<RowSum>, String> {
+fn row_sums(plan: &Plan, progress: &mut Steps) -> Result<Vec<RowSum>, String> {
     let walls: Vec<String> = cube_walls()
         .iter()
         .map(|(n, v)| receiver_json(n, v, ""))
@@ -367,7 +367,7 @@ fn row_sums(plan: &Plan, progress: &mut Progress) -> Result<Vec<RowSum>, String>
     Ok(out)
 }
 
-fn furnace(plan: &Plan, progress: &mut Progress) -> Result<Vec<Furnace>, String> {
+fn furnace(plan: &Plan, progress: &mut Steps) -> Result<Vec<Furnace>, String> {
     let optics = format!(",\"reflectance\":\"1/2\",\"emission\":\"{EMISSION}\"");
     let walls: Vec<String> = cube_walls()
         .iter()
@@ -384,7 +384,7 @@ fn furnace(plan: &Plan, progress: &mut Progress) -> Result<Vec<Furnace>, String>
         };
         let (res, time) = timed(3, plan.max_reps.min(5), plan.budget, || {
             let d = Discretisation::new(&scene, &options, None)?;
-            let c = radiosity::coupling(&scene, &d, false);
+            let c = radiosity::coupling(&scene, &d, &penumbra::progress::Silent);
             let direct = radiosity::direct_at_points(&scene, &d);
             let rows: Vec<f64> = (0..c.n)
                 .map(|i| c.k[i * c.n..(i + 1) * c.n].iter().sum())
@@ -507,7 +507,7 @@ impl LightResult {
     }
 }
 
-fn illuminance_runs(plan: &Plan, progress: &mut Progress) -> Vec<LightResult> {
+fn illuminance_runs(plan: &Plan, progress: &mut Steps) -> Vec<LightResult> {
     let mut out = Vec::new();
     for (ci, c) in light_cases().iter().enumerate() {
         for dist in [Distribution::Lambertian, Distribution::Isotropic] {
@@ -1462,7 +1462,7 @@ fn measure(plan: &Plan) -> Result<Results, String> {
         + plan.row_sizes.len()
         + plan.furnace_sizes.len()
         + 2 * light_cases().len();
-    let mut progress = Progress::new(steps as f64);
+    let mut progress = Steps::new(steps as f64);
     let mut cases = vec![
         pair_case(
             plan,

@@ -1,5 +1,6 @@
 //! `illuminance`, `radiosity` and `form-factor`: how much light arrives.
 
+use crate::progress::Stages;
 use crate::{load, print_json};
 use glam::DVec3;
 use penumbra::io::number::to_exact_string;
@@ -227,9 +228,8 @@ pub fn run_radiosity(
         refine,
         tolerance,
         max_iterations,
-        progress: std::io::IsTerminal::is_terminal(&std::io::stderr()),
     };
-    let sol = match radiosity::solve(&scene, &options) {
+    let sol = match radiosity::solve(&scene, &options, &Stages::default()) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: {e}");

@@ -2,7 +2,10 @@
 //! [`penumbra::render::picture`].
 
 use crate::load;
+use crate::progress::Stages;
+use penumbra::progress::{Progress, Silent};
 use penumbra::render::picture::{self, PictureError, RenderOptions};
+use penumbra::render::PROGRESS_PIXELS;
 use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -58,7 +61,14 @@ pub fn run_render(args: &RenderArgs<'_>) -> ExitCode {
         interreflection: args.interreflection,
         exposure: args.exposure,
     };
-    let rendered = match picture::render_scene(&scene, &options) {
+    let bar = Stages::default();
+    let pixels = options.camera.width as usize * options.camera.height as usize;
+    let progress: &dyn Progress = if pixels > PROGRESS_PIXELS {
+        &bar
+    } else {
+        &Silent
+    };
+    let rendered = match picture::render_scene(&scene, &options, progress) {
         Ok(r) => r,
         Err(e) => return fail(&e),
     };
@@ -123,6 +133,13 @@ pub fn run_map(args: &MapArgs<'_>) -> ExitCode {
     };
     let start = Instant::now();
     let href = args.svg.map(|svg| png_href(args.output, svg));
+    let bar = Stages::default();
+    let pixels = args.width as usize * args.height as usize;
+    let progress: &dyn Progress = if pixels > PROGRESS_PIXELS {
+        &bar
+    } else {
+        &Silent
+    };
     let map = match picture::map_receiver(
         &scene,
         receiver,
@@ -130,6 +147,7 @@ pub fn run_map(args: &MapArgs<'_>) -> ExitCode {
         args.height,
         args.interreflection,
         href.as_deref(),
+        progress,
     ) {
         Ok(m) => m,
         Err(e) => return fail(&e),
