@@ -24,6 +24,7 @@
 //! are compared with the exact kernel's, exactly (rational arithmetic on the
 //! binary64 outputs taken as their exact values).
 
+use crate::plot::{median_duration, sci, slope, Frame};
 use crate::progress::Steps;
 use penumbra::io::output::sqrt_nearest;
 use penumbra::kernel::{
@@ -421,18 +422,6 @@ struct Measured {
 
 const KERNELS: [&str; 3] = ["f64", "filtered", "exact"];
 
-fn median(v: &[Duration]) -> Duration {
-    let mut s = v.to_vec();
-    s.sort();
-    if s.is_empty() {
-        Duration::ZERO
-    } else if s.len() % 2 == 1 {
-        s[s.len() / 2]
-    } else {
-        (s[s.len() / 2 - 1] + s[s.len() / 2]) / 2
-    }
-}
-
 struct Config {
     quick: bool,
     /// The report path (for the report's own header).
@@ -542,7 +531,7 @@ fn measure(w: Workload, cfg: &Config, progress: &mut Steps) -> Measured {
     drop((out_f, out_l, out_e));
     let mut k: [KernelResult; 3] = Default::default();
     for (i, kr) in k.iter_mut().enumerate() {
-        kr.median = median(&times[i]);
+        kr.median = median_duration(&times[i]);
         kr.errors = errors[i].clone();
     }
     k[1].stats = stats;
@@ -581,24 +570,6 @@ fn ratio(m: &Measured, k: usize) -> f64 {
     } else {
         f64::NAN
     }
-}
-
-/// Least-squares slope of `ln y` against `ln x`.
-fn slope(pts: &[(f64, f64)]) -> f64 {
-    let pts: Vec<(f64, f64)> = pts
-        .iter()
-        .filter(|(x, y)| *x > 0.0 && *y > 0.0)
-        .map(|(x, y)| (x.ln(), y.ln()))
-        .collect();
-    let n = pts.len() as f64;
-    if pts.len() < 2 {
-        return f64::NAN;
-    }
-    let mx = pts.iter().map(|p| p.0).sum::<f64>() / n;
-    let my = pts.iter().map(|p| p.1).sum::<f64>() / n;
-    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-    let sxx: f64 = pts.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
-    sxy / sxx
 }
 
 // ------------------------------------------------------------ probes
@@ -658,7 +629,7 @@ fn orient_probe(seed: u64) -> (f64, f64) {
             }
             ts.push(t.elapsed());
         }
-        median(&ts).as_secs_f64() * 1e9 / (pts.len() / 3) as f64
+        median_duration(&ts).as_secs_f64() * 1e9 / (pts.len() / 3) as f64
     }
     (time(&pf), time(&pl))
 }
@@ -700,7 +671,7 @@ fn area_probe(quick: bool) -> Vec<(usize, f64, f64, u32)> {
                     }
                     ts.push(t.elapsed() / reps as u32);
                 }
-                median(&ts).as_secs_f64() * 1e9
+                median_duration(&ts).as_secs_f64() * 1e9
             };
             let tf = time(&mut || twice_signed_area(std::hint::black_box(&pf)).sign());
             let tl = time(&mut || twice_signed_area(std::hint::black_box(&pl)).sign());
@@ -711,14 +682,6 @@ fn area_probe(quick: bool) -> Vec<(usize, f64, f64, u32)> {
 }
 
 // ------------------------------------------------------------ report
-
-fn fmt_err(v: f64) -> String {
-    if v == 0.0 {
-        "0".into()
-    } else {
-        format!("{v:.1e}")
-    }
-}
 
 fn fmt_us(v: f64) -> String {
     if v >= 1000.0 {
@@ -906,8 +869,8 @@ fn table(ms: &[Measured], group: Group, out: &mut String) {
             f.wrong_pairs,
             f.wrong_scenes,
             err_cell(f),
-            fmt_err(f.worst_vertex),
-            fmt_err(f.worst_area),
+            sci(f.worst_vertex, 1),
+            sci(f.worst_area, 1),
         );
     }
 }
@@ -949,51 +912,24 @@ fn svg_plot(ms: &[Measured]) -> String {
     let sx = |x: f64| l + (x - xmin) / (xmax - xmin) * (w - l - r);
     let sy = |y: f64| t + (ymax - y) / (ymax - ymin) * (h - t - b);
     let colors = ["#d62728", "#1f77b4", "#2ca02c"];
+    let frame = Frame { w, h, l, r, t, b };
     let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"11\">"
-    );
-    let _ = writeln!(s, "<rect width=\"{w}\" height=\"{h}\" fill=\"white\"/>");
+    frame.open(&mut s);
     for xi in (xmin as i64)..=(xmax as i64) {
-        let x = sx(xi as f64);
-        let _ = writeln!(
-            s,
-            "<line x1=\"{x:.1}\" y1=\"{t}\" x2=\"{x:.1}\" y2=\"{:.1}\" stroke=\"#ddd\"/><text x=\"{x:.1}\" y=\"{:.1}\" text-anchor=\"middle\">1e{xi}</text>",
-            h - b,
-            h - b + 14.0
-        );
+        frame.x_tick(&mut s, sx(xi as f64), &format!("1e{xi}"));
     }
     for yi in (-18..=0).step_by(3) {
-        let y = sy(yi as f64);
-        let _ = writeln!(
-            s,
-            "<line x1=\"{l}\" y1=\"{y:.1}\" x2=\"{:.1}\" y2=\"{y:.1}\" stroke=\"#ddd\"/><text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">1e{yi}</text>",
-            w - r,
-            l - 4.0,
-            y + 4.0
-        );
+        frame.y_tick(&mut s, sy(yi as f64), &format!("1e{yi}"), "stroke=\"#ddd\"");
     }
     for (yv, text) in [(-19.0, "0 (exact)"), (1.0, "invalid/failed")] {
-        let y = sy(yv);
-        let _ = writeln!(
-            s,
-            "<line x1=\"{l}\" y1=\"{y:.1}\" x2=\"{:.1}\" y2=\"{y:.1}\" stroke=\"#999\" stroke-dasharray=\"4 3\"/><text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">{text}</text>",
-            w - r,
-            l - 4.0,
-            y + 4.0
-        );
+        let style = "stroke=\"#999\" stroke-dasharray=\"4 3\"";
+        frame.y_tick(&mut s, sy(yv), text, style);
     }
-    let _ = writeln!(
-        s,
-        "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">time per pair (µs, median, log scale)</text>",
-        (l + w - r) / 2.0,
-        h - 12.0
-    );
-    let _ = writeln!(
-        s,
-        "<text transform=\"translate(14,{:.1}) rotate(-90)\" text-anchor=\"middle\">worst relative area error of the symmetric difference</text>",
-        (t + h - b) / 2.0
+    frame.x_label(&mut s, "time per pair (µs, median, log scale)");
+    frame.y_label(
+        &mut s,
+        14.0,
+        "worst relative area error of the symmetric difference",
     );
     for (x, y, k, label) in &pts {
         let _ = writeln!(
@@ -1313,8 +1249,8 @@ fn report_markdown(
             100.0 * f.wrong_scenes as f64 / f.scenes.max(1) as f64,
             f.wrong_pairs,
             f.pairs,
-            fmt_err(f.worst_vertex),
-            fmt_err(f.worst_area),
+            sci(f.worst_vertex, 1),
+            sci(f.worst_area, 1),
             l.wrong_pairs
         );
     }
@@ -1376,8 +1312,8 @@ fn report_markdown(
             f.scenes,
             100.0 * f.wrong_scenes as f64 / f.scenes.max(1) as f64,
             err_cell(f),
-            fmt_err(f.worst_vertex),
-            fmt_err(f.worst_area),
+            sci(f.worst_vertex, 1),
+            sci(f.worst_area, 1),
             l.wrong_pairs,
             l.differs,
             fmt_ratio(ratio(m, 1))

@@ -3,6 +3,7 @@
 mod bench;
 mod commands;
 mod gen;
+mod plot;
 mod progress;
 
 use clap::{Parser, Subcommand, ValueEnum};

@@ -15,6 +15,7 @@
 //! The Markdown is written to the report path (plots beside it, named after
 //! it) or printed to standard output.
 
+use crate::plot::{esc, median, sci, slope, Frame};
 use crate::progress::Steps;
 use glam::DVec3;
 use penumbra::kernel::Rational;
@@ -102,36 +103,6 @@ fn timed<T>(min: usize, max: usize, budget: f64, mut f: impl FnMut() -> T) -> (T
         }
     }
     (value, median(&mut times))
-}
-
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n == 0 {
-        f64::NAN
-    } else if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
-}
-
-/// Least-squares slope of `ln y` against `ln x` over the positive pairs.
-fn slope(pts: &[(f64, f64)]) -> f64 {
-    let pts: Vec<(f64, f64)> = pts
-        .iter()
-        .filter(|(x, y)| *x > 0.0 && *y > 0.0)
-        .map(|(x, y)| (x.ln(), y.ln()))
-        .collect();
-    if pts.len() < 2 {
-        return f64::NAN;
-    }
-    let n = pts.len() as f64;
-    let mx = pts.iter().map(|p| p.0).sum::<f64>() / n;
-    let my = pts.iter().map(|p| p.1).sum::<f64>() / n;
-    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-    let sxx: f64 = pts.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
-    sxy / sxx
 }
 
 /// The sizes the order is fitted over: the finest three.
@@ -591,12 +562,6 @@ const COLORS: [&str; 8] = [
     "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf",
 ];
 
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-}
-
 fn marker_svg(m: Marker, x: f64, y: f64, color: &str, title: &str) -> String {
     let t = format!("<title>{}</title>", esc(title));
     match m {
@@ -651,12 +616,9 @@ fn loglog(axes: &Axes, series: &[Series]) -> String {
     }
     let sx = |x: f64| l + (x.log10() - xmin) / (xmax - xmin) * (w - l - r);
     let sy = |y: f64| t + (ymax - y.log10()) / (ymax - ymin) * (h - t - b);
+    let frame = Frame { w, h, l, r, t, b };
     let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"11\">"
-    );
-    let _ = writeln!(s, "<rect width=\"{w}\" height=\"{h}\" fill=\"white\"/>");
+    frame.open(&mut s);
     let _ = writeln!(
         s,
         "<text x=\"{:.1}\" y=\"20\" text-anchor=\"middle\" font-size=\"13\">{}</text>",
@@ -670,24 +632,12 @@ fn loglog(axes: &Axes, series: &[Series]) -> String {
             .collect(),
     };
     for (v, label) in xt {
-        let x = sx(v);
-        let _ = writeln!(
-            s,
-            "<line x1=\"{x:.1}\" y1=\"{t}\" x2=\"{x:.1}\" y2=\"{:.1}\" stroke=\"#ddd\"/><text x=\"{x:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{label}</text>",
-            h - b,
-            h - b + 14.0
-        );
+        frame.x_tick(&mut s, sx(v), &label);
     }
     let step = ((ymax - ymin) / 10.0).ceil().max(1.0) as usize;
     for e in (ymin as i64..=ymax as i64).step_by(step) {
         let y = sy(10f64.powi(e as i32));
-        let _ = writeln!(
-            s,
-            "<line x1=\"{l}\" y1=\"{y:.1}\" x2=\"{:.1}\" y2=\"{y:.1}\" stroke=\"#ddd\"/><text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">1e{e}</text>",
-            w - r,
-            l - 4.0,
-            y + 4.0
-        );
+        frame.y_tick(&mut s, y, &format!("1e{e}"), "stroke=\"#ddd\"");
     }
     let _ = writeln!(
         s,
@@ -695,19 +645,8 @@ fn loglog(axes: &Axes, series: &[Series]) -> String {
         w - l - r,
         h - t - b
     );
-    let _ = writeln!(
-        s,
-        "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{}</text>",
-        (l + w - r) / 2.0,
-        h - 12.0,
-        esc(&axes.xlabel)
-    );
-    let _ = writeln!(
-        s,
-        "<text transform=\"translate(16,{:.1}) rotate(-90)\" text-anchor=\"middle\">{}</text>",
-        (t + h - b) / 2.0,
-        esc(&axes.ylabel)
-    );
+    frame.x_label(&mut s, &esc(&axes.xlabel));
+    frame.y_label(&mut s, 16.0, &esc(&axes.ylabel));
     for (k, se) in series.iter().enumerate() {
         let pts: Vec<(f64, f64)> = se
             .points
@@ -785,14 +724,6 @@ struct Results {
     furnace: Vec<Furnace>,
     light: Vec<LightResult>,
     wall: f64,
-}
-
-fn e3(v: f64) -> String {
-    if v == 0.0 {
-        "0".into()
-    } else {
-        format!("{v:.2e}")
-    }
 }
 
 fn ms(v: f64) -> String {
@@ -901,11 +832,11 @@ fn markdown(plan: &Plan, res: &Results, plots: Option<[&str; 3]>, command: &str)
                 r.k,
                 r.points,
                 r.value,
-                e3(c.err(r)),
-                e3(c.rel(r)),
+                sci(c.err(r), 2),
+                sci(c.rel(r), 2),
                 r.value - c.exact,
                 ms(r.time),
-                r.gap.map_or("—".into(), e3)
+                r.gap.map_or("—".into(), |g| sci(g, 2))
             );
         }
         let _ = writeln!(s);
@@ -1125,7 +1056,7 @@ fn markdown(plan: &Plan, res: &Results, plots: Option<[&str; 3]>, command: &str)
             r.dist.as_str(),
             r.closed,
             r.quad,
-            e3(r.closed_rel()),
+            sci(r.closed_rel(), 2),
             ms(r.closed_time),
             ms(r.quad_time)
         );
@@ -1144,7 +1075,7 @@ fn markdown(plan: &Plan, res: &Results, plots: Option<[&str; 3]>, command: &str)
     for r in &res.light {
         let _ = write!(s, "| {} | {} |", cases[r.case].short, r.dist.as_str());
         for &(_, e, t) in &r.mc {
-            let _ = write!(s, " {} ({}) |", e3(e), ms(t));
+            let _ = write!(s, " {} ({}) |", sci(e, 2), ms(t));
         }
         let _ = writeln!(s);
     }
@@ -1169,7 +1100,7 @@ fn markdown(plan: &Plan, res: &Results, plots: Option<[&str; 3]>, command: &str)
         s,
         "\nThe Monte-Carlo error falls like N^q with q between {lo:.2} and {hi:.2} (fitted over all N; −1/2 expected). \
          The closed form agrees with the quadrature to {} relative or better in every case.\n",
-        e3(worst_closed)
+        sci(worst_closed, 2)
     );
     if let Some(p) = plots {
         let _ = writeln!(
@@ -1243,9 +1174,9 @@ fn markdown(plan: &Plan, res: &Results, plots: Option<[&str; 3]>, command: &str)
          distance between the faces (compare the 2 × 1 pair at distance 1/2), so faces close together need \
          proportionally smaller subfaces.",
         fin_k(sep),
-        e3(finest(sep)),
+        sci(finest(sep), 2),
         fin_k(&res.cases[3]),
-        e3(finest(&res.cases[3]))
+        sci(finest(&res.cases[3]), 2)
     );
     let _ = writeln!(
         s,
@@ -1255,7 +1186,7 @@ fn markdown(plan: &Plan, res: &Results, plots: Option<[&str; 3]>, command: &str)
          the two-patch scheme allows (h = 1/{}) the shared-edge factor is still {} low; 1% would need {}, \
          far past what MAX_POINTS allows for a dense coupling.",
         fin_k(edge),
-        e3(finest(edge)),
+        sci(finest(edge), 2),
         size_for(edge, 1e-2)
     );
     let _ = writeln!(
@@ -1264,9 +1195,9 @@ fn markdown(plan: &Plan, res: &Results, plots: Option<[&str; 3]>, command: &str)
          {} low (relative) at h = 1/{}: with reflectance ρ a row-sum deficit 1 − S lowers M by about \
          ρ (1 − S) / (1 − ρ S) relative, and the lost flux appears as \"escaped\" in the energy bookkeeping \
          although the box is closed. {}The solver does not extrapolate.",
-        e3(1.0 - last_row.sum),
+        sci(1.0 - last_row.sum, 2),
         last_row.k,
-        e3((exact - last_f.mean) / exact),
+        sci((exact - last_f.mean) / exact, 2),
         last_f.k,
         rich_last.map_or(String::new(), |(r1, rp)| format!(
             "Richardson extrapolation of the row sum from h = 1/{} and 1/{} leaves 1 − S* = {:+.1e} with p = 1 \
@@ -1296,7 +1227,7 @@ fn markdown(plan: &Plan, res: &Results, plots: Option<[&str; 3]>, command: &str)
          Monte Carlo would need about {:.0} samples per point for a mean error of 1% in the worst of these \
          configurations (extrapolated from N = {} with N^(−1/2)). At any practical subface size the form factors, \
          not the direct light, dominate the error of a radiosity solution.",
-        e3(worst_closed),
+        sci(worst_closed, 2),
         ms(slow_closed),
         n_for_1,
         plan.samples.last().copied().unwrap_or(0)
