@@ -8,6 +8,7 @@ use common::kernels::{assert_same, compare_scene, CONSTRUCTIONS};
 use penumbra::io::number::{parse_exact_str, to_exact_string};
 use penumbra::kernel::{filter_stats, reset_filter_stats, Filtered, Point3, Rational};
 use penumbra::kernel::{Scalar, Sign};
+use penumbra::testing::families::{Draw, Rng};
 use penumbra::{
     scene_pairs, scene_shadows, take_pass_stats, Construction, ConvexPolyhedron, PairShadow, Scene,
 };
@@ -94,24 +95,24 @@ fn identities_with_ambiguous_intervals() {
 // ---------------------------------------------------------------------------
 // (2) random expressions
 
-struct XorShift(u64);
+/// The draws of the random expressions, from the families' generator.
+trait Draws {
+    /// Uniform in `0..n`.
+    fn below(&mut self, n: u64) -> u64;
+    /// Uniform in `-m..=m`.
+    fn int(&mut self, m: i64) -> i64;
+}
 
-impl XorShift {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        self.0
-    }
+impl Draws for Rng {
     fn below(&mut self, n: u64) -> u64 {
-        self.next() % n
+        self.range(0, n as i64) as u64
     }
     fn int(&mut self, m: i64) -> i64 {
-        (self.below(2 * m as u64 + 1)) as i64 - m
+        self.range(-m, m + 1)
     }
 }
 
-fn random_leaf(rng: &mut XorShift) -> Rational {
+fn random_leaf(rng: &mut Rng) -> Rational {
     match rng.below(6) {
         0 => q(&rng.int(20).to_string()),
         1 => q(&format!("{}/{}", rng.int(50), 1 + rng.below(30))),
@@ -133,7 +134,7 @@ fn random_leaf(rng: &mut XorShift) -> Rational {
 #[test]
 fn random_expressions_agree_with_rationals() {
     let _g = serial();
-    let mut rng = XorShift(0x853c_49e6_748f_ea9b);
+    let mut rng = Rng::new(0x853c_49e6_748f_ea9b, "expressions");
     let mut zeros = 0;
     for round in 0..40 {
         let mut pool: Vec<(Filtered, Rational)> = (0..8)

@@ -2,6 +2,7 @@
 //! degenerate inputs, and random sets checked against brute force.
 
 use penumbra::kernel::{orient3d, Point3, Rational, Sign};
+use penumbra::testing::families::{Draw, Rng};
 use penumbra::{convex_hull_3d, ConvexPolyhedron, HullError, HullFaces};
 use std::collections::HashSet;
 
@@ -18,25 +19,21 @@ fn pf(x: f64, y: f64, z: f64) -> Point3<Rational> {
     Point3::new(c(x), c(y), c(z))
 }
 
-struct XorShift(u64);
+/// The draws of these tests, from the families' generator.
+trait Draws {
+    /// Uniform integer in `[-r, r]`.
+    fn int(&mut self, r: i64) -> i64;
+    /// Shuffles `v` (Fisher-Yates).
+    fn shuffle<T>(&mut self, v: &mut [T]);
+}
 
-impl XorShift {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        self.0
-    }
-    /// Uniform-ish integer in `[-r, r]`.
+impl Draws for Rng {
     fn int(&mut self, r: i64) -> i64 {
-        (self.next() % (2 * r as u64 + 1)) as i64 - r
-    }
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+        self.range(-r, r + 1)
     }
     fn shuffle<T>(&mut self, v: &mut [T]) {
         for i in (1..v.len()).rev() {
-            let j = (self.next() % (i as u64 + 1)) as usize;
+            let j = self.range(0, i as i64 + 1) as usize;
             v.swap(i, j);
         }
     }
@@ -276,7 +273,7 @@ fn cube_with_inner_and_boundary_points() {
         Rational::new(1.into(), 2.into()),
         Rational::new(5.into(), 3.into()),
     ));
-    let mut rng = XorShift(12345);
+    let mut rng = Rng::new(12345, "hull3d");
     rng.shuffle(&mut pts);
     let corner_positions: Vec<usize> = (0..pts.len())
         .filter(|&i| {
@@ -399,7 +396,7 @@ fn duplicates() {
 
 #[test]
 fn random_integer_points() {
-    let mut rng = XorShift(0x1234_5678_9abc_def1);
+    let mut rng = Rng::new(0x1234_5678_9abc_def1, "hull3d");
     let pts: Vec<_> = (0..300)
         .map(|_| pt(rng.int(50), rng.int(50), rng.int(50)))
         .collect();
@@ -415,11 +412,11 @@ fn random_integer_points() {
 /// against brute force: the vertex set and the number of facets.
 #[test]
 fn small_degenerate_sets_match_brute_force() {
-    let mut rng = XorShift(99);
+    let mut rng = Rng::new(99, "hull3d");
     let mut tried = 0;
     for _ in 0..60 {
-        let n = 5 + (rng.next() % 9) as usize;
-        let r = 1 + (rng.next() % 2) as i64;
+        let n = 5 + (rng.next_u64() % 9) as usize;
+        let r = 1 + (rng.next_u64() % 2) as i64;
         let pts: Vec<_> = (0..n)
             .map(|_| pt(rng.int(r), rng.int(r), rng.int(r)))
             .collect();
@@ -480,7 +477,7 @@ fn f64_points_on_a_sphere_are_all_vertices() {
 fn grid_on_a_cube_surface_keeps_only_corners() {
     let mut pts = cube_surface_grid(5);
     assert_eq!(pts.len(), 6 * 6 * 6 - 4 * 4 * 4);
-    let mut rng = XorShift(2024);
+    let mut rng = Rng::new(2024, "hull3d");
     rng.shuffle(&mut pts);
     for mode in [HullFaces::Merged, HullFaces::Triangulated] {
         let poly = convex_hull_3d(&pts, mode).unwrap();
@@ -567,13 +564,13 @@ fn exact_rational_sphere_points() {
 
 #[test]
 fn near_coplanar_points_perturbed_by_ulps() {
-    let mut rng = XorShift(77);
+    let mut rng = Rng::new(77, "hull3d");
     // Points on z = 1 moved by a few ulps up or down.
     let mut pts = Vec::new();
     for _ in 0..200 {
         let k = rng.int(3) as f64;
         let z = 1.0 + k * f64::EPSILON;
-        pts.push(pf(rng.unit(), rng.unit(), z));
+        pts.push(pf(rng.unit(0.0, 1.0), rng.unit(0.0, 1.0), z));
     }
     for mode in [HullFaces::Merged, HullFaces::Triangulated] {
         let poly = convex_hull_3d(&pts, mode).unwrap();
