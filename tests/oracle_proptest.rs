@@ -8,10 +8,10 @@
 //!   reports the shrunk scene together with the oracle's summary: the second
 //!   test shows (and checks) what such a failure looks like.
 
-use penumbra::io::scene::{PairDoc, RegionDoc, ShadowsDoc};
+use penumbra::io::scene::ShadowsDoc;
 use penumbra::kernel::{Point3, Rational, Scalar};
 use penumbra::oracle::{check, Report, Tolerances};
-use penumbra::{scene_shadows, Construction, Scene};
+use penumbra::Scene;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestError, TestRng, TestRunner};
 
@@ -88,35 +88,9 @@ fn scene_text(s: &SceneSpec) -> Option<String> {
 }
 
 /// The implementation under test: the plain binary64 pipeline, its output
-/// turned into a shadow document (each binary64 value taken exactly, as a
-/// JSON reader would). `None` if it produced a non-finite coordinate.
+/// turned into a shadow document (`testing::candidate::binary64`).
 fn f64_candidate(scene: &Scene<Rational>) -> Option<ShadowsDoc> {
-    let sf = scene.convert::<f64>();
-    let pairs = scene_shadows(&sf, Construction::HullIntersection).ok()?;
-    let region = |pts: &[Point3<f64>]| -> Option<RegionDoc> {
-        let vertices = pts
-            .iter()
-            .map(|p| Some([p.x.to_rational()?, p.y.to_rational()?, p.z.to_rational()?]))
-            .collect::<Option<Vec<_>>>()?;
-        Some(RegionDoc {
-            vertices,
-            area_sq: None,
-        })
-    };
-    let pairs = pairs
-        .iter()
-        .map(|p| {
-            Some(PairDoc {
-                receiver: sf.receivers[p.receiver].name.clone(),
-                occluder: sf.occluders[p.occluder].name.clone(),
-                case: p.case.as_str().to_string(),
-                reason: p.reason.clone(),
-                penumbra: region(&p.penumbra)?,
-                umbra: region(&p.umbra)?,
-            })
-        })
-        .collect::<Option<Vec<_>>>()?;
-    Some(ShadowsDoc { pairs })
+    penumbra::testing::candidate::binary64(scene)
 }
 
 /// Runs the implementation and the oracle on one scene.

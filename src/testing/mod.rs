@@ -2,8 +2,10 @@
 //! named scene families ([`families`], one generator for `penumbra gen`,
 //! the bench and the tests), their proptest strategies ([`strategies`],
 //! feature `proptest`) and the agreement checks of the independent paths
-//! ([`verify`]).
+//! ([`verify`]), and [`candidate`], another kernel's loops as a candidate
+//! for the oracle.
 
+pub mod candidate;
 pub mod families;
 #[cfg(feature = "proptest")]
 pub mod strategies;
