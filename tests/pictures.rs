@@ -289,7 +289,7 @@ fn temp_dir(name: &str) -> PathBuf {
 }
 
 fn example(name: &str) -> String {
-    format!("{}/examples/{name}.json", env!("CARGO_MANIFEST_DIR"))
+    format!("{}/examples/scenes/{name}.json", env!("CARGO_MANIFEST_DIR"))
 }
 
 /// Width and height from a PNG's IHDR chunk, after checking the signature.
