@@ -3,6 +3,8 @@
 mod bench;
 mod commands;
 mod gen;
+mod plot;
+mod progress;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use penumbra::io::{output, report, svg};

@@ -1,8 +1,12 @@
 //! Testing support for this crate and for other crates' test suites: the
 //! named scene families ([`families`], one generator for `penumbra gen`,
-//! the bench and the tests) and their proptest strategies ([`strategies`],
-//! feature `proptest`).
+//! the bench and the tests), their proptest strategies ([`strategies`],
+//! feature `proptest`) and the agreement checks of the independent paths
+//! ([`verify`]), and [`candidate`], another kernel's loops as a candidate
+//! for the oracle.
 
+pub mod candidate;
 pub mod families;
 #[cfg(feature = "proptest")]
 pub mod strategies;
+pub mod verify;
