@@ -431,6 +431,8 @@ struct Config {
     counts: Vec<usize>,
     family_scenes: usize,
     classroom_scenes: usize,
+    /// Occluder counts of the whole-run series (`crate::whole`).
+    whole: Vec<usize>,
     /// Target wall time of the repetitions of one workload.
     budget: Duration,
     min_reps: usize,
@@ -448,6 +450,7 @@ impl Config {
                 counts: vec![1, 10, 100],
                 family_scenes: 4,
                 classroom_scenes: 32,
+                whole: vec![1, 10, 100],
                 budget: Duration::from_millis(150),
                 min_reps: 3,
                 max_reps: 7,
@@ -461,6 +464,7 @@ impl Config {
                 counts: vec![1, 10, 100, 1000, 10000],
                 family_scenes: 40,
                 classroom_scenes: 2048,
+                whole: vec![1, 10, 100, 400, 1000, 10000],
                 budget: Duration::from_secs(4),
                 min_reps: 3,
                 max_reps: 21,
@@ -965,6 +969,7 @@ fn svg_plot(ms: &[Measured]) -> String {
 fn report_markdown(
     cfg: &Config,
     ms: &[Measured],
+    whole: &[crate::whole::WholeRun],
     v: &Verdict,
     pred: &[(&str, usize, usize); 3],
     probe: &[(usize, f64, f64, u32)],
@@ -1217,6 +1222,7 @@ fn report_markdown(
     }
     let _ = writeln!(o);
     // Stability.
+    whole_section(&mut o, whole);
     let _ = writeln!(o, "## Numerical stability\n");
     let _ = writeln!(
         o,
@@ -1333,7 +1339,52 @@ fn report_markdown(
     o
 }
 
-fn summary(ms: &[Measured], v: &Verdict) -> String {
+/// The whole-run section: the end-to-end series, its exponents and the
+/// figures the whole-run targets name.
+fn whole_section(o: &mut String, whole: &[crate::whole::WholeRun]) {
+    use crate::whole::{exponent, table, KERNELS};
+    let _ = writeln!(o, "## Whole runs\n");
+    let _ = writeln!(
+        o,
+        "What a user of `penumbra shadow` waits for: the scene text in, the shadows text out, per kernel, \
+         split into parse (JSON to a scene description), validate (every scene rule, exactly), pairs (the scene in \
+         the kernel's numbers and every pair's loops) and output (the `penumbra-shadows/1` document with its exact \
+         values, as text). The scenes: `n` hulls of 22 vertices each with dyadic coordinates that binary64 cannot \
+         hold (`testing::families::hulls_scene`), over one floor; generating the text is not timed. Each kernel runs \
+         each scene once, on the same thread as the rest of the bench (`scene_shadows` may use the other core). \
+         \"output = exact\" compares each kernel's pairs with the exact kernel's, field by field.\n"
+    );
+    o.push_str(&table(whole));
+    o.push('\n');
+    if whole.len() >= 2 {
+        let from = whole
+            .iter()
+            .map(|r| r.occluders)
+            .filter(|&n| n >= 10)
+            .min()
+            .unwrap_or(1);
+        let e: Vec<String> = (0..3)
+            .map(|k| format!("{} {:.2}", KERNELS[k], exponent(whole, k, from)))
+            .collect();
+        let _ = writeln!(
+            o,
+            "Scaling exponents of the whole time (setup included), from {from} occluders on: {}.\n",
+            e.join(", ")
+        );
+    }
+    if let Some(r) = whole.iter().find(|r| r.occluders == 400) {
+        let (f, x) = (r.total(1).as_secs_f64(), r.total(0).as_secs_f64());
+        let _ = writeln!(
+            o,
+            "400 hulls: filtered {:.2} s end to end (validation {:.2} s), {:.1}x the f64 kernel's whole run.\n",
+            f,
+            r.times[1][1].as_secs_f64(),
+            f / x
+        );
+    }
+}
+
+fn summary(ms: &[Measured], whole: &[crate::whole::WholeRun], v: &Verdict) -> String {
     let mut o = String::new();
     let _ = writeln!(
         o,
@@ -1350,6 +1401,18 @@ fn summary(ms: &[Measured], v: &Verdict) -> String {
             fmt_ratio(ratio(m, 1)),
             fmt_ratio(ratio(m, 2)),
             m.k[0].errors.wrong_pairs
+        );
+    }
+    for r in whole {
+        let t = |k: usize| r.total(k).as_secs_f64() * 1e3;
+        let _ = writeln!(
+            o,
+            "whole run, {} hulls (parse, validate, pairs, output): f64 {:.1} ms, filtered {:.1} ms ({}), exact {:.1} ms",
+            r.occluders,
+            t(0),
+            t(1),
+            fmt_ratio(t(1) / t(0)),
+            t(2)
         );
     }
     let _ = writeln!(
@@ -1382,7 +1445,7 @@ pub fn run(report: Option<&str>, quick: bool, seed: u64) -> ExitCode {
     let mut cfg = Config::new(quick, seed);
     cfg.report = report.unwrap_or_default().to_string();
     let wall = Instant::now();
-    let steps = cfg.sizes.len() + cfg.counts.len() + Family::ALL.len() + 2;
+    let steps = cfg.sizes.len() + cfg.counts.len() + Family::ALL.len() + 3;
     let mut progress = Steps::new(steps as f64);
     let previous_hook = std::panic::take_hook();
     std::panic::set_hook(Box::new(|info| {
@@ -1446,6 +1509,8 @@ pub fn run(report: Option<&str>, quick: bool, seed: u64) -> ExitCode {
         };
         ms.push(measure(w, &cfg, &mut progress));
     }
+    let whole = crate::whole::whole_runs(&cfg.whole, seed, |what| progress.show(0.0, what));
+    progress.step("whole runs");
     progress.show(0.0, "probes");
     let pred = classroom_predicate();
     progress.step("probes");
@@ -1453,7 +1518,22 @@ pub fn run(report: Option<&str>, quick: bool, seed: u64) -> ExitCode {
     let op = orient_probe(seed);
     progress.finish();
     std::panic::set_hook(previous_hook);
-    let v = verdict(&ms);
+    let mut v = verdict(&ms);
+    let whole = match whole {
+        Ok(w) => w,
+        Err(e) => {
+            v.bugs.push(format!("whole run: {e}"));
+            Vec::new()
+        }
+    };
+    for r in &whole {
+        if !r.identical[1] {
+            v.bugs.push(format!(
+                "whole run of {} occluders: filtered output differs from exact",
+                r.occluders
+            ));
+        }
+    }
     let code = if v.bugs.is_empty() {
         ExitCode::SUCCESS
     } else {
@@ -1467,17 +1547,27 @@ pub fn run(report: Option<&str>, quick: bool, seed: u64) -> ExitCode {
                 .file_name()
                 .map(|s| s.to_string_lossy().to_string())
                 .unwrap_or_else(|| "speed-vs-error.svg".into());
-            let md = report_markdown(&cfg, &ms, &v, &pred, &probe, op, &svg_name, wall.elapsed());
+            let md = report_markdown(
+                &cfg,
+                &ms,
+                &whole,
+                &v,
+                &pred,
+                &probe,
+                op,
+                &svg_name,
+                wall.elapsed(),
+            );
             if let Err(e) =
                 std::fs::write(p, md).and_then(|_| std::fs::write(&svg_path, svg_plot(&ms)))
             {
                 eprintln!("error: {path}: {e}");
                 return ExitCode::from(2);
             }
-            eprint!("{}", summary(&ms, &v));
+            eprint!("{}", summary(&ms, &whole, &v));
             eprintln!("wrote {} and {}", p.display(), svg_path.display());
         }
-        None => print!("{}", summary(&ms, &v)),
+        None => print!("{}", summary(&ms, &whole, &v)),
     }
     code
 }

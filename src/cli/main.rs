@@ -5,6 +5,7 @@ mod commands;
 mod gen;
 mod plot;
 mod progress;
+mod whole;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use penumbra::io::{output, report, svg};
