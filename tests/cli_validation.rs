@@ -925,3 +925,71 @@ fn json_unsupported_format() {
         r#"format: unsupported format "penumbra-scene/2"; expected "penumbra-scene/1""#,
     );
 }
+
+// ---------------------------------------------------------------------------
+// `penumbra check`: broken candidates fail (exit 1), wrong documents are
+// unusable input (exit 2) and say what was expected.
+
+/// Writes the valid scene and its exact shadows (from `penumbra shadow`).
+fn scene_and_shadows(dir: &TempDir) -> (String, String) {
+    let scene = dir.write("scene.json", &valid_scene());
+    let s = run(&["shadow", &scene]);
+    assert_eq!(s.code, 0, "{}", s.stderr);
+    let shadows = dir.write("shadows.json", &s.stdout);
+    (scene, shadows)
+}
+
+#[test]
+fn check_non_finite_candidate_coordinates_exit_1_naming_the_pair() {
+    let dir = TempDir::new("check-non-finite");
+    let (scene, shadows) = scene_and_shadows(&dir);
+    let text = std::fs::read_to_string(&shadows).unwrap();
+    let ok = run(&["check", &scene, &shadows]);
+    assert_eq!(ok.code, 0, "{}", ok.stderr);
+    for token in ["NaN", "Infinity", "-Infinity", "1e300"] {
+        // The first exact coordinate of the first umbra, "0" as written.
+        let at = text.find("\"umbra\"").unwrap();
+        let v = at + text[at..].find("\"vertices\"").unwrap();
+        let c = v + text[v..].find("\"0\"").unwrap();
+        let cand = format!("{}{token}{}", &text[..c], &text[c + 3..]);
+        let file = dir.write("cand.json", &cand);
+        let r = run(&["check", &scene, &file]);
+        assert_eq!(r.code, 1, "{token}: {}", r.stderr);
+        assert!(
+            r.stderr.contains("FAIL floor/box")
+                && r.stderr.contains("defect: umbra: vertex 0 coordinate"),
+            "{token}: {}",
+            r.stderr
+        );
+    }
+}
+
+#[test]
+fn check_names_the_expected_format_and_swapped_arguments() {
+    let dir = TempDir::new("check-formats");
+    let (scene, shadows) = scene_and_shadows(&dir);
+    let r = run(&["check", &scene, &scene]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(
+        r.stderr
+            .contains("expected a shadows document (\"penumbra-shadows/1\"), found a scene"),
+        "{}",
+        r.stderr
+    );
+    let r = run(&["check", &shadows, &scene]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(r.stderr.contains("swapped"), "{}", r.stderr);
+    let v2 = std::fs::read_to_string(&shadows)
+        .unwrap()
+        .replace("penumbra-shadows/1", "penumbra-shadows/2");
+    let v2 = dir.write("v2.json", &v2);
+    let r = run(&["check", &scene, &v2]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("\"penumbra-shadows/2\"")
+            && r.stderr.contains("expected \"penumbra-shadows/1\"")
+            && !r.stderr.contains("penumbra-scene/1"),
+        "{}",
+        r.stderr
+    );
+}

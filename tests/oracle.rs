@@ -651,3 +651,197 @@ fn the_command_line_entry_exit_codes() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `k + 1/d` for `d = 10^(400 - j) + 7`: an exact string of about 800
+/// bytes, with a different denominator for each `j`.
+fn near(k: i64, j: usize) -> String {
+    let d = q(&format!("1e{}", 400 - j)) + q("7");
+    penumbra::io::number::to_exact_string(&(q(&k.to_string()) + q("1") / d))
+}
+
+/// The cube with the light and the top of the box at 800-byte fractions:
+/// the exact answer holds values of several thousand digits.
+fn long_number_scene() -> String {
+    let top = format!("\"{}\"", near(2, 1));
+    CUBE.replace(
+        r#""q1":[0,0,10],"q2":[4,0,10]"#,
+        &format!(
+            r#""q1":[0,0,"{}"],"q2":["{}","1/3","{}"]"#,
+            near(10, 2),
+            near(4, 3),
+            near(11, 4)
+        ),
+    )
+    .replace(",2]", &format!(",{top}]"))
+}
+
+fn longest_string(v: &Value) -> usize {
+    match v {
+        Value::String(s) => s.len(),
+        Value::Array(a) => a.iter().map(longest_string).max().unwrap_or(0),
+        Value::Object(o) => o.values().map(longest_string).max().unwrap_or(0),
+        _ => 0,
+    }
+}
+
+#[test]
+fn exact_values_longer_than_1000_bytes_are_read_back() {
+    let text = long_number_scene();
+    let s = scene(&text);
+    let doc = exact_doc(&s);
+    let longest = longest_string(&doc["pairs"]);
+    let umbra_longest = longest_string(&doc["pairs"][0]["umbra"]["vertices"]);
+    assert!(
+        umbra_longest > 1000,
+        "the scene should need long coordinates: {umbra_longest}"
+    );
+    // The old fixed limit of 1000 bytes refuses this answer...
+    let strict = penumbra::io::scene::ShadowLimits {
+        max_number_len: 1000,
+    };
+    let refused = penumbra::io::scene::parse_shadows_with(&doc.to_string(), &strict).unwrap();
+    assert!(refused.pairs[0].umbra.bad_coordinate.is_some());
+    // ...the limit derived from the answer reads it, and it is exact.
+    let r = penumbra::oracle::check_text(&s, &doc.to_string(), &Tolerances::exact()).unwrap();
+    assert!(r.passed(), "{}", r.summary());
+    // Twice the longest exact value is still read; far beyond it is a
+    // failing (not an unusable) candidate.
+    let mut padded = doc.clone();
+    let v = padded["pairs"][0]["penumbra"]["vertices"][0][0].clone();
+    let x = v.as_str().unwrap().to_string();
+    let (n, d) = x.split_once('/').unwrap_or((&x, "1"));
+    let k = "1".to_string() + &"0".repeat(longest * 3);
+    let scaled = format!("{n}{}/{d}{}", &k[1..], &k[1..]);
+    padded["pairs"][0]["penumbra"]["vertices"][0][0] = json!(scaled);
+    let r = penumbra::oracle::check_text(&s, &padded.to_string(), &Tolerances::exact()).unwrap();
+    assert!(!r.passed());
+    let p = &r.pairs[0];
+    assert!(
+        p.has("bad-coordinate", Some(Region::Penumbra)),
+        "{}",
+        r.summary()
+    );
+    assert!(
+        !p.has("bad-coordinate", Some(Region::Umbra)),
+        "{}",
+        r.summary()
+    );
+}
+
+#[test]
+fn broken_numbers_are_failing_candidates() {
+    let s = scene(CUBE);
+    let text = exact_doc(&s).to_string();
+    // As Python's json.dump writes non-finite floats: bare tokens.
+    for (token, region) in [
+        ("NaN", Region::Umbra),
+        ("Infinity", Region::Penumbra),
+        ("-Infinity", Region::Umbra),
+        ("null", Region::Penumbra),
+        ("\"1/0\"", Region::Penumbra),
+        ("1e400", Region::Umbra),
+        ("\"1e999999999\"", Region::Umbra),
+        ("\"1e-999999999\"", Region::Penumbra),
+        ("1e300", Region::Penumbra),
+        ("\"1/3e0\"", Region::Penumbra),
+    ] {
+        let mut doc: Value = serde_json::from_str(&text).unwrap();
+        doc["pairs"][0][region.as_str()]["vertices"][1][2] = json!("PLACEHOLDER");
+        let cand = doc.to_string().replace("\"PLACEHOLDER\"", token);
+        let result = penumbra::oracle::check_text(&s, &cand, &Tolerances::default());
+        if token == "\"1/3e0\"" {
+            // Not a number at all: unusable input, with its path.
+            let e = result.unwrap_err();
+            let path = format!("pairs[0].{}.vertices[1][2]", region.as_str());
+            assert_eq!(e.path, path, "{e}");
+            continue;
+        }
+        let r = result.unwrap_or_else(|e| panic!("{token}: {e}"));
+        assert!(!r.passed(), "{token}");
+        let p = r.pair("floor", "box").unwrap();
+        assert!(
+            p.has("bad-coordinate", Some(region)),
+            "{token}: {}",
+            r.summary()
+        );
+        let d = p
+            .defects
+            .iter()
+            .find(|d| d.kind() == "bad-coordinate")
+            .unwrap();
+        let msg = d.to_string();
+        assert!(msg.contains("vertex 1 coordinate z"), "{token}: {msg}");
+        assert!(r.summary().contains("floor/box"), "{}", r.summary());
+    }
+    // Inside strings the tokens are left alone (a name may hold them).
+    let renamed = text.replace("\"floor\"", "\"NaN Infinity\"");
+    let doc = parse_shadows(&renamed).unwrap();
+    assert_eq!(doc.pairs[0].receiver, "NaN Infinity");
+}
+
+#[test]
+fn documents_of_the_wrong_kind_name_the_expected_format() {
+    let s = scene(CUBE);
+    let e = penumbra::oracle::check_text(&s, CUBE, &Tolerances::default()).unwrap_err();
+    let msg = e.to_string();
+    assert!(
+        msg.contains("a scene") && msg.contains("\"penumbra-shadows/1\""),
+        "{msg}"
+    );
+    let doc = exact_doc(&s)
+        .to_string()
+        .replace("penumbra-shadows/1", "penumbra-shadows/2");
+    let msg = parse_shadows(&doc).unwrap_err().to_string();
+    assert!(
+        msg.contains("\"penumbra-shadows/2\"") && msg.contains("expected \"penumbra-shadows/1\""),
+        "{msg}"
+    );
+    let msg = Scene::<Rational>::from_json(&exact_doc(&s).to_string())
+        .unwrap_err()
+        .iter()
+        .map(|p| p.to_string())
+        .collect::<String>();
+    assert!(
+        msg.contains("shadows document") && msg.contains("penumbra-scene/1"),
+        "{msg}"
+    );
+}
+
+/// Through the JSON text, what `penumbra shadow` writes (the filtered
+/// kernel), `check` reads and passes with zero tolerances, on every family.
+#[cfg(feature = "proptest")]
+#[test]
+fn shadow_output_of_every_family_checks_exactly() {
+    use penumbra::io::pretty::to_pretty;
+    use penumbra::kernel::Filtered;
+    use penumbra::testing::families::Family;
+    use penumbra::testing::strategies::family_strategy;
+    use penumbra::PairOptions;
+    use proptest::test_runner::{Config, TestRunner};
+    let tol = Tolerances {
+        samples: 50,
+        ..Tolerances::exact()
+    };
+    for &f in Family::ALL {
+        let mut runner = TestRunner::new(Config {
+            cases: 3,
+            failure_persistence: None,
+            ..Config::default()
+        });
+        runner
+            .run(&family_strategy(f), |g| {
+                let Ok(s) = Scene::<Rational>::from_desc(&g.desc) else {
+                    return Ok(());
+                };
+                let fast = s.convert::<Filtered>();
+                let pairs =
+                    scene_shadows(&fast, PairOptions::loops(Construction::HullIntersection))
+                        .unwrap();
+                let text = to_pretty(&shadows_json(&fast, &pairs, "filtered"));
+                let r = penumbra::oracle::check_text(&s, &text, &tol).unwrap();
+                proptest::prop_assert!(r.passed(), "{}: {}", f.name(), r.summary());
+                Ok(())
+            })
+            .unwrap();
+    }
+}

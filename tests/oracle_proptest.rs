@@ -99,6 +99,8 @@ fn f64_candidate(scene: &Scene<Rational>) -> Option<ShadowsDoc> {
             .map(|p| Some([p.x.to_rational()?, p.y.to_rational()?, p.z.to_rational()?]))
             .collect::<Option<Vec<_>>>()?;
         Some(RegionDoc {
+            bad_coordinate: None,
+            bad_area_sq: None,
             vertices,
             area_sq: None,
         })

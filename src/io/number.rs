@@ -22,7 +22,10 @@ pub type Rational = num_rational::BigRational;
 /// see [`check_range`].
 pub const MAX_LOG2: i64 = 512;
 
-/// Longest exact-number string accepted by [`parse_exact_str`], in bytes.
+/// Longest exact-number string accepted by [`parse_exact_str`] in a scene,
+/// in bytes. Scenes are the input of every computation, so their numbers
+/// bound its work; a shadow document read back for judging has a limit of
+/// its own, derived from the exact answer ([`parse_exact_str_within`]).
 pub const MAX_STR_LEN: usize = 1000;
 
 /// Largest allowed magnitude of the decimal exponent written in an
@@ -35,13 +38,16 @@ const QUOTE_LEN: usize = 40;
 /// Why a number could not be read or is not acceptable.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum NumberError {
-    /// The exact-number string is longer than [`MAX_STR_LEN`] bytes.
-    #[error("number string \"{text}\" is {len} bytes long; at most 1000 bytes are allowed")]
+    /// The exact-number string is longer than the limit ([`MAX_STR_LEN`]
+    /// bytes in a scene).
+    #[error("number string \"{text}\" is {len} bytes long; at most {limit} bytes are allowed")]
     TooLong {
         /// The beginning of the offending text.
         text: String,
         /// Its length in bytes.
         len: usize,
+        /// The limit in bytes.
+        limit: usize,
     },
     /// The exact-number string is empty.
     #[error("empty number string; expected an integer, a decimal or a fraction p/q")]
@@ -139,10 +145,19 @@ fn digits_to_biguint(digits: &str) -> Option<BigUint> {
 /// To bound the work, the string may be at most [`MAX_STR_LEN`] bytes long
 /// and the decimal exponent at most [`MAX_DECIMAL_EXPONENT`] in magnitude.
 pub fn parse_exact_str(s: &str) -> Result<Rational, NumberError> {
-    if s.len() > MAX_STR_LEN {
+    parse_exact_str_within(s, MAX_STR_LEN)
+}
+
+/// [`parse_exact_str`] with a length limit of `max_len` bytes instead of
+/// [`MAX_STR_LEN`]. The length is checked before any digit is read, so a
+/// refused string costs nothing; the exponent limit is the same. The work of
+/// reading an accepted string is quadratic in its length at worst.
+pub fn parse_exact_str_within(s: &str, max_len: usize) -> Result<Rational, NumberError> {
+    if s.len() > max_len {
         return Err(NumberError::TooLong {
             text: quote(s),
             len: s.len(),
+            limit: max_len,
         });
     }
     if s.is_empty() {
@@ -228,7 +243,7 @@ pub fn parse_exact_str(s: &str) -> Result<Rational, NumberError> {
     all_digits.push_str(int_digits);
     all_digits.push_str(frac_digits);
     let mantissa = digits_to_biguint(&all_digits).ok_or_else(invalid)?;
-    // frac_digits.len() <= MAX_STR_LEN, so this cannot overflow.
+    // frac_digits.len() <= s.len() < 2^63, so this cannot overflow.
     let scale = exponent - frac_digits.len() as i64;
     let ten = BigUint::from(10u32);
     let magnitude_scale = u32::try_from(scale.unsigned_abs()).map_err(|_| invalid())?;
@@ -541,11 +556,27 @@ mod tests {
     fn rejects_long_strings_and_quotes_text() {
         let long = "1".repeat(1001);
         let err = parse_exact_str(&long).unwrap_err();
-        assert!(matches!(err, NumberError::TooLong { len: 1001, .. }));
+        assert!(matches!(
+            err,
+            NumberError::TooLong {
+                len: 1001,
+                limit: 1000,
+                ..
+            }
+        ));
         let msg = err.to_string();
         assert!(msg.contains("1001 bytes"), "{msg}");
         assert!(msg.len() < 200, "{msg}");
         assert!(parse_exact_str(&"1".repeat(1000)).is_ok());
+        // A larger limit reads a longer string exactly.
+        let third = format!("{}/3", "1".repeat(3000));
+        let q = parse_exact_str_within(&third, 4000).unwrap();
+        assert_eq!(
+            q * r(3, 1),
+            parse_exact_str_within(&"1".repeat(3000), 4000).unwrap()
+        );
+        let err = parse_exact_str_within(&third, 3000).unwrap_err();
+        assert!(err.to_string().contains("at most 3000 bytes"), "{err}");
 
         let msg = parse_exact_str("abc").unwrap_err().to_string();
         assert!(msg.contains("\"abc\""), "{msg}");

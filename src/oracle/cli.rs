@@ -1,8 +1,8 @@
 //! `penumbra check SCENE CANDIDATE`: the oracle on the command line.
 
-use super::{check, Tolerances};
+use super::{check_text, Tolerances};
 use crate::io::pretty::to_pretty;
-use crate::io::scene::parse_shadows;
+use crate::io::scene::{document_kind, DocumentKind};
 use crate::model::scene::Scene;
 use std::process::ExitCode;
 
@@ -44,9 +44,9 @@ pub fn run_check_cli(
         eprintln!("error: the scene and the candidate cannot both be standard input");
         return ExitCode::from(2);
     }
-    let scene_text = match read(scene_path) {
-        Ok(t) => t,
-        Err(e) => {
+    let (scene_text, cand_text) = match (read(scene_path), read(candidate_path)) {
+        (Ok(s), Ok(c)) => (s, c),
+        (Err(e), _) | (_, Err(e)) => {
             eprintln!("error: {e}");
             return ExitCode::from(2);
         }
@@ -54,27 +54,28 @@ pub fn run_check_cli(
     let scene = match Scene::from_json(&scene_text) {
         Ok(s) => s,
         Err(problems) => {
+            if document_kind(&scene_text) == Some(DocumentKind::Shadows)
+                && document_kind(&cand_text) == Some(DocumentKind::Scene)
+            {
+                eprintln!(
+                    "error: the arguments look swapped: {scene_path} is a shadows document \
+                     and {candidate_path} a scene; the order is `penumbra check SCENE CANDIDATE`"
+                );
+                return ExitCode::from(2);
+            }
             for p in problems {
                 eprintln!("error: {scene_path}: {p}");
             }
             return ExitCode::from(2);
         }
     };
-    let cand_text = match read(candidate_path) {
-        Ok(t) => t,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
-    };
-    let candidate = match parse_shadows(&cand_text) {
-        Ok(c) => c,
+    let report = match check_text(&scene, &cand_text, &tol) {
+        Ok(r) => r,
         Err(e) => {
             eprintln!("error: {candidate_path}: {e}");
             return ExitCode::from(2);
         }
     };
-    let report = check(&scene, &candidate, &tol);
     eprintln!("{}", report.summary());
     if let Some(path) = report_path {
         let text = to_pretty(&report.to_json());

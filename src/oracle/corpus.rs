@@ -6,8 +6,7 @@
 //! directory (a missing file counts as a failed scene). The family is the file
 //! stem without its `-NNNN` suffix.
 
-use super::{check, Report, Tolerances};
-use crate::io::scene::parse_shadows;
+use super::{check_text, Report, Tolerances};
 use crate::model::scene::Scene;
 use std::collections::BTreeMap;
 
@@ -128,11 +127,11 @@ pub fn check_corpus(
             }
         };
         let cand_path = std::path::Path::new(candidates_dir).join(format!("{stem}.shadows.json"));
-        let cand = match std::fs::read_to_string(&cand_path)
+        let report = match std::fs::read_to_string(&cand_path)
             .map_err(|e| e.to_string())
-            .and_then(|t| parse_shadows(&t).map_err(|e| e.to_string()))
+            .and_then(|t| check_text(&scene, &t, tol).map_err(|e| e.to_string()))
         {
-            Ok(c) => c,
+            Ok(r) => r,
             Err(e) => {
                 row.failures += 1;
                 out.unusable
@@ -140,7 +139,6 @@ pub fn check_corpus(
                 continue;
             }
         };
-        let report = check(&scene, &cand, tol);
         record(row, &report);
     }
     if total >= 50 && std::io::IsTerminal::is_terminal(&std::io::stderr()) {

@@ -50,7 +50,9 @@ pub use hausdorff::HausdorffMethod;
 pub use report::FORMAT as REPORT_FORMAT;
 pub use sample::SampleReport;
 
-use crate::io::scene::{PairDoc, RegionDoc, ShadowsDoc};
+use crate::io::scene::{
+    parse_shadows_with, PairDoc, RegionDoc, SceneError, ShadowLimits, ShadowsDoc,
+};
 use crate::kernel::Rational;
 use crate::model::scene::{Receiver, Scene};
 use crate::shadow::pipeline::{scene_shadows, Case, Construction, PairOptions, PairShadow};
@@ -438,6 +440,19 @@ pub enum Defect {
         /// The limit for this pair.
         limit: usize,
     },
+    /// A coordinate of the loop is a number that cannot be judged (not
+    /// finite, outside the scene range, or longer than the reader's limit);
+    /// the loop's figures are not computed.
+    BadCoordinate {
+        /// Which loop.
+        region: Region,
+        /// The vertex.
+        vertex: usize,
+        /// The coordinate (0 x, 1 y, 2 z).
+        axis: usize,
+        /// What is wrong with it.
+        problem: String,
+    },
     /// The fraction of sample points classified differently exceeds
     /// `sample_fraction`.
     Samples {
@@ -465,6 +480,7 @@ impl Defect {
             Defect::Distance { .. } => "distance",
             Defect::VertexDeviation { .. } => "vertex-deviation",
             Defect::TooManyVertices { .. } => "too-many-vertices",
+            Defect::BadCoordinate { .. } => "bad-coordinate",
             Defect::Samples { .. } => "samples",
         }
     }
@@ -481,7 +497,8 @@ impl Defect {
             | Defect::Area { region, .. }
             | Defect::Distance { region, .. }
             | Defect::VertexDeviation { region, .. }
-            | Defect::TooManyVertices { region, .. } => Some(*region),
+            | Defect::TooManyVertices { region, .. }
+            | Defect::BadCoordinate { region, .. } => Some(*region),
             _ => None,
         }
     }
@@ -529,6 +546,14 @@ pub enum Note {
         /// Computed from the written vertices.
         computed: Rational,
     },
+    /// The declared `area_sq` is a number that cannot be read (not finite or
+    /// too long); it is ignored.
+    AreaSqUnreadable {
+        /// Which loop.
+        region: Region,
+        /// What is wrong with it.
+        problem: String,
+    },
     /// The exact pair is `unsupported`: the oracle has no answer, the pair
     /// is not judged.
     NotJudged {
@@ -548,6 +573,7 @@ impl Note {
             Note::SlightlyReflex { .. } => "slightly-reflex",
             Note::NotCanonicalStart { .. } => "not-canonical-start",
             Note::AreaSqMismatch { .. } => "area-sq-mismatch",
+            Note::AreaSqUnreadable { .. } => "area-sq-unreadable",
             Note::NotJudged { .. } => "not-judged",
             Note::OrderDiffers => "order-differs",
         }
@@ -688,6 +714,17 @@ impl fmt::Display for Defect {
                 "{}: {count} vertices, more than the {limit} the oracle examines",
                 r(region)
             ),
+            Defect::BadCoordinate {
+                region,
+                vertex,
+                axis,
+                problem,
+            } => write!(
+                f,
+                "{}: vertex {vertex} coordinate {} is {problem}",
+                r(region),
+                ["x", "y", "z"].get(*axis).copied().unwrap_or("?")
+            ),
             Defect::Samples { mismatched, points } => write!(
                 f,
                 "samples: {mismatched} of {points} points classified differently, beyond tolerance"
@@ -736,6 +773,11 @@ impl fmt::Display for Note {
                 region.as_str(),
                 approx(declared),
                 approx(computed)
+            ),
+            Note::AreaSqUnreadable { region, problem } => write!(
+                f,
+                "{}: declared area_sq ignored: {problem}",
+                region.as_str()
             ),
             Note::NotJudged { reason } => {
                 write!(f, "not judged: the exact pair is unsupported ({reason})")
@@ -862,6 +904,68 @@ pub fn check(scene: &Scene<Rational>, candidate: &ShadowsDoc, tol: &Tolerances) 
             notes: vec![],
             internal_error: Some(e.to_string()),
         },
+    }
+}
+
+/// The limits of the candidate reader for a scene whose exact pairs are
+/// `exact`: an exact-number string may be as long as the longest exact
+/// value of the answer (every coordinate and every `area_sq`, as this crate
+/// writes them) twice over, and at least [`MIN_NUMBER_LEN`] bytes (room for
+/// any binary64 value written exactly as a decimal or a fraction). The
+/// longer a number, the more the judging costs; this bound ties that cost to
+/// the size of the answer, so a candidate cannot make the check much dearer
+/// than computing the answer, while every exact value of the answer is read.
+pub fn candidate_limits(exact: &[PairShadow<Rational>]) -> ShadowLimits {
+    use crate::io::output::area_squared;
+    // Decimal digits of an integer of `bits` bits: at most
+    // floor(bits log10 2) + 1 <= bits * 0.30103 + 1.
+    let digits = |bits: u64| (bits.saturating_mul(30_103) / 100_000 + 1) as usize;
+    let len = |q: &Rational| digits(q.numer().bits()) + digits(q.denom().bits()) + 2;
+    let mut longest = 0usize;
+    for e in exact {
+        for region in [&e.penumbra, &e.umbra] {
+            for p in region {
+                for c in [&p.x, &p.y, &p.z] {
+                    longest = longest.max(len(c));
+                }
+            }
+            longest = longest.max(len(&area_squared(region)));
+        }
+    }
+    ShadowLimits {
+        max_number_len: longest.saturating_mul(2).max(MIN_NUMBER_LEN),
+    }
+}
+
+/// The least limit on a candidate's exact-number strings, in bytes (see
+/// [`candidate_limits`]).
+pub const MIN_NUMBER_LEN: usize = 4096;
+
+/// Reads a candidate document for `scene` and checks it: the exact pairs
+/// first, then the candidate with the limits they give
+/// ([`candidate_limits`]). `Err` when the text is not a shadows document
+/// (the error names the JSON path); a document with broken numbers is read
+/// and fails the check instead.
+pub fn check_text(
+    scene: &Scene<Rational>,
+    candidate: &str,
+    tol: &Tolerances,
+) -> Result<Report, SceneError> {
+    match scene_shadows(scene, PairOptions::loops(Construction::HullIntersection)) {
+        Ok(exact) => {
+            let doc = parse_shadows_with(candidate, &candidate_limits(&exact))?;
+            Ok(check_pairs(scene, &exact, &doc, tol))
+        }
+        Err(e) => {
+            parse_shadows_with(candidate, &ShadowLimits::default())?;
+            Ok(Report {
+                tolerances: tol.clone(),
+                pairs: vec![],
+                defects: vec![],
+                notes: vec![],
+                internal_error: Some(e.to_string()),
+            })
+        }
     }
 }
 
@@ -992,6 +1096,22 @@ fn compare_pair(
         (Region::Penumbra, &exact.penumbra, &cand.penumbra),
         (Region::Umbra, &exact.umbra, &cand.umbra),
     ] {
+        if let Some(b) = &c.bad_coordinate {
+            found.defects.push(Defect::BadCoordinate {
+                region,
+                vertex: b.vertex,
+                axis: b.axis,
+                problem: b.problem.clone(),
+            });
+            too_many = true;
+            continue;
+        }
+        if let Some(why) = &c.bad_area_sq {
+            found.notes.push(Note::AreaSqUnreadable {
+                region,
+                problem: why.clone(),
+            });
+        }
         let limit = max_loop_vertices(e.len());
         if c.vertices.len() > limit {
             found.defects.push(Defect::TooManyVertices {
@@ -1004,6 +1124,7 @@ fn compare_pair(
     }
     if too_many {
         report.defects.extend(found.defects);
+        report.notes.extend(found.notes);
         return;
     }
     let metric = Metric::of(&rec.chart);

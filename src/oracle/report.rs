@@ -160,6 +160,16 @@ fn defect_json(d: &Defect) -> Value {
             o.insert("count".into(), json!(count));
             o.insert("limit".into(), json!(limit));
         }
+        Defect::BadCoordinate {
+            vertex,
+            axis,
+            problem,
+            ..
+        } => {
+            o.insert("vertex".into(), json!(vertex));
+            o.insert("axis".into(), json!(axis));
+            o.insert("problem".into(), json!(problem));
+        }
         Defect::Samples { mismatched, points } => {
             o.insert("mismatched".into(), json!(mismatched));
             o.insert("points".into(), json!(points));
