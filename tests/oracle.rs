@@ -845,3 +845,96 @@ fn shadow_output_of_every_family_checks_exactly() {
             .unwrap();
     }
 }
+
+/// The cube with the light from (0,0,10) to `q2`: with q2 = (10,0,10) the
+/// umbra is the segment x = 0, 0 <= y <= 10/9 (from q2 the bottom face's
+/// edge x = 1 falls on x = 1 + (1 - 10) (10/9 - 1) = 0, and the shadow from
+/// q1 starts at x = 0); with q2 = (10,10,10) it is the point (0,0) by the
+/// same computation in both coordinates.
+fn degenerate_umbra_scene(q2: &str) -> Scene<Rational> {
+    scene(&CUBE.replace("\"q2\":[4,0,10]", &format!("\"q2\":{q2}")))
+}
+
+#[test]
+fn an_empty_umbra_against_a_segment_or_a_point_is_judged_by_the_tolerances() {
+    for (q2, exact_umbra) in [
+        ("[10,0,10]", json!([["0", "0", "0"], ["0", "10/9", "0"]])),
+        ("[10,10,10]", json!([["0", "0", "0"]])),
+    ] {
+        let s = degenerate_umbra_scene(q2);
+        let exact = exact_doc(&s);
+        assert_eq!(exact["pairs"][0]["umbra"]["vertices"], exact_umbra);
+        assert_eq!(exact["pairs"][0]["case"], "separate");
+        let mut doc = exact.clone();
+        set_loop(&mut doc, 0, "umbra", json!([]));
+        // A float tolerance accepts the dropped degenerate umbra...
+        let float = Tolerances::default();
+        let r = run(&s, &doc, &float);
+        assert!(r.passed(), "{q2}: {}", r.summary());
+        let l = r.pairs[0].umbra.as_ref().unwrap();
+        let h = l.hausdorff.as_ref().expect("a distance, not infinity");
+        assert_eq!(h.distance.upper, 0.0);
+        assert_eq!(
+            h.exact_to_candidate.method,
+            penumbra::oracle::HausdorffMethod::EmptyRegion
+        );
+        // ...so do the largest tolerances...
+        let inf = Tolerances {
+            dist: f64::INFINITY,
+            area_rel: f64::INFINITY,
+            area_abs: f64::INFINITY,
+            ..Tolerances::default()
+        };
+        assert!(run(&s, &doc, &inf).passed(), "{q2}");
+        // ...and the smallest positive one, but not a zero one.
+        let tiny = Tolerances {
+            dist: f64::from_bits(1),
+            ..Tolerances::default()
+        };
+        assert!(run(&s, &doc, &tiny).passed(), "{q2}");
+        for tol in [
+            Tolerances::exact(),
+            Tolerances {
+                dist: 0.0,
+                ..Tolerances::default()
+            },
+        ] {
+            let r = run(&s, &doc, &tol);
+            assert_eq!(kinds(&r), ["emptiness"], "{q2}: {}", r.summary());
+            assert!(r.summary().contains("zero area"), "{}", r.summary());
+            let j = r.to_json();
+            assert_eq!(j["pairs"][0]["defects"][0]["zero_area"], true);
+        }
+    }
+    // The reverse: with q2 = (11,0,10) the exact umbra is empty (from q2 the
+    // bottom edge x = 1 falls on x = 1 - 10/9 < 0); a candidate segment
+    // umbra there is judged the same way.
+    let s = degenerate_umbra_scene("[11,0,10]");
+    let mut doc = exact_doc(&s);
+    assert_eq!(doc["pairs"][0]["umbra"]["vertices"], json!([]));
+    set_loop(
+        &mut doc,
+        0,
+        "umbra",
+        json!([["0", "0", "0"], ["0", "1", "0"]]),
+    );
+    assert!(run(&s, &doc, &Tolerances::default()).passed());
+    let r = run(&s, &doc, &Tolerances::exact());
+    assert_eq!(kinds(&r), ["emptiness"], "{}", r.summary());
+    assert_eq!(
+        r.to_json()["pairs"][0]["defects"][0]["candidate_empty"],
+        false
+    );
+    // An empty candidate against an exact region of positive area still
+    // fails whatever the tolerances.
+    let s = scene(CUBE);
+    let mut doc = exact_doc(&s);
+    set_loop(&mut doc, 0, "umbra", json!([]));
+    let inf = Tolerances {
+        dist: f64::INFINITY,
+        area_rel: f64::INFINITY,
+        area_abs: f64::INFINITY,
+        ..Tolerances::default()
+    };
+    assert_eq!(kinds(&run(&s, &doc, &inf)), ["emptiness"]);
+}

@@ -45,6 +45,10 @@ pub enum HausdorffMethod {
         /// True when the split budget ran out before the bounds met.
         budget_exhausted: bool,
     },
+    /// One region is empty and the other a segment or a point: by
+    /// convention the distance is 0+ (reported as 0): within every positive
+    /// tolerance, beyond a zero one (docs/oracle.md, section 4.6).
+    EmptyRegion,
 }
 
 /// A directed distance: exact squared bounds `lower <= d^2 <= upper`.

@@ -401,6 +401,9 @@ pub enum Defect {
         region: Region,
         /// True if the candidate is the empty one.
         candidate_empty: bool,
+        /// True if the other region has zero area (a segment or a point):
+        /// then the loop fails only a zero distance tolerance.
+        zero_area: bool,
     },
     /// The symmetric difference exceeds both area tolerances.
     Area {
@@ -652,15 +655,21 @@ impl fmt::Display for Defect {
             Defect::Emptiness {
                 region,
                 candidate_empty,
+                zero_area,
             } => {
                 let (a, b) = if *candidate_empty {
                     ("candidate", "exact")
                 } else {
                     ("exact", "candidate")
                 };
+                let why = if *zero_area {
+                    " (it has zero area: distance 0+, beyond a zero tolerance)"
+                } else {
+                    ""
+                };
                 write!(
                     f,
-                    "{}: the {a} region is empty, the {b} one is not",
+                    "{}: the {a} region is empty, the {b} one is not{why}",
                     r(region)
                 )
             }
@@ -1248,11 +1257,29 @@ fn compare_loop(
             })
         }
         (true, false) | (false, true) => {
-            found.defects.push(Defect::Emptiness {
-                region,
-                candidate_empty: a.cycle.is_empty(),
-            });
-            None
+            let candidate_empty = a.cycle.is_empty();
+            let other: &[P2] = if candidate_empty { e_chart } else { &a.cycle };
+            if other.len() <= 2 {
+                // The empty set against a segment or a point: distance 0+
+                // (docs/oracle.md, section 4.6), reported as 0 and judged
+                // strictly below.
+                let zero = || DirectedDistance {
+                    bound: Interval::zero(),
+                    method: HausdorffMethod::EmptyRegion,
+                };
+                Some(Hausdorff {
+                    candidate_to_exact: zero(),
+                    exact_to_candidate: zero(),
+                    distance: Interval::zero(),
+                })
+            } else {
+                found.defects.push(Defect::Emptiness {
+                    region,
+                    candidate_empty,
+                    zero_area: false,
+                });
+                None
+            }
         }
         (false, false) => {
             let ce = hausdorff::candidate_to_exact(metric, &a.cycle, e_chart);
@@ -1279,7 +1306,17 @@ fn compare_loop(
         }
     };
     if let (Some(h), Some(t)) = (&hausdorff, &dist_sq) {
-        if &h.distance.upper_sq > t {
+        let empty_against_degenerate =
+            matches!(h.exact_to_candidate.method, HausdorffMethod::EmptyRegion);
+        if empty_against_degenerate {
+            if t.is_zero() {
+                found.defects.push(Defect::Emptiness {
+                    region,
+                    candidate_empty: a.cycle.is_empty(),
+                    zero_area: true,
+                });
+            }
+        } else if &h.distance.upper_sq > t {
             found.defects.push(Defect::Distance {
                 region,
                 lower_sq: h.distance.lower_sq.clone(),

@@ -44,6 +44,7 @@ fn directed(d: &DirectedDistance) -> Value {
             splits,
             budget_exhausted,
         } => json!({"kind": "subdivision", "splits": splits, "budget_exhausted": budget_exhausted}),
+        HausdorffMethod::EmptyRegion => json!({"kind": "empty-region"}),
     };
     v["method"] = method;
     v
@@ -128,9 +129,12 @@ fn defect_json(d: &Defect) -> Value {
             o.insert("distance_sq".into(), exact(distance_sq));
         }
         Defect::Emptiness {
-            candidate_empty, ..
+            candidate_empty,
+            zero_area,
+            ..
         } => {
             o.insert("candidate_empty".into(), json!(candidate_empty));
+            o.insert("zero_area".into(), json!(zero_area));
         }
         Defect::Area {
             sym_diff_sq,
