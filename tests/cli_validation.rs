@@ -993,3 +993,311 @@ fn check_names_the_expected_format_and_swapped_arguments() {
         r.stderr
     );
 }
+
+// ---------------------------------------------------------------------------
+// `penumbra check DIR DIR` (corpus mode) and `--shard` on `gen` and `check`.
+
+/// A small well-formedness check of XML: every tag closed in order,
+/// attribute values quoted, only the five predefined entities. Returns the
+/// attributes of every element named `name`, in document order, with a flag
+/// telling whether it has a `failure` child.
+fn xml_elements(xml: &str, name: &str) -> Vec<(Vec<(String, String)>, bool)> {
+    let body = xml
+        .strip_prefix("<?xml version=\"1.0\" encoding=\"UTF-8\"?>")
+        .expect("an XML declaration");
+    let mut stack: Vec<String> = Vec::new();
+    let mut found: Vec<(Vec<(String, String)>, bool)> = Vec::new();
+    let mut open_case: Option<usize> = None;
+    let mut rest = body;
+    let check_text = |t: &str| {
+        let mut s = t;
+        while let Some(i) = s.find('&') {
+            let ent = &s[i..];
+            assert!(
+                ["&amp;", "&lt;", "&gt;", "&quot;", "&apos;"]
+                    .iter()
+                    .any(|e| ent.starts_with(e)),
+                "bad entity in {t:?}"
+            );
+            s = &s[i + 1..];
+        }
+        assert!(!t.contains('<'));
+    };
+    while let Some(lt) = rest.find('<') {
+        check_text(&rest[..lt]);
+        let gt = rest[lt..].find('>').expect("an unclosed tag") + lt;
+        let tag = &rest[lt + 1..gt];
+        rest = &rest[gt + 1..];
+        if let Some(close) = tag.strip_prefix('/') {
+            assert_eq!(stack.pop().as_deref(), Some(close), "mismatched </{close}>");
+            if close == name {
+                open_case = None;
+            }
+            continue;
+        }
+        let self_closing = tag.ends_with('/');
+        let tag = tag.trim_end_matches('/');
+        let (el, mut attrs_text) = tag.split_once(' ').unwrap_or((tag, ""));
+        assert!(
+            !el.is_empty() && el.chars().all(|c| c.is_ascii_alphanumeric()),
+            "bad element name {el:?}"
+        );
+        let mut attrs = Vec::new();
+        loop {
+            attrs_text = attrs_text.trim_start();
+            if attrs_text.is_empty() {
+                break;
+            }
+            let (key, after) = attrs_text.split_once("=\"").expect("an unquoted attribute");
+            let end = after.find('"').expect("an unterminated attribute");
+            check_text(&after[..end]);
+            attrs.push((key.to_string(), after[..end].to_string()));
+            attrs_text = &after[end + 1..];
+        }
+        if el == "failure" {
+            if let Some(i) = open_case {
+                found[i].1 = true;
+            }
+        }
+        if el == name {
+            found.push((attrs, false));
+            if !self_closing {
+                open_case = Some(found.len() - 1);
+            }
+        }
+        if !self_closing {
+            stack.push(el.to_string());
+        }
+    }
+    assert!(
+        rest.trim().is_empty() && stack.is_empty(),
+        "unclosed {stack:?}"
+    );
+    found
+}
+
+fn attr<'a>(attrs: &'a [(String, String)], key: &str) -> &'a str {
+    &attrs
+        .iter()
+        .find(|(k, _)| k == key)
+        .expect("an attribute")
+        .1
+}
+
+/// `gen` of two small families into `dir`.
+fn small_corpus(dir: &TempDir, sub: &str) -> String {
+    let out = dir.0.join(sub);
+    let out = out.to_str().unwrap().to_string();
+    for (family, count) in [("nested", "3"), ("point-light", "2")] {
+        let g = run(&[
+            "gen", family, "--count", count, "--seed", "5", "--out", &out,
+        ]);
+        assert_eq!(g.code, 0, "{}", g.stderr);
+    }
+    out
+}
+
+fn files_in(dir: &str) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn check_corpus_lists_failures_and_writes_report_and_junit() {
+    let dir = TempDir::new("corpus-check");
+    let corpus = small_corpus(&dir, "corpus");
+    let junit = dir.0.join("junit.xml");
+    let junit = junit.to_str().unwrap();
+    let report = dir.0.join("report.json");
+    let report = report.to_str().unwrap();
+    let ok = run(&[
+        "check", &corpus, &corpus, "--junit", junit, "--report", report,
+    ]);
+    assert_eq!(ok.code, 0, "{}", ok.stderr);
+    assert!(
+        ok.stderr
+            .trim_end()
+            .lines()
+            .last()
+            .unwrap()
+            .ends_with(": PASS"),
+        "{}",
+        ok.stderr
+    );
+    let xml = std::fs::read_to_string(junit).unwrap();
+    let cases = xml_elements(&xml, "testcase");
+    // nested and point-light scenes: one floor and one slope receiver each
+    // with one occluder (checked against the report's pair counts below).
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(report).unwrap()).unwrap();
+    assert_eq!(r["format"], "penumbra-check-corpus/1");
+    assert_eq!(r["scenes"].as_array().unwrap().len(), 5);
+    let pairs: usize = r["scenes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["report"]["pairs"].as_array().unwrap().len())
+        .sum();
+    assert!(pairs >= 5);
+    assert_eq!(cases.len(), pairs);
+    assert!(cases.iter().all(|(_, failed)| !failed));
+
+    // Break one pair of one candidate: a wrong case label.
+    let cands = dir.0.join("cands");
+    std::fs::create_dir_all(&cands).unwrap();
+    for f in files_in(&corpus) {
+        if f.ends_with(".shadows.json") {
+            std::fs::copy(dir.0.join("corpus").join(&f), cands.join(&f)).unwrap();
+        }
+    }
+    let victim = cands.join("nested-0002.shadows.json");
+    let text = std::fs::read_to_string(&victim).unwrap();
+    let mut doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let receiver = doc["pairs"][0]["receiver"].as_str().unwrap().to_string();
+    let occluder = doc["pairs"][0]["occluder"].as_str().unwrap().to_string();
+    let case = doc["pairs"][0]["case"].as_str().unwrap().to_string();
+    let wrong = if case == "facing-away" {
+        "none"
+    } else {
+        "facing-away"
+    };
+    doc["pairs"][0]["case"] = serde_json::json!(wrong);
+    std::fs::write(&victim, doc.to_string()).unwrap();
+    let cands = cands.to_str().unwrap();
+    let bad = run(&[
+        "check", &corpus, cands, "--junit", junit, "--report", report,
+    ]);
+    assert_eq!(bad.code, 1, "{}", bad.stderr);
+    let line = format!("FAIL nested-0002 {receiver}/{occluder}: wrong case");
+    assert!(bad.stderr.contains(&line), "{line}\n{}", bad.stderr);
+    let last = bad.stderr.trim_end().lines().last().unwrap().to_string();
+    assert!(
+        last.starts_with("check: 5 scenes") && last.ends_with("FAIL"),
+        "{last}"
+    );
+    let xml = std::fs::read_to_string(junit).unwrap();
+    let failed: Vec<_> = xml_elements(&xml, "testcase")
+        .into_iter()
+        .filter(|(_, f)| *f)
+        .collect();
+    assert_eq!(failed.len(), 1, "{xml}");
+    assert_eq!(attr(&failed[0].0, "classname"), "nested-0002");
+    assert_eq!(attr(&failed[0].0, "name"), format!("{receiver}/{occluder}"));
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(report).unwrap()).unwrap();
+    assert_eq!(r["passed"], false);
+    assert_eq!(r["exit_code"], 1);
+
+    // --quiet: the summary line alone.
+    let q = run(&["check", &corpus, cands, "--quiet"]);
+    assert_eq!(q.code, 1);
+    assert_eq!(q.stderr.trim_end().lines().count(), 1, "{}", q.stderr);
+    assert_eq!(q.stderr.trim_end(), last);
+
+    // A scene without a candidate is unusable input (exit 2), listed.
+    std::fs::remove_file(std::path::Path::new(cands).join("point-light-0001.shadows.json"))
+        .unwrap();
+    let missing = run(&["check", &corpus, cands]);
+    assert_eq!(missing.code, 2, "{}", missing.stderr);
+    assert!(
+        missing.stderr.contains("UNUSABLE")
+            && missing.stderr.contains("point-light-0001.shadows.json")
+            && missing.stderr.contains("FAIL nested-0002"),
+        "{}",
+        missing.stderr
+    );
+}
+
+#[test]
+fn check_empty_or_wrong_corpus_exits_2() {
+    let dir = TempDir::new("corpus-empty");
+    let empty = dir.0.join("empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    let empty = empty.to_str().unwrap();
+    let r = run(&["check", empty, empty]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(r.stderr.contains("empty corpus"), "{}", r.stderr);
+    let corpus = small_corpus(&dir, "corpus");
+    let nowhere = dir.0.join("nowhere");
+    let r = run(&["check", &corpus, nowhere.to_str().unwrap()]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(r.stderr.contains("nowhere"), "{}", r.stderr);
+    // More shards than scenes: the last shard is empty.
+    let r = run(&["check", &corpus, &corpus, "--shard", "6/6"]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(r.stderr.contains("shard 6/6"), "{}", r.stderr);
+    for bad in ["0/2", "3/2", "x"] {
+        let r = run(&["check", &corpus, &corpus, "--shard", bad]);
+        assert_eq!(r.code, 2, "{bad}: {}", r.stderr);
+        assert!(r.stderr.contains("K/N"), "{}", r.stderr);
+    }
+}
+
+#[test]
+fn shards_of_gen_and_check_are_disjoint_and_cover_the_whole() {
+    let dir = TempDir::new("shards");
+    let whole = dir.0.join("whole");
+    let whole = whole.to_str().unwrap().to_string();
+    let g = run(&["gen", "all", "--count", "1", "--seed", "2", "--out", &whole]);
+    assert_eq!(g.code, 0, "{}", g.stderr);
+    let all_files = files_in(&whole);
+    assert!(all_files.len() > 20);
+    let mut union: Vec<String> = Vec::new();
+    for k in 1..=3 {
+        let part = dir.0.join(format!("part{k}"));
+        let part = part.to_str().unwrap().to_string();
+        let shard = format!("{k}/3");
+        let g = run(&[
+            "gen", "all", "--count", "1", "--seed", "2", "--out", &part, "--shard", &shard,
+        ]);
+        assert_eq!(g.code, 0, "{}", g.stderr);
+        let files = files_in(&part);
+        assert!(!files.is_empty());
+        for f in &files {
+            assert!(!union.contains(f), "{f} in two shards");
+            let a = std::fs::read(dir.0.join(format!("part{k}")).join(f)).unwrap();
+            let b = std::fs::read(std::path::Path::new(&whole).join(f)).unwrap();
+            assert_eq!(a, b, "{f} differs from the unsharded corpus");
+        }
+        union.extend(files);
+    }
+    union.sort();
+    assert_eq!(union, all_files);
+
+    // check --shard: the JUnit test cases of the parts partition the whole's.
+    let junit = |shard: Option<&str>| {
+        let file = dir.0.join(format!(
+            "j-{}.xml",
+            shard.unwrap_or("all").replace('/', "-")
+        ));
+        let file = file.to_str().unwrap().to_string();
+        let mut args = vec!["check", &whole, &whole, "--quiet", "--junit", &file];
+        if let Some(s) = shard {
+            args.extend(["--shard", s]);
+        }
+        let r = run(&args);
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        let xml = std::fs::read_to_string(&file).unwrap();
+        xml_elements(&xml, "testcase")
+            .into_iter()
+            .map(|(a, _)| format!("{} {}", attr(&a, "classname"), attr(&a, "name")))
+            .collect::<Vec<_>>()
+    };
+    let mut all_cases = junit(None);
+    let mut parts: Vec<String> = Vec::new();
+    for s in ["1/2", "2/2"] {
+        let cases = junit(Some(s));
+        assert!(!cases.is_empty());
+        for c in &cases {
+            assert!(!parts.contains(c), "{c} in two shards");
+        }
+        parts.extend(cases);
+    }
+    parts.sort();
+    all_cases.sort();
+    assert_eq!(parts, all_cases);
+}

@@ -3,6 +3,7 @@
 
 use penumbra::io::{output, pretty};
 use penumbra::kernel::{Filtered, Rational};
+use penumbra::oracle::corpus::Shard;
 use penumbra::testing::families::{sample, Family};
 use penumbra::{scene_shadows, Construction, PairOptions, Scene};
 use std::process::ExitCode;
@@ -17,7 +18,11 @@ pub fn list() -> ExitCode {
 
 /// Writes `count` scenes of `family` (or of every family for `all`) to `out`
 /// as `FAMILY-NNNN.scene.json` with `FAMILY-NNNN.shadows.json` beside each.
-pub fn run(family: &str, count: usize, seed: u64, out: &str) -> ExitCode {
+///
+/// With a shard `K/N`, only the scenes of index `i` (counted over every
+/// family in order, as `all` writes them) with `i % N == K - 1` are written:
+/// the parts are disjoint and together the whole corpus.
+pub fn run(family: &str, count: usize, seed: u64, out: &str, shard: Option<Shard>) -> ExitCode {
     let families: Vec<Family> = if family == "all" {
         Family::ALL.to_vec()
     } else if let Some(f) = Family::from_name(family) {
@@ -31,10 +36,17 @@ pub fn run(family: &str, count: usize, seed: u64, out: &str) -> ExitCode {
         return ExitCode::from(2);
     }
     let mut written = 0usize;
+    let mut index = 0usize;
     for family in families {
         let name = family.name();
         let scenes = sample(family, count, seed);
+        let mut mine = 0usize;
         for (i, g) in scenes.iter().enumerate() {
+            index += 1;
+            if shard.is_some_and(|s| !s.contains(index - 1)) {
+                continue;
+            }
+            mine += 1;
             let scene: Scene<Rational> = match Scene::from_desc(&g.desc) {
                 Ok(s) => s,
                 Err(p) => {
@@ -65,7 +77,7 @@ pub fn run(family: &str, count: usize, seed: u64, out: &str) -> ExitCode {
             }
             written += 1;
         }
-        eprintln!("gen: {name}: {} scenes", scenes.len());
+        eprintln!("gen: {name}: {mine} scenes");
     }
     eprintln!("gen: {written} scenes with expected shadows in {out}");
     ExitCode::SUCCESS

@@ -237,6 +237,11 @@ enum Command {
         /// Output directory.
         #[arg(long, value_name = "DIR", default_value = "corpus")]
         out: String,
+        /// Write only part K of N of the corpus (the scenes of index i in
+        /// the order of `all`, families in `--list` order, with
+        /// i % N == K - 1); the N parts together are the whole corpus.
+        #[arg(long, value_name = "K/N", value_parser = parse_shard)]
+        shard: Option<penumbra::oracle::corpus::Shard>,
     },
     /// Judge another implementation's shadows (penumbra-shadows/1, plain
     /// numbers allowed) against the exact ones: case agreement, loop validity,
@@ -273,9 +278,22 @@ enum Command {
         /// Work limit of the Hausdorff branch and bound for non-convex candidates.
         #[arg(long, default_value_t = 2000)]
         hausdorff_budget: usize,
-        /// Write the JSON report (penumbra-check/1) to this file (`-`: stdout).
+        /// Write the JSON report to this file (`-`: standard output):
+        /// penumbra-check/1 for one scene, penumbra-check-corpus/1 for a
+        /// corpus.
         #[arg(long, value_name = "FILE")]
         report: Option<String>,
+        /// Write a JUnit XML report to this file (`-`: standard output), one
+        /// test case per pair.
+        #[arg(long, value_name = "FILE")]
+        junit: Option<String>,
+        /// Print only the last summary line (and errors) on standard error.
+        #[arg(long)]
+        quiet: bool,
+        /// Check only part K of N of a corpus (the scenes of sorted index i
+        /// with i % N == K - 1).
+        #[arg(long, value_name = "K/N", value_parser = parse_shard)]
+        shard: Option<penumbra::oracle::corpus::Shard>,
     },
     /// Measure speed against error of the three kernels (f64, filtered,
     /// exact) on sphere hulls of growing size, growing occluder counts and the
@@ -372,40 +390,23 @@ fn run_shadow<N: Scalar>(
     ExitCode::SUCCESS
 }
 
-fn run_gen(family: Option<&str>, list: bool, count: usize, seed: u64, out: &str) -> ExitCode {
-    match (list, family) {
-        (true, _) => gen::list(),
-        (false, Some(f)) => gen::run(f, count, seed, out),
-        (false, None) => {
-            eprintln!("error: name a family (or `all`), or pass --list");
-            ExitCode::from(2)
-        }
-    }
+fn parse_shard(text: &str) -> Result<penumbra::oracle::corpus::Shard, String> {
+    penumbra::oracle::corpus::Shard::parse(text)
 }
 
-fn run_check_corpus(
-    scenes: &str,
-    candidates: &str,
-    tol: &penumbra::oracle::Tolerances,
+fn run_gen(
+    family: Option<&str>,
+    list: bool,
+    count: usize,
+    seed: u64,
+    out: &str,
+    shard: Option<penumbra::oracle::corpus::Shard>,
 ) -> ExitCode {
-    if let Err(e) = tol.validate() {
-        eprintln!("error: {e}");
-        return ExitCode::from(2);
-    }
-    match penumbra::oracle::corpus::check_corpus(scenes, candidates, tol) {
-        Ok(summary) => {
-            print!("{}", summary.table());
-            for (file, why) in &summary.unusable {
-                eprintln!("unusable: {file}: {why}");
-            }
-            if summary.passed() {
-                ExitCode::SUCCESS
-            } else {
-                ExitCode::from(1)
-            }
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
+    match (list, family) {
+        (true, _) => gen::list(),
+        (false, Some(f)) => gen::run(f, count, seed, out, shard),
+        (false, None) => {
+            eprintln!("error: name a family (or `all`), or pass --list");
             ExitCode::from(2)
         }
     }
@@ -682,7 +683,8 @@ fn main() -> ExitCode {
             count,
             seed,
             out,
-        } => run_gen(family.as_deref(), list, count, seed, &out),
+            shard,
+        } => run_gen(family.as_deref(), list, count, seed, &out, shard),
         Command::Check {
             scene,
             candidate,
@@ -695,6 +697,9 @@ fn main() -> ExitCode {
             seed,
             hausdorff_budget,
             report,
+            junit,
+            quiet,
+            shard,
         } => {
             let tol = penumbra::oracle::Tolerances {
                 area_rel,
@@ -706,18 +711,13 @@ fn main() -> ExitCode {
                 samples,
                 seed,
             };
-            if std::path::Path::new(&scene).is_dir() {
-                run_check_corpus(&scene, &candidate, &tol)
-            } else {
-                penumbra::oracle::cli::run_check_cli(
-                    &scene,
-                    &candidate,
-                    tol,
-                    samples,
-                    seed,
-                    report.as_deref(),
-                )
-            }
+            let outputs = penumbra::oracle::cli::CheckOutputs {
+                report: report.as_deref(),
+                junit: junit.as_deref(),
+                quiet,
+                shard,
+            };
+            penumbra::oracle::cli::run_check(&scene, &candidate, &tol, &outputs)
         }
         Command::Bench {
             report,

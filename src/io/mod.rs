@@ -1,6 +1,7 @@
 //! Reading and writing: exact numbers, the scene format, the shadow format
 //! and SVG pictures (docs/formats.md).
 
+pub mod files;
 pub mod number;
 pub mod output;
 pub mod pretty;

@@ -1,0 +1,128 @@
+//! Output files written all or nothing.
+//!
+//! A command that writes several files (a JSON document and an SVG, a PNG
+//! and an SVG, a report and a JUnit file) first checks every path
+//! ([`check_output_paths`]) before it computes anything, then writes each
+//! file to a temporary name beside its final one and renames them all only
+//! once every write has succeeded ([`write_all`]). A failure leaves no new
+//! file behind and the old files untouched.
+
+use std::path::{Path, PathBuf};
+
+/// Checks output paths before anything is written: each (other than `-`,
+/// standard output) must not be a directory and must lie in an existing
+/// directory, and no two may be the same. The message names the path.
+pub fn check_output_paths(paths: &[&str]) -> Result<(), String> {
+    let mut seen: Vec<PathBuf> = Vec::new();
+    for &p in paths {
+        if p == "-" {
+            continue;
+        }
+        if p.is_empty() {
+            return Err("an output path is empty".into());
+        }
+        let path = Path::new(p);
+        if path.is_dir() {
+            return Err(format!("{p}: is a directory, not a file to write"));
+        }
+        let parent = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        if !parent.is_dir() {
+            return Err(format!(
+                "{p}: cannot write: the directory {} does not exist",
+                parent.display()
+            ));
+        }
+        let key = parent
+            .canonicalize()
+            .unwrap_or(parent)
+            .join(path.file_name().unwrap_or_default());
+        if seen.contains(&key) {
+            return Err(format!("{p}: given for two outputs"));
+        }
+        seen.push(key);
+    }
+    Ok(())
+}
+
+fn temporary(path: &Path) -> PathBuf {
+    let mut name = path.file_name().unwrap_or_default().to_os_string();
+    name.push(format!(".penumbra-{}.tmp", std::process::id()));
+    path.with_file_name(name)
+}
+
+/// Writes every `(path, bytes)` (the path `-` is standard output, written
+/// last), all or nothing: each file goes to a temporary name first, and the
+/// temporary files are renamed only when all were written; on failure they
+/// are removed. The message names the path at fault.
+pub fn write_all(files: &[(&str, &[u8])]) -> Result<(), String> {
+    let mut written: Vec<(PathBuf, &Path)> = Vec::new();
+    let cleanup = |written: &[(PathBuf, &Path)]| {
+        for (t, _) in written {
+            let _ = std::fs::remove_file(t);
+        }
+    };
+    for &(p, bytes) in files {
+        if p == "-" {
+            continue;
+        }
+        let path = Path::new(p);
+        let tmp = temporary(path);
+        if let Err(e) = std::fs::write(&tmp, bytes) {
+            let _ = std::fs::remove_file(&tmp);
+            cleanup(&written);
+            return Err(format!("{p}: {e}"));
+        }
+        written.push((tmp, path));
+    }
+    for (i, (tmp, path)) in written.iter().enumerate() {
+        if let Err(e) = std::fs::rename(tmp, path) {
+            cleanup(&written[i..]);
+            return Err(format!("{}: {e}", path.display()));
+        }
+    }
+    for &(p, bytes) in files {
+        if p == "-" {
+            use std::io::Write;
+            let mut out = std::io::stdout().lock();
+            out.write_all(bytes)
+                .and_then(|()| out.flush())
+                .map_err(|e| format!("standard output: {e}"))?;
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paths_are_checked_and_failures_leave_nothing() {
+        let dir = std::env::temp_dir().join(format!("penumbra-files-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let a = dir.join("a.json");
+        let a = a.to_str().unwrap();
+        let missing = dir.join("no/such/dir/b.svg");
+        let missing = missing.to_str().unwrap();
+        assert!(check_output_paths(&[a, "-"]).is_ok());
+        let e = check_output_paths(&[a, missing]).unwrap_err();
+        assert!(e.contains("does not exist") && e.contains("b.svg"), "{e}");
+        assert!(check_output_paths(&[a, a])
+            .unwrap_err()
+            .contains("two outputs"));
+        assert!(check_output_paths(&[dir.to_str().unwrap()])
+            .unwrap_err()
+            .contains("directory"));
+        // A failing second write leaves neither file nor temporary behind.
+        assert!(write_all(&[(a, b"1"), (missing, b"2")]).is_err());
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
+        write_all(&[(a, b"1")]).unwrap();
+        assert_eq!(std::fs::read(a).unwrap(), b"1");
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
