@@ -1301,3 +1301,308 @@ fn shards_of_gen_and_check_are_disjoint_and_cover_the_whole() {
     all_cases.sort();
     assert_eq!(parts, all_cases);
 }
+
+// ---------------------------------------------------------------------------
+// The adversarial catalogue: duplicate keys, every problem after a duplicate
+// name, negative option values, output paths, byte-order marks, pictures,
+// help texts.
+
+#[test]
+fn duplicate_json_keys_are_refused_with_their_path() {
+    // Two `light` keys at the root: the second would silently win.
+    let root_dup = valid_scene().replacen(
+        "\"light\":",
+        "\"light\": {\"q1\": [0, 0, 5], \"q2\": [1, 0, 5]}, \"light\":",
+        1,
+    );
+    assert_ne!(root_dup, valid_scene());
+    expect_problem(
+        "dup-key-root",
+        &root_dup,
+        "light: the key \"light\" appears twice in the same object",
+    );
+    // A second `name` inside the first occluder.
+    let nested = valid_scene().replacen(
+        "\"name\": \"box\"",
+        "\"name\": \"box\", \"name\": \"b2\"",
+        1,
+    );
+    assert_ne!(nested, valid_scene());
+    expect_problem(
+        "dup-key-nested",
+        &nested,
+        "occluders[0].name: the key \"name\" appears twice",
+    );
+    // Keys are compared decoded: "n\u0061me" is "name".
+    let escaped = valid_scene().replacen(
+        "\"name\": \"box\"",
+        "\"name\": \"box\", \"n\\u0061me\": \"b2\"",
+        1,
+    );
+    expect_problem(
+        "dup-key-escaped",
+        &escaped,
+        "occluders[0].name: the key \"name\" appears twice",
+    );
+    // The same key in two different objects is fine.
+    let dir = TempDir::new("dup-key-ok");
+    let file = dir.write("scene.json", &valid_scene());
+    assert_eq!(run(&["validate", &file]).code, 0);
+}
+
+fn light_scene_text() -> String {
+    scene(
+        LIGHT,
+        &[
+            occluder("box", &cube_vertices(), &cube_faces()),
+            // The same name again, and a face index out of range.
+            occluder(
+                "box",
+                &cube_vertices()
+                    .iter()
+                    .map(|v| [v[0] + 3.0, v[1], v[2]])
+                    .collect::<Vec<_>>(),
+                &[
+                    vec![0, 3, 2, 1],
+                    vec![4, 5, 6, 7],
+                    vec![0, 1, 5, 4],
+                    vec![1, 2, 6, 5],
+                    vec![2, 3, 7, 6],
+                    vec![3, 0, 4, 17],
+                ],
+            ),
+        ],
+        &[
+            receiver("floor", &floor_vertices()),
+            receiver("line", &[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]),
+        ],
+    )
+}
+
+#[test]
+fn validate_reports_every_problem_after_a_duplicate_name() {
+    let dir = TempDir::new("dup-name-all");
+    let file = dir.write("scene.json", &light_scene_text());
+    let v = run(&["validate", &file]);
+    assert_eq!(v.code, 1, "{}", v.stderr);
+    let errors: Vec<&str> = v
+        .stderr
+        .lines()
+        .filter(|l| l.starts_with("error:"))
+        .collect();
+    assert_eq!(errors.len(), 3, "{}", v.stderr);
+    let prefix = format!("error: {file}: ");
+    assert!(errors[0].starts_with(&format!(
+        "{prefix}occluders[1].name: duplicate name \"box\""
+    )));
+    assert!(
+        errors
+            .iter()
+            .any(|l| l.starts_with(&format!("{prefix}occluders[1]")) && l.contains("17")),
+        "{}",
+        v.stderr
+    );
+    assert!(
+        errors
+            .iter()
+            .any(|l| l.starts_with(&format!("{prefix}receivers[1]"))),
+        "{}",
+        v.stderr
+    );
+    assert!(
+        v.stderr.contains(&format!("{file}: 3 problem(s)")),
+        "{}",
+        v.stderr
+    );
+}
+
+#[test]
+fn negative_option_values_get_the_right_message() {
+    let dir = TempDir::new("negative-options");
+    let (scene, shadows) = scene_and_shadows(&dir);
+    for args in [
+        vec!["radiosity", scene.as_str(), "--size", "-1"],
+        vec![
+            "form-factor",
+            scene.as_str(),
+            "floor",
+            "box/0",
+            "--size",
+            "-1",
+        ],
+    ] {
+        let r = run(&args);
+        assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
+        assert!(
+            r.stderr.contains("--size must be"),
+            "{args:?}: {}",
+            r.stderr
+        );
+        assert!(!r.stderr.contains("unexpected argument"), "{}", r.stderr);
+    }
+    for flag in ["--dist", "--area-rel", "--area-abs", "--vertex-dist"] {
+        let r = run(&["check", &scene, &shadows, flag, "-1"]);
+        assert_eq!(r.code, 2, "{flag}: {}", r.stderr);
+        assert!(
+            r.stderr
+                .contains(&format!("{flag} must be a non-negative number")),
+            "{flag}: {}",
+            r.stderr
+        );
+    }
+}
+
+#[test]
+fn output_paths_are_checked_before_anything_is_written() {
+    let dir = TempDir::new("output-paths");
+    let scene = dir.write("scene.json", &valid_scene());
+    let out = dir.0.join("out.json");
+    let out = out.to_str().unwrap();
+    let bad_svg = dir.0.join("no-such-dir").join("x.svg");
+    let bad_svg = bad_svg.to_str().unwrap();
+    let r = run(&["shadow", &scene, "-o", out, "--svg", bad_svg]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(r.stderr.contains("x.svg"), "{}", r.stderr);
+    assert!(!std::path::Path::new(out).exists(), "the JSON was written");
+    let png = dir.0.join("m.png");
+    let png = png.to_str().unwrap();
+    let r = run(&[
+        "map", &scene, "floor", "-o", png, "--svg", bad_svg, "--width", "64", "--height", "64",
+    ]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(!std::path::Path::new(png).exists(), "the PNG was written");
+    let report = dir.0.join("nowhere").join("r.json");
+    let r = run(&[
+        "check",
+        &scene,
+        &scene,
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(r.stderr.contains("r.json"), "{}", r.stderr);
+    // Nothing but the scene is left in the directory.
+    assert_eq!(files_in(dir.0.to_str().unwrap()), ["scene.json"]);
+    // And with good paths both files are written.
+    let svg = dir.0.join("x.svg");
+    let r = run(&["shadow", &scene, "-o", out, "--svg", svg.to_str().unwrap()]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(std::fs::read_to_string(out)
+        .unwrap()
+        .contains("penumbra-shadows/1"));
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
+}
+
+#[test]
+fn render_refuses_a_non_png_output() {
+    let dir = TempDir::new("render-jpg");
+    let scene = dir.write("scene.json", &valid_scene());
+    let jpg = dir.0.join("out.jpg");
+    let r = run(&[
+        "render",
+        &scene,
+        "-o",
+        jpg.to_str().unwrap(),
+        "--width",
+        "8",
+        "--height",
+        "8",
+    ]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(r.stderr.contains(".png"), "{}", r.stderr);
+    assert!(!jpg.exists());
+    let png = dir.0.join("out.png");
+    let r = run(&[
+        "render",
+        &scene,
+        "-o",
+        png.to_str().unwrap(),
+        "--width",
+        "8",
+        "--height",
+        "8",
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+}
+
+#[test]
+fn a_byte_order_mark_is_accepted() {
+    let dir = TempDir::new("bom");
+    let file = dir.write("scene.json", &format!("\u{feff}{}", valid_scene()));
+    let v = run(&["validate", &file]);
+    assert_eq!(v.code, 0, "{}", v.stderr);
+    let s = run(&["shadow", &file]);
+    assert_eq!(s.code, 0, "{}", s.stderr);
+    let cand = dir.write("cand.json", &format!("\u{feff}{}", s.stdout));
+    let c = run(&["check", &file, &cand]);
+    assert_eq!(c.code, 0, "{}", c.stderr);
+    let pts = dir.write("pts.json", "\u{feff}[[0, 0, 0]]");
+    let r = run(&["classify", &file, "--points", &pts]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+}
+
+#[test]
+fn classify_points_name_their_receiver_as_illuminance_does() {
+    let dir = TempDir::new("classify-receiver");
+    let file = dir.write("scene.json", &valid_scene());
+    // (5, 5, 0) is on the floor; (5, 5, 3) is above it, on nothing.
+    let pts = dir.write("pts.json", "[[5, 5, 0], [5, 5, 3]]");
+    let c = run(&["classify", &file, "--points", &pts]);
+    assert_eq!(c.code, 0, "{}", c.stderr);
+    let c: serde_json::Value = serde_json::from_str(&c.stdout).unwrap();
+    let i = run(&["illuminance", &file, "--points", &pts, "--normal", "0,0,1"]);
+    assert_eq!(i.code, 0, "{}", i.stderr);
+    let i: serde_json::Value = serde_json::from_str(&i.stdout).unwrap();
+    assert_eq!(c["points"][0]["receiver"], "floor");
+    assert_eq!(c["points"][1]["receiver"], serde_json::Value::Null);
+    for k in 0..2 {
+        assert_eq!(
+            c["points"][k]["receiver"], i["points"][k]["receiver"],
+            "point {k}"
+        );
+    }
+}
+
+#[test]
+fn help_and_usage_texts_say_what_users_need() {
+    let h = run(&["check", "--help"]);
+    assert_eq!(h.code, 0);
+    for needle in [
+        "`-`: standard input",
+        "`inf`",
+        "3 internal error",
+        "standard error",
+        "--junit",
+        "--shard",
+        "--quiet",
+    ] {
+        assert!(
+            h.stdout.contains(needle),
+            "check --help lacks {needle:?}:\n{}",
+            h.stdout
+        );
+    }
+    for cmd in ["classify", "illuminance"] {
+        let r = run(&[cmd]);
+        assert_eq!(r.code, 2);
+        let usage = r
+            .stderr
+            .lines()
+            .find(|l| l.starts_with("Usage:"))
+            .unwrap_or_default();
+        assert!(
+            usage.contains("--grid") && usage.contains("--points"),
+            "{cmd}: {}",
+            r.stderr
+        );
+    }
+    let top = run(&["--help"]);
+    assert!(
+        top.stdout
+            .contains("`check` found a candidate out of tolerance"),
+        "{}",
+        top.stdout
+    );
+}

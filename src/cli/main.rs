@@ -12,11 +12,21 @@ use std::process::ExitCode;
 
 /// Exact umbra and penumbra loops of convex polyhedra under a linear light.
 ///
-/// Exit codes: 0 success; 1 `validate` found problems (bad JSON included);
+/// Exit codes: 0 success; 1 `validate` found problems (bad JSON included),
+/// `check` found a candidate out of tolerance, `radiosity` did not converge;
 /// 2 unusable input for the other commands (unreadable file, bad JSON,
 /// invalid scene, bad arguments); 3 internal error.
 #[derive(Parser)]
-#[command(name = "penumbra", version, about, long_about = None)]
+#[command(
+    name = "penumbra",
+    version,
+    about,
+    long_about = None,
+    after_help = "Exit codes: 0 success; 1 `validate` found problems (bad JSON included), \
+                  `check` found a candidate out of tolerance, `radiosity` did not converge; \
+                  2 unusable input (unreadable file, bad JSON, invalid scene, bad arguments); \
+                  3 internal error."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -65,16 +75,12 @@ enum Command {
     /// the receiver's plane. The combined class comes from the union of the
     /// hidden intervals: two occluders can hide the whole light where neither
     /// does alone, so the combined umbra is not the union of the umbrae.
+    #[command(group(clap::ArgGroup::new("input").required(true).args(["points", "grid"])))]
     Classify {
         /// Scene file; the embedded default scene without it.
         scene: Option<String>,
         /// A JSON file with the points: `[[x, y, z], ...]` or `{"points": [...]}`.
-        #[arg(
-            long,
-            value_name = "FILE",
-            conflicts_with = "grid",
-            required_unless_present = "grid"
-        )]
+        #[arg(long, value_name = "FILE")]
         points: Option<String>,
         /// An N x N grid of cell centres over each receiver's bounding box in
         /// its chart, keeping the points inside the receiver.
@@ -92,16 +98,12 @@ enum Command {
     ///
     /// A point on a receiver is oriented by it and loses the light behind
     /// its plane; other points need `--normal`.
+    #[command(group(clap::ArgGroup::new("input").required(true).args(["points", "grid"])))]
     Illuminance {
         /// Scene file; the embedded default scene without it.
         scene: Option<String>,
         /// A JSON file with the points: `[[x, y, z], ...]` or `{"points": [...]}`.
-        #[arg(
-            long,
-            value_name = "FILE",
-            conflicts_with = "grid",
-            required_unless_present = "grid"
-        )]
+        #[arg(long, value_name = "FILE")]
         points: Option<String>,
         /// An N x N grid of cell centres over each receiver (as `classify`).
         #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=2000))]
@@ -122,15 +124,15 @@ enum Command {
         /// Scene file; the embedded default scene without it.
         scene: Option<String>,
         /// Subface size.
-        #[arg(long, value_name = "H")]
+        #[arg(long, value_name = "H", allow_negative_numbers = true)]
         size: f64,
         /// Mesh receivers adaptively: shadow loops as constraint edges,
         /// penumbrae refined to this size.
-        #[arg(long, value_name = "H2")]
+        #[arg(long, value_name = "H2", allow_negative_numbers = true)]
         refine: Option<f64>,
         /// Stop when a sweep changes no radiosity by more than this times the
         /// largest radiosity.
-        #[arg(long, default_value_t = 1e-9)]
+        #[arg(long, default_value_t = 1e-9, allow_negative_numbers = true)]
         tolerance: f64,
         /// Largest number of Gauss-Seidel sweeps.
         #[arg(long, default_value_t = 10_000)]
@@ -151,7 +153,7 @@ enum Command {
         /// The face the factor is to.
         face_b: String,
         /// Subface size.
-        #[arg(long, value_name = "H")]
+        #[arg(long, value_name = "H", allow_negative_numbers = true)]
         size: f64,
         /// Write the JSON to this file instead of standard output.
         #[arg(short, long, value_name = "FILE")]
@@ -179,10 +181,10 @@ enum Command {
         #[arg(long)]
         overlay: bool,
         /// Add interreflection from a radiosity solve with subfaces of size H.
-        #[arg(long, value_name = "H")]
+        #[arg(long, value_name = "H", allow_negative_numbers = true)]
         interreflection: Option<f64>,
         /// Tone-mapping exposure (default: automatic, see docs/pictures.md).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         exposure: Option<f64>,
     },
     /// A false-colour illuminance map of one receiver seen from its lit side,
@@ -206,7 +208,7 @@ enum Command {
         #[arg(long, default_value_t = 600, value_parser = clap::value_parser!(u32).range(64..=8192))]
         height: u32,
         /// Add interreflection from a radiosity solve with subfaces of size H.
-        #[arg(long, value_name = "H")]
+        #[arg(long, value_name = "H", allow_negative_numbers = true)]
         interreflection: Option<f64>,
     },
     /// Regenerate the interreflection accuracy report (docs/interreflection.md
@@ -247,27 +249,38 @@ enum Command {
     /// numbers allowed) against the exact ones: case agreement, loop validity,
     /// exact symmetric-difference area, certified Hausdorff distance, vertex
     /// deviation, sampled misclassification (docs/oracle.md). With two
-    /// directories, checks a corpus (`penumbra gen`) and prints a per-family
-    /// table. Exit 0 within tolerance, 1 not, 2 unusable input.
+    /// directories, checks a corpus (`penumbra gen`): a per-family table and
+    /// the failures by scene and pair.
+    ///
+    /// The human summary goes to standard error (its last line is the
+    /// verdict); standard output only carries `--report -` or `--junit -`.
+    /// Tolerances are binary64 values compared exactly; `inf` means no limit.
+    /// Exit codes: 0 within tolerance; 1 some pair or document is not (a NaN,
+    /// infinite or out-of-range candidate coordinate included); 2 unusable
+    /// input (unreadable file, not JSON, not the expected format, invalid
+    /// scene, an empty corpus or a scene without candidate, a bad tolerance
+    /// or output path); 3 internal error.
     Check {
-        /// Scene file (or a corpus directory of FAMILY-NNNN.scene.json).
+        /// Scene file (`-`: standard input), or a corpus directory of
+        /// FAMILY-NNNN.scene.json.
         scene: String,
-        /// Candidate shadows (or a directory of FAMILY-NNNN.shadows.json).
+        /// Candidate shadows (`-`: standard input, not both), or a directory
+        /// of FAMILY-NNNN.shadows.json.
         candidate: String,
         /// Largest relative symmetric-difference area.
-        #[arg(long, default_value_t = 1e-9)]
+        #[arg(long, default_value_t = 1e-9, allow_negative_numbers = true)]
         area_rel: f64,
         /// Largest absolute symmetric-difference area.
-        #[arg(long, default_value_t = 0.0)]
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
         area_abs: f64,
         /// Largest Hausdorff distance (also the off-plane limit).
-        #[arg(long, default_value_t = 1e-9)]
+        #[arg(long, default_value_t = 1e-9, allow_negative_numbers = true)]
         dist: f64,
         /// Largest vertex deviation (not judged unless given).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         vertex_dist: Option<f64>,
         /// Largest fraction of misclassified samples (not judged unless given).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         sample_fraction: Option<f64>,
         /// Sampled points per receiver.
         #[arg(long, default_value_t = 1000)]
@@ -377,17 +390,19 @@ fn run_shadow<N: Scalar>(
         }
     };
     let doc = output::shadows_json(scene, &pairs, N::NAME);
-    let code = print_json(&doc, out);
-    if code != ExitCode::SUCCESS {
-        return code;
+    let text = format!("{}\n", penumbra::io::pretty::to_pretty(&doc));
+    let picture = svg_path.map(|_| svg::render(scene, &pairs));
+    let mut files: Vec<(&str, &[u8])> = vec![(out.unwrap_or("-"), text.as_bytes())];
+    if let (Some(p), Some(svg)) = (svg_path, &picture) {
+        files.push((p, svg.as_bytes()));
     }
-    if let Some(p) = svg_path {
-        if let Err(e) = std::fs::write(p, svg::render(scene, &pairs)) {
-            eprintln!("error: {p}: {e}");
-            return ExitCode::from(2);
+    match penumbra::io::files::write_all(&files) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
         }
     }
-    ExitCode::SUCCESS
 }
 
 fn parse_shard(text: &str) -> Result<penumbra::oracle::corpus::Shard, String> {
@@ -492,7 +507,10 @@ fn run_classify(
     let mut todo: Vec<(Point3<Rational>, Option<usize>)> = Vec::new();
     if let Some(path) = points {
         match read_points(path) {
-            Ok(pts) => todo.extend(pts.into_iter().map(|p| (p, None))),
+            Ok(pts) => todo.extend(pts.into_iter().map(|p| {
+                let on = commands::light::receiver_of(scene, &p);
+                (p, on)
+            })),
             Err(code) => return code,
         }
     }
@@ -745,6 +763,15 @@ fn main() -> ExitCode {
             kernel,
         } => {
             let name = scene.clone().unwrap_or_else(|| "<default scene>".into());
+            let outputs: Vec<&str> = output
+                .iter()
+                .chain(svg.iter())
+                .map(|s| s.as_str())
+                .collect();
+            if let Err(e) = penumbra::io::files::check_output_paths(&outputs) {
+                eprintln!("error: {e}");
+                return ExitCode::from(2);
+            }
             let text = match read_scene(scene.as_deref()) {
                 Ok(t) => t,
                 Err(e) => {

@@ -281,6 +281,12 @@ pub enum SceneErrorKind {
         /// The number of values found.
         found: usize,
     },
+    /// An object has the same key twice (JSON leaves the meaning open).
+    #[error("the key \"{key}\" appears twice in the same object; each key may appear once")]
+    DuplicateKey {
+        /// The (possibly truncated) key.
+        key: String,
+    },
     /// Two occluders, or two receivers, have the same name.
     #[error("duplicate name \"{name}\", already used by {first}")]
     DuplicateName {
@@ -338,6 +344,113 @@ impl fmt::Display for Path<'_> {
             Path::Field(parent, name) => write!(f, "{parent}.{name}"),
             Path::Index(parent, i) => write!(f, "{parent}[{i}]"),
         }
+    }
+}
+
+/// Finds the first key repeated within one object of a valid JSON text, and
+/// returns the error naming it with its path (`occluders[0].name` for a
+/// second `name` in the first occluder). serde_json keeps the last of
+/// repeated keys silently, so the readers scan the text for them first.
+fn duplicate_key(text: &str) -> Option<SceneError> {
+    enum Frame {
+        Object {
+            keys: std::collections::HashSet<String>,
+            key: Option<String>,
+            expect_key: bool,
+        },
+        Array(usize),
+    }
+    let render = |stack: &[Frame], last: &str| {
+        let mut path = String::new();
+        for f in stack {
+            match f {
+                Frame::Object { key: Some(k), .. } => {
+                    if !path.is_empty() {
+                        path.push('.');
+                    }
+                    path.push_str(&quote(k));
+                }
+                Frame::Object { .. } => {}
+                Frame::Array(i) => path.push_str(&format!("[{i}]")),
+            }
+        }
+        if !path.is_empty() {
+            path.push('.');
+        }
+        path.push_str(&quote(last));
+        path
+    };
+    let bytes = text.as_bytes();
+    let mut stack: Vec<Frame> = Vec::new();
+    let mut i = 0;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'{' => stack.push(Frame::Object {
+                keys: Default::default(),
+                key: None,
+                expect_key: true,
+            }),
+            b'[' => stack.push(Frame::Array(0)),
+            b'}' | b']' => {
+                stack.pop();
+            }
+            b',' => match stack.last_mut() {
+                Some(Frame::Object { expect_key, .. }) => *expect_key = true,
+                Some(Frame::Array(n)) => *n += 1,
+                None => {}
+            },
+            b'"' => {
+                let start = i;
+                i += 1;
+                while i < bytes.len() && bytes[i] != b'"' {
+                    i += if bytes[i] == b'\\' { 2 } else { 1 };
+                }
+                let raw = &text[start..=i.min(bytes.len() - 1)];
+                let n = stack.len();
+                if let Some(Frame::Object {
+                    keys,
+                    key,
+                    expect_key: expect @ true,
+                }) = stack.last_mut()
+                {
+                    *expect = false;
+                    let k: String = serde_json::from_str(raw).unwrap_or_default();
+                    if !keys.insert(k.clone()) {
+                        let path = render(&stack[..n - 1], &k);
+                        return Some(SceneError {
+                            path,
+                            kind: SceneErrorKind::DuplicateKey { key: quote(&k) },
+                        });
+                    }
+                    *key = Some(k);
+                }
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    None
+}
+
+/// Parses JSON text for the readers: the size limit, a leading byte-order
+/// mark skipped, serde_json's syntax errors with line and column, and
+/// repeated keys refused.
+fn read_json(text: &str) -> Result<Value, SceneError> {
+    let root = Path::Root;
+    if text.len() > MAX_DOCUMENT_BYTES {
+        return Err(root.error(SceneErrorKind::DocumentTooLarge { size: text.len() }));
+    }
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let value: Value = serde_json::from_str(text).map_err(|e| {
+        root.error(SceneErrorKind::Syntax {
+            line: e.line(),
+            column: e.column(),
+            message: e.to_string(),
+        })
+    })?;
+    match duplicate_key(text) {
+        Some(e) => Err(e),
+        None => Ok(value),
     }
 }
 
@@ -479,6 +592,7 @@ fn parse_named_list<T>(
     path: &Path<'_>,
     parse_item: impl Fn(&Value, &Path<'_>) -> Result<T, SceneError>,
     name_of: impl Fn(&T) -> &str,
+    duplicates: &mut Vec<SceneError>,
 ) -> Result<Vec<T>, SceneError> {
     let items = as_array(v, path)?;
     let mut seen: HashMap<String, usize> = HashMap::with_capacity(items.len());
@@ -488,14 +602,17 @@ fn parse_named_list<T>(
         let parsed = parse_item(item, &item_path)?;
         let name = name_of(&parsed);
         if let Some(&first) = seen.get(name) {
-            return Err(item_path
-                .field("name")
-                .error(SceneErrorKind::DuplicateName {
-                    name: quote(name),
-                    first: path.index(first).to_string(),
-                }));
+            duplicates.push(
+                item_path
+                    .field("name")
+                    .error(SceneErrorKind::DuplicateName {
+                        name: quote(name),
+                        first: path.index(first).to_string(),
+                    }),
+            );
+        } else {
+            seen.insert(name.to_owned(), i);
         }
-        seen.insert(name.to_owned(), i);
         out.push(parsed);
     }
     Ok(out)
@@ -718,21 +835,26 @@ fn parse_receiver(v: &Value, path: &Path<'_>) -> Result<(ReceiverDesc, SurfaceDe
 ///
 /// The document may be at most [`MAX_DOCUMENT_BYTES`] long. Errors carry the
 /// JSON path of the offending value (`$` for the whole document); JSON syntax
-/// errors carry serde_json's line and column. If a JSON object repeats a key,
-/// serde_json keeps the last value.
+/// errors carry serde_json's line and column. A key repeated within one
+/// object is an error naming the key and its path; a leading UTF-8
+/// byte-order mark is skipped.
 pub fn parse_scene(text: &str) -> Result<SceneDesc, SceneError> {
-    let root = Path::Root;
-    if text.len() > MAX_DOCUMENT_BYTES {
-        return Err(root.error(SceneErrorKind::DocumentTooLarge { size: text.len() }));
+    let (desc, duplicates) = parse_scene_all(text)?;
+    match duplicates.into_iter().next() {
+        Some(e) => Err(e),
+        None => Ok(desc),
     }
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let value: Value = serde_json::from_str(text).map_err(|e| {
-        root.error(SceneErrorKind::Syntax {
-            line: e.line(),
-            column: e.column(),
-            message: e.to_string(),
-        })
-    })?;
+}
+
+/// [`parse_scene`], except that repeated occluder or receiver names do not
+/// stop the reading: the scene is returned with the list of those errors, so
+/// that the geometric validation can still report every other problem
+/// (`penumbra validate` reports them all). A scene with such errors is not
+/// valid.
+pub fn parse_scene_all(text: &str) -> Result<(SceneDesc, Vec<SceneError>), SceneError> {
+    let mut duplicates = Vec::new();
+    let root = Path::Root;
+    let value = read_json(text)?;
     if let Value::Object(m) = &value {
         let shadows_format = m.get("format").and_then(Value::as_str) == Some(SHADOWS_FORMAT);
         let unlabelled_shadows =
@@ -766,6 +888,7 @@ pub fn parse_scene(text: &str) -> Result<SceneDesc, SceneError> {
         &root.field("occluders"),
         parse_occluder,
         |o| &o.0.name,
+        &mut duplicates,
     )?
     .into_iter()
     .unzip();
@@ -774,6 +897,7 @@ pub fn parse_scene(text: &str) -> Result<SceneDesc, SceneError> {
         &root.field("receivers"),
         parse_receiver,
         |r| &r.0.name,
+        &mut duplicates,
     )?
     .into_iter()
     .unzip();
@@ -791,18 +915,21 @@ pub fn parse_scene(text: &str) -> Result<SceneDesc, SceneError> {
     };
     let occluder_surfaces = trim(occluder_surfaces);
     let receiver_surfaces = trim(receiver_surfaces);
-    Ok(SceneDesc {
-        light,
-        occluders,
-        receivers,
-        optics: OpticsDesc {
-            intensity,
-            distribution,
-            occluders: occluder_surfaces,
-            receivers: receiver_surfaces,
-            camera,
+    Ok((
+        SceneDesc {
+            light,
+            occluders,
+            receivers,
+            optics: OpticsDesc {
+                intensity,
+                distribution,
+                occluders: occluder_surfaces,
+                receivers: receiver_surfaces,
+                camera,
+            },
         },
-    })
+        duplicates,
+    ))
 }
 
 /// Parses a list of points for `penumbra classify --points`: either a bare
@@ -810,17 +937,7 @@ pub fn parse_scene(text: &str) -> Result<SceneDesc, SceneError> {
 /// rules as scenes.
 pub fn parse_point_list(text: &str) -> Result<Vec<Point>, SceneError> {
     let root = Path::Root;
-    if text.len() > MAX_DOCUMENT_BYTES {
-        return Err(root.error(SceneErrorKind::DocumentTooLarge { size: text.len() }));
-    }
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let value: Value = serde_json::from_str(text).map_err(|e| {
-        root.error(SceneErrorKind::Syntax {
-            line: e.line(),
-            column: e.column(),
-            message: e.to_string(),
-        })
-    })?;
+    let value = read_json(text)?;
     match &value {
         Value::Array(_) => parse_points(&value, &root),
         _ => {
@@ -1715,13 +1832,7 @@ pub fn parse_shadows_with(text: &str, limits: &ShadowLimits) -> Result<ShadowsDo
         return Err(root.error(SceneErrorKind::DocumentTooLarge { size: text.len() }));
     }
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let value: Value = serde_json::from_str(&without_non_finite_tokens(text)).map_err(|e| {
-        root.error(SceneErrorKind::Syntax {
-            line: e.line(),
-            column: e.column(),
-            message: e.to_string(),
-        })
-    })?;
+    let value = read_json(&without_non_finite_tokens(text))?;
     let Value::Object(map) = &value else {
         return Err(wrong_type(&root, "an object", &value));
     };

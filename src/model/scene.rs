@@ -6,7 +6,7 @@
 
 use crate::io::number::nearest_f64;
 use crate::io::scene::{
-    parse_scene, CameraDesc, OpticsDesc, PerFace, SceneDesc, SceneError, SurfaceDesc,
+    parse_scene_all, CameraDesc, OpticsDesc, PerFace, SceneDesc, SceneError, SurfaceDesc,
 };
 use crate::kernel::constructions::{Chart, Plane};
 use crate::kernel::{orient2d, Point2, Point3, Rational, Scalar, Sign};
@@ -504,8 +504,17 @@ impl<N: Scalar> Scene<N> {
 impl Scene<Rational> {
     /// Parses and validates a scene from JSON text.
     pub fn from_json(text: &str) -> Result<Self, Vec<SceneProblem>> {
-        let desc = parse_scene(text).map_err(|e| vec![SceneProblem::Parse(e)])?;
-        Self::from_desc(&desc)
+        let (desc, duplicates) = parse_scene_all(text).map_err(|e| vec![SceneProblem::Parse(e)])?;
+        let mut problems: Vec<SceneProblem> =
+            duplicates.into_iter().map(SceneProblem::Parse).collect();
+        match Self::from_desc(&desc) {
+            Ok(scene) if problems.is_empty() => Ok(scene),
+            Ok(_) => Err(problems),
+            Err(more) => {
+                problems.extend(more);
+                Err(problems)
+            }
+        }
     }
 
     /// Validates a parsed scene, reporting every problem found.

@@ -20,7 +20,7 @@ pub const FORM_FACTOR_FORMAT: &str = "penumbra-form-factor/1";
 
 /// The receiver a point lies on (exactly on its plane and inside or on its
 /// polygon), if any.
-fn receiver_of(scene: &Scene<Rational>, p: &Point3<Rational>) -> Option<usize> {
+pub fn receiver_of(scene: &Scene<Rational>, p: &Point3<Rational>) -> Option<usize> {
     scene.receivers.iter().position(|r| {
         r.chart.plane().side(p) == Sign::Zero
             && penumbra::model::contains(&r.polygon, &r.chart.to_chart(p))

@@ -39,8 +39,37 @@ fn write(path: &str, bytes: &[u8]) -> Result<(), ExitCode> {
     })
 }
 
+/// Refuses an output that is not a `.png` file (the pictures are PNG only),
+/// and checks the output paths before any work.
+fn check_outputs(png: &str, svg: Option<&str>) -> Result<(), ExitCode> {
+    let is = |p: &str, ext: &str| {
+        Path::new(p)
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case(ext))
+    };
+    let fail = |msg: String| {
+        eprintln!("error: {msg}");
+        ExitCode::from(2)
+    };
+    if !is(png, "png") {
+        return Err(fail(format!(
+            "{png}: the picture is written as PNG only; give an output file ending in .png"
+        )));
+    }
+    if let Some(svg) = svg {
+        if !is(svg, "svg") {
+            return Err(fail(format!("{svg}: --svg needs a file ending in .svg")));
+        }
+    }
+    let paths: Vec<&str> = std::iter::once(png).chain(svg).collect();
+    penumbra::io::files::check_output_paths(&paths).map_err(fail)
+}
+
 /// `penumbra render`.
 pub fn run_render(args: &RenderArgs<'_>) -> ExitCode {
+    if let Err(code) = check_outputs(args.output, None) {
+        return code;
+    }
     let scene = match load(args.scene) {
         Ok(s) => s,
         Err(code) => return code,
@@ -113,6 +142,9 @@ fn png_href(png: &str, svg: &str) -> String {
 
 /// `penumbra map`.
 pub fn run_map(args: &MapArgs<'_>) -> ExitCode {
+    if let Err(code) = check_outputs(args.output, args.svg) {
+        return code;
+    }
     let scene = match load(Some(args.scene)) {
         Ok(s) => s,
         Err(code) => return code,
@@ -134,13 +166,14 @@ pub fn run_map(args: &MapArgs<'_>) -> ExitCode {
         Ok(m) => m,
         Err(e) => return fail(&e),
     };
-    if let Err(code) = write(args.output, &map.image.encode_png()) {
-        return code;
-    }
+    let png = map.image.encode_png();
+    let mut files: Vec<(&str, &[u8])> = vec![(args.output, &png)];
     if let Some(svg) = args.svg {
-        if let Err(code) = write(svg, map.svg.as_bytes()) {
-            return code;
-        }
+        files.push((svg, map.svg.as_bytes()));
+    }
+    if let Err(e) = penumbra::io::files::write_all(&files) {
+        eprintln!("error: {e}");
+        return ExitCode::from(2);
     }
     eprintln!(
         "map: {} ({}) {}x{} in {:.2} s: illuminance {:.3} .. {:.3}, {} loops",
