@@ -20,6 +20,8 @@ pub fn shadows_doc<N: Scalar>(scene: &Scene<N>, pairs: &[PairShadow<N>]) -> Opti
         Some(RegionDoc {
             vertices,
             area_sq: None,
+            bad_coordinate: None,
+            bad_area_sq: None,
         })
     };
     let pairs = pairs
