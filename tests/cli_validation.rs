@@ -581,7 +581,7 @@ fn occluder_non_planar_face() {
     expect_problem(
         "non-planar-face",
         &box_scene(&v, &cube_faces()),
-        r#"occluders[0] ("box"): face 1 is not planar: vertex 5 is off the plane of the others"#,
+        r#"occluders[0] ("box"): face 1 is not planar: vertex 5 is off the plane of the others (geometry from floating-point arithmetic is rarely exactly planar: give such an occluder as {"hull": [points]}, the exact convex hull of its points, docs/formats.md)"#,
     );
 }
 

@@ -144,6 +144,7 @@ fn relabel(o: &OccluderDesc, rot: usize, seed: u64) -> OccluderDesc {
     faces.rotate_left(rot % nf);
     faces.reverse();
     OccluderDesc {
+        hull: false,
         name: o.name.clone(),
         vertices,
         faces,

@@ -572,6 +572,7 @@ impl SmallScene {
                 q2: arr(&q2),
             },
             occluders: vec![OccluderDesc {
+                hull: false,
                 name: "occluder".into(),
                 vertices: v.iter().map(arr).collect(),
                 faces: f,

@@ -140,7 +140,12 @@ pub struct OccluderDesc {
     /// The vertices.
     pub vertices: Vec<Point>,
     /// The faces, each a list of indices into `vertices` (not checked here).
+    /// Empty for a hull occluder.
     pub faces: Vec<Vec<usize>>,
+    /// Given as `"hull"`: the occluder is the exact convex hull of
+    /// `vertices` (faces found by the hull builder, coplanar points merged
+    /// into one face), and `faces` is empty.
+    pub hull: bool,
 }
 
 /// A receiving polygon given by its vertices.
@@ -190,6 +195,9 @@ pub enum SceneErrorKind {
         /// The JSON type found.
         found: &'static str,
     },
+    /// An occluder has both `hull` and `vertices` or `faces`.
+    #[error("an occluder is given either by \"hull\" (points) or by \"vertices\" and \"faces\", not both")]
+    HullWithMesh,
     /// A required field is missing.
     #[error("missing required field \"{field}\"")]
     MissingField {
@@ -620,7 +628,14 @@ fn parse_named_list<T>(
 
 const ROOT_FIELDS: &[&str] = &["format", "light", "occluders", "receivers", "camera"];
 const LIGHT_FIELDS: &[&str] = &["q1", "q2", "intensity", "distribution"];
-const OCCLUDER_FIELDS: &[&str] = &["name", "vertices", "faces", "reflectance", "emission"];
+const OCCLUDER_FIELDS: &[&str] = &[
+    "name",
+    "vertices",
+    "faces",
+    "hull",
+    "reflectance",
+    "emission",
+];
 const RECEIVER_FIELDS: &[&str] = &["name", "vertices", "reflectance", "emission"];
 const CAMERA_FIELDS: &[&str] = &["eye", "target", "up", "fov", "width", "height"];
 
@@ -810,6 +825,27 @@ fn parse_light(v: &Value, path: &Path<'_>) -> Result<LightParts, SceneError> {
 fn parse_occluder(v: &Value, path: &Path<'_>) -> Result<(OccluderDesc, SurfaceDesc), SceneError> {
     let map = as_object(v, path, OCCLUDER_FIELDS)?;
     let name = parse_name(required(map, path, "name")?, &path.field("name"))?;
+    if let Some(points) = map.get("hull") {
+        // the exact convex hull of the points: no vertices or faces beside it,
+        // and one reflectance and emission for every face (the face count is
+        // the hull builder's)
+        for other in ["vertices", "faces"] {
+            if map.contains_key(other) {
+                return Err(path.field(other).error(SceneErrorKind::HullWithMesh));
+            }
+        }
+        let vertices = parse_points(points, &path.field("hull"))?;
+        let surface = parse_surface(map, path, None)?;
+        return Ok((
+            OccluderDesc {
+                name,
+                vertices,
+                faces: Vec::new(),
+                hull: true,
+            },
+            surface,
+        ));
+    }
     let vertices = parse_points(required(map, path, "vertices")?, &path.field("vertices"))?;
     let faces = parse_faces(required(map, path, "faces")?, &path.field("faces"))?;
     let surface = parse_surface(map, path, Some(faces.len()))?;
@@ -818,6 +854,7 @@ fn parse_occluder(v: &Value, path: &Path<'_>) -> Result<(OccluderDesc, SurfaceDe
             name,
             vertices,
             faces,
+            hull: false,
         },
         surface,
     ))
@@ -985,13 +1022,17 @@ impl SceneDesc {
             .map(|(i, o)| {
                 let mut m = Map::new();
                 m.insert("name".to_owned(), Value::String(o.name.clone()));
-                m.insert("vertices".to_owned(), points_json(&o.vertices));
-                let faces = o
-                    .faces
-                    .iter()
-                    .map(|f| Value::Array(f.iter().map(|&i| Value::from(i)).collect()))
-                    .collect();
-                m.insert("faces".to_owned(), Value::Array(faces));
+                if o.hull {
+                    m.insert("hull".to_owned(), points_json(&o.vertices));
+                } else {
+                    m.insert("vertices".to_owned(), points_json(&o.vertices));
+                    let faces = o
+                        .faces
+                        .iter()
+                        .map(|f| Value::Array(f.iter().map(|&i| Value::from(i)).collect()))
+                        .collect();
+                    m.insert("faces".to_owned(), Value::Array(faces));
+                }
                 surface_json(&mut m, self.optics.occluders.get(i));
                 Value::Object(m)
             })
@@ -1131,6 +1172,7 @@ mod tests {
                 q2: pt(4, 0, 10),
             },
             occluders: vec![OccluderDesc {
+                hull: false,
                 name: "box".to_owned(),
                 vertices: vec![
                     pt(0, 0, 1),
@@ -1219,6 +1261,7 @@ mod tests {
         let mut scene = example_scene();
         scene.light.q1 = [q(1, 10), q(-1, 3), Rational::from_float(0.1).unwrap()];
         scene.occluders.push(OccluderDesc {
+            hull: false,
             name: "tiny \"quoted\" ünïcode".to_owned(),
             vertices: vec![[
                 Rational::from_float(1e-150).unwrap(),

@@ -158,7 +158,7 @@ pub enum PolyhedronError {
         face: usize,
     },
     /// A face vertex is off the face plane.
-    #[error("face {face} is not planar: vertex {vertex} is off the plane of the others")]
+    #[error("face {face} is not planar: vertex {vertex} is off the plane of the others (geometry from floating-point arithmetic is rarely exactly planar: give such an occluder as {{\"hull\": [points]}}, the exact convex hull of its points, docs/formats.md)")]
     NonPlanarFace {
         /// Face index.
         face: usize,

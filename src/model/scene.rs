@@ -222,6 +222,16 @@ pub enum SceneProblem {
         /// What is wrong.
         error: PolyhedronError,
     },
+    /// A hull occluder's points have no convex hull of positive volume.
+    #[error("occluders[{index}] ({name:?}): hull: {error}")]
+    Hull {
+        /// Index in `occluders`.
+        index: usize,
+        /// Its name.
+        name: String,
+        /// What is wrong.
+        error: crate::model::hull3d::HullError,
+    },
     /// A receiver is not a valid convex polygon.
     #[error("receivers[{index}] ({name:?}): {error}")]
     Receiver {
@@ -269,7 +279,9 @@ impl SceneProblem {
     pub fn path(&self) -> String {
         match self {
             SceneProblem::Parse(e) => e.path.clone(),
-            SceneProblem::Occluder { index, .. } => format!("occluders[{index}]"),
+            SceneProblem::Occluder { index, .. } | SceneProblem::Hull { index, .. } => {
+                format!("occluders[{index}]")
+            }
             SceneProblem::Receiver { index, .. } => format!("receivers[{index}]"),
             SceneProblem::LightInOccluder { endpoint, .. }
             | SceneProblem::LightOnReceiver { endpoint, .. } => {
@@ -528,8 +540,30 @@ impl Scene<Rational> {
         let fast_light = [&light.q1, &light.q2].map(|q| q.map(Filtered::from_rational));
         let mut occluders = Vec::new();
         for (index, o) in desc.occluders.iter().enumerate() {
-            let verts = o.vertices.iter().map(point).collect();
-            match ConvexPolyhedron::validated(verts, o.faces.clone()) {
+            let verts: Vec<Point3<Rational>> = o.vertices.iter().map(point).collect();
+            let built = if o.hull {
+                // the exact hull of the points, validated by the builder
+                match crate::model::hull3d::convex_hull_3d(
+                    &verts,
+                    crate::model::hull3d::HullFaces::Merged,
+                ) {
+                    Ok(p) => {
+                        let fast = p.convert::<Filtered>();
+                        Ok((p, fast))
+                    }
+                    Err(error) => {
+                        problems.push(SceneProblem::Hull {
+                            index,
+                            name: o.name.clone(),
+                            error,
+                        });
+                        continue;
+                    }
+                }
+            } else {
+                ConvexPolyhedron::validated(verts, o.faces.clone())
+            };
+            match built {
                 Ok((polyhedron, fast)) => {
                     let mut ok = true;
                     for (endpoint, q) in [("q1", &fast_light[0]), ("q2", &fast_light[1])] {
@@ -597,7 +631,10 @@ impl Scene<Rational> {
             }
         }
         if problems.is_empty() {
-            let faces: Vec<usize> = desc.occluders.iter().map(|o| o.faces.len()).collect();
+            let faces: Vec<usize> = occluders
+                .iter()
+                .map(|o| o.polyhedron.faces().len())
+                .collect();
             Ok(Scene {
                 light,
                 occluders,

@@ -282,6 +282,7 @@ impl Family {
                 let k = r.range(1, 8) as u64;
                 let d_z = f64::from_bits(1.0f64.to_bits() + k);
                 let occ = OccluderDesc {
+                    hull: false,
                     name: "occluder".into(),
                     vertices: vec![
                         ipt(0, 0, 1),
@@ -691,6 +692,7 @@ pub fn cuboid(lo: [Rational; 3], hi: [Rational; 3]) -> OccluderDesc {
     let [x1, y1, z1] = hi;
     let c = |x: &Rational, y: &Rational, z: &Rational| [x.clone(), y.clone(), z.clone()];
     OccluderDesc {
+        hull: false,
         name: "occluder".into(),
         vertices: vec![
             c(&x0, &y0, &z0),
@@ -755,6 +757,7 @@ fn mesh_of(points: &[P3], faces: HullFaces) -> Option<OccluderDesc> {
         .collect();
     let poly = convex_hull_3d(&pts, faces).ok()?;
     Some(OccluderDesc {
+        hull: false,
         name: "occluder".into(),
         vertices: poly
             .vertices()

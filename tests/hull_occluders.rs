@@ -1,0 +1,141 @@
+//! Occluders given as `{"name": ..., "hull": [[x, y, z], ...]}`: the exact
+//! convex hull of the points. Geometry built in binary64 (a box rotated with
+//! `cos` and `sin`) is almost never exactly planar, so as vertices and faces
+//! it is refused; as a hull it validates, and its loops are those of the
+//! exact hull of the same points built directly.
+
+use penumbra::io::scene::parse_scene;
+use penumbra::kernel::{Point3, Rational};
+use penumbra::{
+    convex_hull_3d, scene_shadows, Construction, HullFaces, Occluder, Scene, SceneProblem,
+};
+use serde_json::json;
+
+/// The corners of the box [0,1] x [0,2] x [1,2] turned by `a` radians about
+/// the z axis and by `b` about the x axis, in binary64.
+fn rotated_box(a: f64, b: f64) -> Vec<[f64; 3]> {
+    let mut out = Vec::new();
+    for &(x, y, z) in &[
+        (0.0, 0.0, 1.0),
+        (1.0, 0.0, 1.0),
+        (1.0, 2.0, 1.0),
+        (0.0, 2.0, 1.0),
+        (0.0, 0.0, 2.0),
+        (1.0, 0.0, 2.0),
+        (1.0, 2.0, 2.0),
+        (0.0, 2.0, 2.0),
+    ] {
+        let (x1, y1) = (x * a.cos() - y * a.sin(), x * a.sin() + y * a.cos());
+        let (y2, z2) = (
+            y1 * b.cos() - (z - 1.5) * b.sin(),
+            y1 * b.sin() + (z - 1.5) * b.cos(),
+        );
+        out.push([x1, y2, z2 + 1.5]);
+    }
+    out
+}
+
+const FACES: [[usize; 4]; 6] = [
+    [0, 3, 2, 1],
+    [4, 5, 6, 7],
+    [0, 1, 5, 4],
+    [1, 2, 6, 5],
+    [2, 3, 7, 6],
+    [3, 0, 4, 7],
+];
+
+fn scene_json(occluder: serde_json::Value) -> String {
+    json!({
+        "light": { "q1": [-1, 0.5, 10], "q2": [3, 1, 10.5] },
+        "occluders": [occluder],
+        "receivers": [
+            { "name": "floor", "vertices": [[-20, -20, 0], [20, -20, 0], [20, 20, 0], [-20, 20, 0]] }
+        ]
+    })
+    .to_string()
+}
+
+#[test]
+fn a_rotated_float_box_is_refused_as_a_mesh_and_accepted_as_a_hull() {
+    let pts = rotated_box(0.3, 0.2);
+    let mesh = scene_json(json!({ "name": "box", "vertices": pts, "faces": FACES }));
+    let problems = Scene::from_json(&mesh).expect_err("binary64 rotation is not exactly planar");
+    let text = problems[0].to_string();
+    assert!(text.contains("is not planar"), "{text}");
+    assert!(
+        text.contains("\"hull\""),
+        "the message points to the hull form: {text}"
+    );
+
+    let hull = scene_json(json!({ "name": "box", "hull": pts }));
+    let scene = Scene::from_json(&hull).expect("the hull of the points is valid");
+    let poly = &scene.occluders[0].polyhedron;
+    // every point is a vertex; a side that is not exactly planar (the mesh
+    // form was refused for one) splits into triangles, so there are more
+    // than six faces
+    assert_eq!(poly.vertices().len(), 8);
+    assert!(poly.faces().len() > 6, "{} faces", poly.faces().len());
+
+    // the same loops as the exact hull of the same points, built directly
+    let exact: Vec<Point3<Rational>> = pts
+        .iter()
+        .map(|p| {
+            let r = |v: f64| Rational::from_float(v).unwrap();
+            Point3::new(r(p[0]), r(p[1]), r(p[2]))
+        })
+        .collect();
+    let direct = Scene {
+        light: scene.light.clone(),
+        occluders: vec![Occluder {
+            name: "box".into(),
+            polyhedron: convex_hull_3d(&exact, HullFaces::Merged).expect("a hull"),
+        }],
+        receivers: scene.receivers.clone(),
+        optics: Default::default(),
+    };
+    let a = scene_shadows(&scene, Construction::HullIntersection).unwrap();
+    let b = scene_shadows(&direct, Construction::HullIntersection).unwrap();
+    assert_eq!(a.len(), 1);
+    assert_eq!(a[0].case, b[0].case);
+    assert_eq!(a[0].penumbra, b[0].penumbra);
+    assert_eq!(a[0].umbra, b[0].umbra);
+    assert!(!a[0].penumbra.is_empty());
+}
+
+#[test]
+fn coplanar_hull_points_merge_into_one_face() {
+    // the axis-aligned box as a hull, with extra points in the middle of
+    // its top face, on a bottom edge and inside it: six quadrilateral
+    // faces, the extra points absorbed
+    let mut pts: Vec<[f64; 3]> = rotated_box(0.0, 0.0);
+    pts.extend([[0.5, 1.0, 2.0], [0.5, 0.0, 1.0], [0.5, 0.5, 1.5]]);
+    let scene = Scene::from_json(&scene_json(json!({ "name": "box", "hull": pts }))).unwrap();
+    let poly = &scene.occluders[0].polyhedron;
+    assert_eq!(poly.faces().len(), 6);
+    assert_eq!(poly.vertices().len(), 8);
+}
+
+#[test]
+fn hull_documents_round_trip_and_bad_hulls_are_named() {
+    let pts = rotated_box(0.7, 0.1);
+    let text = scene_json(json!({ "name": "box", "hull": pts }));
+    let desc = parse_scene(&text).unwrap();
+    assert!(desc.occluders[0].hull && desc.occluders[0].faces.is_empty());
+    let again = parse_scene(&desc.to_json().to_string()).unwrap();
+    assert_eq!(again, desc);
+
+    // flat points: no hull of positive volume, named by occluder
+    let flat =
+        scene_json(json!({ "name": "slab", "hull": [[0, 0, 1], [1, 0, 1], [0, 1, 1], [1, 1, 1]] }));
+    let problems = Scene::from_json(&flat).unwrap_err();
+    assert!(
+        matches!(&problems[0], SceneProblem::Hull { index: 0, name, .. } if name == "slab"),
+        "{problems:?}"
+    );
+    assert_eq!(problems[0].path(), "occluders[0]");
+
+    // hull beside vertices or faces is a format error
+    let both = scene_json(json!({ "name": "box", "hull": pts, "faces": FACES }));
+    let e = parse_scene(&both).unwrap_err();
+    assert!(e.to_string().contains("either by \"hull\""), "{e}");
+}
