@@ -685,7 +685,7 @@ fn receiver_non_planar() {
     expect_problem(
         "receiver-non-planar",
         &receiver_scene(&v),
-        r#"receivers[0] ("floor"): the receiver is not planar: vertex 1 is off the plane of the others"#,
+        r#"receivers[0] ("floor"): the receiver is not planar: vertex 1 is off the plane of the others (for vertices from floating-point arithmetic, "plane_through": [i, j, k] takes the plane through three of them and projects the others onto it exactly, docs/formats.md)"#,
     );
 }
 

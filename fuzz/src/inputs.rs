@@ -552,10 +552,12 @@ impl SmallScene {
         }
         vec![
             ReceiverDesc {
+                plane_through: None,
                 name: "floor".into(),
                 vertices: floor,
             },
             ReceiverDesc {
+                plane_through: None,
                 name: "small".into(),
                 vertices: small,
             },

@@ -155,6 +155,11 @@ pub struct ReceiverDesc {
     pub name: String,
     /// The vertices of the polygon, in order.
     pub vertices: Vec<Point>,
+    /// Given as `"plane_through": [i, j, k]`: the receiver's plane is the
+    /// plane through these three vertices, and every other vertex is taken
+    /// at its exact orthogonal projection onto it (for vertices computed in
+    /// floating point, which are rarely exactly coplanar).
+    pub plane_through: Option<[usize; 3]>,
 }
 
 /// An error in a scene document, with the JSON path of the offending value.
@@ -195,6 +200,9 @@ pub enum SceneErrorKind {
         /// The JSON type found.
         found: &'static str,
     },
+    /// A receiver's `plane_through` is not three vertex indices.
+    #[error("plane_through must list three vertex indices")]
+    PlaneThroughNotThree,
     /// An occluder has both `hull` and `vertices` or `faces`.
     #[error("an occluder is given either by \"hull\" (points) or by \"vertices\" and \"faces\", not both")]
     HullWithMesh,
@@ -636,7 +644,13 @@ const OCCLUDER_FIELDS: &[&str] = &[
     "reflectance",
     "emission",
 ];
-const RECEIVER_FIELDS: &[&str] = &["name", "vertices", "reflectance", "emission"];
+const RECEIVER_FIELDS: &[&str] = &[
+    "name",
+    "vertices",
+    "plane_through",
+    "reflectance",
+    "emission",
+];
 const CAMERA_FIELDS: &[&str] = &["eye", "target", "up", "fov", "width", "height"];
 
 /// The names accepted by `light.distribution`.
@@ -864,8 +878,26 @@ fn parse_receiver(v: &Value, path: &Path<'_>) -> Result<(ReceiverDesc, SurfaceDe
     let map = as_object(v, path, RECEIVER_FIELDS)?;
     let name = parse_name(required(map, path, "name")?, &path.field("name"))?;
     let vertices = parse_points(required(map, path, "vertices")?, &path.field("vertices"))?;
+    let plane_through = match map.get("plane_through") {
+        None => None,
+        Some(v) => {
+            let p = path.field("plane_through");
+            let faces = parse_faces(&Value::Array(vec![v.clone()]), &p)?;
+            match faces[0].as_slice() {
+                &[i, j, k] => Some([i, j, k]),
+                _ => return Err(p.error(SceneErrorKind::PlaneThroughNotThree)),
+            }
+        }
+    };
     let surface = parse_surface(map, path, None)?;
-    Ok((ReceiverDesc { name, vertices }, surface))
+    Ok((
+        ReceiverDesc {
+            name,
+            vertices,
+            plane_through,
+        },
+        surface,
+    ))
 }
 
 /// Parses a scene document in the `penumbra-scene/1` format.
@@ -1046,6 +1078,12 @@ impl SceneDesc {
                 let mut m = Map::new();
                 m.insert("name".to_owned(), Value::String(r.name.clone()));
                 m.insert("vertices".to_owned(), points_json(&r.vertices));
+                if let Some(ijk) = r.plane_through {
+                    m.insert(
+                        "plane_through".to_owned(),
+                        Value::Array(ijk.iter().map(|&i| Value::from(i)).collect()),
+                    );
+                }
                 surface_json(&mut m, self.optics.receivers.get(i));
                 Value::Object(m)
             })
@@ -1194,6 +1232,7 @@ mod tests {
                 ],
             }],
             receivers: vec![ReceiverDesc {
+                plane_through: None,
                 name: "floor".to_owned(),
                 vertices: vec![
                     pt(-10, -10, 0),
@@ -1271,6 +1310,7 @@ mod tests {
             faces: vec![vec![], vec![0, 4_294_967_295]],
         });
         scene.receivers.push(ReceiverDesc {
+            plane_through: None,
             name: "box".to_owned(),
             vertices: vec![],
         });

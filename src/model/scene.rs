@@ -171,6 +171,17 @@ impl Optics {
 /// Why a receiver polygon is invalid.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum ReceiverError {
+    /// An index of `plane_through` is past the vertex list.
+    #[error("plane_through: vertex index {index} is out of range (there are {count} vertices)")]
+    PlaneThroughIndex {
+        /// The index.
+        index: usize,
+        /// Number of vertices.
+        count: usize,
+    },
+    /// The three vertices of `plane_through` are collinear.
+    #[error("plane_through: vertices {0}, {1} and {2} are collinear and span no plane")]
+    PlaneThroughCollinear(usize, usize, usize),
     /// Fewer than three vertices.
     #[error("a receiver needs at least 3 vertices, got {count}")]
     TooFewVertices {
@@ -189,7 +200,7 @@ pub enum ReceiverError {
     #[error("the receiver has zero area (its vertices are collinear)")]
     ZeroArea,
     /// A vertex is off the plane of the others.
-    #[error("the receiver is not planar: vertex {vertex} is off the plane of the others")]
+    #[error("the receiver is not planar: vertex {vertex} is off the plane of the others (for vertices from floating-point arithmetic, \"plane_through\": [i, j, k] takes the plane through three of them and projects the others onto it exactly, docs/formats.md)")]
     NonPlanar {
         /// The vertex off the plane.
         vertex: usize,
@@ -294,6 +305,32 @@ impl SceneProblem {
 
 fn point(p: &[Rational; 3]) -> Point3<Rational> {
     Point3::new(p[0].clone(), p[1].clone(), p[2].clone())
+}
+
+/// The vertices with every one but `ijk` replaced by its exact orthogonal
+/// projection onto the plane through the vertices `ijk`: `p - ((n . p - d) /
+/// (n . n)) n`, a rational point.
+fn project_onto_plane_through(
+    mut vertices: Vec<Point3<Rational>>,
+    ijk: [usize; 3],
+) -> Result<Vec<Point3<Rational>>, ReceiverError> {
+    let count = vertices.len();
+    if let Some(&index) = ijk.iter().find(|&&i| i >= count) {
+        return Err(ReceiverError::PlaneThroughIndex { index, count });
+    }
+    let [i, j, k] = ijk;
+    let plane = Plane::through(&vertices[i], &vertices[j], &vertices[k]);
+    if plane.normal.is_zero() {
+        return Err(ReceiverError::PlaneThroughCollinear(i, j, k));
+    }
+    let nn = plane.normal.dot(&plane.normal);
+    for (m, v) in vertices.iter_mut().enumerate() {
+        if m != i && m != j && m != k {
+            let t = plane.eval(v) / nn.clone();
+            *v = v.sub(&plane.normal.scale(&t));
+        }
+    }
+    Ok(vertices)
 }
 
 /// Validates a receiver polygon (exactly).
@@ -607,7 +644,12 @@ impl Scene<Rational> {
         }
         let mut receivers = Vec::new();
         for (index, r) in desc.receivers.iter().enumerate() {
-            match validate_receiver(&r.name, r.vertices.iter().map(point).collect()) {
+            let vertices: Vec<Point3<Rational>> = r.vertices.iter().map(point).collect();
+            let vertices = match r.plane_through {
+                None => Ok(vertices),
+                Some(ijk) => project_onto_plane_through(vertices, ijk),
+            };
+            match vertices.and_then(|v| validate_receiver(&r.name, v)) {
                 Ok(rec) => {
                     for (endpoint, q) in [("q1", &light.q1), ("q2", &light.q2)] {
                         let on_plane = rec.chart.plane().side(q) == Sign::Zero;

@@ -503,6 +503,7 @@ pub fn classroom(b: bool, x: i64, y: i64) -> SceneDesc {
         },
         occluders: vec![occluder],
         receivers: vec![ReceiverDesc {
+            plane_through: None,
             name: "receiver".into(),
             vertices: receiver,
         }],
@@ -715,6 +716,7 @@ fn unit_box() -> OccluderDesc {
 fn rect(name: &str, x0: Rational, y0: Rational, x1: Rational, y1: Rational) -> ReceiverDesc {
     let z = q(0, 1);
     ReceiverDesc {
+        plane_through: None,
         name: name.into(),
         vertices: vec![
             [x0.clone(), y0.clone(), z.clone()],

@@ -1,8 +1,10 @@
-//! Occluders given as `{"name": ..., "hull": [[x, y, z], ...]}`: the exact
-//! convex hull of the points. Geometry built in binary64 (a box rotated with
-//! `cos` and `sin`) is almost never exactly planar, so as vertices and faces
-//! it is refused; as a hull it validates, and its loops are those of the
-//! exact hull of the same points built directly.
+//! Geometry built in binary64 (a box or a wall rotated with `cos` and `sin`)
+//! is almost never exactly planar. Occluders given as `{"name": ..., "hull":
+//! [[x, y, z], ...]}` are the exact convex hull of the points: as vertices
+//! and faces the box is refused, as a hull it validates, and its loops are
+//! those of the exact hull of the same points built directly. Receivers
+//! with `"plane_through": [i, j, k]` take the plane through three vertices
+//! and the others' exact projections onto it.
 
 use penumbra::io::scene::parse_scene;
 use penumbra::kernel::{Point3, Rational};
@@ -138,4 +140,86 @@ fn hull_documents_round_trip_and_bad_hulls_are_named() {
     let both = scene_json(json!({ "name": "box", "hull": pts, "faces": FACES }));
     let e = parse_scene(&both).unwrap_err();
     assert!(e.to_string().contains("either by \"hull\""), "{e}");
+}
+
+/// A wall in the plane x = 3 turned by `a` about the z axis and tilted by
+/// `b` about the y axis (binary64).
+fn rotated_wall(a: f64, b: f64) -> Vec<[f64; 3]> {
+    [(-5.0, 0.0), (5.0, 0.0), (5.0, 6.0), (-5.0, 6.0)]
+        .iter()
+        .map(|&(y, z)| {
+            let (x, y) = (3.0 * a.cos() - y * a.sin(), 3.0 * a.sin() + y * a.cos());
+            let (x, z) = (x * b.cos() + z * b.sin(), -x * b.sin() + z * b.cos());
+            [x, y, z]
+        })
+        .collect()
+}
+
+#[test]
+fn a_rotated_float_wall_gets_its_plane_through_three_vertices() {
+    // the wall faces -x (towards the origin) after the turn: its vertices
+    // are listed counter-clockwise seen from there
+    let wall: Vec<[f64; 3]> = rotated_wall(0.4, 0.1).into_iter().rev().collect();
+    let box_pts = rotated_box(0.0, 0.0);
+    let scene = |receiver: serde_json::Value| {
+        json!({
+            "light": { "q1": [-6, 0.5, 4], "q2": [-6, 1.5, 4.5] },
+            "occluders": [{ "name": "box", "hull": box_pts }],
+            "receivers": [receiver]
+        })
+        .to_string()
+    };
+    let plain = scene(json!({ "name": "wall", "vertices": wall }));
+    let problems = Scene::from_json(&plain).expect_err("the float wall is not exactly planar");
+    assert!(
+        problems[0].to_string().contains("plane_through"),
+        "{}",
+        problems[0]
+    );
+
+    let text = scene(json!({ "name": "wall", "vertices": wall, "plane_through": [0, 1, 2] }));
+    let s = Scene::from_json(&text).expect("valid with its plane through three vertices");
+    let rec = &s.receivers[0];
+    let exact = |p: &[f64; 3]| {
+        let r = |v: f64| Rational::from_float(v).unwrap();
+        Point3::new(r(p[0]), r(p[1]), r(p[2]))
+    };
+    // the three named vertices are kept, the fourth is moved onto their plane
+    for m in 0..3 {
+        assert_eq!(rec.vertices[m], exact(&wall[m]));
+    }
+    assert_ne!(rec.vertices[3], exact(&wall[3]));
+    let plane = penumbra::kernel::constructions::Plane::through(
+        &rec.vertices[0],
+        &rec.vertices[1],
+        &rec.vertices[2],
+    );
+    assert!(rec
+        .vertices
+        .iter()
+        .all(|v| plane.eval(v) == Rational::from_integer(0.into())));
+    // ... by less than 1e-12 (the float wall was planar up to rounding)
+    let d = rec.vertices[3].sub(&exact(&wall[3]));
+    let len2 = d.dot(&d);
+    assert!(len2 < Rational::new(1.into(), num_bigint::BigInt::from(10).pow(24)));
+    // and it takes a shadow
+    let pairs = scene_shadows(&s, Construction::HullIntersection).unwrap();
+    assert!(!pairs[0].penumbra.is_empty(), "{:?}", pairs[0].case);
+    // written back with the same field, read again the same
+    let desc = parse_scene(&text).unwrap();
+    assert_eq!(desc.receivers[0].plane_through, Some([0, 1, 2]));
+    assert_eq!(parse_scene(&desc.to_json().to_string()).unwrap(), desc);
+
+    // bad indices and collinear vertices are named
+    for (ijk, what) in [
+        (json!([0, 1, 9]), "out of range"),
+        (json!([0, 1]), "three vertex indices"),
+    ] {
+        let t = scene(json!({ "name": "wall", "vertices": wall, "plane_through": ijk }));
+        let e = match Scene::from_json(&t) {
+            Err(p) => p[0].to_string(),
+            Ok(_) => panic!("accepted {ijk}"),
+        };
+        assert!(e.contains(what), "{e}");
+    }
 }
