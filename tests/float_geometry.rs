@@ -185,8 +185,8 @@ fn a_rotated_float_wall_gets_its_plane_through_three_vertices() {
         Point3::new(r(p[0]), r(p[1]), r(p[2]))
     };
     // the three named vertices are kept, the fourth is moved onto their plane
-    for m in 0..3 {
-        assert_eq!(rec.vertices[m], exact(&wall[m]));
+    for (v, w) in rec.vertices.iter().zip(&wall).take(3) {
+        assert_eq!(*v, exact(w));
     }
     assert_ne!(rec.vertices[3], exact(&wall[3]));
     let plane = penumbra::kernel::constructions::Plane::through(
