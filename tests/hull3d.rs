@@ -583,8 +583,12 @@ fn near_coplanar_points_perturbed_by_ulps() {
         for b in 0..12 {
             let (x, y) = (a as f64 / 11.0, b as f64 / 13.0);
             let mut z = 1.0 - x - y;
+            // (Not at z = 0, whose ulp is a subnormal, outside the accepted
+            // coordinate range.)
             for _ in 0..rng.int(2).abs() {
-                z = f64::from_bits(z.to_bits() + 1);
+                if z != 0.0 {
+                    z = f64::from_bits(z.to_bits() + 1);
+                }
             }
             tilted.push(pf(x, y, z));
         }
