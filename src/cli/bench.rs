@@ -433,6 +433,8 @@ struct Config {
     classroom_scenes: usize,
     /// Occluder counts of the whole-run series (`crate::whole`).
     whole: Vec<usize>,
+    /// Prism sides of the check series (`crate::check_series`).
+    check: Vec<usize>,
     /// Target wall time of the repetitions of one workload.
     budget: Duration,
     min_reps: usize,
@@ -451,6 +453,7 @@ impl Config {
                 family_scenes: 4,
                 classroom_scenes: 32,
                 whole: vec![1, 10, 100],
+                check: vec![10, 100],
                 budget: Duration::from_millis(150),
                 min_reps: 3,
                 max_reps: 7,
@@ -465,6 +468,7 @@ impl Config {
                 family_scenes: 40,
                 classroom_scenes: 2048,
                 whole: vec![1, 10, 100, 400, 1000, 10000],
+                check: vec![10, 32, 100, 316, 1000],
                 budget: Duration::from_secs(4),
                 min_reps: 3,
                 max_reps: 21,
@@ -970,6 +974,7 @@ fn report_markdown(
     cfg: &Config,
     ms: &[Measured],
     whole: &[crate::whole::WholeRun],
+    checks: &[crate::check_series::CheckRun],
     v: &Verdict,
     pred: &[(&str, usize, usize); 3],
     probe: &[(usize, f64, f64, u32)],
@@ -1223,6 +1228,7 @@ fn report_markdown(
     let _ = writeln!(o);
     // Stability.
     whole_section(&mut o, whole);
+    check_section(&mut o, checks);
     let _ = writeln!(o, "## Numerical stability\n");
     let _ = writeln!(
         o,
@@ -1339,6 +1345,32 @@ fn report_markdown(
     o
 }
 
+/// The check section: `check` against the candidate's size.
+fn check_section(o: &mut String, checks: &[crate::check_series::CheckRun]) {
+    use crate::check_series::{exponent, table};
+    o.push_str(
+        "## Check runs
+
+",
+    );
+    o.push_str(
+        "`penumbra check` of one pair, from the texts to the verdict (the exact pairs on the filtered kernel, the          candidate's parsing, every measure, 1000 samples), after the scene is read and validated (its own column): a          tilted prism of n sides (a hull of binary64 points) over a floor, with the f64 kernel's loops as the          candidate, and the same loops with two vertices swapped (self-intersecting: the slab decomposition and the          Hausdorff branch and bound, default budget).
+
+",
+    );
+    o.push_str(&table(checks));
+    if checks.len() >= 2 {
+        o.push_str(&format!(
+            "
+Scaling exponents of the check time against the exact loops' vertices: f64 loops {:.2},              self-intersecting {:.2}.
+
+",
+            exponent(checks, false),
+            exponent(checks, true)
+        ));
+    }
+}
+
 /// The whole-run section: the end-to-end series, its exponents and the
 /// figures the whole-run targets name.
 fn whole_section(o: &mut String, whole: &[crate::whole::WholeRun]) {
@@ -1384,7 +1416,12 @@ fn whole_section(o: &mut String, whole: &[crate::whole::WholeRun]) {
     }
 }
 
-fn summary(ms: &[Measured], whole: &[crate::whole::WholeRun], v: &Verdict) -> String {
+fn summary(
+    ms: &[Measured],
+    whole: &[crate::whole::WholeRun],
+    checks: &[crate::check_series::CheckRun],
+    v: &Verdict,
+) -> String {
     let mut o = String::new();
     let _ = writeln!(
         o,
@@ -1413,6 +1450,17 @@ fn summary(ms: &[Measured], whole: &[crate::whole::WholeRun], v: &Verdict) -> St
             t(1),
             fmt_ratio(t(1) / t(0)),
             t(2)
+        );
+    }
+    for r in checks {
+        let _ = writeln!(
+            o,
+            "check of a {}-sided prism's pair ({} + {} exact vertices): f64 loops {:.1} ms, self-intersecting {:.1} ms",
+            r.sides,
+            r.exact_vertices.0,
+            r.exact_vertices.1,
+            r.convex.0.as_secs_f64() * 1e3,
+            r.crossed.0.as_secs_f64() * 1e3
         );
     }
     let _ = writeln!(
@@ -1511,6 +1559,8 @@ pub fn run(report: Option<&str>, quick: bool, seed: u64) -> ExitCode {
     }
     let whole = crate::whole::whole_runs(&cfg.whole, seed, |what| progress.show(0.0, what));
     progress.step("whole runs");
+    let checks = crate::check_series::check_runs(&cfg.check, |what| progress.show(0.0, what));
+    progress.step("check series");
     progress.show(0.0, "probes");
     let pred = classroom_predicate();
     progress.step("probes");
@@ -1526,6 +1576,21 @@ pub fn run(report: Option<&str>, quick: bool, seed: u64) -> ExitCode {
             Vec::new()
         }
     };
+    let checks = match checks {
+        Ok(c) => c,
+        Err(e) => {
+            v.bugs.push(format!("check series: {e}"));
+            Vec::new()
+        }
+    };
+    for r in &checks {
+        if !r.convex.1 || r.crossed.1 {
+            v.bugs.push(format!(
+                "check series, {} sides: the f64 loops should pass and the self-intersecting ones fail",
+                r.sides
+            ));
+        }
+    }
     for r in &whole {
         if !r.identical[1] {
             v.bugs.push(format!(
@@ -1551,6 +1616,7 @@ pub fn run(report: Option<&str>, quick: bool, seed: u64) -> ExitCode {
                 &cfg,
                 &ms,
                 &whole,
+                &checks,
                 &v,
                 &pred,
                 &probe,
@@ -1564,10 +1630,10 @@ pub fn run(report: Option<&str>, quick: bool, seed: u64) -> ExitCode {
                 eprintln!("error: {path}: {e}");
                 return ExitCode::from(2);
             }
-            eprint!("{}", summary(&ms, &whole, &v));
+            eprint!("{}", summary(&ms, &whole, &checks, &v));
             eprintln!("wrote {} and {}", p.display(), svg_path.display());
         }
-        None => print!("{}", summary(&ms, &whole, &v)),
+        None => print!("{}", summary(&ms, &whole, &checks, &v)),
     }
     code
 }

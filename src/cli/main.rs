@@ -1,6 +1,7 @@
 //! The `penumbra` command line.
 
 mod bench;
+mod check_series;
 mod commands;
 mod gen;
 mod plot;

@@ -252,20 +252,20 @@ pub(super) fn div_bounds(x: f64, y: f64) -> (f64, f64) {
 /// A closed interval with binary64 bounds; either both bounds are finite or it
 /// is the whole line.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct Interval {
-    pub(super) lo: f64,
-    pub(super) hi: f64,
+pub(crate) struct Interval {
+    pub(crate) lo: f64,
+    pub(crate) hi: f64,
 }
 
 impl Interval {
-    pub(super) const ENTIRE: Interval = Interval {
+    pub(crate) const ENTIRE: Interval = Interval {
         lo: f64::NEG_INFINITY,
         hi: f64::INFINITY,
     };
 
     /// The interval `[lo, hi]`, or the whole line if a bound is not finite.
     #[inline(always)]
-    pub(super) fn new(lo: f64, hi: f64) -> Interval {
+    pub(crate) fn new(lo: f64, hi: f64) -> Interval {
         if lo.is_finite() && hi.is_finite() {
             // +0 for a zero bound, so that points compare and print uniformly
             Interval {
@@ -278,12 +278,12 @@ impl Interval {
     }
 
     #[inline(always)]
-    pub(super) fn point(v: f64) -> Interval {
+    pub(crate) fn point(v: f64) -> Interval {
         Interval::new(v, v)
     }
 
     /// An enclosure of an exact rational.
-    pub(super) fn of_rational(q: &Rational) -> Interval {
+    pub(crate) fn of_rational(q: &Rational) -> Interval {
         match exactly_f64(q) {
             Some(v) => Interval::point(v),
             None => {
@@ -294,18 +294,18 @@ impl Interval {
     }
 
     #[inline(always)]
-    pub(super) fn is_point(self) -> bool {
+    pub(crate) fn is_point(self) -> bool {
         self.lo == self.hi
     }
 
     #[inline(always)]
-    pub(super) fn is_finite(self) -> bool {
+    pub(crate) fn is_finite(self) -> bool {
         self.lo.is_finite() // both bounds are finite or neither is
     }
 
     /// The sign of every value in the interval, if it is the same for all.
     #[inline(always)]
-    pub(super) fn sign(self) -> Option<Sign> {
+    pub(crate) fn sign(self) -> Option<Sign> {
         if self.lo > 0.0 {
             Some(Sign::Positive)
         } else if self.hi < 0.0 {
@@ -317,17 +317,17 @@ impl Interval {
         }
     }
 
-    pub(super) fn intersect(self, o: Interval) -> Interval {
+    pub(crate) fn intersect(self, o: Interval) -> Interval {
         Interval::new(self.lo.max(o.lo), self.hi.min(o.hi))
     }
 
     #[inline(always)]
-    pub(super) fn neg(self) -> Interval {
+    pub(crate) fn neg(self) -> Interval {
         Interval::new(-self.hi, -self.lo)
     }
 
     #[inline(always)]
-    pub(super) fn add(self, o: Interval) -> Interval {
+    pub(crate) fn add(self, o: Interval) -> Interval {
         if !self.is_finite() || !o.is_finite() {
             return Interval::ENTIRE;
         }
@@ -342,12 +342,12 @@ impl Interval {
     }
 
     #[inline(always)]
-    pub(super) fn sub(self, o: Interval) -> Interval {
+    pub(crate) fn sub(self, o: Interval) -> Interval {
         self.add(o.neg())
     }
 
     #[inline(always)]
-    pub(super) fn mul(self, o: Interval) -> Interval {
+    pub(crate) fn mul(self, o: Interval) -> Interval {
         if !self.is_finite() || !o.is_finite() {
             return Interval::ENTIRE;
         }
@@ -369,7 +369,7 @@ impl Interval {
         Interval::new(down(self.lo * f), up(self.hi * f))
     }
 
-    pub(super) fn div(self, o: Interval) -> Interval {
+    pub(crate) fn div(self, o: Interval) -> Interval {
         if !self.is_finite() || !o.is_finite() || (o.lo <= 0.0 && o.hi >= 0.0) {
             return Interval::ENTIRE;
         }

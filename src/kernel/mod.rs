@@ -28,6 +28,7 @@ mod small;
 
 pub use exact::Rational;
 pub use filtered::Filtered;
+pub(crate) use interval::Interval;
 pub use interval::{filter_stats, reset_filter_stats};
 pub use point::{Point2, Point3};
 pub use predicates::{orient2d, orient2d_homogeneous, Homogeneous2};

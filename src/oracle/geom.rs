@@ -49,6 +49,11 @@ impl Metric {
         }
     }
 
+    /// `[g11, g12, g22]`: the inner product of the chart vectors.
+    pub(crate) fn coefficients(&self) -> [&Rational; 3] {
+        [&self.g11, &self.g12, &self.g22]
+    }
+
     /// Inner product of two chart displacements, in the plane.
     pub(crate) fn dot(&self, a: &P2, b: &P2) -> Rational {
         &self.g11 * &a.x * &b.x + &self.g12 * (&a.x * &b.y + &a.y * &b.x) + &self.g22 * &a.y * &b.y
@@ -192,6 +197,31 @@ pub(crate) fn on_trace(poly: &[P2], p: &P2) -> bool {
 /// of nonzero winding number.
 pub(crate) fn in_candidate(poly: &[P2], p: &P2) -> bool {
     (poly.len() >= 3 && winding(poly, p) != 0) || on_trace(poly, p)
+}
+
+/// The exact sum of many rationals, by a balanced tree of unreduced
+/// fractions reduced once at the end: adding term by term reduces a
+/// growing fraction at every step (a gcd of the full size each time), which
+/// costs far more when the terms have unrelated denominators.
+pub(crate) fn sum_exact(terms: Vec<Rational>) -> Rational {
+    use num_bigint::BigInt;
+    let mut level: Vec<(BigInt, BigInt)> = terms.into_iter().map(|q| q.into_raw()).collect();
+    if level.is_empty() {
+        return rat(0);
+    }
+    while level.len() > 1 {
+        let mut next = Vec::with_capacity(level.len().div_ceil(2));
+        let mut it = level.into_iter();
+        while let Some((a, b)) = it.next() {
+            match it.next() {
+                Some((c, d)) => next.push((&a * &d + &c * &b, b * d)),
+                None => next.push((a, b)),
+            }
+        }
+        level = next;
+    }
+    let (n, d) = level.pop().expect("one sum");
+    Rational::new(n, d)
 }
 
 /// Twice the signed chart area of a cycle.

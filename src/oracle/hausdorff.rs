@@ -22,11 +22,11 @@
 //!   relative 10^-6 of it (on squares), or the split budget is spent. The
 //!   result is an interval `[lower, upper]` containing the true value.
 
-use super::geom::{in_candidate, mid, on_segment, segments_meet, winding, Metric, P2};
+use super::approx::{Approx, Cycle, MetricF};
+use super::geom::{in_candidate, mid, on_segment, segments_meet, Metric, P2};
 use super::slabs::{decompose, Piece};
 use crate::kernel::constructions::line_intersection;
 use crate::kernel::{orient2d, Rational, Sign};
-use crate::model::polygon::contains;
 use num_traits::Zero;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -67,42 +67,52 @@ fn exact_value(v: Rational, method: HausdorffMethod) -> Directed {
     }
 }
 
-/// Squared distance from `p` to the exact region (canonical convex, not empty).
-pub(crate) fn d2_exact(m: &Metric, e: &[P2], p: &P2) -> Rational {
+/// The metric and its enclosure, for the filtered distance queries.
+pub(crate) struct Dist<'a> {
+    m: &'a Metric,
+    mf: MetricF,
+}
+
+impl<'a> Dist<'a> {
+    pub(crate) fn new(m: &'a Metric) -> Dist<'a> {
+        Dist {
+            m,
+            mf: MetricF::of(m),
+        }
+    }
+}
+
+/// Exact squared distance from `p` to the exact region `e` (a convex
+/// polygon, segment or point).
+pub(crate) fn d2_exact(g: &Dist<'_>, e: &Cycle, p: &P2) -> Rational {
     match e.len() {
         0 => Rational::zero(),
-        1 => m.dist2(&e[0], p),
-        2 => m.seg_dist2(p, &e[0], &e[1]),
-        n => {
-            if contains(e, p) {
+        1 => g.m.dist2(&e.pts[0], p),
+        2 => g.m.seg_dist2(p, &e.pts[0], &e.pts[1]),
+        _ => {
+            let pa = Approx::of(p);
+            if e.contains(p, &pa) {
                 return Rational::zero();
             }
-            (0..n)
-                .map(|i| m.seg_dist2(p, &e[i], &e[(i + 1) % n]))
-                .min()
+            e.nearest_edge(g.m, &g.mf, p, &pa)
+                .map(|(d, _)| d)
                 .unwrap_or_else(Rational::zero)
         }
     }
 }
 
-/// Squared distance from `p` to the candidate region (not empty), with the
-/// nearest edge when `p` is not inside.
-pub(crate) fn d2_candidate(m: &Metric, c: &[P2], p: &P2) -> (Rational, Option<usize>) {
+/// Exact squared distance from `p` to the candidate region, and the first
+/// candidate edge attaining it when `p` is outside.
+pub(crate) fn d2_candidate(g: &Dist<'_>, c: &Cycle, p: &P2) -> (Rational, Option<usize>) {
     let n = c.len();
     if n == 1 {
-        return (m.dist2(&c[0], p), None);
+        return (g.m.dist2(&c.pts[0], p), None);
     }
-    if n >= 3 && winding(c, p) != 0 {
+    let pa = Approx::of(p);
+    if n >= 3 && c.winding(p, &pa) != 0 {
         return (Rational::zero(), None);
     }
-    let mut best: Option<(Rational, usize)> = None;
-    for i in 0..n {
-        let d = m.seg_dist2(p, &c[i], &c[(i + 1) % n]);
-        if best.as_ref().is_none_or(|(b, _)| &d < b) {
-            best = Some((d, i));
-        }
-    }
-    match best {
+    match c.nearest_edge(g.m, &g.mf, p, &pa) {
         Some((d, i)) => (d, Some(i)),
         None => (Rational::zero(), None),
     }
@@ -110,22 +120,25 @@ pub(crate) fn d2_candidate(m: &Metric, c: &[P2], p: &P2) -> (Rational, Option<us
 
 /// C -> E, both non-empty: exact.
 pub(crate) fn candidate_to_exact(m: &Metric, c: &[P2], e: &[P2]) -> Directed {
+    let g = Dist::new(m);
+    let e = Cycle::new(e.to_vec());
     let v = c
         .iter()
-        .map(|p| d2_exact(m, e, p))
+        .map(|p| d2_exact(&g, &e, p))
         .max()
         .unwrap_or_else(Rational::zero);
     exact_value(v, HausdorffMethod::Vertices)
 }
 
+/// A piece in the queue, by its upper bound.
 struct Item {
-    ub: Rational,
+    ub: f64,
     piece: Piece,
 }
 
 impl PartialEq for Item {
     fn eq(&self, o: &Self) -> bool {
-        self.ub == o.ub
+        self.ub.total_cmp(&o.ub) == Ordering::Equal
     }
 }
 impl Eq for Item {}
@@ -136,22 +149,57 @@ impl PartialOrd for Item {
 }
 impl Ord for Item {
     fn cmp(&self, o: &Self) -> Ordering {
-        self.ub.cmp(&o.ub)
+        self.ub.total_cmp(&o.ub)
     }
 }
 
-/// Evaluates a piece: the largest exact corner distance and the upper bound.
-fn evaluate(m: &Metric, c: &[P2], piece: &mut Piece) -> (Rational, Rational) {
-    let mut lower = Rational::zero();
-    for p in &piece.corners {
-        let (d, edge) = d2_candidate(m, c, p);
+/// Enclosure `(lower, upper)` of the squared distance from `p` to the
+/// candidate region, and the candidate edge with the smallest upper bound
+/// when `p` is outside. Inside (a nonzero winding number, decided exactly)
+/// the distance is zero.
+fn d2_candidate_bounds(
+    g: &Dist<'_>,
+    c: &Cycle,
+    p: &P2,
+    pa: &Approx,
+    hints: &[usize],
+) -> ((f64, f64), Option<usize>) {
+    let n = c.len();
+    if n >= 3 && c.winding(p, pa) != 0 {
+        return ((0.0, 0.0), None);
+    }
+    // An edge left out by its box is farther than the nearest upper bound,
+    // so the smallest lower bound is among the measured edges.
+    let mut best = ((f64::INFINITY, f64::INFINITY), None);
+    for (i, &(lo, hi)) in c.edge_bounds(&g.mf, pa, Some(hints)).iter().enumerate() {
+        best.0 .0 = best.0 .0.min(lo);
+        if hi < best.0 .1 {
+            best.0 .1 = hi;
+            best.1 = Some(i);
+        }
+    }
+    best
+}
+
+/// Certified binary64 bounds of a piece: `lower` is a lower bound of the
+/// largest distance from its corners to C (and `corner` the corner giving
+/// it), `ub` an upper bound of the distance to C over the whole piece
+/// (`min over edges s of max over corners of d(corner, s)`, on enclosures).
+/// Edges attaining the corners' distances become hints.
+fn evaluate(g: &Dist<'_>, c: &Cycle, piece: &mut Piece) -> (f64, usize, f64) {
+    let corners: Vec<Approx> = piece.corners.iter().map(Approx::of).collect();
+    let (mut lower, mut corner) = (0.0f64, 0);
+    let hints = piece.hints.clone();
+    for (k, (p, pa)) in piece.corners.iter().zip(&corners).enumerate() {
+        let ((lo, _), edge) = d2_candidate_bounds(g, c, p, pa, &hints);
         if let Some(i) = edge {
             if !piece.hints.contains(&i) {
                 piece.hints.push(i);
             }
         }
-        if d > lower {
-            lower = d;
+        if lo > lower {
+            lower = lo;
+            corner = k;
         }
     }
     let n = c.len();
@@ -165,17 +213,18 @@ fn evaluate(m: &Metric, c: &[P2], piece: &mut Piece) -> (Rational, Rational) {
     let ub = edges
         .iter()
         .map(|&i| {
-            let (a, b) = (&c[i], &c[(i + 1) % n]);
-            piece
-                .corners
+            let (a, b) = (&c.apx[i], &c.apx[c.next(i)]);
+            corners
                 .iter()
-                .map(|p| m.seg_dist2(p, a, b))
-                .max()
-                .unwrap_or_else(Rational::zero)
+                .map(|p| g.mf.seg_dist2(p, a, b).1)
+                .fold(0.0f64, f64::max)
         })
-        .min()
-        .unwrap_or_else(Rational::zero);
-    (lower, ub)
+        .fold(f64::INFINITY, f64::min);
+    (
+        lower,
+        corner,
+        if ub.is_finite() { ub } else { f64::INFINITY },
+    )
 }
 
 fn split(piece: &Piece) -> Vec<Piece> {
@@ -249,9 +298,11 @@ pub(crate) fn exact_to_candidate(
     e: &[P2],
     budget: usize,
 ) -> Directed {
-    let mut lower = e
+    let g = Dist::new(m);
+    let cycle = Cycle::new(c.to_vec());
+    let lower = e
         .iter()
-        .map(|p| d2_candidate(m, c, p).0)
+        .map(|p| d2_candidate(&g, &cycle, p).0)
         .max()
         .unwrap_or_else(Rational::zero);
     if candidate_convex || e.len() == 1 || c.len() <= 2 {
@@ -262,50 +313,113 @@ pub(crate) fn exact_to_candidate(
     } else {
         decompose(c, e, true).1
     };
+    // The search runs on certified binary64 bounds: the exact distance is
+    // evaluated only at the end, at the corner that gave the best lower
+    // bound, so the work per split does not grow with the size of the
+    // exact numbers.
+    let lower_exact = lower;
     let mut heap = BinaryHeap::new();
-    let push = |mut piece: Piece, lower: &mut Rational, heap: &mut BinaryHeap<Item>| {
-        let (lo, ub) = evaluate(m, c, &mut piece);
-        if lo > *lower {
-            *lower = lo;
+    let mut best: (f64, Option<P2>) = (0.0, None);
+    let push = |mut piece: Piece, best: &mut (f64, Option<P2>), heap: &mut BinaryHeap<Item>| {
+        let (lo, k, ub) = evaluate(&g, &cycle, &mut piece);
+        if lo > best.0 {
+            *best = (lo, Some(piece.corners[k].clone()));
         }
         heap.push(Item { ub, piece });
     };
     for piece in pieces {
-        push(piece, &mut lower, &mut heap);
+        push(piece, &mut best, &mut heap);
     }
-    let million = Rational::from_integer(1_000_000.into());
     let mut splits = 0;
-    loop {
+    let (upper, exhausted) = loop {
         let Some(top) = heap.pop() else {
-            let method = HausdorffMethod::Subdivision {
-                splits,
-                budget_exhausted: false,
-            };
-            return exact_value(lower, method);
+            break (None, false);
         };
-        if top.ub <= lower {
-            let method = HausdorffMethod::Subdivision {
-                splits,
-                budget_exhausted: false,
-            };
-            return exact_value(lower, method);
+        let lower_f = best.0;
+        if top.ub <= lower_f {
+            break (Some(top), false);
         }
-        let close = (&top.ub - &lower) * &million <= top.ub;
+        let close = (top.ub - lower_f) * 1e6 <= top.ub;
         if close || splits >= budget {
-            return Directed {
-                lower,
-                upper: top.ub,
-                method: HausdorffMethod::Subdivision {
-                    splits,
-                    budget_exhausted: !close,
-                },
-            };
+            break (Some(top), !close);
         }
         splits += 1;
         for child in split(&top.piece) {
-            push(child, &mut lower, &mut heap);
+            push(child, &mut best, &mut heap);
+        }
+    };
+    // The exact lower bound: the best corner's distance (a point of E), or
+    // the vertices' maximum found above.
+    let mut lower = lower_exact;
+    if let Some(p) = &best.1 {
+        let d = d2_candidate(&g, &cycle, p).0;
+        if d > lower {
+            lower = d;
         }
     }
+    let method = HausdorffMethod::Subdivision {
+        splits,
+        budget_exhausted: exhausted,
+    };
+    // The upper bound: the largest piece bound. The pieces whose binary64
+    // bound exceeds the exact lower bound (usually a few, within rounding
+    // of it) get their exact bound instead, at most `REFINE` of them, so
+    // that a bound met exactly is reported exact.
+    const REFINE: usize = 64;
+    let mut next = upper;
+    let mut refined: Option<Rational> = None;
+    let mut rest: Option<Rational> = None;
+    let mut done = 0;
+    while let Some(top) = next {
+        let float = Rational::from_float(top.ub);
+        if float.as_ref().is_some_and(|u| u <= &lower) {
+            break; // this piece and every one after it are within the bound
+        }
+        if done == REFINE && float.is_some() {
+            rest = float;
+            break;
+        }
+        done += 1;
+        let u = exact_upper(&g, &cycle, &top.piece);
+        if u > lower && refined.as_ref().is_none_or(|r| &u > r) {
+            refined = Some(u);
+        }
+        next = heap.pop();
+    }
+    match [refined, rest].into_iter().flatten().max() {
+        Some(u) if u > lower => Directed {
+            lower,
+            upper: u,
+            method,
+        },
+        // every piece is within the lower bound: the value is exact
+        _ => exact_value(lower, method),
+    }
+}
+
+/// The exact counterpart of a piece's upper bound (`min over its hint
+/// edges, or all edges, of max over corners of d(corner, s)`).
+fn exact_upper(g: &Dist<'_>, c: &Cycle, piece: &Piece) -> Rational {
+    let n = c.len();
+    let all: Vec<usize> = (0..n).collect();
+    let edges: &[usize] = if piece.hints.is_empty() {
+        &all
+    } else {
+        &piece.hints
+    };
+    edges
+        .iter()
+        .map(|&i| {
+            let (a, b) = (&c.pts[i], &c.pts[c.next(i)]);
+            piece
+                .corners
+                .iter()
+                .map(|p| g.m.seg_dist2(p, a, b))
+                .max()
+                .unwrap_or_else(Rational::zero)
+        })
+        .min()
+        .unwrap_or_else(Rational::zero)
 }
 
 #[cfg(test)]

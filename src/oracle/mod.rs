@@ -37,6 +37,7 @@
 //! assert!(report.passed());
 //! ```
 
+mod approx;
 pub mod cli;
 pub mod corpus;
 mod geom;
@@ -53,10 +54,12 @@ pub use sample::SampleReport;
 use crate::io::scene::{
     parse_shadows_with, PairDoc, RegionDoc, SceneError, ShadowLimits, ShadowsDoc,
 };
-use crate::kernel::Rational;
+use crate::kernel::{Filtered, Rational};
 use crate::model::scene::{Receiver, Scene};
-use crate::shadow::pipeline::{scene_shadows, Case, Construction, PairOptions, PairShadow};
-use geom::{dist2_3, sqrt_approx, sqrt_down, sqrt_up, tolerance, Metric, P2, P3};
+use crate::shadow::pipeline::{
+    scene_shadows, Case, Construction, PairOptions, PairShadow, ShadowError,
+};
+use geom::{sqrt_approx, sqrt_down, sqrt_up, tolerance, Metric, P2, P3};
 use num_traits::{Signed, Zero};
 use std::collections::HashMap;
 use std::fmt;
@@ -902,9 +905,23 @@ pub(crate) struct Findings {
     pub notes: Vec<Note>,
 }
 
+/// The exact loops of every pair of `scene`, computed on the filtered
+/// kernel (whose every decision is the exact one) and written as their
+/// exact values: the same pairs as the exact kernel gives, faster.
+pub fn exact_pairs(scene: &Scene<Rational>) -> Result<Vec<PairShadow<Rational>>, ShadowError> {
+    let fast = scene.convert::<Filtered>();
+    let pairs = scene_shadows(&fast, PairOptions::loops(Construction::HullIntersection))?;
+    Ok(pairs
+        .iter()
+        .map(|p| {
+            p.map(|x| crate::kernel::Scalar::to_rational(x).expect("a filtered value is finite"))
+        })
+        .collect())
+}
+
 /// Checks a candidate document against the exact loops of `scene`.
 pub fn check(scene: &Scene<Rational>, candidate: &ShadowsDoc, tol: &Tolerances) -> Report {
-    match scene_shadows(scene, PairOptions::loops(Construction::HullIntersection)) {
+    match exact_pairs(scene) {
         Ok(exact) => check_pairs(scene, &exact, candidate, tol),
         Err(e) => Report {
             tolerances: tol.clone(),
@@ -960,7 +977,7 @@ pub fn check_text(
     candidate: &str,
     tol: &Tolerances,
 ) -> Result<Report, SceneError> {
-    match scene_shadows(scene, PairOptions::loops(Construction::HullIntersection)) {
+    match exact_pairs(scene) {
         Ok(exact) => {
             let doc = parse_shadows_with(candidate, &candidate_limits(&exact))?;
             Ok(check_pairs(scene, &exact, &doc, tol))
@@ -1139,16 +1156,25 @@ fn compare_pair(
     let metric = Metric::of(&rec.chart);
     let mut cycles = Vec::new();
     let mut exact_charts = Vec::new();
-    for (region, e, c) in [
-        (Region::Penumbra, &exact.penumbra, &cand.penumbra),
-        (Region::Umbra, &exact.umbra, &cand.umbra),
-    ] {
+    // The two loops are judged independently (in parallel); their findings
+    // are appended in order, penumbra first.
+    let judge = |region: Region, e: &[P3], c: &RegionDoc| {
+        let mut own = Findings::default();
         let e_chart: Vec<P2> = e.iter().map(|p| rec.chart.to_chart(p)).collect();
-        let (lr, cycle) = compare_loop(region, rec, &metric, e, &e_chart, c, tol, &mut found);
+        let (lr, cycle) = compare_loop(region, rec, &metric, e, &e_chart, c, tol, &mut own);
+        (lr, cycle, e_chart, own)
+    };
+    let (pen, umb) = rayon::join(
+        || judge(Region::Penumbra, &exact.penumbra, &cand.penumbra),
+        || judge(Region::Umbra, &exact.umbra, &cand.umbra),
+    );
+    for (region, (lr, cycle, e_chart, own)) in [(Region::Penumbra, pen), (Region::Umbra, umb)] {
         match region {
             Region::Penumbra => report.penumbra = Some(lr),
             Region::Umbra => report.umbra = Some(lr),
         }
+        found.defects.extend(own.defects);
+        found.notes.extend(own.notes);
         cycles.push(cycle);
         exact_charts.push(e_chart);
     }
@@ -1207,7 +1233,16 @@ fn compare_loop(
         dist_sq.as_ref(),
         found,
     );
-    let (areas, _) = slabs::decompose(&a.cycle, e_chart, false);
+    // A simple candidate (the usual case) has its areas from one clipping;
+    // any other, from the slab decomposition (the same values).
+    let areas = if a.simple && a.cycle.len() >= 3 && e_chart.len() >= 3 {
+        slabs::simple_areas(
+            &approx::Cycle::new(a.cycle.clone()),
+            &approx::Cycle::new(e_chart.to_vec()),
+        )
+    } else {
+        slabs::decompose(&a.cycle, e_chart, false).0
+    };
     let half = Rational::new(1.into(), 2.into());
     let exact_chart_area = if e_chart.len() >= 3 {
         geom::twice_area(e_chart).abs() * &half
@@ -1355,14 +1390,16 @@ fn compare_loop(
 }
 
 fn vertex_deviation(cand: &[P3], exact: &[P3]) -> Option<VertexDeviation> {
-    let directed = |from: &[P3], to: &[P3]| -> Option<(Rational, usize)> {
+    let (ca, ea) = (approx::approx3_all(cand), approx::approx3_all(exact));
+    let directed = |from: &[P3], fa: &[approx::Approx3], to: &[P3], ta: &[approx::Approx3]| {
         from.iter()
+            .zip(fa)
             .enumerate()
-            .filter_map(|(i, p)| to.iter().map(|q| dist2_3(p, q)).min().map(|d| (d, i)))
+            .filter_map(|(i, (p, pa))| approx::nearest_point3(p, pa, to, ta).map(|d| (d, i)))
             .max_by(|a, b| a.0.cmp(&b.0))
     };
-    let (ce, ci) = directed(cand, exact)?;
-    let (ec, ei) = directed(exact, cand)?;
+    let (ce, ci) = directed(cand, &ca, exact, &ea)?;
+    let (ec, ei) = directed(exact, &ea, cand, &ca)?;
     let worst = Measure::of_square((&ce).max(&ec).clone());
     Some(VertexDeviation {
         candidate_to_exact: Measure::of_square(ce),

@@ -7,9 +7,9 @@
 //! SplitMix64 seeded with the seed and the receiver index, so the points are
 //! exact rationals and the same on every platform.
 
-use super::geom::{in_candidate, twice_area, BBox, P2};
+use super::approx::{Approx, Cycle};
+use super::geom::{twice_area, BBox, P2};
 use crate::kernel::Rational;
-use crate::model::polygon::contains;
 use num_bigint::BigInt;
 use num_traits::Signed;
 
@@ -127,11 +127,14 @@ pub(crate) fn compare(
     // test first (comparisons only).
     let boxes = [exact_penumbra, exact_umbra, cand_penumbra, cand_umbra].map(BBox::of);
     let near = |k: usize, p: &P2| boxes[k].as_ref().is_some_and(|b| b.contains(p));
+    let [ep_c, eu_c, cp_c, cu_c] =
+        [exact_penumbra, exact_umbra, cand_penumbra, cand_umbra].map(|l| Cycle::new(l.to_vec()));
     for p in pts {
-        let ep = near(0, p) && contains(exact_penumbra, p);
-        let eu = near(1, p) && contains(exact_umbra, p);
-        let cp = near(2, p) && in_candidate(cand_penumbra, p);
-        let cu = near(3, p) && in_candidate(cand_umbra, p);
+        let pa = Approx::of(p);
+        let ep = near(0, p) && ep_c.contains(p, &pa);
+        let eu = near(1, p) && eu_c.contains(p, &pa);
+        let cp = near(2, p) && cp_c.in_candidate(p, &pa);
+        let cu = near(3, p) && cu_c.in_candidate(p, &pa);
         r.penumbra_differs += usize::from(ep != cp);
         r.umbra_differs += usize::from(eu != cu);
         r.mismatched += usize::from(class(eu, ep) != class(cu, cp));
@@ -142,6 +145,7 @@ pub(crate) fn compare(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::polygon::contains;
     use crate::oracle::geom::rat;
 
     #[test]

@@ -19,10 +19,11 @@
 //! Predicates: `orient2d` (through the segment test); constructions: line
 //! intersections and points on edges at a given x, all exact.
 
-use super::geom::{rat, segments_meet, P2};
+use super::approx::{approx_all, orient2d_f, segments_meet_f, Approx, Cycle, EdgeBox};
+use super::geom::{sum_exact, P2};
 use crate::kernel::constructions::line_intersection;
-use crate::kernel::Rational;
-use num_traits::Zero;
+use crate::kernel::{Rational, Sign};
+use num_traits::{Signed, Zero};
 
 /// Chart areas of the regions.
 #[derive(Debug, Clone)]
@@ -47,6 +48,9 @@ pub(crate) struct Piece {
 struct Edge<'a> {
     a: &'a P2,
     b: &'a P2,
+    ia: &'a Approx,
+    ib: &'a Approx,
+    bbox: EdgeBox,
     candidate: bool,
     index: usize,
 }
@@ -56,13 +60,13 @@ impl Edge<'_> {
         let (a, b) = (self.a, self.b);
         &a.y + (&b.y - &a.y) * (x - &a.x) / (&b.x - &a.x)
     }
-    fn spans(&self, x0: &Rational, x1: &Rational) -> bool {
-        let (lo, hi) = if self.a.x < self.b.x {
+    /// The abscissae of the left and right ends.
+    fn x_range(&self) -> (&Rational, &Rational) {
+        if self.a.x < self.b.x {
             (&self.a.x, &self.b.x)
         } else {
             (&self.b.x, &self.a.x)
-        };
-        lo <= x0 && hi >= x1
+        }
     }
     fn dir(&self) -> i64 {
         if self.a.x < self.b.x {
@@ -73,17 +77,28 @@ impl Edge<'_> {
     }
 }
 
-fn cycle_edges(pts: &[P2], candidate: bool, min_len: usize) -> Vec<Edge<'_>> {
+fn cycle_edges<'a>(
+    pts: &'a [P2],
+    apx: &'a [Approx],
+    candidate: bool,
+    min_len: usize,
+) -> Vec<Edge<'a>> {
     let n = pts.len();
     if n < min_len {
         return vec![];
     }
     (0..n)
-        .map(|i| Edge {
-            a: &pts[i],
-            b: &pts[(i + 1) % n],
-            candidate,
-            index: i,
+        .map(|i| {
+            let j = (i + 1) % n;
+            Edge {
+                a: &pts[i],
+                b: &pts[j],
+                ia: &apx[i],
+                ib: &apx[j],
+                bbox: EdgeBox::of(&apx[i], &apx[j]),
+                candidate,
+                index: i,
+            }
         })
         .collect()
 }
@@ -93,8 +108,9 @@ fn cycle_edges(pts: &[P2], candidate: bool, min_len: usize) -> Vec<Edge<'_>> {
 /// point has no area). With `pieces`, also returns the trapezoids of
 /// {w_E != 0, w_C == 0} with positive area.
 pub(crate) fn decompose(candidate: &[P2], exact: &[P2], pieces: bool) -> (Areas, Vec<Piece>) {
-    let mut edges = cycle_edges(candidate, true, 2);
-    edges.extend(cycle_edges(exact, false, 3));
+    let (ca, ea) = (approx_all(candidate), approx_all(exact));
+    let mut edges = cycle_edges(candidate, &ca, true, 2);
+    edges.extend(cycle_edges(exact, &ea, false, 3));
     edges.retain(|e| e.a.x != e.b.x);
     let mut xs: Vec<Rational> = candidate.iter().chain(exact).map(|p| p.x.clone()).collect();
     for i in 0..edges.len() {
@@ -103,7 +119,10 @@ pub(crate) fn decompose(candidate: &[P2], exact: &[P2], pieces: bool) -> (Areas,
             if !(e.candidate || f.candidate) {
                 continue; // edges of a convex polygon meet only at its vertices
             }
-            if segments_meet(e.a, e.b, f.a, f.b) {
+            if e.bbox.apart(&f.bbox) {
+                continue; // certainly no common point
+            }
+            if segments_meet_f((e.a, e.ia), (e.b, e.ib), (f.a, f.ia), (f.b, f.ib)) {
                 if let Some(x) = line_intersection(e.a, e.b, f.a, f.b) {
                     xs.push(x.x);
                 }
@@ -113,17 +132,27 @@ pub(crate) fn decompose(candidate: &[P2], exact: &[P2], pieces: bool) -> (Areas,
     xs.sort();
     xs.dedup();
     let half = Rational::new(1.into(), 2.into());
-    let mut areas = Areas {
-        candidate: rat(0),
-        intersection: rat(0),
-        sym_diff: rat(0),
-    };
+    let mut terms: [Vec<Rational>; 3] = Default::default();
     let mut out = Vec::new();
-    for k in 0..xs.len().saturating_sub(1) {
+    // The slabs each edge spans: from the slab starting at its left end to
+    // the one ending at its right end (both ends are in `xs`). Each slab's
+    // list keeps the order of `edges`.
+    let slabs = xs.len().saturating_sub(1);
+    let mut spanning: Vec<Vec<usize>> = vec![Vec::new(); slabs];
+    for (i, e) in edges.iter().enumerate() {
+        let (lo, hi) = e.x_range();
+        let (Ok(k0), Ok(k1)) = (xs.binary_search(lo), xs.binary_search(hi)) else {
+            unreachable!("every vertex abscissa is a slab boundary")
+        };
+        for list in &mut spanning[k0..k1] {
+            list.push(i);
+        }
+    }
+    for (k, span) in spanning.iter().enumerate() {
         let (x0, x1) = (&xs[k], &xs[k + 1]);
-        let mut active: Vec<(Rational, Rational, &Edge<'_>)> = edges
+        let mut active: Vec<(Rational, Rational, &Edge<'_>)> = span
             .iter()
-            .filter(|e| e.spans(x0, x1))
+            .map(|&i| &edges[i])
             .map(|e| (e.y_at(x0), e.y_at(x1), e))
             .collect();
         // No two edges cross inside the slab, so the order by the height at
@@ -134,6 +163,7 @@ pub(crate) fn decompose(candidate: &[P2], exact: &[P2], pieces: bool) -> (Areas,
                 .then_with(|| p.0.cmp(&q.0))
         });
         let width = x1 - x0;
+        let mut heights: [Vec<Rational>; 3] = Default::default();
         let (mut wc, mut we) = (0i64, 0i64);
         for m in 0..active.len().saturating_sub(1) {
             let e = active[m].2;
@@ -147,16 +177,15 @@ pub(crate) fn decompose(candidate: &[P2], exact: &[P2], pieces: bool) -> (Areas,
             if h.is_zero() {
                 continue;
             }
-            let area = &width * &h * &half;
             let (in_c, in_e) = (wc != 0, we != 0);
             if in_c {
-                areas.candidate += &area;
+                heights[0].push(h.clone());
             }
             if in_c && in_e {
-                areas.intersection += &area;
+                heights[1].push(h.clone());
             }
             if in_c != in_e {
-                areas.sym_diff += &area;
+                heights[2].push(h.clone());
             }
             if pieces && in_e && !in_c {
                 let hints = [lo.2, hi.2]
@@ -175,13 +204,134 @@ pub(crate) fn decompose(candidate: &[P2], exact: &[P2], pieces: bool) -> (Areas,
                 });
             }
         }
+        // The slab's part of each area: its width times half the sum of the
+        // trapezoids' heights, kept as terms summed once at the end.
+        for (acc, hs) in terms.iter_mut().zip(heights) {
+            if !hs.is_empty() {
+                acc.push(&width * sum_exact(hs) * &half);
+            }
+        }
     }
+    let [candidate, intersection, sym_diff] = terms.map(sum_exact);
+    let areas = Areas {
+        candidate,
+        intersection,
+        sym_diff,
+    };
     (areas, out)
+}
+
+/// The areas for a *simple* candidate cycle `c` (of either orientation,
+/// at least three points) and an exact convex polygon `e` (counter-clockwise,
+/// at least three points), the same values [`decompose`] gives, computed
+/// in time proportional to the product of the sizes but with exact
+/// arithmetic only near the boundaries.
+///
+/// For a simple cycle, {w_C != 0} is its interior, so its area is the
+/// shoelace area, and the intersection is found by clipping `c` by each
+/// edge line of `e` in turn (Sutherland-Hodgman). Clipping a closed cycle
+/// by a half-plane keeps its winding number at every point inside the
+/// half-plane and makes it zero outside, so the clipped cycle's signed area
+/// is plus or minus the intersection's area. Every new vertex is the meet of
+/// two *original* edge lines (the cycle's edge it lies on and the clipping
+/// line), recorded per edge, so the numbers do not grow from clip to clip.
+/// Then `sym_diff = area(C) + area(E) - 2 area(C and E)`.
+pub(crate) fn simple_areas(c: &Cycle, e: &Cycle) -> Areas {
+    #[derive(Clone, Copy)]
+    enum Line {
+        Candidate(usize),
+        Exact(usize),
+    }
+    struct Vertex {
+        p: P2,
+        a: Approx,
+        /// The original line of the edge from this vertex to the next.
+        line: Line,
+    }
+    let ends = |l: Line| -> (&P2, &P2) {
+        match l {
+            Line::Candidate(i) => (&c.pts[i], &c.pts[c.next(i)]),
+            Line::Exact(j) => (&e.pts[j], &e.pts[e.next(j)]),
+        }
+    };
+    let mut cur: Vec<Vertex> = (0..c.len())
+        .map(|i| Vertex {
+            p: c.pts[i].clone(),
+            a: c.apx[i],
+            line: Line::Candidate(i),
+        })
+        .collect();
+    for j in 0..e.len() {
+        if cur.is_empty() {
+            break;
+        }
+        let (a, b) = (
+            (&e.pts[j], &e.apx[j]),
+            (&e.pts[e.next(j)], &e.apx[e.next(j)]),
+        );
+        let sides: Vec<Sign> = cur.iter().map(|v| orient2d_f(a, b, (&v.p, &v.a))).collect();
+        if sides.iter().all(|s| *s != Sign::Negative) {
+            continue; // nothing outside this edge's half-plane
+        }
+        let n = cur.len();
+        let mut next: Vec<Vertex> = Vec::with_capacity(n + 2);
+        for k in 0..n {
+            let k1 = (k + 1) % n;
+            let (sk, sk1) = (sides[k], sides[k1]);
+            let v = &cur[k];
+            if sk != Sign::Negative {
+                // leaving the half-plane from a point on its line: the edge
+                // to the next kept vertex runs along the clipping line
+                let line = if sk == Sign::Zero && sk1 == Sign::Negative {
+                    Line::Exact(j)
+                } else {
+                    v.line
+                };
+                next.push(Vertex {
+                    p: v.p.clone(),
+                    a: v.a,
+                    line,
+                });
+            }
+            if sk.times(sk1) == Sign::Negative {
+                let (p, q) = ends(v.line);
+                let x = line_intersection(p, q, a.0, b.0)
+                    .expect("an edge crossing a line strictly is not parallel to it");
+                let line = if sk == Sign::Positive {
+                    Line::Exact(j)
+                } else {
+                    v.line
+                };
+                next.push(Vertex {
+                    a: Approx::of(&x),
+                    p: x,
+                    line,
+                });
+            }
+        }
+        cur = next;
+    }
+    let twice = |pts: &[&P2]| {
+        let n = pts.len();
+        sum_exact((0..n).map(|i| pts[i].cross(pts[(i + 1) % n])).collect())
+    };
+    let half = Rational::new(1.into(), 2.into());
+    let clipped: Vec<&P2> = cur.iter().map(|v| &v.p).collect();
+    let intersection = twice(&clipped).abs() * &half;
+    let candidate = twice(&c.pts.iter().collect::<Vec<_>>()).abs() * &half;
+    let exact = twice(&e.pts.iter().collect::<Vec<_>>()).abs() * &half;
+    let sym_diff = &candidate + &exact - &intersection - &intersection;
+    Areas {
+        candidate,
+        intersection,
+        sym_diff,
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::oracle::geom::rat;
     use crate::oracle::geom::twice_area;
 
     fn p(x: i64, y: i64) -> P2 {
@@ -258,6 +408,80 @@ mod tests {
             assert_eq!(a.candidate, ca);
             assert_eq!(a.sym_diff, ca + ea - rat(2) * inter);
         }
+    }
+
+    /// A star-shaped polygon around `centre`: simple, with its vertices at
+    /// increasing angles (counter-clockwise) and the given radii.
+    fn star(centre: (i64, i64), radii: &[i64], cw: bool) -> Vec<P2> {
+        let n = radii.len();
+        let mut pts: Vec<P2> = (0..n)
+            .map(|k| {
+                let t = std::f64::consts::TAU * k as f64 / n as f64;
+                let r = radii[k] as f64;
+                p(
+                    centre.0 + (r * t.cos()).round() as i64,
+                    centre.1 + (r * t.sin()).round() as i64,
+                )
+            })
+            .collect();
+        pts.dedup();
+        if cw {
+            pts.reverse();
+        }
+        pts
+    }
+
+    #[test]
+    fn clipping_agrees_with_slabs_on_simple_candidates() {
+        // Two independent constructions of the same three areas: the slab
+        // decomposition, and the clipping of `simple_areas`.
+        let e = [p(0, 0), p(10, 0), p(13, 6), p(4, 11), p(-2, 5)];
+        let mut cands: Vec<Vec<P2>> = vec![
+            e.to_vec(),                                       // identical
+            vec![p(0, 0), p(10, 0), p(4, 11)],                // shares edges and vertices
+            vec![p(10, 0), p(20, 0), p(20, 5), p(13, 6)],     // touches along an edge
+            vec![p(30, 30), p(40, 30), p(35, 40)],            // disjoint
+            vec![p(-5, -5), p(30, -5), p(30, 30), p(-5, 30)], // contains E
+        ];
+        let mut seed = 7u64;
+        for k in 0..40 {
+            let radii: Vec<i64> = (0..(5 + k % 9))
+                .map(|_| {
+                    seed ^= seed << 13;
+                    seed ^= seed >> 7;
+                    seed ^= seed << 17;
+                    2 + (seed % 9) as i64
+                })
+                .collect();
+            cands.push(star((k % 7 - 1, (k / 7) as i64), &radii, k % 3 == 0));
+        }
+        let simple = |c: &[P2]| {
+            let n = c.len();
+            (0..n).all(|i| {
+                (i + 2..n).all(|j| {
+                    (i == 0 && j == n - 1)
+                        || !crate::oracle::geom::segments_meet(
+                            &c[i],
+                            &c[(i + 1) % n],
+                            &c[j],
+                            &c[(j + 1) % n],
+                        )
+                })
+            })
+        };
+        let mut tried = 0;
+        for c in cands {
+            if c.len() < 3 || !simple(&c) {
+                continue;
+            }
+            tried += 1;
+            let want = decompose(&c, &e, false).0;
+            let got = simple_areas(&Cycle::new(c.clone()), &Cycle::new(e.to_vec()));
+            assert_eq!(got.candidate, want.candidate, "{c:?}");
+            assert_eq!(got.intersection, want.intersection, "{c:?}");
+            assert_eq!(got.sym_diff, want.sym_diff, "{c:?}");
+        }
+        assert!(tried >= 30, "only {tried} simple candidates");
     }
 
     trait AbsZ {

@@ -4,7 +4,8 @@
 //! segment predicates), orientation, convexity, the canonical start vertex,
 //! and the exact distance of every vertex as written from the receiver plane.
 
-use super::geom::{point3, segments_meet, twice_area, Metric, P2, P3};
+use super::approx::Cycle;
+use super::geom::{point3, twice_area, Metric, P2, P3};
 use super::{Defect, Findings, Note, Orientation, Region};
 use crate::io::output::area_squared;
 use crate::kernel::{orient2d, Rational, Sign};
@@ -117,6 +118,7 @@ pub(crate) fn analyse(
         out.simple = false;
         return out; // the trace is a segment: still a convex set
     }
+    let filtered = Cycle::new(c.clone());
     'pairs: for i in 0..n {
         for j in i + 1..n {
             let adjacent = j == i + 1 || (i == 0 && j == n - 1);
@@ -130,7 +132,7 @@ pub(crate) fn analyse(
                 };
                 orient2d(a, b, cc) == Sign::Zero && b.sub(a).dot(&cc.sub(b)).is_negative()
             } else {
-                segments_meet(&c[i], &c[(i + 1) % n], &c[j], &c[(j + 1) % n])
+                filtered.edges_meet(i, j)
             };
             if meets {
                 found.defects.push(Defect::SelfIntersecting {

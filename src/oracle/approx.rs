@@ -1,0 +1,487 @@
+//! Floating-point filters of the oracle's exact geometry.
+//!
+//! The oracle's loops are exact chart points (`Point2<Rational>`): the exact
+//! answer's vertices, with long numerators and denominators, and the
+//! candidate's, usually binary64 values. Deciding every predicate of a
+//! check on those rationals makes the quadratic parts of the check (the
+//! simplicity test, the edge pairs of the slab decomposition, the distance
+//! of a point to the nearest edge) cost a big-integer product per pair.
+//!
+//! Here every point gets, once, an enclosure of each coordinate (a binary64
+//! interval, [`Interval::of_rational`]); an edge gets the box of its two
+//! endpoints. Predicates are evaluated on the enclosures first, with
+//! outward-rounded interval arithmetic, and only a result the intervals
+//! cannot decide is recomputed from the exact values:
+//!
+//! * two edges whose boxes are disjoint (strictly, on the enclosures) have
+//!   no common point;
+//! * `orient2d` and comparisons of coordinates take the interval's sign
+//!   when it has one;
+//! * the nearest edge to a point: each edge's squared distance is enclosed,
+//!   and only the edges whose lower bound does not exceed the smallest upper
+//!   bound are measured exactly (the others are certainly farther).
+//!
+//! So every answer is the exact one, bit for bit, whatever the filters
+//! decide; the filters only choose which exact computations are needed.
+
+use super::geom::{dist2_3, Metric, P2, P3};
+use crate::kernel::{orient2d, Interval, Rational, Sign};
+use std::cmp::Ordering;
+
+/// Enclosures of a chart point's coordinates.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Approx {
+    pub x: Interval,
+    pub y: Interval,
+}
+
+impl Approx {
+    pub(crate) fn of(p: &P2) -> Approx {
+        Approx {
+            x: Interval::of_rational(&p.x),
+            y: Interval::of_rational(&p.y),
+        }
+    }
+}
+
+/// The enclosures of a list of points.
+pub(crate) fn approx_all(pts: &[P2]) -> Vec<Approx> {
+    pts.iter().map(Approx::of).collect()
+}
+
+/// An enclosure of the box of a segment.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct EdgeBox {
+    lo: [f64; 2],
+    hi: [f64; 2],
+}
+
+impl EdgeBox {
+    pub(crate) fn of(a: &Approx, b: &Approx) -> EdgeBox {
+        EdgeBox {
+            lo: [a.x.lo.min(b.x.lo), a.y.lo.min(b.y.lo)],
+            hi: [a.x.hi.max(b.x.hi), a.y.hi.max(b.y.hi)],
+        }
+    }
+
+    /// True only when the two segments certainly have no common point.
+    pub(crate) fn apart(&self, o: &EdgeBox) -> bool {
+        self.hi[0] < o.lo[0] || o.hi[0] < self.lo[0] || self.hi[1] < o.lo[1] || o.hi[1] < self.lo[1]
+    }
+}
+
+/// A binary64 value at most `x` (for `x >= 0` computed with one rounding):
+/// four ulps below, and below the normal range by its smallest step.
+fn below(x: f64) -> f64 {
+    (x * (1.0 - 4.0 * f64::EPSILON) - f64::MIN_POSITIVE).max(0.0)
+}
+
+impl EdgeBox {
+    /// A lower bound of the squared *chart* distance from the point `p` to
+    /// the box (zero when they overlap). The receiver chart is the
+    /// projection along a coordinate axis, so a chart displacement lifts to
+    /// a plane displacement with the same two coordinates and one more:
+    /// plane distances are never shorter than chart distances, and this is
+    /// a lower bound of the squared plane distance to the segment too.
+    pub(crate) fn dist2_lower(&self, p: &Approx) -> f64 {
+        let gap = |lo: f64, hi: f64, plo: f64, phi: f64| below((lo - phi).max(plo - hi).max(0.0));
+        let dx = gap(self.lo[0], self.hi[0], p.x.lo, p.x.hi);
+        let dy = gap(self.lo[1], self.hi[1], p.y.lo, p.y.hi);
+        below(below(dx * dx) + below(dy * dy))
+    }
+}
+
+/// A closed cycle of exact chart points with the enclosures of its points
+/// and edges (edge `i` runs from point `i` to point `i + 1`, cyclically).
+#[derive(Debug, Clone)]
+pub(crate) struct Cycle {
+    pub pts: Vec<P2>,
+    pub apx: Vec<Approx>,
+    pub boxes: Vec<EdgeBox>,
+}
+
+impl Cycle {
+    pub(crate) fn new(pts: Vec<P2>) -> Cycle {
+        let apx = approx_all(&pts);
+        let n = apx.len();
+        let boxes = (0..n)
+            .map(|i| EdgeBox::of(&apx[i], &apx[(i + 1) % n]))
+            .collect();
+        Cycle { pts, apx, boxes }
+    }
+
+    pub(crate) fn len(&self) -> usize {
+        self.pts.len()
+    }
+
+    /// The point after `i`, cyclically.
+    pub(crate) fn next(&self, i: usize) -> usize {
+        (i + 1) % self.pts.len()
+    }
+}
+
+/// `orient2d(a, b, c)`, filtered by the enclosures of the three points.
+pub(crate) fn orient2d_f(a: (&P2, &Approx), b: (&P2, &Approx), c: (&P2, &Approx)) -> Sign {
+    let (ia, ib, ic) = (a.1, b.1, c.1);
+    let d =
+        ib.x.sub(ia.x)
+            .mul(ic.y.sub(ia.y))
+            .sub(ib.y.sub(ia.y).mul(ic.x.sub(ia.x)));
+    match d.sign() {
+        Some(s) => s,
+        None => orient2d(a.0, b.0, c.0),
+    }
+}
+
+/// Compares two exact numbers, filtered by their enclosures.
+pub(crate) fn cmp_f(a: (&Rational, Interval), b: (&Rational, Interval)) -> Ordering {
+    if a.1.hi < b.1.lo {
+        Ordering::Less
+    } else if a.1.lo > b.1.hi {
+        Ordering::Greater
+    } else {
+        a.0.cmp(b.0)
+    }
+}
+
+fn between_f(a: (&Rational, Interval), b: (&Rational, Interval), c: (&Rational, Interval)) -> bool {
+    let (ac, cb) = (cmp_f(a, c), cmp_f(c, b));
+    (ac != Ordering::Greater && cb != Ordering::Greater)
+        || (cmp_f(b, c) != Ordering::Greater && cmp_f(c, a) != Ordering::Greater)
+}
+
+/// Whether `p` lies on the closed segment `a b` (as `geom::on_segment`).
+pub(crate) fn on_segment_f(a: (&P2, &Approx), b: (&P2, &Approx), p: (&P2, &Approx)) -> bool {
+    between_f((&a.0.x, a.1.x), (&b.0.x, b.1.x), (&p.0.x, p.1.x))
+        && between_f((&a.0.y, a.1.y), (&b.0.y, b.1.y), (&p.0.y, p.1.y))
+        && orient2d_f(a, b, p) == Sign::Zero
+}
+
+/// Whether the closed segments `a b` and `c d` have a common point (as
+/// `geom::segments_meet`), filtered.
+pub(crate) fn segments_meet_f(
+    a: (&P2, &Approx),
+    b: (&P2, &Approx),
+    c: (&P2, &Approx),
+    d: (&P2, &Approx),
+) -> bool {
+    let o1 = orient2d_f(a, b, c);
+    let o2 = orient2d_f(a, b, d);
+    let o3 = orient2d_f(c, d, a);
+    let o4 = orient2d_f(c, d, b);
+    if o1.times(o2) == Sign::Negative && o3.times(o4) == Sign::Negative {
+        return true;
+    }
+    (o1 == Sign::Zero && on_segment_f(a, b, c))
+        || (o2 == Sign::Zero && on_segment_f(a, b, d))
+        || (o3 == Sign::Zero && on_segment_f(c, d, a))
+        || (o4 == Sign::Zero && on_segment_f(c, d, b))
+}
+
+impl Cycle {
+    fn at(&self, i: usize) -> (&P2, &Approx) {
+        (&self.pts[i], &self.apx[i])
+    }
+
+    /// Whether edges `i` and `j` have a common point.
+    pub(crate) fn edges_meet(&self, i: usize, j: usize) -> bool {
+        !self.boxes[i].apart(&self.boxes[j])
+            && segments_meet_f(
+                self.at(i),
+                self.at(self.next(i)),
+                self.at(j),
+                self.at(self.next(j)),
+            )
+    }
+
+    /// The winding number around `p` (as `geom::winding`), filtered.
+    pub(crate) fn winding(&self, p: &P2, pa: &Approx) -> i64 {
+        let n = self.len();
+        let mut w = 0;
+        let py = (&p.y, pa.y);
+        for i in 0..n {
+            let bx = &self.boxes[i];
+            // An edge wholly above or below p, or wholly left of it, counts
+            // nothing under the exact rule below (it needs one end at or
+            // below p and the other above, and p on the edge's left when it
+            // rises, on its right when it falls).
+            if bx.lo[1] > pa.y.hi || bx.hi[1] < pa.y.lo || bx.hi[0] < pa.x.lo {
+                continue;
+            }
+            let j = self.next(i);
+            let (a, b) = (self.at(i), self.at(j));
+            let ay = (&a.0.y, a.1.y);
+            let by = (&b.0.y, b.1.y);
+            if cmp_f(ay, py) != Ordering::Greater {
+                if cmp_f(by, py) == Ordering::Greater && orient2d_f(a, b, (p, pa)) == Sign::Positive
+                {
+                    w += 1;
+                }
+            } else if cmp_f(by, py) != Ordering::Greater
+                && orient2d_f(a, b, (p, pa)) == Sign::Negative
+            {
+                w -= 1;
+            }
+        }
+        w
+    }
+
+    /// Whether `p` lies on the trace (as `geom::on_trace`).
+    pub(crate) fn on_trace(&self, p: &P2, pa: &Approx) -> bool {
+        match self.len() {
+            0 => false,
+            1 => &self.pts[0] == p,
+            n => (0..n).any(|i| {
+                let bx = &self.boxes[i];
+                let outside = bx.hi[0] < pa.x.lo
+                    || bx.lo[0] > pa.x.hi
+                    || bx.hi[1] < pa.y.lo
+                    || bx.lo[1] > pa.y.hi;
+                !outside && on_segment_f(self.at(i), self.at(self.next(i)), (p, pa))
+            }),
+        }
+    }
+
+    /// Membership in the candidate region (as `geom::in_candidate`).
+    pub(crate) fn in_candidate(&self, p: &P2, pa: &Approx) -> bool {
+        (self.len() >= 3 && self.winding(p, pa) != 0) || self.on_trace(p, pa)
+    }
+
+    /// Membership in a convex region given counter-clockwise (as
+    /// `model::polygon::contains`), filtered.
+    pub(crate) fn contains(&self, p: &P2, pa: &Approx) -> bool {
+        match self.len() {
+            0..=2 => crate::model::polygon::contains(&self.pts, p),
+            n => (0..n)
+                .all(|i| orient2d_f(self.at(i), self.at(self.next(i)), (p, pa)) != Sign::Negative),
+        }
+    }
+
+    /// The smallest exact squared distance from `p` to an edge of the cycle,
+    /// with the first edge attaining it. Only the edges the enclosures
+    /// cannot rule out are measured exactly.
+    pub(crate) fn nearest_edge(
+        &self,
+        m: &Metric,
+        mf: &MetricF,
+        p: &P2,
+        pa: &Approx,
+    ) -> Option<(Rational, usize)> {
+        let edges = self.len();
+        if edges == 0 {
+            return None;
+        }
+        let bounds = self.edge_bounds(mf, pa, None);
+        let best_hi = bounds.iter().map(|b| b.1).fold(f64::INFINITY, f64::min);
+        let mut best: Option<(Rational, usize)> = None;
+        for (i, b) in bounds.iter().enumerate() {
+            if b.0 > best_hi {
+                continue; // certainly farther than some other edge
+            }
+            let d = m.seg_dist2(p, &self.pts[i], &self.pts[self.next(i)]);
+            if best.as_ref().is_none_or(|(bd, _)| &d < bd) {
+                best = Some((d, i));
+            }
+        }
+        best
+    }
+}
+
+impl Cycle {
+    /// Bounds `(lower, upper)` on the squared distance from `p` to each edge,
+    /// with `(inf, inf)` for the edges whose box is farther than the
+    /// smallest upper bound (they cannot be the nearest). The edges of
+    /// `first` (likely near ones) are measured first, so the others are
+    /// mostly ruled out by their boxes alone.
+    pub(crate) fn edge_bounds(
+        &self,
+        mf: &MetricF,
+        pa: &Approx,
+        first: Option<&[usize]>,
+    ) -> Vec<(f64, f64)> {
+        let n = self.len();
+        let mut bounds = vec![(f64::INFINITY, f64::INFINITY); n];
+        let mut best_hi = f64::INFINITY;
+        let measure = |i: usize, bounds: &mut Vec<(f64, f64)>, best_hi: &mut f64| {
+            if bounds[i].0 != f64::INFINITY || self.boxes[i].dist2_lower(pa) > *best_hi {
+                return;
+            }
+            let b = mf.seg_dist2(pa, &self.apx[i], &self.apx[self.next(i)]);
+            *best_hi = best_hi.min(b.1);
+            bounds[i] = b;
+        };
+        for &i in first.unwrap_or(&[]) {
+            measure(i, &mut bounds, &mut best_hi);
+        }
+        for i in 0..n {
+            measure(i, &mut bounds, &mut best_hi);
+        }
+        bounds
+    }
+}
+
+/// The receiver plane's metric ([`Metric`]) on enclosures.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct MetricF {
+    g11: Interval,
+    g12: Interval,
+    g22: Interval,
+}
+
+impl MetricF {
+    pub(crate) fn of(m: &Metric) -> MetricF {
+        let [g11, g12, g22] = m.coefficients().map(Interval::of_rational);
+        MetricF { g11, g12, g22 }
+    }
+
+    fn dot(&self, a: (Interval, Interval), b: (Interval, Interval)) -> Interval {
+        let cross = a.0.mul(b.1).add(a.1.mul(b.0));
+        self.g11
+            .mul(a.0.mul(b.0))
+            .add(self.g12.mul(cross))
+            .add(self.g22.mul(a.1.mul(b.1)))
+    }
+
+    /// Bounds `(lower, upper)` on the squared distance from `p` to the
+    /// closed segment `a b`. The upper bound is the one of the case the
+    /// enclosures decide, else the smaller squared endpoint distance (never
+    /// below the true distance); the lower bound is the distance to the
+    /// line (never above it), or 0.
+    pub(crate) fn seg_dist2(&self, p: &Approx, a: &Approx, b: &Approx) -> (f64, f64) {
+        let ab = (b.x.sub(a.x), b.y.sub(a.y));
+        let ap = (p.x.sub(a.x), p.y.sub(a.y));
+        let bp = (p.x.sub(b.x), p.y.sub(b.y));
+        let l = self.dot(ab, ab);
+        let t = self.dot(ap, ab);
+        let nap = self.dot(ap, ap);
+        let nbp = self.dot(bp, bp);
+        let line = if l.lo > 0.0 {
+            nap.sub(t.mul(t).div(l))
+        } else {
+            Interval::ENTIRE
+        };
+        let lower = if line.is_finite() {
+            line.lo.max(0.0)
+        } else {
+            0.0
+        };
+        let upper = if l.hi == 0.0 || t.hi <= 0.0 {
+            nap.hi
+        } else if t.lo >= l.hi {
+            nbp.hi
+        } else if t.lo > 0.0 && t.hi < l.lo && line.is_finite() {
+            line.hi
+        } else {
+            nap.hi.min(nbp.hi)
+        };
+        (lower, upper)
+    }
+}
+
+/// Enclosures of a point's coordinates in space.
+pub(crate) type Approx3 = [Interval; 3];
+
+/// The enclosures of a list of points in space.
+pub(crate) fn approx3_all(pts: &[P3]) -> Vec<Approx3> {
+    pts.iter()
+        .map(|p| [&p.x, &p.y, &p.z].map(Interval::of_rational))
+        .collect()
+}
+
+/// The smallest exact squared distance from `p` to a point of `to` (`None`
+/// when `to` is empty); only the points the enclosures cannot rule out are
+/// measured exactly.
+pub(crate) fn nearest_point3(p: &P3, pa: &Approx3, to: &[P3], ta: &[Approx3]) -> Option<Rational> {
+    let bounds: Vec<Interval> = ta
+        .iter()
+        .map(|q| {
+            let d = [0, 1, 2].map(|k| pa[k].sub(q[k]));
+            d[0].mul(d[0]).add(d[1].mul(d[1])).add(d[2].mul(d[2]))
+        })
+        .collect();
+    let best_hi = bounds.iter().map(|b| b.hi).fold(f64::INFINITY, f64::min);
+    to.iter()
+        .zip(&bounds)
+        .filter(|(_, b)| b.lo <= best_hi)
+        .map(|(q, _)| dist2_3(p, q))
+        .min()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kernel::constructions::{Chart, Plane};
+    use crate::kernel::Point3;
+    use crate::oracle::geom::{rat, segments_meet, winding};
+
+    /// Points on a small grid of thirds (not binary64 values, so the
+    /// enclosures are not points), with many exact ties: collinear
+    /// triples, repeated points, touching segments.
+    fn points(seed: u64, n: usize) -> Vec<P2> {
+        let mut s = seed.max(1);
+        let mut next = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s % 7) as i64 - 3
+        };
+        (0..n)
+            .map(|_| P2::new(Rational::new(next().into(), 3.into()), rat(next())))
+            .collect()
+    }
+
+    fn tilted_metric() -> Metric {
+        // the plane z = x/3 + y/5: its chart stretches both axes
+        let p = |x: i64, y: i64| {
+            Point3::new(
+                rat(x),
+                rat(y),
+                Rational::new((5 * x + 3 * y).into(), 15.into()),
+            )
+        };
+        Metric::of(&Chart::new(Plane::through(&p(0, 0), &p(1, 0), &p(0, 1))).unwrap())
+    }
+
+    #[test]
+    fn filtered_predicates_are_the_exact_ones() {
+        let m = tilted_metric();
+        let mf = MetricF::of(&m);
+        for seed in 1..60 {
+            let pts = points(seed, 9);
+            let cycle = Cycle::new(pts[..6].to_vec());
+            for q in &pts {
+                let qa = Approx::of(q);
+                assert_eq!(cycle.winding(q, &qa), winding(&cycle.pts, q));
+                assert_eq!(
+                    cycle.in_candidate(q, &qa),
+                    crate::oracle::geom::in_candidate(&cycle.pts, q)
+                );
+                // the nearest edge, against every edge measured exactly
+                let brute = (0..6)
+                    .map(|i| (m.seg_dist2(q, &cycle.pts[i], &cycle.pts[(i + 1) % 6]), i))
+                    .min_by(|a, b| a.0.cmp(&b.0).then(a.1.cmp(&b.1)));
+                assert_eq!(cycle.nearest_edge(&m, &mf, q, &qa), brute);
+                for i in 0..6 {
+                    let (a, b) = (&cycle.pts[i], &cycle.pts[(i + 1) % 6]);
+                    let exact = m.seg_dist2(q, a, b);
+                    let (lo, hi) = mf.seg_dist2(&qa, &cycle.apx[i], &cycle.apx[(i + 1) % 6]);
+                    let (lo, hi) = (
+                        Rational::from_float(lo).unwrap(),
+                        Rational::from_float(hi).unwrap(),
+                    );
+                    assert!(lo <= exact && exact <= hi, "{lo} <= {exact} <= {hi}");
+                    // the chart box bound never exceeds the plane distance
+                    let bl = Rational::from_float(cycle.boxes[i].dist2_lower(&qa)).unwrap();
+                    assert!(bl <= exact);
+                }
+            }
+            for i in 0..6 {
+                for j in 0..6 {
+                    let (a, b) = (&cycle.pts[i], &cycle.pts[(i + 1) % 6]);
+                    let (c, d) = (&cycle.pts[j], &cycle.pts[(j + 1) % 6]);
+                    assert_eq!(cycle.edges_meet(i, j), segments_meet(a, b, c, d));
+                }
+            }
+        }
+    }
+}
