@@ -3,10 +3,12 @@
 //! the bench and the tests), their proptest strategies ([`strategies`],
 //! feature `proptest`) and the agreement checks of the independent paths
 //! ([`verify`]), and [`candidate`], another kernel's loops as a candidate
-//! for the oracle.
+//! for the oracle; [`hunt`], the search for a failing scene of another
+//! implementation and its shrinking.
 
 pub mod candidate;
 pub mod families;
+pub mod hunt;
 #[cfg(feature = "proptest")]
 pub mod strategies;
 pub mod verify;

@@ -1,0 +1,1126 @@
+//! Hunting counterexamples in another implementation: generate scenes of
+//! the named families, judge the implementation's answer on each with the
+//! oracle, and on the first failure shrink the scene, deterministically,
+//! while the implementation keeps failing with the same kind of defect.
+//!
+//! The search and the shrinker know nothing of how the implementation is
+//! run: they call a *judge*, a function from a scene to a [`Verdict`]. The
+//! `penumbra hunt` command's judge runs a shell command and checks its
+//! output; [`hunt_fn`] judges a Rust closure that returns a shadow document.
+//!
+//! Shrinking ([`shrink`]) is greedy and deterministic: it tries the
+//! simplifications of the current scene in a fixed order (fewer occluders
+//! and receivers, a box turned into the hull of its corners, fewer hull
+//! points and receiver vertices, a power-of-two rescaling, coordinates
+//! rounded to integers and short dyadics before long ones, smaller
+//! receivers, a shorter or axis-aligned light, then single coordinates),
+//! keeps the first that is a valid scene on which the judge still reports
+//! the same [`FailureKind`], and starts again, until no simplification is
+//! kept. A simplification is only tried when it makes the scene smaller in
+//! some measure of [`SceneSize`] and larger in none, so the minimal scene is
+//! at most as large as the first failing one in every measure, and the
+//! shrinking ends. The batches of simplifications tried in parallel are
+//! read in order, so the result depends neither on `jobs` nor on timing
+//! (only a time or run budget that runs out cuts it short).
+
+use super::families::{Family, Rng};
+use crate::io::scene::{SceneDesc, ShadowsDoc};
+use crate::kernel::Rational;
+use crate::model::scene::Scene;
+use crate::oracle::{check, Defect, Region, Report, Tolerances};
+use crate::progress::Progress;
+use crate::shadow::pipeline::Case;
+use num_bigint::BigInt;
+use num_traits::Zero;
+use std::collections::HashSet;
+use std::fmt;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+// ------------------------------------------------------------ verdicts
+
+/// What kind of failure a run is: the category the shrinker keeps.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum FailureKind {
+    /// The implementation did not finish normally (a non-zero exit status,
+    /// a signal, a panic).
+    Crash,
+    /// It ran past its time limit and was stopped.
+    Timeout,
+    /// Its output is not a `penumbra-shadows/1` document.
+    NotDocument,
+    /// The oracle found a defect ([`Defect::kind`]) in the document.
+    Defect {
+        /// The defect's kind (`wrong-case`, `area`, `clockwise`, ...).
+        kind: String,
+        /// The loop concerned, for the defects of one loop.
+        region: Option<Region>,
+        /// For `wrong-case`: the exact case the candidate missed.
+        expected: Option<Case>,
+    },
+}
+
+impl FailureKind {
+    /// The kind of an oracle defect.
+    pub fn of_defect(d: &Defect) -> FailureKind {
+        FailureKind::Defect {
+            kind: d.kind().to_string(),
+            region: d.region(),
+            expected: match d {
+                Defect::WrongCase { expected, .. } => Some(*expected),
+                _ => None,
+            },
+        }
+    }
+
+    /// A short name: `crash`, `timeout`, `not-a-document` or the defect's
+    /// kind.
+    pub fn name(&self) -> &str {
+        match self {
+            FailureKind::Crash => "crash",
+            FailureKind::Timeout => "timeout",
+            FailureKind::NotDocument => "not-a-document",
+            FailureKind::Defect { kind, .. } => kind,
+        }
+    }
+}
+
+impl fmt::Display for FailureKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            FailureKind::Defect {
+                kind,
+                region,
+                expected,
+            } => {
+                if let Some(r) = region {
+                    write!(f, "{}: ", r.as_str())?;
+                }
+                write!(f, "{kind}")?;
+                if let Some(c) = expected {
+                    write!(f, " (expected {})", c.as_str())?;
+                }
+                Ok(())
+            }
+            other => f.write_str(other.name()),
+        }
+    }
+}
+
+/// A failing run of the implementation on one scene.
+#[derive(Clone, Debug)]
+pub struct Failure {
+    /// Every kind of failure the run shows, the first one first (for a
+    /// document, one entry per distinct defect kind in report order).
+    pub kinds: Vec<FailureKind>,
+    /// One line saying what went wrong (the first defect, the exit status).
+    pub detail: String,
+    /// The oracle's report, when the output was a document.
+    pub report: Option<Report>,
+    /// What the implementation wrote (its document, when it wrote one).
+    pub output: Option<String>,
+    /// What it wrote on standard error, for a process.
+    pub stderr: Option<String>,
+}
+
+impl Failure {
+    /// A failure of one kind, without report.
+    pub fn new(kind: FailureKind, detail: impl Into<String>) -> Failure {
+        Failure {
+            kinds: vec![kind],
+            detail: detail.into(),
+            report: None,
+            output: None,
+            stderr: None,
+        }
+    }
+
+    /// The first kind: what the hunt reports and the shrinker keeps.
+    pub fn kind(&self) -> &FailureKind {
+        &self.kinds[0]
+    }
+
+    /// Whether the run fails with `kind` (among others).
+    pub fn shows(&self, kind: &FailureKind) -> bool {
+        self.kinds.contains(kind)
+    }
+}
+
+/// The judge's answer on one scene.
+#[derive(Clone, Debug)]
+pub enum Verdict {
+    /// The implementation's answer is within tolerance.
+    Pass,
+    /// It is not, or the implementation crashed, hung or wrote no document.
+    Fail(Box<Failure>),
+    /// Nothing to judge (the oracle has no answer for the scene).
+    Skip(String),
+}
+
+/// The verdict of an oracle report: [`Verdict::Pass`] when it passed,
+/// [`Verdict::Skip`] on an internal error of the oracle, otherwise a
+/// failure whose kinds are the report's defects in order.
+pub fn verdict_of(report: Report, output: Option<String>) -> Verdict {
+    if let Some(e) = &report.internal_error {
+        return Verdict::Skip(format!("the oracle has no answer: {e}"));
+    }
+    if report.passed() {
+        return Verdict::Pass;
+    }
+    let mut kinds: Vec<FailureKind> = Vec::new();
+    let mut detail = String::new();
+    for p in &report.pairs {
+        for d in &p.defects {
+            if detail.is_empty() {
+                detail = format!("{}/{}: {d}", p.receiver, p.occluder);
+            }
+            let k = FailureKind::of_defect(d);
+            if !kinds.contains(&k) {
+                kinds.push(k);
+            }
+        }
+    }
+    for d in &report.defects {
+        if detail.is_empty() {
+            detail = format!("document: {d}");
+        }
+        let k = FailureKind::of_defect(d);
+        if !kinds.contains(&k) {
+            kinds.push(k);
+        }
+    }
+    Verdict::Fail(Box::new(Failure {
+        kinds,
+        detail,
+        report: Some(report),
+        output,
+        stderr: None,
+    }))
+}
+
+/// A judge: the verdict on a scene, given as read ([`SceneDesc`]) and
+/// validated ([`Scene`]). Called from several threads at once when `jobs`
+/// is more than 1.
+pub type Judge<'a> = dyn Fn(&SceneDesc, &Scene<Rational>) -> Verdict + Sync + 'a;
+
+// ------------------------------------------------------------ sizes
+
+/// The measures in which a shrunk scene is never larger than the scene it
+/// came from.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SceneSize {
+    /// Receivers.
+    pub receivers: usize,
+    /// Occluders.
+    pub occluders: usize,
+    /// Points: occluder vertices (or hull points) and receiver vertices.
+    pub vertices: usize,
+    /// Face indices listed (0 for hull occluders).
+    pub face_indices: usize,
+    /// Bits of every coordinate's numerator and denominator, summed.
+    pub number_bits: u64,
+    /// The most bits of one coordinate (numerator and denominator).
+    pub longest_number: u64,
+    /// The squared length of the light, exactly.
+    pub light_length_sq: Rational,
+}
+
+fn number_bits(q: &Rational) -> u64 {
+    q.numer().bits() + q.denom().bits()
+}
+
+impl SceneSize {
+    /// The size of a scene.
+    pub fn of(desc: &SceneDesc) -> SceneSize {
+        let points = all_points(desc);
+        let bits = points.iter().flat_map(|p| p.iter()).map(number_bits);
+        let d: Vec<Rational> = (0..3)
+            .map(|a| &desc.light.q2[a] - &desc.light.q1[a])
+            .collect();
+        SceneSize {
+            receivers: desc.receivers.len(),
+            occluders: desc.occluders.len(),
+            vertices: points.len() - 2,
+            face_indices: desc
+                .occluders
+                .iter()
+                .map(|o| o.faces.iter().map(Vec::len).sum::<usize>())
+                .sum(),
+            number_bits: bits.clone().sum(),
+            longest_number: bits.max().unwrap_or(0),
+            light_length_sq: d.iter().map(|v| v * v).sum(),
+        }
+    }
+
+    /// At most `other` in every measure.
+    pub fn at_most(&self, other: &SceneSize) -> bool {
+        self.receivers <= other.receivers
+            && self.occluders <= other.occluders
+            && self.vertices <= other.vertices
+            && self.face_indices <= other.face_indices
+            && self.number_bits <= other.number_bits
+            && self.longest_number <= other.longest_number
+            && self.light_length_sq <= other.light_length_sq
+    }
+
+    /// The binary64 light length (for display).
+    pub fn light_length(&self) -> f64 {
+        use num_traits::ToPrimitive;
+        self.light_length_sq
+            .to_f64()
+            .unwrap_or(f64::INFINITY)
+            .sqrt()
+    }
+}
+
+impl fmt::Display for SceneSize {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{} receivers, {} occluders, {} vertices, {} face indices, \
+             {} number bits (longest {}), light length {:.4e}",
+            self.receivers,
+            self.occluders,
+            self.vertices,
+            self.face_indices,
+            self.number_bits,
+            self.longest_number,
+            self.light_length()
+        )
+    }
+}
+
+fn all_points(desc: &SceneDesc) -> Vec<&[Rational; 3]> {
+    let mut v = vec![&desc.light.q1, &desc.light.q2];
+    v.extend(desc.occluders.iter().flat_map(|o| o.vertices.iter()));
+    v.extend(desc.receivers.iter().flat_map(|r| r.vertices.iter()));
+    v
+}
+
+// ------------------------------------------------------------ configuration
+
+/// The settings of a hunt.
+#[derive(Clone, Debug)]
+pub struct HuntConfig {
+    /// The families drawn from, in turn (every family when empty).
+    pub families: Vec<Family>,
+    /// Most generated scenes judged.
+    pub cases: usize,
+    /// The seed of the generated scenes (case `k` of a family is the scene
+    /// `penumbra gen FAMILY --seed S` writes `k`-th).
+    pub seed: u64,
+    /// Time budget of the search (regressions included); `None`: no limit.
+    pub time: Option<Duration>,
+    /// Scenes judged at once, each on its own thread.
+    pub jobs: usize,
+    /// Time budget of the shrinking; `None`: no limit.
+    pub shrink_time: Option<Duration>,
+    /// Most judge runs while shrinking.
+    pub shrink_runs: usize,
+}
+
+impl Default for HuntConfig {
+    fn default() -> Self {
+        HuntConfig {
+            families: Vec::new(),
+            cases: 1000,
+            seed: 1,
+            time: None,
+            jobs: 1,
+            shrink_time: None,
+            shrink_runs: 5000,
+        }
+    }
+}
+
+/// A scene to judge and where it came from.
+#[derive(Clone, Debug)]
+pub struct HuntCase {
+    /// Its position in the search (regressions first, from 0).
+    pub index: usize,
+    /// Where it came from: `FAMILY #k` (`k` from 1) or a regression file.
+    pub origin: String,
+    /// The scene.
+    pub desc: SceneDesc,
+}
+
+/// A failure found and shrunk.
+#[derive(Clone, Debug)]
+pub struct Found {
+    /// The first failing scene.
+    pub first: HuntCase,
+    /// The failure on it.
+    pub first_failure: Failure,
+    /// The minimal scene.
+    pub minimal: SceneDesc,
+    /// The failure on the minimal scene (it shows the first failure's kind).
+    pub minimal_failure: Failure,
+    /// The kind kept while shrinking.
+    pub kind: FailureKind,
+    /// Scenes judged by the search.
+    pub cases_run: usize,
+    /// Wall time of the search up to the failure.
+    pub search_time: Duration,
+    /// What the shrinking did.
+    pub shrink: ShrinkStats,
+}
+
+/// What a shrinking did.
+#[derive(Clone, Debug, Default)]
+pub struct ShrinkStats {
+    /// Judge runs.
+    pub runs: usize,
+    /// Simplifications kept.
+    pub steps: usize,
+    /// Simplifications that gave an invalid scene (not run).
+    pub invalid: usize,
+    /// Wall time.
+    pub time: Duration,
+    /// A budget ran out before no simplification was left.
+    pub cut_short: bool,
+}
+
+/// The result of a hunt.
+#[derive(Clone, Debug)]
+pub enum HuntResult {
+    /// A failure was found (and shrunk).
+    Found(Box<Found>),
+    /// None within the budget.
+    NotFound {
+        /// Scenes judged.
+        cases_run: usize,
+        /// Scenes the judge skipped.
+        skipped: usize,
+        /// Wall time.
+        time: Duration,
+    },
+}
+
+// ------------------------------------------------------------ parallel runs
+
+/// Judges `scenes` with up to `jobs` threads; the verdicts in order. With
+/// `stop_at_fail`, scenes after a failing one may be left unjudged (`None`).
+fn judge_all(
+    scenes: &[(SceneDesc, Scene<Rational>)],
+    judge: &Judge<'_>,
+    jobs: usize,
+    stop_at_fail: bool,
+) -> Vec<Option<Verdict>> {
+    let n = scenes.len();
+    let next = AtomicUsize::new(0);
+    let first_fail = AtomicUsize::new(usize::MAX);
+    let out: Mutex<Vec<Option<Verdict>>> = Mutex::new(vec![None; n]);
+    let work = || loop {
+        let i = next.fetch_add(1, Ordering::SeqCst);
+        if i >= n || (stop_at_fail && i > first_fail.load(Ordering::SeqCst)) {
+            break;
+        }
+        let (d, s) = &scenes[i];
+        let v = judge(d, s);
+        if matches!(v, Verdict::Fail(_)) {
+            first_fail.fetch_min(i, Ordering::SeqCst);
+        }
+        out.lock().unwrap_or_else(|e| e.into_inner())[i] = Some(v);
+    };
+    let threads = jobs.clamp(1, n.max(1));
+    if threads == 1 {
+        work();
+    } else {
+        std::thread::scope(|s| {
+            for _ in 0..threads {
+                s.spawn(work);
+            }
+        });
+    }
+    out.into_inner().unwrap_or_else(|e| e.into_inner())
+}
+
+// ------------------------------------------------------------ the search
+
+/// The generated cases, families in turn, each family drawing from its own
+/// seeded stream (as `penumbra gen` does); draws that give no valid scene
+/// are drawn again.
+struct Cases {
+    streams: Vec<(Family, Rng, usize)>,
+    turn: usize,
+}
+
+impl Cases {
+    fn new(families: &[Family], seed: u64) -> Cases {
+        let families = if families.is_empty() {
+            Family::ALL
+        } else {
+            families
+        };
+        Cases {
+            streams: families
+                .iter()
+                .map(|&f| (f, Rng::new(seed, f.name()), 0))
+                .collect(),
+            turn: 0,
+        }
+    }
+
+    fn next_case(&mut self) -> Option<(String, SceneDesc, Scene<Rational>)> {
+        for _ in 0..self.streams.len() {
+            let k = self.turn % self.streams.len();
+            self.turn += 1;
+            let (family, rng, count) = &mut self.streams[k];
+            for _ in 0..100 {
+                if let Some(desc) = family.draw(rng) {
+                    if let Ok(scene) = Scene::from_desc(&desc) {
+                        *count += 1;
+                        return Some((format!("{} #{}", family.name(), count), desc, scene));
+                    }
+                }
+            }
+        }
+        None
+    }
+}
+
+/// Runs a hunt: the `regressions` first (each as given: an origin label and
+/// a scene), then up to `config.cases` generated scenes, `config.jobs` at a
+/// time; on the first failure (the lowest index of its batch), shrinks it
+/// ([`shrink`]). Progress goes to `progress` (stages `search` and
+/// `shrink`). Invalid regression scenes are skipped (callers validate them
+/// first to report them).
+pub fn hunt(
+    config: &HuntConfig,
+    regressions: &[(String, SceneDesc)],
+    judge: &Judge<'_>,
+    progress: &dyn Progress,
+) -> HuntResult {
+    let start = Instant::now();
+    let jobs = config.jobs.max(1);
+    let mut cases = Cases::new(&config.families, config.seed);
+    let mut pending: Vec<(String, SceneDesc, Scene<Rational>)> = regressions
+        .iter()
+        .rev()
+        .filter_map(|(o, d)| Scene::from_desc(d).ok().map(|s| (o.clone(), d.clone(), s)))
+        .collect();
+    let total = pending.len() + config.cases;
+    let mut generated = 0usize;
+    let mut run = 0usize;
+    let mut skipped = 0usize;
+    loop {
+        if config.time.is_some_and(|t| start.elapsed() >= t) {
+            break;
+        }
+        let mut batch = Vec::new();
+        while batch.len() < jobs {
+            if let Some(c) = pending.pop() {
+                batch.push(c);
+            } else if generated < config.cases {
+                match cases.next_case() {
+                    Some(c) => {
+                        generated += 1;
+                        batch.push(c);
+                    }
+                    None => break,
+                }
+            } else {
+                break;
+            }
+        }
+        if batch.is_empty() {
+            break;
+        }
+        let scenes: Vec<(SceneDesc, Scene<Rational>)> = batch
+            .iter()
+            .map(|(_, d, s)| (d.clone(), s.clone()))
+            .collect();
+        let verdicts = judge_all(&scenes, judge, jobs, true);
+        for (i, v) in verdicts.into_iter().enumerate() {
+            let Some(v) = v else { continue };
+            let index = run;
+            run += 1;
+            match v {
+                Verdict::Pass => {}
+                Verdict::Skip(_) => skipped += 1,
+                Verdict::Fail(failure) => {
+                    progress.finish("search");
+                    let search_time = start.elapsed();
+                    let first = HuntCase {
+                        index,
+                        origin: batch[i].0.clone(),
+                        desc: batch[i].1.clone(),
+                    };
+                    let kind = failure.kind().clone();
+                    let (minimal, minimal_failure, shrink) =
+                        shrink(&first.desc, &failure, &kind, judge, config, progress);
+                    return HuntResult::Found(Box::new(Found {
+                        first,
+                        first_failure: *failure,
+                        minimal,
+                        minimal_failure,
+                        kind,
+                        cases_run: run,
+                        search_time,
+                        shrink,
+                    }));
+                }
+            }
+        }
+        progress.update(run as f64 / total.max(1) as f64, "search");
+    }
+    progress.finish("search");
+    HuntResult::NotFound {
+        cases_run: run,
+        skipped,
+        time: start.elapsed(),
+    }
+}
+
+// ------------------------------------------------------------ shrinking
+
+/// The simplification passes, in the order they are tried.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Pass {
+    RemoveOccluder,
+    RemoveReceiver,
+    HullOfBox,
+    DropHullPoint,
+    DropReceiverVertex,
+    Rescale,
+    RoundGroups,
+    HalveReceivers,
+    Light,
+    RoundCoordinates,
+}
+
+const PASSES: [Pass; 10] = [
+    Pass::RemoveOccluder,
+    Pass::RemoveReceiver,
+    Pass::HullOfBox,
+    Pass::DropHullPoint,
+    Pass::DropReceiverVertex,
+    Pass::Rescale,
+    Pass::RoundGroups,
+    Pass::HalveReceivers,
+    Pass::Light,
+    Pass::RoundCoordinates,
+];
+
+/// The fractional bits tried when rounding, short dyadics first.
+const DYADIC_BITS: [u32; 12] = [0, 1, 2, 3, 4, 6, 8, 12, 16, 24, 32, 48];
+
+fn pow2(k: u32) -> BigInt {
+    BigInt::from(1) << k
+}
+
+/// `x` rounded to the nearest multiple of `2^-j` (ties away from zero).
+fn round_dyadic(x: &Rational, j: u32) -> Rational {
+    let scale = Rational::from_integer(pow2(j));
+    (x * &scale).round() / scale
+}
+
+/// `x` rounded to `2^-j`, when that is a shorter number.
+fn simpler(x: &Rational, j: u32) -> Option<Rational> {
+    let r = round_dyadic(x, j);
+    (number_bits(&r) < number_bits(x)).then_some(r)
+}
+
+/// Applies `f` to every coordinate of the group `g` (0: the light, then the
+/// occluders, then the receivers); `true` if something changed.
+fn map_group(d: &mut SceneDesc, g: usize, f: &dyn Fn(&Rational) -> Option<Rational>) -> bool {
+    let no = d.occluders.len();
+    let points: Vec<&mut [Rational; 3]> = if g == 0 {
+        vec![&mut d.light.q1, &mut d.light.q2]
+    } else if g <= no {
+        d.occluders[g - 1].vertices.iter_mut().collect()
+    } else {
+        d.receivers[g - 1 - no].vertices.iter_mut().collect()
+    };
+    let mut changed = false;
+    for p in points {
+        for c in p.iter_mut() {
+            if let Some(v) = f(c) {
+                if v != *c {
+                    *c = v;
+                    changed = true;
+                }
+            }
+        }
+    }
+    changed
+}
+
+fn groups(d: &SceneDesc) -> usize {
+    1 + d.occluders.len() + d.receivers.len()
+}
+
+fn map_all(d: &mut SceneDesc, f: &dyn Fn(&Rational) -> Option<Rational>) -> bool {
+    let mut changed = false;
+    for g in 0..groups(d) {
+        changed |= map_group(d, g, f);
+    }
+    changed
+}
+
+/// The largest binary exponent of the scene's non-zero coordinates, about
+/// `floor(log2 |x|)`.
+fn exponent_range(d: &SceneDesc) -> Option<(i64, i64)> {
+    let e = |q: &Rational| q.numer().bits() as i64 - q.denom().bits() as i64;
+    let es: Vec<i64> = all_points(d)
+        .into_iter()
+        .flat_map(|p| p.iter())
+        .filter(|q| !q.is_zero())
+        .map(e)
+        .collect();
+    Some((*es.iter().min()?, *es.iter().max()?))
+}
+
+/// The simplifications of one pass, in order.
+fn candidates(pass: Pass, d: &SceneDesc) -> Vec<SceneDesc> {
+    let mut out = Vec::new();
+    match pass {
+        Pass::RemoveOccluder => {
+            for i in 0..d.occluders.len() {
+                let mut c = d.clone();
+                c.occluders.remove(i);
+                if c.optics.occluders.len() > i {
+                    c.optics.occluders.remove(i);
+                }
+                out.push(c);
+            }
+        }
+        Pass::RemoveReceiver => {
+            for i in 0..d.receivers.len() {
+                let mut c = d.clone();
+                c.receivers.remove(i);
+                if c.optics.receivers.len() > i {
+                    c.optics.receivers.remove(i);
+                }
+                out.push(c);
+            }
+        }
+        Pass::HullOfBox => {
+            for i in 0..d.occluders.len() {
+                // per-face optical values would lose their faces
+                let per_face = d.optics.occluders.get(i).is_some_and(|s| {
+                    matches!(s.reflectance, Some(crate::io::scene::PerFace::Each(_)))
+                        || matches!(s.emission, Some(crate::io::scene::PerFace::Each(_)))
+                });
+                if !d.occluders[i].hull && !per_face {
+                    let mut c = d.clone();
+                    c.occluders[i].hull = true;
+                    c.occluders[i].faces.clear();
+                    out.push(c);
+                }
+            }
+        }
+        Pass::DropHullPoint => {
+            for (i, o) in d.occluders.iter().enumerate() {
+                if o.hull && o.vertices.len() > 4 {
+                    for k in 0..o.vertices.len() {
+                        let mut c = d.clone();
+                        c.occluders[i].vertices.remove(k);
+                        out.push(c);
+                    }
+                }
+            }
+        }
+        Pass::DropReceiverVertex => {
+            for (i, r) in d.receivers.iter().enumerate() {
+                if r.vertices.len() <= 3 {
+                    continue;
+                }
+                for k in 0..r.vertices.len() {
+                    if r.plane_through.is_some_and(|ijk| ijk.contains(&k)) {
+                        continue;
+                    }
+                    let mut c = d.clone();
+                    let cr = &mut c.receivers[i];
+                    cr.vertices.remove(k);
+                    if let Some(ijk) = &mut cr.plane_through {
+                        for v in ijk.iter_mut() {
+                            if *v > k {
+                                *v -= 1;
+                            }
+                        }
+                    }
+                    out.push(c);
+                }
+            }
+        }
+        Pass::Rescale => {
+            // shadows commute with scaling by a power of two: bring the
+            // largest coordinate near 16
+            if let Some((_, hi)) = exponent_range(d) {
+                let k = 4 - hi;
+                if k != 0 {
+                    let f = if k > 0 {
+                        Rational::from_integer(pow2(k as u32))
+                    } else {
+                        Rational::new(BigInt::from(1), pow2((-k) as u32))
+                    };
+                    let mut c = d.clone();
+                    map_all(&mut c, &|q| Some(q * &f));
+                    out.push(c);
+                }
+            }
+        }
+        Pass::RoundGroups => {
+            for j in DYADIC_BITS {
+                let mut c = d.clone();
+                if map_all(&mut c, &|q| simpler(q, j)) {
+                    out.push(c);
+                }
+            }
+            for g in 0..groups(d) {
+                for j in DYADIC_BITS {
+                    let mut c = d.clone();
+                    if map_group(&mut c, g, &|q| simpler(q, j)) {
+                        out.push(c);
+                    }
+                }
+            }
+        }
+        Pass::HalveReceivers => {
+            let half = |q: &Rational| {
+                let h = (q / Rational::from_integer(BigInt::from(2))).trunc();
+                (number_bits(&h) < number_bits(q)).then_some(h)
+            };
+            let no = d.occluders.len();
+            for i in 0..d.receivers.len() {
+                let mut c = d.clone();
+                if map_group(&mut c, 1 + no + i, &half) {
+                    out.push(c);
+                }
+            }
+        }
+        Pass::Light => {
+            let (q1, q2) = (&d.light.q1, &d.light.q2);
+            if q1 != q2 {
+                let mut c = d.clone();
+                c.light.q2 = q1.clone();
+                out.push(c);
+                let mut c = d.clone();
+                c.light.q1 = q2.clone();
+                out.push(c);
+            }
+            for a in 0..3 {
+                if q1[a] != q2[a] {
+                    let mut c = d.clone();
+                    c.light.q2[a] = q1[a].clone();
+                    out.push(c);
+                    let mut c = d.clone();
+                    c.light.q1[a] = q2[a].clone();
+                    out.push(c);
+                }
+            }
+            if q1 != q2 {
+                // shorter by a factor 2^-k, long jumps first, moving either
+                // end towards the other: the exact point, and its rounding
+                // to integers
+                for k in [64u32, 32, 16, 8, 4, 2, 1] {
+                    let f = Rational::new(BigInt::from(1), pow2(k));
+                    for (keep, moved) in [(q1, 2), (q2, 1)] {
+                        let other = if moved == 2 { q2 } else { q1 };
+                        let at: [Rational; 3] =
+                            std::array::from_fn(|a| &keep[a] + (&other[a] - &keep[a]) * &f);
+                        let rounded: [Rational; 3] = std::array::from_fn(|a| at[a].round());
+                        for p in [rounded, at] {
+                            let mut c = d.clone();
+                            if moved == 2 {
+                                c.light.q2 = p;
+                            } else {
+                                c.light.q1 = p;
+                            }
+                            out.push(c);
+                        }
+                    }
+                }
+            }
+        }
+        Pass::RoundCoordinates => {
+            let mut paths: Vec<(usize, usize, usize)> = Vec::new();
+            let no = d.occluders.len();
+            paths.extend((0..2).flat_map(|p| (0..3).map(move |a| (0, p, a))));
+            for (i, o) in d.occluders.iter().enumerate() {
+                paths
+                    .extend((0..o.vertices.len()).flat_map(|p| (0..3).map(move |a| (1 + i, p, a))));
+            }
+            for (i, r) in d.receivers.iter().enumerate() {
+                paths.extend(
+                    (0..r.vertices.len()).flat_map(|p| (0..3).map(move |a| (1 + no + i, p, a))),
+                );
+            }
+            for (g, p, a) in paths {
+                let get = |d: &SceneDesc| -> Rational {
+                    if g == 0 {
+                        [&d.light.q1, &d.light.q2][p][a].clone()
+                    } else if g <= no {
+                        d.occluders[g - 1].vertices[p][a].clone()
+                    } else {
+                        d.receivers[g - 1 - no].vertices[p][a].clone()
+                    }
+                };
+                let x = get(d);
+                let mut seen: Vec<Rational> = Vec::new();
+                let zero = Rational::zero();
+                let ladder = std::iter::once((!x.is_zero()).then_some(zero))
+                    .chain(DYADIC_BITS.iter().map(|&j| simpler(&x, j)))
+                    .flatten();
+                for v in ladder {
+                    if seen.contains(&v) {
+                        continue;
+                    }
+                    seen.push(v.clone());
+                    let mut c = d.clone();
+                    let slot = if g == 0 {
+                        if p == 0 {
+                            &mut c.light.q1[a]
+                        } else {
+                            &mut c.light.q2[a]
+                        }
+                    } else if g <= no {
+                        &mut c.occluders[g - 1].vertices[p][a]
+                    } else {
+                        &mut c.receivers[g - 1 - no].vertices[p][a]
+                    };
+                    *slot = v;
+                    out.push(c);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Shrinks `scene` (on which the judge gave `failure`) while the judge
+/// keeps failing with `kind`: the minimal scene, the failure on it and what
+/// the shrinking did. See the module documentation for the order of the
+/// simplifications.
+pub fn shrink(
+    scene: &SceneDesc,
+    failure: &Failure,
+    kind: &FailureKind,
+    judge: &Judge<'_>,
+    config: &HuntConfig,
+    progress: &dyn Progress,
+) -> (SceneDesc, Failure, ShrinkStats) {
+    let start = Instant::now();
+    let jobs = config.jobs.max(1);
+    let mut stats = ShrinkStats::default();
+    let mut current = scene.clone();
+    let mut current_failure = failure.clone();
+    let mut size = SceneSize::of(&current);
+    let mut tried: HashSet<String> = HashSet::new();
+    let over_budget = |stats: &ShrinkStats| {
+        stats.runs >= config.shrink_runs || config.shrink_time.is_some_and(|t| start.elapsed() >= t)
+    };
+    'rounds: loop {
+        let mut changed = false;
+        for pass in PASSES {
+            let mut from = 0usize;
+            loop {
+                if over_budget(&stats) {
+                    stats.cut_short = true;
+                    break 'rounds;
+                }
+                let all = candidates(pass, &current);
+                if from >= all.len() {
+                    break;
+                }
+                // the candidates still to try, smaller and valid, in order
+                let mut batch: Vec<(usize, SceneDesc, Scene<Rational>)> = Vec::new();
+                let mut at = from;
+                while at < all.len() && batch.len() < jobs {
+                    let c = &all[at];
+                    at += 1;
+                    let s = SceneSize::of(c);
+                    if !s.at_most(&size) || s == size {
+                        continue;
+                    }
+                    let key = c.to_json().to_string();
+                    if !tried.insert(key) {
+                        continue;
+                    }
+                    match Scene::from_desc(c) {
+                        Ok(scene) => batch.push((at - 1, c.clone(), scene)),
+                        Err(_) => stats.invalid += 1,
+                    }
+                }
+                if batch.is_empty() {
+                    if at >= all.len() {
+                        break;
+                    }
+                    from = at;
+                    continue;
+                }
+                let scenes: Vec<(SceneDesc, Scene<Rational>)> = batch
+                    .iter()
+                    .map(|(_, d, s)| (d.clone(), s.clone()))
+                    .collect();
+                let verdicts = judge_all(&scenes, judge, jobs, false);
+                stats.runs += verdicts.iter().filter(|v| v.is_some()).count();
+                let kept = verdicts.into_iter().enumerate().find_map(|(i, v)| match v {
+                    Some(Verdict::Fail(f)) if f.shows(kind) => Some((i, f)),
+                    _ => None,
+                });
+                match kept {
+                    Some((i, f)) => {
+                        current = batch[i].1.clone();
+                        current_failure = *f;
+                        size = SceneSize::of(&current);
+                        stats.steps += 1;
+                        changed = true;
+                        from = batch[i].0;
+                    }
+                    None => from = at,
+                }
+                progress.update(
+                    (stats.runs as f64 / config.shrink_runs.max(1) as f64).min(1.0),
+                    "shrink",
+                );
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    progress.finish("shrink");
+    stats.time = start.elapsed();
+    (current, current_failure, stats)
+}
+
+// ------------------------------------------------------------ from Rust
+
+/// Hunts a Rust implementation: `candidate` maps a validated scene to its
+/// shadow document (`None`: it gives none, a [`FailureKind::NotDocument`]
+/// failure; a panic is a [`FailureKind::Crash`]), judged by
+/// [`crate::oracle::check`] with `tol`. The same search and shrinking as
+/// `penumbra hunt`.
+///
+/// ```
+/// use penumbra::oracle::Tolerances;
+/// use penumbra::testing::families::Family;
+/// use penumbra::testing::hunt::{hunt_fn, HuntConfig, HuntResult};
+/// use penumbra::testing::candidate;
+/// let config = HuntConfig { families: vec![Family::Flat], cases: 4, ..HuntConfig::default() };
+/// // the plain binary64 pipeline is within 1e-9 on these scenes
+/// let tol = Tolerances { samples: 50, ..Tolerances::default() };
+/// let result = hunt_fn(&config, &tol, candidate::binary64);
+/// assert!(matches!(result, HuntResult::NotFound { .. }));
+/// ```
+pub fn hunt_fn<F>(config: &HuntConfig, tol: &Tolerances, candidate: F) -> HuntResult
+where
+    F: Fn(&Scene<Rational>) -> Option<ShadowsDoc> + Sync,
+{
+    let judge = judge_fn(tol, candidate);
+    hunt(config, &[], &judge, &crate::progress::Silent)
+}
+
+/// The judge of a Rust implementation (see [`hunt_fn`]), for [`hunt`] and
+/// [`shrink`].
+pub fn judge_fn<'a, F>(
+    tol: &'a Tolerances,
+    candidate: F,
+) -> impl Fn(&SceneDesc, &Scene<Rational>) -> Verdict + Sync + 'a
+where
+    F: Fn(&Scene<Rational>) -> Option<ShadowsDoc> + Sync + 'a,
+{
+    move |_desc: &SceneDesc, scene: &Scene<Rational>| {
+        let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| candidate(scene)));
+        match run {
+            Err(payload) => {
+                let msg = payload
+                    .downcast_ref::<&str>()
+                    .map(|s| s.to_string())
+                    .or_else(|| payload.downcast_ref::<String>().cloned())
+                    .unwrap_or_else(|| "a panic".into());
+                Verdict::Fail(Box::new(Failure::new(
+                    FailureKind::Crash,
+                    format!("panicked: {msg}"),
+                )))
+            }
+            Ok(None) => Verdict::Fail(Box::new(Failure::new(
+                FailureKind::NotDocument,
+                "the implementation gave no document",
+            ))),
+            Ok(Some(doc)) => verdict_of(check(scene, &doc, tol), None),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testing::families::sample;
+
+    #[test]
+    fn rounding_ladder_is_shorter_first() {
+        let x = Rational::new(BigInt::from(12345), BigInt::from(1024));
+        assert_eq!(
+            round_dyadic(&x, 0),
+            Rational::from_integer(BigInt::from(12))
+        );
+        assert_eq!(
+            round_dyadic(&x, 1),
+            Rational::new(BigInt::from(12), BigInt::from(1))
+        );
+        assert!(simpler(&x, 20).is_none());
+        assert!(simpler(&x, 3).is_some());
+    }
+
+    #[test]
+    fn every_candidate_of_a_generated_scene_is_no_larger() {
+        let g = &sample(Family::RandomHull, 1, 3)[0];
+        let size = SceneSize::of(&g.desc);
+        for pass in PASSES {
+            for c in candidates(pass, &g.desc) {
+                let s = SceneSize::of(&c);
+                // the shrinker filters the others out; most must pass
+                if s.at_most(&size) {
+                    assert_ne!(c, g.desc, "{pass:?} gave the same scene");
+                }
+            }
+        }
+    }
+
+    /// A judge that fails exactly when some occluder vertex has x > 1 and
+    /// the scene has a receiver: the minimal scene has one receiver and
+    /// one occluder, and small numbers.
+    #[test]
+    fn shrinking_a_synthetic_failure_reaches_a_small_scene() {
+        let judge = |d: &SceneDesc, _s: &Scene<Rational>| {
+            let one = Rational::from_integer(BigInt::from(1));
+            let bad = !d.receivers.is_empty()
+                && d.occluders
+                    .iter()
+                    .any(|o| o.vertices.iter().any(|v| v[0] > one));
+            if bad {
+                Verdict::Fail(Box::new(Failure::new(FailureKind::Crash, "x > 1")))
+            } else {
+                Verdict::Pass
+            }
+        };
+        let config = HuntConfig {
+            families: vec![Family::RandomHull],
+            cases: 20,
+            jobs: 2,
+            ..HuntConfig::default()
+        };
+        let HuntResult::Found(found) = hunt(&config, &[], &judge, &crate::progress::Silent) else {
+            panic!("the synthetic failure is found");
+        };
+        let m = &found.minimal;
+        assert_eq!((m.receivers.len(), m.occluders.len()), (1, 1));
+        assert!(SceneSize::of(m).at_most(&SceneSize::of(&found.first.desc)));
+        assert!(m.occluders[0].hull);
+        // deterministic, whatever the number of jobs
+        let again = hunt(
+            &HuntConfig { jobs: 1, ..config },
+            &[],
+            &judge,
+            &crate::progress::Silent,
+        );
+        let HuntResult::Found(again) = again else {
+            panic!("found again")
+        };
+        assert_eq!(&again.minimal, m);
+    }
+}
