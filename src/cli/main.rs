@@ -311,6 +311,16 @@ enum Command {
         #[arg(long, value_name = "K/N", value_parser = parse_shard)]
         shard: Option<penumbra::oracle::corpus::Shard>,
     },
+    /// Hunt for a scene on which another implementation is wrong: run the
+    /// candidate command on generated scenes of the named families, judge
+    /// each answer as `check` does, and on the first failure shrink the
+    /// scene while the candidate keeps failing with the same kind of defect
+    /// (docs/hunt.md). Writes the minimal scene, the candidate's output on
+    /// it, the check report and a reproduction command to --out, and prints
+    /// the defect and that command. Exit codes: 0 no failure within the
+    /// budget; 1 a failure was found; 2 unusable input (a candidate that
+    /// cannot run on the default scene, a bad option or regression scene).
+    Hunt(commands::hunt::HuntArgs),
     /// Measure speed against error of the three kernels (f64, filtered,
     /// exact) on sphere hulls of growing size, growing occluder counts and the
     /// hard families; with `--report FILE`, write the markdown report (and an
@@ -756,6 +766,7 @@ fn main() -> ExitCode {
             };
             penumbra::oracle::cli::run_check(&scene, &candidate, &tol, &outputs)
         }
+        Command::Hunt(args) => commands::hunt::run(&args),
         Command::Bench {
             report,
             quick,

@@ -1,5 +1,6 @@
 //! Subcommands of the binary that are larger than a few lines.
 
 pub mod accuracy;
+pub mod hunt;
 pub mod light;
 pub mod picture;
