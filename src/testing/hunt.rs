@@ -379,6 +379,9 @@ pub struct ShrinkStats {
     pub time: Duration,
     /// A budget ran out before no simplification was left.
     pub cut_short: bool,
+    /// Per pass, in order: its name, the runs it made and the
+    /// simplifications it kept.
+    pub passes: Vec<(&'static str, usize, usize)>,
 }
 
 /// The result of a hunt.
@@ -577,7 +580,7 @@ pub fn hunt(
 
 /// The simplification passes, in the order they are tried.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Pass {
+pub(crate) enum Pass {
     RemoveOccluder,
     RemoveReceiver,
     HullOfBox,
@@ -588,6 +591,23 @@ enum Pass {
     HalveReceivers,
     Light,
     RoundCoordinates,
+}
+
+impl Pass {
+    fn name(self) -> &'static str {
+        match self {
+            Pass::RemoveOccluder => "remove occluder",
+            Pass::RemoveReceiver => "remove receiver",
+            Pass::HullOfBox => "box to hull",
+            Pass::DropHullPoint => "drop hull point",
+            Pass::DropReceiverVertex => "drop receiver vertex",
+            Pass::Rescale => "rescale",
+            Pass::RoundGroups => "round groups",
+            Pass::HalveReceivers => "halve receivers",
+            Pass::Light => "light",
+            Pass::RoundCoordinates => "round coordinates",
+        }
+    }
 }
 
 const PASSES: [Pass; 10] = [
@@ -904,7 +924,10 @@ pub fn shrink(
 ) -> (SceneDesc, Failure, ShrinkStats) {
     let start = Instant::now();
     let jobs = config.jobs.max(1);
-    let mut stats = ShrinkStats::default();
+    let mut stats = ShrinkStats {
+        passes: PASSES.iter().map(|p| (p.name(), 0, 0)).collect(),
+        ..ShrinkStats::default()
+    };
     let mut current = scene.clone();
     let mut current_failure = failure.clone();
     let mut size = SceneSize::of(&current);
@@ -914,7 +937,7 @@ pub fn shrink(
     };
     'rounds: loop {
         let mut changed = false;
-        for pass in PASSES {
+        for (pass_index, pass) in PASSES.into_iter().enumerate() {
             let mut from = 0usize;
             loop {
                 if over_budget(&stats) {
@@ -956,7 +979,9 @@ pub fn shrink(
                     .map(|(_, d, s)| (d.clone(), s.clone()))
                     .collect();
                 let verdicts = judge_all(&scenes, judge, jobs, false);
-                stats.runs += verdicts.iter().filter(|v| v.is_some()).count();
+                let ran = verdicts.iter().filter(|v| v.is_some()).count();
+                stats.runs += ran;
+                stats.passes[pass_index].1 += ran;
                 let kept = verdicts.into_iter().enumerate().find_map(|(i, v)| match v {
                     Some(Verdict::Fail(f)) if f.shows(kind) => Some((i, f)),
                     _ => None,
@@ -967,6 +992,7 @@ pub fn shrink(
                         current_failure = *f;
                         size = SceneSize::of(&current);
                         stats.steps += 1;
+                        stats.passes[pass_index].2 += 1;
                         changed = true;
                         from = batch[i].0;
                     }

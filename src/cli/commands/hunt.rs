@@ -424,7 +424,11 @@ fn hunt_with(
     let trivial = Scene::from_json(penumbra::DEFAULT_SCENE)
         .map_err(|_| "internal: the default scene is invalid".to_string())?;
     let trivial_desc = parse_scene(penumbra::DEFAULT_SCENE).map_err(|e| e.to_string())?;
-    if let Verdict::Fail(f) = candidate.judge(&trivial_desc, &trivial, tol) {
+    let sanity = candidate.judge(&trivial_desc, &trivial, tol);
+    if let Verdict::Skip(e) = &sanity {
+        return Err(format!("the candidate cannot be run: {e}"));
+    }
+    if let Verdict::Fail(f) = sanity {
         if !matches!(f.kind(), FailureKind::Defect { .. }) {
             let mut msg = format!(
                 "the candidate cannot run: on the default scene (`penumbra default-scene`) \
@@ -536,6 +540,7 @@ fn report_found(
          minimal scene: {min_size}\n\
          search: {cases} scene(s) in {st:.2} s; shrinking: {runs} run(s), {steps} step(s) kept, \
          {invalid} invalid scene(s) skipped, {sh:.2} s{cut}\n\
+         shrinking by pass (runs/kept): {passes}\n\
          reproduce: {repro}\n",
         kind = found.kind,
         detail = f.detail,
@@ -547,6 +552,14 @@ fn report_found(
         steps = found.shrink.steps,
         invalid = found.shrink.invalid,
         sh = found.shrink.time.as_secs_f64(),
+        passes = found
+            .shrink
+            .passes
+            .iter()
+            .filter(|p| p.1 > 0)
+            .map(|(n, r, k)| format!("{n} {r}/{k}"))
+            .collect::<Vec<_>>()
+            .join(", "),
         cut = if found.shrink.cut_short {
             " (cut short by its budget)"
         } else {
