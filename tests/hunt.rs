@@ -36,6 +36,10 @@ fn planted_candidate() {
         eprintln!("planted: a point light is not supported");
         std::process::exit(3);
     }
+    if defect == "point-light-garbage" && scene.light.q1 == scene.light.q2 {
+        std::fs::write(var("PENUMBRA_PLANTED_OUT"), "{\"pairs\": 7}").expect("writable");
+        std::process::exit(0);
+    }
     if defect == "hang"
         && scene
             .occluders
@@ -166,6 +170,14 @@ fn assert_no_larger(min: &SceneDesc, first: &SceneDesc) {
     );
 }
 
+/// The measures of the minimal and of the first failing scene of `dir`.
+fn sizes(dir: &Path) -> (Measures, Measures) {
+    (
+        measures(&read_scene(&dir.join("minimal.scene.json"))),
+        measures(&read_scene(&dir.join("first.scene.json"))),
+    )
+}
+
 /// `(kind, region)` of every defect of a `penumbra-check/1` report.
 fn defects(report: &Value) -> Vec<(String, Option<String>)> {
     let mut out = Vec::new();
@@ -185,9 +197,9 @@ fn defects(report: &Value) -> Vec<(String, Option<String>)> {
 }
 
 /// Checks a found failure: exit 1, the defect line, the files, the minimal
-/// scene valid and no larger, and the reproduction command failing again.
-/// Returns the minimal scene's text.
-fn assert_found(out: &Output, dir: &Path, defect_line: &str) -> String {
+/// scene valid and no larger, and the reproduction command failing again
+/// with the exit status `repro_status`. Returns the minimal scene's text.
+fn assert_found(out: &Output, dir: &Path, defect_line: &str, repro_status: i32) -> String {
     let stdout = text(&out.stdout);
     assert_eq!(
         out.status.code(),
@@ -216,9 +228,11 @@ fn assert_found(out: &Output, dir: &Path, defect_line: &str) -> String {
         .arg(line.trim_end())
         .output()
         .unwrap();
-    assert!(
-        !again.status.success(),
-        "the reproduction command fails again"
+    assert_eq!(
+        again.status.code(),
+        Some(repro_status),
+        "the reproduction command fails again: {}",
+        text(&again.stderr)
     );
     min_text
 }
@@ -264,8 +278,13 @@ fn a_dropped_umbra_vertex_is_found_and_shrunk() {
         .find_map(|l| l.strip_prefix("defect: umbra: "))
         .unwrap_or_else(|| panic!("an umbra defect in\n{stdout}\n{}", text(&out.stderr)))
         .to_string();
-    assert_found(&out, &dir, &format!("umbra: {kind}"));
+    assert_found(&out, &dir, &format!("umbra: {kind}"), 1);
     assert_checks_again(&dir, &kind, Some("umbra"));
+    let (m, f) = sizes(&dir);
+    assert!(
+        m.receivers < f.receivers && m.bits_sum < f.bits_sum,
+        "{m:?} {f:?}"
+    );
 }
 
 #[test]
@@ -280,14 +299,45 @@ fn a_clockwise_loop_is_found_shrunk_deterministically_and_replayed() {
         "10",
     ];
     let out = run_hunt(&planted("clockwise"), &dir, &args);
-    let first = assert_found(&out, &dir, "penumbra: clockwise");
+    let first = assert_found(&out, &dir, "penumbra: clockwise", 1);
     assert_checks_again(&dir, "clockwise", Some("penumbra"));
+    let (m, f) = sizes(&dir);
+    assert!(
+        m.vertices < f.vertices && m.bits_sum < f.bits_sum,
+        "{m:?} {f:?}"
+    );
+    // the first failing scene is `penumbra gen`'s scene of that family and
+    // index, for the same seed
+    let summary = std::fs::read_to_string(dir.join("summary.txt")).unwrap();
+    let origin = summary
+        .split("first failing scene: ")
+        .nth(1)
+        .and_then(|r| r.split(" (").next())
+        .unwrap()
+        .to_string();
+    let (family, k) = origin.split_once(" #").expect("FAMILY #k");
+    let corpus = tmp("cw-gen");
+    let gen = Command::new(BIN)
+        .args(["gen", family, "--count", k, "--seed", "3", "--out"])
+        .arg(&corpus)
+        .output()
+        .unwrap();
+    assert!(gen.status.success(), "{}", text(&gen.stderr));
+    let json =
+        |p: &Path| -> Value { serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap() };
+    assert_eq!(
+        json(&corpus.join(format!(
+            "{family}-{:04}.scene.json",
+            k.parse::<usize>().unwrap()
+        ))),
+        json(&dir.join("first.scene.json"))
+    );
     // the same seed gives the same minimal scene, whatever the jobs
     let dir2 = tmp("cw2");
     let mut args1 = args.to_vec();
     args1.extend(["--jobs", "1"]);
     let out2 = run_hunt(&planted("clockwise"), &dir2, &args1);
-    let second = assert_found(&out2, &dir2, "penumbra: clockwise");
+    let second = assert_found(&out2, &dir2, "penumbra: clockwise", 1);
     assert_eq!(first, second, "shrinking is deterministic");
     // the minimal scene, as a regression, is found again first
     let regs = tmp("cw-regressions");
@@ -298,7 +348,7 @@ fn a_clockwise_loop_is_found_shrunk_deterministically_and_replayed() {
         &dir3,
         &["--cases", "0", "--regressions", regs.to_str().unwrap()],
     );
-    assert_found(&out3, &dir3, "penumbra: clockwise");
+    assert_found(&out3, &dir3, "penumbra: clockwise", 1);
     let summary = std::fs::read_to_string(dir3.join("summary.txt")).unwrap();
     assert!(summary.contains("old.scene.json"), "{summary}");
 }
@@ -311,8 +361,13 @@ fn a_wrong_case_label_on_enclosure_is_found() {
         &dir,
         &["--family", "nested", "--family", "random", "--cases", "10"],
     );
-    assert_found(&out, &dir, "wrong-case (expected nested)");
+    assert_found(&out, &dir, "wrong-case (expected nested)", 1);
     assert_checks_again(&dir, "wrong-case", None);
+    let (m, f) = sizes(&dir);
+    assert!(
+        m.receivers < f.receivers && m.vertices < f.vertices,
+        "{m:?} {f:?}"
+    );
 }
 
 #[test]
@@ -330,11 +385,44 @@ fn a_crash_on_a_point_light_is_found() {
             "10",
         ],
     );
-    assert_found(&out, &dir, "crash");
+    assert_found(&out, &dir, "crash", 3);
     let min = read_scene(&dir.join("minimal.scene.json"));
     assert_eq!(min.light.q1, min.light.q2);
+    // nothing but the point light is needed to crash
+    assert!(min.receivers.is_empty() && min.occluders.is_empty());
     let stderr = std::fs::read_to_string(dir.join("minimal.stderr.txt")).unwrap();
     assert!(stderr.contains("point light"), "{stderr}");
+}
+
+#[test]
+fn output_that_is_not_a_document_is_found() {
+    let dir = tmp("garbage");
+    let out = run_hunt(
+        &planted("point-light-garbage"),
+        &dir,
+        &["--family", "point-light", "--cases", "4"],
+    );
+    // `check` on the saved output exits 2: not a shadows document
+    assert_found(&out, &dir, "not-a-document", 2);
+    assert!(!dir.join("minimal.report.json").exists());
+}
+
+#[test]
+fn the_time_budget_ends_the_search() {
+    let dir = tmp("time");
+    let cmd = format!("'{BIN}' shadow {{scene}}");
+    let start = std::time::Instant::now();
+    let out = run_hunt(&cmd, &dir, &["--cases", "100000", "--time", "1"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(start.elapsed().as_secs() < 30, "took {:?}", start.elapsed());
+    let stderr = text(&out.stderr);
+    let n: usize = stderr
+        .split("no failure in ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("a count in {stderr}"));
+    assert!(n < 100000);
 }
 
 #[test]
@@ -353,7 +441,7 @@ fn a_hang_is_stopped_and_found() {
             "1",
         ],
     );
-    assert_found(&out, &dir, "timeout");
+    assert_found(&out, &dir, "timeout", 124);
     // each hanging run was stopped (they would sleep a minute)
     assert!(start.elapsed().as_secs() < 55, "took {:?}", start.elapsed());
 }
