@@ -8,7 +8,11 @@
 #
 # Environment:
 #   FUZZ_SECONDS    time per target in seconds (default 60)
-#   FUZZ_TARGETS    space-separated subset of targets (default: all)
+#   FUZZ_TARGETS    space-separated subset of targets (default: all but
+#                   FUZZ_SKIP)
+#   FUZZ_SKIP       one target built but not run by default (default
+#                   differential, the template for other implementations;
+#                   empty: run every target)
 #   FUZZ_SANITIZER  cargo-fuzz sanitizer (default none: the crate forbids
 #                   unsafe code, and address sanitizer costs 3-8x throughput)
 #   FUZZ_TIMEOUT    libFuzzer per-input timeout in seconds (default 60)
@@ -47,7 +51,10 @@ else
 fi
 "${CARGO[@]}" --version
 
-ALL_TARGETS="$("${CARGO[@]}" fuzz list)"
+# `differential` is a template for fuzzing other implementations (its
+# linked candidate is expected to disagree somewhere): built, not run.
+SKIP="${FUZZ_SKIP-differential}"
+ALL_TARGETS="$("${CARGO[@]}" fuzz list | grep -vxF -e "${SKIP:-}" || true)"
 TARGETS="${FUZZ_TARGETS:-$ALL_TARGETS}"
 FLAGS=(-O -s "$SANITIZER")
 

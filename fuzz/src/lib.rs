@@ -26,9 +26,11 @@
 //! frequent.
 
 mod checks;
+mod differential;
 mod inputs;
 mod targets;
 
 pub use checks::*;
+pub use differential::*;
 pub use inputs::*;
 pub use targets::*;
