@@ -58,6 +58,13 @@ fn planted_candidate() {
             }
             "clockwise" if p.penumbra.len() >= 3 => p.penumbra.reverse(),
             "wrong-case" if p.case == Case::Nested => p.case = Case::Crossing,
+            // a rare defect (about one scene in 180 of the families other
+            // than critical-umbra, huge-tiny, tall and crossing-floor), for
+            // measuring search and shrink times by hand (docs/hunt.md)
+            "truncate-10" => {
+                p.penumbra.truncate(10);
+                p.umbra.truncate(10);
+            }
             _ => {}
         }
     }

@@ -16,7 +16,8 @@ use std::process::ExitCode;
 /// Exact umbra and penumbra loops of convex polyhedra under a linear light.
 ///
 /// Exit codes: 0 success; 1 `validate` found problems (bad JSON included),
-/// `check` found a candidate out of tolerance, `radiosity` did not converge;
+/// `check` found a candidate out of tolerance, `hunt` found a failing scene,
+/// `radiosity` did not converge;
 /// 2 unusable input for the other commands (unreadable file, bad JSON,
 /// invalid scene, bad arguments); 3 internal error.
 #[derive(Parser)]
@@ -26,7 +27,8 @@ use std::process::ExitCode;
     about,
     long_about = None,
     after_help = "Exit codes: 0 success; 1 `validate` found problems (bad JSON included), \
-                  `check` found a candidate out of tolerance, `radiosity` did not converge; \
+                  `check` found a candidate out of tolerance, `hunt` found a failing scene, \
+                  `radiosity` did not converge; \
                   2 unusable input (unreadable file, bad JSON, invalid scene, bad arguments); \
                   3 internal error."
 )]

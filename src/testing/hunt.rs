@@ -1018,8 +1018,10 @@ pub fn shrink(
 /// Hunts a Rust implementation: `candidate` maps a validated scene to its
 /// shadow document (`None`: it gives none, a [`FailureKind::NotDocument`]
 /// failure; a panic is a [`FailureKind::Crash`]), judged by
-/// [`crate::oracle::check`] with `tol`. The same search and shrinking as
-/// `penumbra hunt`.
+/// [`crate::oracle::check`] with `tol` (without sample points unless
+/// `tol.sample_fraction` is set: [`judging_tolerances`]; the minimal
+/// scene's report is then computed again with them). The same search and
+/// shrinking as `penumbra hunt`.
 ///
 /// ```
 /// use penumbra::oracle::Tolerances;
@@ -1036,8 +1038,37 @@ pub fn hunt_fn<F>(config: &HuntConfig, tol: &Tolerances, candidate: F) -> HuntRe
 where
     F: Fn(&Scene<Rational>) -> Option<ShadowsDoc> + Sync,
 {
-    let judge = judge_fn(tol, candidate);
-    hunt(config, &[], &judge, &crate::progress::Silent)
+    let judging = judging_tolerances(tol);
+    let judge = judge_fn(&judging, &candidate);
+    let mut result = hunt(config, &[], &judge, &crate::progress::Silent);
+    // the minimal scene's report with the sample points, when they were
+    // left out of the judging
+    if let HuntResult::Found(found) = &mut result {
+        if judging != *tol && found.minimal_failure.report.is_some() {
+            if let Ok(scene) = Scene::from_desc(&found.minimal) {
+                let doc =
+                    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| candidate(&scene)));
+                if let Ok(Some(doc)) = doc {
+                    found.minimal_failure.report = Some(check(&scene, &doc, tol));
+                }
+            }
+        }
+    }
+    result
+}
+
+/// The tolerances a hunt judges with: `tol` without sample points when
+/// their fraction is not judged (`sample_fraction` unset), since they then
+/// change no verdict and cost most of a small check.
+pub fn judging_tolerances(tol: &Tolerances) -> Tolerances {
+    if tol.sample_fraction.is_none() {
+        Tolerances {
+            samples: 0,
+            ..tol.clone()
+        }
+    } else {
+        tol.clone()
+    }
 }
 
 /// The judge of a Rust implementation (see [`hunt_fn`]), for [`hunt`] and

@@ -12,7 +12,8 @@ use penumbra::kernel::Rational;
 use penumbra::oracle::{check_text, Tolerances};
 use penumbra::testing::families::Family;
 use penumbra::testing::hunt::{
-    hunt, verdict_of, Failure, FailureKind, Found, HuntConfig, HuntResult, SceneSize, Verdict,
+    hunt, judging_tolerances, verdict_of, Failure, FailureKind, Found, HuntConfig, HuntResult,
+    SceneSize, Verdict,
 };
 use penumbra::Scene;
 use std::fs::File;
@@ -468,7 +469,8 @@ fn hunt_with(
         },
         config.seed
     );
-    let judge = |d: &SceneDesc, s: &Scene<Rational>| candidate.judge(d, s, tol);
+    let judging = judging_tolerances(tol);
+    let judge = |d: &SceneDesc, s: &Scene<Rational>| candidate.judge(d, s, &judging);
     let bars = Stages::default();
     match hunt(&config, regs, &judge, &bars) {
         HuntResult::NotFound {
@@ -483,7 +485,7 @@ fn hunt_with(
             Ok(ExitCode::SUCCESS)
         }
         HuntResult::Found(found) => {
-            report_found(args, candidate, &found)?;
+            report_found(args, candidate, tol, &found)?;
             Ok(ExitCode::from(1))
         }
     }
@@ -494,6 +496,7 @@ fn hunt_with(
 fn report_found(
     args: &HuntArgs,
     candidate: &ProcessCandidate,
+    tol: &Tolerances,
     found: &Found,
 ) -> Result<(), String> {
     let dir = PathBuf::from(&args.out);
@@ -506,7 +509,17 @@ fn report_found(
     let me = std::env::current_exe()
         .map(|p| p.display().to_string())
         .unwrap_or_else(|_| "penumbra".into());
-    let f = &found.minimal_failure;
+    let mut f = found.minimal_failure.clone();
+    // the saved output judged again with the sample points, when the hunt
+    // judged without them
+    if let (Some(_), Some(text)) = (&f.report, &f.output) {
+        if let Ok(scene) = Scene::from_desc(&found.minimal) {
+            if let Ok(r) = check_text(&scene, text, tol) {
+                f.report = Some(r);
+            }
+        }
+    }
+    let f = &f;
     let cand_line = candidate.line(&minimal, &path("repro.shadows.json"));
     let run_cand = format!("sh -c {}", sh_quote(&cand_line));
     let repro = match &found.kind {
