@@ -42,7 +42,9 @@ pub struct ToleranceArgs {
     /// Largest fraction of misclassified samples (not judged unless given).
     #[arg(long, allow_negative_numbers = true)]
     pub sample_fraction: Option<f64>,
-    /// Sampled points per receiver.
+    /// Sampled points per receiver (as `check`). Without --sample-fraction
+    /// they judge nothing, so the runs are judged without them and only the
+    /// minimal scene's report has them.
     #[arg(long, default_value_t = 1000)]
     pub samples: usize,
     /// Seed of the sample points (`check --seed`).
