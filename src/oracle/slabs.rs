@@ -453,7 +453,7 @@ mod tests {
                     2 + (seed % 9) as i64
                 })
                 .collect();
-            cands.push(star((k % 7 - 1, (k / 7) as i64), &radii, k % 3 == 0));
+            cands.push(star((k % 7 - 1, k / 7), &radii, k % 3 == 0));
         }
         let simple = |c: &[P2]| {
             let n = c.len();
