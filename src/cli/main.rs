@@ -554,10 +554,15 @@ fn run_classify(
     };
     let total = todo.len();
     let progress = total >= 20_000 && std::io::IsTerminal::is_terminal(&std::io::stderr());
-    let mut rows = Vec::with_capacity(total);
-    for (k, (p, ri)) in todo.iter().enumerate() {
-        if progress && k % (total / 20).max(1) == 0 {
-            eprint!("\rclassify: {k}/{total} points");
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    // One row per point, in parallel (each point is independent); the rows
+    // keep the order of the points.
+    let classify_one = |(p, ri): &(penumbra::kernel::Point3<Rational>, Option<usize>)| -> Result<serde_json::Value, String> {
+        if progress {
+            let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            if k % (total / 20).max(1) == 0 {
+                eprint!("\rclassify: {k}/{total} points");
+            }
         }
         let pf = p.map(Filtered::from_rational);
         let sf_fast = penumbra::shadow::shadow_function(&polys, &pf, q1, q2);
@@ -576,8 +581,9 @@ fn run_classify(
                 _ => penumbra::shadow::PointClass::Penumbra,
             };
             if *d != by_interval {
-                eprintln!("error: internal disagreement at {p:?}: direct {d:?}, shadow function {by_interval:?}");
-                return ExitCode::from(3);
+                return Err(format!(
+                    "internal disagreement at {p:?}: direct {d:?}, shadow function {by_interval:?}"
+                ));
             }
         }
         let mut row_names = names.clone();
@@ -597,10 +603,17 @@ fn run_classify(
             }
         }
         let rname = ri.map(|r| scene.receivers[r].name.as_str());
-        rows.push(report::classified_point_json(
-            p, rname, &row_names, &direct, &sf,
-        ));
-    }
+        Ok(report::classified_point_json(p, rname, &row_names, &direct, &sf))
+    };
+    use rayon::prelude::*;
+    let rows: Result<Vec<serde_json::Value>, String> = todo.par_iter().map(classify_one).collect();
+    let rows = match rows {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(3);
+        }
+    };
     if progress {
         eprintln!("\rclassify: {total}/{total} points");
     }
