@@ -41,6 +41,7 @@ pub mod light;
 pub mod model;
 pub mod oracle;
 pub mod progress;
+mod rng;
 #[cfg(feature = "render")]
 pub mod render;
 pub mod shadow;

@@ -61,12 +61,8 @@ pub fn sci(v: f64, digits: usize) -> String {
     }
 }
 
-/// Text escaped for SVG content (`&`, `<`, `>`).
-pub fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-}
+/// Text escaped for SVG content: the library's XML escape.
+pub use penumbra::io::xml::escape as esc;
 
 /// A plot's margins: left, right, top and bottom, inside a `w` x `h` image.
 #[derive(Clone, Copy)]
@@ -162,6 +158,5 @@ mod tests {
         assert_eq!(sci(0.0, 1), "0");
         assert_eq!(sci(1234.5, 1), "1.2e3");
         assert_eq!(sci(0.000125, 2), "1.25e-4");
-        assert_eq!(esc("a<b & c>d"), "a&lt;b &amp; c&gt;d");
     }
 }

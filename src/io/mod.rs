@@ -1,5 +1,5 @@
 //! Reading and writing: exact numbers, the scene format, the shadow format
-//! and SVG pictures (docs/formats.md).
+//! and SVG pictures (docs/formats.md), and the XML escape they share.
 
 pub mod files;
 pub mod number;
@@ -8,3 +8,4 @@ pub mod pretty;
 pub mod report;
 pub mod scene;
 pub mod svg;
+pub mod xml;

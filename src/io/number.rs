@@ -103,8 +103,9 @@ pub enum NumberError {
     },
 }
 
-/// Quotes at most [`QUOTE_LEN`] characters of `s`, marking a cut with `...`.
-fn quote(s: &str) -> String {
+/// Quotes at most [`QUOTE_LEN`] characters of `s`, marking a cut with `...`
+/// (the offending text in the error messages of numbers and scenes).
+pub(crate) fn quote(s: &str) -> String {
     let mut chars = s.chars();
     let head: String = chars.by_ref().take(QUOTE_LEN).collect();
     if chars.next().is_some() {

@@ -1,7 +1,7 @@
 //! The shadow format `penumbra-shadows/1` (docs/formats.md).
 
 use super::number::{nearest_f64, to_exact_string};
-use crate::kernel::{Point3, Rational, Scalar};
+use crate::kernel::{next_down, next_up, Point3, Rational, Scalar};
 use crate::model::scene::Scene;
 use crate::shadow::pipeline::{Case, PairShadow};
 use num_traits::Signed;
@@ -38,7 +38,7 @@ pub fn sqrt_nearest(q: &Rational) -> f64 {
     // midpoints to its neighbours, exactly.
     for _ in 0..4 {
         let up = next_up(f);
-        let down = next_down(f);
+        let down = next_down(f).max(0.0);
         let mid = |a: f64, b: f64| {
             let (Some(ra), Some(rb)) = (Rational::from_float(a), Rational::from_float(b)) else {
                 return None;
@@ -61,20 +61,6 @@ pub fn sqrt_nearest(q: &Rational) -> f64 {
         break;
     }
     f
-}
-
-fn next_up(f: f64) -> f64 {
-    if f == 0.0 {
-        return f64::from_bits(1);
-    }
-    f64::from_bits(f.to_bits() + 1)
-}
-
-fn next_down(f: f64) -> f64 {
-    if f <= 0.0 {
-        return 0.0;
-    }
-    f64::from_bits(f.to_bits() - 1)
 }
 
 /// An exact-or-rounded scalar as the format's exact string.

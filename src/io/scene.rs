@@ -42,8 +42,8 @@ use std::fmt;
 use serde_json::{Map, Value};
 
 use super::number::{
-    check_range, from_json_number, parse_exact_str, parse_exact_str_within, to_exact_string,
-    NumberError, Rational,
+    check_range, from_json_number, parse_exact_str, parse_exact_str_within, quote,
+    to_exact_string, NumberError, Rational,
 };
 
 /// The value of the `format` field.
@@ -311,20 +311,6 @@ pub enum SceneErrorKind {
         /// The path of the first object with that name, like `occluders[0]`.
         first: String,
     },
-}
-
-/// Number of characters of offending text quoted in error messages.
-const QUOTE_LEN: usize = 40;
-
-/// Quotes at most [`QUOTE_LEN`] characters of `s`, marking a cut with `...`.
-fn quote(s: &str) -> String {
-    let mut chars = s.chars();
-    let head: String = chars.by_ref().take(QUOTE_LEN).collect();
-    if chars.next().is_some() {
-        format!("{head}...")
-    } else {
-        head
-    }
 }
 
 /// A JSON path, built on the stack while walking and rendered only on error.

@@ -8,17 +8,11 @@
 use crate::kernel::{Point2, Scalar};
 use crate::model::scene::Scene;
 use crate::shadow::pipeline::PairShadow;
+use super::xml::escape as xml_escape;
 use std::fmt::Write;
 
 const PANEL: f64 = 480.0;
 const MARGIN: f64 = 24.0;
-
-fn xml_escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
 
 /// Renders the picture.
 pub fn render<N: Scalar>(scene: &Scene<N>, pairs: &[PairShadow<N>]) -> String {

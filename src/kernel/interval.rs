@@ -64,7 +64,7 @@ const ROBUST_EXP: i32 = 150;
 // Directed rounding on binary64
 
 /// The least binary64 value greater than `x` (`+inf` and NaN are kept).
-pub(super) fn next_up(x: f64) -> f64 {
+pub(crate) fn next_up(x: f64) -> f64 {
     if x.is_nan() || x == f64::INFINITY {
         return x;
     }
@@ -80,7 +80,7 @@ pub(super) fn next_up(x: f64) -> f64 {
 }
 
 /// The greatest binary64 value less than `x` (`-inf` and NaN are kept).
-pub(super) fn next_down(x: f64) -> f64 {
+pub(crate) fn next_down(x: f64) -> f64 {
     -next_up(-x)
 }
 

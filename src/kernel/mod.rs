@@ -29,6 +29,7 @@ mod small;
 pub use exact::Rational;
 pub use filtered::Filtered;
 pub use interval::{filter_stats, reset_filter_stats};
+pub(crate) use interval::{next_down, next_up};
 pub use point::{Point2, Point3};
 pub use predicates::{orient2d, orient2d_homogeneous, Homogeneous2};
 #[doc(hidden)]

@@ -87,6 +87,7 @@
 //!   `ε (|a| + |b s|)`, so the relative error grows like the ratio.
 
 use crate::light::quadrature;
+use crate::rng::SplitMix64;
 use glam::DVec3;
 use std::f64::consts::PI;
 
@@ -438,25 +439,6 @@ impl LineLight {
             Distribution::Lambertian => PI * PI,
         };
         factor * self.intensity * self.length()
-    }
-}
-
-/// The splitmix64 generator (Steele, Lea and Flood, "Fast splittable
-/// pseudorandom number generators", OOPSLA 2014).
-struct SplitMix64(u64);
-
-impl SplitMix64 {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in [0, 1) with 53 random bits.
-    fn next_f64(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
 }
 

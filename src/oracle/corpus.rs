@@ -14,6 +14,7 @@
 //! is a failure (exit code 1).
 
 use super::{check_text, Report, Tolerances};
+use crate::io::xml::escape as xml_escape;
 use crate::model::scene::Scene;
 use serde_json::{json, Value};
 use std::collections::BTreeMap;
@@ -166,23 +167,6 @@ fn record(row: &mut FamilyRow, report: &Report) {
     }
 }
 
-/// Escapes text for XML attribute values and character data.
-fn xml_escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&apos;"),
-            // Characters XML 1.0 cannot hold at all.
-            c if (c as u32) < 0x20 && !matches!(c, '\t' | '\n' | '\r') => out.push('\u{fffd}'),
-            c => out.push(c),
-        }
-    }
-    out
-}
 
 impl CorpusResult {
     /// The per-family table and the unusable files.
@@ -517,13 +501,5 @@ mod tests {
         for bad in ["0/3", "4/3", "1/0", "1", "a/b", "1/3/4", "-1/3", ""] {
             assert!(Shard::parse(bad).is_err(), "{bad}");
         }
-    }
-
-    #[test]
-    fn xml_text_is_escaped() {
-        assert_eq!(
-            xml_escape("a<b & \"c\" 'd'>\u{1}"),
-            "a&lt;b &amp; &quot;c&quot; &apos;d&apos;&gt;\u{fffd}"
-        );
     }
 }

@@ -6,7 +6,7 @@
 
 use crate::io::output::sqrt_nearest;
 use crate::kernel::constructions::Chart;
-use crate::kernel::{orient2d, Point2, Point3, Rational, Sign};
+use crate::kernel::{next_down, next_up, orient2d, Point2, Point3, Rational, Sign};
 use num_traits::{Signed, Zero};
 
 /// A chart point of the exact kernel.
@@ -202,24 +202,6 @@ pub(crate) fn twice_area(poly: &[P2]) -> Rational {
         s += poly[i].cross(&poly[(i + 1) % n]);
     }
     s
-}
-
-fn next_up(f: f64) -> f64 {
-    if f.is_nan() || f == f64::INFINITY {
-        return f;
-    }
-    if f == 0.0 {
-        return f64::from_bits(1);
-    }
-    if f > 0.0 {
-        f64::from_bits(f.to_bits() + 1)
-    } else {
-        f64::from_bits(f.to_bits() - 1)
-    }
-}
-
-fn next_down(f: f64) -> f64 {
-    -next_up(-f)
 }
 
 /// The binary64 value nearest to `sqrt(q)` (within one unit in the last

@@ -10,24 +10,13 @@
 use super::geom::{in_candidate, twice_area, BBox, P2};
 use crate::kernel::Rational;
 use crate::model::polygon::contains;
+use crate::rng::SplitMix64;
 use num_bigint::BigInt;
 use num_traits::Signed;
 
-struct SplitMix64(u64);
-
-impl SplitMix64 {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-
-    /// A dyadic rational in [0, 1): `k / 2^32`.
-    fn unit(&mut self) -> Rational {
-        Rational::new(BigInt::from(self.next() >> 32), BigInt::from(1u64 << 32))
-    }
+/// A dyadic rational in [0, 1): `k / 2^32`.
+fn unit(rng: &mut SplitMix64) -> Rational {
+    Rational::new(BigInt::from(rng.next_u64() >> 32), BigInt::from(1u64 << 32))
 }
 
 /// `n` sample points of the convex receiver polygon (chart coordinates).
@@ -54,7 +43,7 @@ pub(crate) fn points(polygon: &[P2], n: usize, seed: u64, receiver: usize) -> Ve
     let one = Rational::from_integer(1.into());
     let mut out = Vec::with_capacity(n);
     for _ in 0..n {
-        let target = rng.unit() * &total;
+        let target = unit(&mut rng) * &total;
         let mut acc = Rational::from_integer(0.into());
         let mut pick = tris[tris.len() - 1].0;
         for (i, a) in &tris {
@@ -64,7 +53,7 @@ pub(crate) fn points(polygon: &[P2], n: usize, seed: u64, receiver: usize) -> Ve
                 break;
             }
         }
-        let (mut r, mut s) = (rng.unit(), rng.unit());
+        let (mut r, mut s) = (unit(&mut rng), unit(&mut rng));
         if &r + &s > one {
             r = &one - r;
             s = &one - s;

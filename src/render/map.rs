@@ -17,6 +17,7 @@ use super::colour::false_colour;
 use super::draw::{colour_bar, draw_line};
 use super::image::Image;
 use super::{newell, par_rows, RenderError, MAX_SIDE};
+use crate::io::xml::escape as xml_escape;
 use crate::progress::Progress;
 use glam::{DVec2, DVec3};
 use std::fmt::Write as _;
@@ -248,21 +249,6 @@ pub fn map_image<F: Fn(DVec3) -> f64 + Sync>(
     let [bx, by, bw, bh] = view.bar;
     colour_bar(&mut img, bx, by, bw, bh, min, max);
     (img, min, max)
-}
-
-fn xml_escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&apos;"),
-            _ => out.push(c),
-        }
-    }
-    out
 }
 
 fn svg_points(view: &MapView, pts: &[DVec3]) -> String {
