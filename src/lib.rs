@@ -41,9 +41,9 @@ pub mod light;
 pub mod model;
 pub mod oracle;
 pub mod progress;
-mod rng;
 #[cfg(feature = "render")]
 pub mod render;
+mod rng;
 pub mod shadow;
 pub mod testing;
 

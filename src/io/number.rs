@@ -831,11 +831,9 @@ mod tests {
 
     #[test]
     fn nearest_f64_round_trips_random_values() {
-        let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut rng = crate::rng::SplitMix64(0x9E37_79B9_7F4A_7C15);
         let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
+            let state = rng.next_u64();
             state
         };
         let mut checked = 0;

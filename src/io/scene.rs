@@ -42,8 +42,8 @@ use std::fmt;
 use serde_json::{Map, Value};
 
 use super::number::{
-    check_range, from_json_number, parse_exact_str, parse_exact_str_within, quote,
-    to_exact_string, NumberError, Rational,
+    check_range, from_json_number, parse_exact_str, parse_exact_str_within, quote, to_exact_string,
+    NumberError, Rational,
 };
 
 /// The value of the `format` field.

@@ -5,10 +5,10 @@
 //! Penumbrae are drawn light and translucent, umbrae dark, each labelled with
 //! its occluder; the coordinates are the binary64 values of the exact loops.
 
+use super::xml::escape as xml_escape;
 use crate::kernel::{Point2, Scalar};
 use crate::model::scene::Scene;
 use crate::shadow::pipeline::PairShadow;
-use super::xml::escape as xml_escape;
 use std::fmt::Write;
 
 const PANEL: f64 = 480.0;

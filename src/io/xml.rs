@@ -37,7 +37,14 @@ mod tests {
 
     #[test]
     fn escaped_text_has_no_markup_and_round_trips() {
-        for s in ["", "plain", "a<b & \"c\" 'd'>", "&amp;", "x\ty\nz\r", "ü → ∞"] {
+        for s in [
+            "",
+            "plain",
+            "a<b & \"c\" 'd'>",
+            "&amp;",
+            "x\ty\nz\r",
+            "ü → ∞",
+        ] {
             let e = escape(s);
             assert!(!e.contains(['<', '>', '"', '\'']), "{e}");
             // every '&' starts one of the five entities

@@ -181,11 +181,9 @@ mod tests {
 
     #[test]
     fn operations_agree_with_rationals() {
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut rng = crate::rng::SplitMix64(0x9e37_79b9_7f4a_7c15);
         let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
+            let seed = rng.next_u64();
             seed
         };
         let mut values: Vec<Rational> = vec![q(0, 1), q(1, 1), q(-3, 4), q(1, 3), q(-10, 7)];

@@ -667,11 +667,9 @@ mod tests {
         // Near-collinear points, each coordinate an interval of random
         // width around a binary64 centre; the decision must hold for the
         // interval's corners and for its centre.
-        let mut s = 0x853c49e6748fea9bu64;
+        let mut rng = crate::rng::SplitMix64(0x853c49e6748fea9b);
         let mut next = || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
+            let s = rng.next_u64();
             s
         };
         let (mut decided, mut total) = (0, 0);

@@ -284,11 +284,9 @@ mod tests {
         // configuration scaled by 2^-200 (outside the safe range) takes the
         // rational path. The sign must be the same, on near-degenerate input.
         let tiny = Rational::new(1.into(), num_bigint::BigInt::from(1) << 200u32);
-        let mut seed = 0x9e3779b97f4a7c15u64;
+        let mut rng = crate::rng::SplitMix64(0x9e3779b97f4a7c15);
         let mut next = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
+            let seed = rng.next_u64();
             (seed % 2001) as i64 - 1000
         };
         for _ in 0..500 {

@@ -687,14 +687,12 @@ mod tests {
         lo_ok && hi_ok
     }
 
-    /// A small xorshift stream of rationals with assorted denominators.
+    /// A small seeded stream of rationals with assorted denominators.
     fn rationals(seed: u64, n: usize) -> Vec<Rational> {
-        let mut s = seed;
+        let mut rng = crate::rng::SplitMix64(seed);
         (0..n)
             .map(|_| {
-                s ^= s << 13;
-                s ^= s >> 7;
-                s ^= s << 17;
+                let s = rng.next_u64();
                 let num = (s % 20001) as i64 - 10000;
                 let den = [1, 3, 10, 64, 1000, 7919][(s >> 40) as usize % 6];
                 r(num, den)
@@ -906,11 +904,9 @@ mod tests {
         // points onto lattice planes: every certified equality of two
         // coordinates must be an exact equality, and the ties of vertices
         // that share a coordinate and a height must be decided.
-        let mut s = 0x9e3779b97f4a7c15u64;
+        let mut rng = crate::rng::SplitMix64(0x9e3779b97f4a7c15);
         let mut next = |m: u64| {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
+            let s = rng.next_u64();
             (s % m) as i64
         };
         let (mut tied, mut decided_ties) = (0, 0);

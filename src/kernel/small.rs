@@ -90,11 +90,9 @@ mod tests {
     #[test]
     fn agrees_with_the_exact_predicate() {
         // Small fractions, including coplanar quadruples and the bound.
-        let mut state = 0x9e3779b97f4a7c15u64;
+        let mut rng = crate::rng::SplitMix64(0x9e3779b97f4a7c15);
         let mut next = |m: i64| {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
+            let state = rng.next_u64();
             (state % (2 * m as u64 + 1)) as i64 - m
         };
         for round in 0..2000 {

@@ -647,11 +647,9 @@ mod tests {
     /// values at the edge of its range and points that take the slow path.
     #[test]
     fn fast_orientation_agrees_with_kernel() {
-        let mut s: u64 = 0xdead_beef;
+        let mut rng = crate::rng::SplitMix64(0xdead_beef);
         let mut next = || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
+            let s = rng.next_u64();
             s
         };
         let mut pts = Vec::new();
@@ -708,11 +706,9 @@ mod tests {
     /// convex after every insertion, and no point is lost.
     #[test]
     fn working_hull_invariants() {
-        let mut s: u64 = 7;
+        let mut rng = crate::rng::SplitMix64(7);
         let mut rnd = || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
+            let s = rng.next_u64();
             (s % 7) as i64 - 3
         };
         let pts: Vec<_> = (0..120).map(|_| p(rnd(), rnd(), rnd())).collect();

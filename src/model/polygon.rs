@@ -245,11 +245,9 @@ mod tests {
     /// positive area that the definition accepts.
     #[test]
     fn agrees_with_the_definition_on_small_loops() {
-        let mut s: u64 = 0x1234_5678_9abc_def1;
+        let mut rng = crate::rng::SplitMix64(0x1234_5678_9abc_def1);
         let mut next = move |m: u64| {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
+            let s = rng.next_u64();
             (s % m) as i64
         };
         let (mut accepted, mut convex) = (0, 0);

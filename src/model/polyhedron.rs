@@ -761,11 +761,9 @@ mod tests {
     /// report the same (face, vertex), on exact and on filtered numbers.
     #[test]
     fn convexity_by_hull_climb_equals_full_scan() {
-        let mut seed = 0x2545f4914f6cdd1du64;
+        let mut rng = crate::rng::SplitMix64(0x2545f4914f6cdd1d);
         let mut next = |m: i64| {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
+            let seed = rng.next_u64();
             (seed % (2 * m as u64 + 1)) as i64 - m
         };
         let r = |x: i64| Rational::from_integer(x.into());

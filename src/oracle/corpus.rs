@@ -167,7 +167,6 @@ fn record(row: &mut FamilyRow, report: &Report) {
     }
 }
 
-
 impl CorpusResult {
     /// The per-family table and the unusable files.
     pub fn summary(&self) -> CorpusSummary {

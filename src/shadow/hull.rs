@@ -47,19 +47,15 @@ mod tests {
     use super::*;
     use crate::kernel::Rational;
     use crate::model::polygon::simplify_convex;
+    use crate::rng::SplitMix64;
     use crate::shadow::clip::{intersect_canonical, intersect_convex};
 
     /// Points of a small lattice (so duplicates and collinear triples are
-    /// frequent), from a xorshift stream.
-    fn lattice_points(s: &mut u64, n: usize) -> Vec<Point2<Rational>> {
+    /// frequent), from a seeded stream.
+    fn lattice_points(rng: &mut SplitMix64, n: usize) -> Vec<Point2<Rational>> {
         (0..n)
             .map(|_| {
-                let mut next = || {
-                    *s ^= *s << 13;
-                    *s ^= *s >> 7;
-                    *s ^= *s << 17;
-                    Rational::from_integer(((*s % 7) as i64 - 3).into())
-                };
+                let mut next = || Rational::from_integer((rng.below(7) as i64 - 3).into());
                 Point2::new(next(), next())
             })
             .collect()
@@ -70,7 +66,7 @@ mod tests {
     /// shape that `simplify_convex` gives.
     #[test]
     fn hull_and_intersection_are_already_canonical() {
-        let mut s = 0x9e3779b97f4a7c15u64;
+        let mut s = SplitMix64(0x9e37_79b9_7f4a_7c15);
         let mut shapes = [0usize; 4];
         for round in 0..400 {
             let a = lattice_points(&mut s, 1 + round % 9);

@@ -115,11 +115,9 @@ fn a_recomputed_value_inside_its_enclosure_is_the_exact_value() {
 #[test]
 fn static_filters_agree_with_exact_orientation() {
     use crate::kernel::{orient2d, orient3d};
-    let mut state = 0x2545f4914f6cdd1du64;
+    let mut rng = crate::rng::SplitMix64(0x2545f4914f6cdd1d);
     let mut unit = || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
+        let state = rng.next_u64();
         (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
     };
     let q = |v: f64| Rational::from_float(v).unwrap();
@@ -240,12 +238,9 @@ fn deep_chains_evaluate_and_drop_without_recursion() {
 
 #[test]
 fn outward_steps_pass_the_neighbours() {
-    let mut seed = 0x1234_5678_9abc_def1u64;
+    let mut rng = crate::rng::SplitMix64(0x1234_5678_9abc_def1);
     for _ in 0..100_000 {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        let x = f64::from_bits(seed);
+        let x = f64::from_bits(rng.next_u64());
         if !x.is_finite() {
             continue;
         }
@@ -293,11 +288,9 @@ fn contains(iv: Interval, q: &Rational) -> bool {
 
 #[test]
 fn interval_operations_enclose_exact_results() {
-    let mut seed = 0x2545_f491_4f6c_dd1du64;
+    let mut rng = crate::rng::SplitMix64(0x2545_f491_4f6c_dd1d);
     let mut next = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
+        let seed = rng.next_u64();
         seed
     };
     let mut points = 0;
@@ -506,11 +499,9 @@ fn exact_point(p: &Point3<Filtered>) -> Point3<Rational> {
 
 #[test]
 fn orient3d_paths_agree_with_the_exact_kernel() {
-    let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+    let mut rng = crate::rng::SplitMix64(0x9e37_79b9_7f4a_7c15);
     let mut next = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
+        let seed = rng.next_u64();
         (seed % 2001) as i64 - 1000
     };
     for round in 0..600 {
