@@ -33,6 +33,12 @@ impl SplitMix64 {
     pub(crate) fn below(&mut self, m: u64) -> u64 {
         self.next_u64() % m
     }
+
+    /// Uniform in `-m..=m` (`m >= 0`; the same small bias as [`Self::below`]).
+    #[cfg(test)]
+    pub(crate) fn within(&mut self, m: i64) -> i64 {
+        self.below(2 * m as u64 + 1) as i64 - m
+    }
 }
 
 #[cfg(test)]
@@ -56,6 +62,7 @@ mod tests {
             let u = r.next_f64();
             assert!((0.0..1.0).contains(&u));
             assert!(r.below(7) < 7);
+            assert!((-3..=3).contains(&r.within(3)));
         }
     }
 }

@@ -789,6 +789,27 @@ struct Verdict {
     bugs: Vec<String>,
 }
 
+impl Verdict {
+    /// The two speed targets, each as (long description, short one, met,
+    /// worst ratio and where), for the report and the summary.
+    fn targets(&self) -> [(&'static str, &'static str, bool, &(f64, String)); 2] {
+        [
+            (
+                "Filtered within 3x of f64 per pair on non-degenerate random scenes (the `random` family, the sphere hulls, the box counts)",
+                "target filtered <= 3x f64 on random scenes",
+                self.random_ok,
+                &self.random_worst,
+            ),
+            (
+                "Filtered never more than 50x f64 on any hard family",
+                "target filtered <= 50x f64 on hard families",
+                self.family_ok,
+                &self.family_worst,
+            ),
+        ]
+    }
+}
+
 fn verdict(ms: &[Measured]) -> Verdict {
     let mut random_worst = (0.0f64, String::new());
     let mut family_worst = (0.0f64, String::new());
@@ -1000,20 +1021,14 @@ fn report_markdown(
         cfg.min_reps
     );
     let _ = writeln!(o, "## Targets\n");
-    let _ = writeln!(
-        o,
-        "* Filtered within 3x of f64 per pair on non-degenerate random scenes (the `random` family, the sphere hulls, the box counts): **{}**, worst {} ({}).",
-        if v.random_ok { "met" } else { "not met" },
-        fmt_ratio(v.random_worst.0),
-        v.random_worst.1
-    );
-    let _ = writeln!(
-        o,
-        "* Filtered never more than 50x f64 on any hard family: **{}**, worst {} ({}).",
-        if v.family_ok { "met" } else { "not met" },
-        fmt_ratio(v.family_worst.0),
-        v.family_worst.1
-    );
+    for (long, _, ok, (worst, at)) in v.targets() {
+        let met = if ok { "met" } else { "not met" };
+        let _ = writeln!(
+            o,
+            "* {long}: **{met}**, worst {} ({at}).",
+            fmt_ratio(*worst)
+        );
+    }
     if v.bugs.is_empty() {
         let _ = writeln!(
             o,
@@ -1415,20 +1430,10 @@ fn summary(ms: &[Measured], whole: &[crate::whole::WholeRun], v: &Verdict) -> St
             t(2)
         );
     }
-    let _ = writeln!(
-        o,
-        "target filtered <= 3x f64 on random scenes: {} (worst {} on {})",
-        if v.random_ok { "met" } else { "NOT met" },
-        fmt_ratio(v.random_worst.0),
-        v.random_worst.1
-    );
-    let _ = writeln!(
-        o,
-        "target filtered <= 50x f64 on hard families: {} (worst {} on {})",
-        if v.family_ok { "met" } else { "NOT met" },
-        fmt_ratio(v.family_worst.0),
-        v.family_worst.1
-    );
+    for (_, short, ok, (worst, at)) in v.targets() {
+        let met = if ok { "met" } else { "NOT met" };
+        let _ = writeln!(o, "{short}: {met} (worst {} on {at})", fmt_ratio(*worst));
+    }
     for b in &v.bugs {
         let _ = writeln!(o, "BUG: {b}");
     }

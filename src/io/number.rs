@@ -832,13 +832,9 @@ mod tests {
     #[test]
     fn nearest_f64_round_trips_random_values() {
         let mut rng = crate::rng::SplitMix64(0x9E37_79B9_7F4A_7C15);
-        let mut next = move || {
-            let state = rng.next_u64();
-            state
-        };
         let mut checked = 0;
         for i in 0..600 {
-            let bits = next();
+            let bits = rng.next_u64();
             let x = f64::from_bits(bits);
             if !x.is_finite() {
                 continue;
@@ -862,8 +858,8 @@ mod tests {
         assert!(checked > 500);
         // Also small-exponent values, to exercise normal numbers near 1.
         for _ in 0..300 {
-            let bits = (next() & 0x800F_FFFF_FFFF_FFFF)
-                | (0x3FF0_0000_0000_0000 + (next() % 64) * (1 << 52));
+            let bits = (rng.next_u64() & 0x800F_FFFF_FFFF_FFFF)
+                | (0x3FF0_0000_0000_0000 + (rng.next_u64() % 64) * (1 << 52));
             let x = f64::from_bits(bits);
             let q = f64_to_rational(x);
             assert_eq!(nearest_f64(&q), x);

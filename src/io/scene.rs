@@ -1196,26 +1196,8 @@ mod tests {
                 q2: pt(4, 0, 10),
             },
             occluders: vec![OccluderDesc {
-                hull: false,
                 name: "box".to_owned(),
-                vertices: vec![
-                    pt(0, 0, 1),
-                    pt(1, 0, 1),
-                    pt(1, 1, 1),
-                    pt(0, 1, 1),
-                    pt(0, 0, 2),
-                    pt(1, 0, 2),
-                    pt(1, 1, 2),
-                    pt(0, 1, 2),
-                ],
-                faces: vec![
-                    vec![0, 3, 2, 1],
-                    vec![4, 5, 6, 7],
-                    vec![0, 1, 5, 4],
-                    vec![1, 2, 6, 5],
-                    vec![2, 3, 7, 6],
-                    vec![3, 0, 4, 7],
-                ],
+                ..crate::testing::families::cuboid(pt(0, 0, 1), pt(1, 1, 2))
             }],
             receivers: vec![ReceiverDesc {
                 plane_through: None,

@@ -599,37 +599,24 @@ impl fmt::Debug for Filtered {
     }
 }
 
-impl Add for Filtered {
-    type Output = Filtered;
-    fn add(self, o: Filtered) -> Filtered {
-        let iv = self.interval.add(o.interval);
-        self.binary(o, iv, Op::Add)
-    }
+/// The four arithmetic operators, each the same two steps: the enclosure by
+/// the interval operation of the same name, then a node of the DAG.
+macro_rules! binary_operator {
+    ($trait:ident, $method:ident, $op:expr) => {
+        impl $trait for Filtered {
+            type Output = Filtered;
+            fn $method(self, o: Filtered) -> Filtered {
+                let iv = self.interval.$method(o.interval);
+                self.binary(o, iv, $op)
+            }
+        }
+    };
 }
 
-impl Sub for Filtered {
-    type Output = Filtered;
-    fn sub(self, o: Filtered) -> Filtered {
-        let iv = self.interval.sub(o.interval);
-        self.binary(o, iv, Op::Sub)
-    }
-}
-
-impl Mul for Filtered {
-    type Output = Filtered;
-    fn mul(self, o: Filtered) -> Filtered {
-        let iv = self.interval.mul(o.interval);
-        self.binary(o, iv, Op::Mul)
-    }
-}
-
-impl Div for Filtered {
-    type Output = Filtered;
-    fn div(self, o: Filtered) -> Filtered {
-        let iv = self.interval.div(o.interval);
-        self.binary(o, iv, Op::Div)
-    }
-}
+binary_operator!(Add, add, Op::Add);
+binary_operator!(Sub, sub, Op::Sub);
+binary_operator!(Mul, mul, Op::Mul);
+binary_operator!(Div, div, Op::Div);
 
 impl Neg for Filtered {
     type Output = Filtered;

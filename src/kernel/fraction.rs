@@ -182,17 +182,13 @@ mod tests {
     #[test]
     fn operations_agree_with_rationals() {
         let mut rng = crate::rng::SplitMix64(0x9e37_79b9_7f4a_7c15);
-        let mut next = move || {
-            let seed = rng.next_u64();
-            seed
-        };
         let mut values: Vec<Rational> = vec![q(0, 1), q(1, 1), q(-3, 4), q(1, 3), q(-10, 7)];
         for _ in 0..40 {
-            let bits = next();
+            let bits = rng.next_u64();
             let v = match bits % 3 {
-                0 => f64::from_bits(next()),
+                0 => f64::from_bits(rng.next_u64()),
                 1 => (bits % 1000) as f64 / 64.0 - 7.0,
-                _ => f64::from_bits(next() >> 12), // subnormal
+                _ => f64::from_bits(rng.next_u64() >> 12), // subnormal
             };
             if let Some(r) = Rational::from_float(v) {
                 values.push(r);

@@ -668,17 +668,18 @@ mod tests {
         // width around a binary64 centre; the decision must hold for the
         // interval's corners and for its centre.
         let mut rng = crate::rng::SplitMix64(0x853c49e6748fea9b);
-        let mut next = || {
-            let s = rng.next_u64();
-            s
-        };
         let (mut decided, mut total) = (0, 0);
         for round in 0..20000 {
             let f = |k: u64| (k % 2_000_001) as f64 / 1000.0 - 1000.0;
-            let (ax, ay, bx, by) = (f(next()), f(next()), f(next()), f(next()));
-            let t = f(next()) / 1000.0;
+            let (ax, ay, bx, by) = (
+                f(rng.next_u64()),
+                f(rng.next_u64()),
+                f(rng.next_u64()),
+                f(rng.next_u64()),
+            );
+            let t = f(rng.next_u64()) / 1000.0;
             let scale = [1.0, 1e-8, 1e-30, 1e200, 1e-300][round % 5];
-            let off = f(next()) * [1e-12, 1e-6, 1e-2][round % 3];
+            let off = f(rng.next_u64()) * [1e-12, 1e-6, 1e-2][round % 3];
             let pts = [
                 [ax, ay],
                 [bx, by],
@@ -688,7 +689,7 @@ mod tests {
             let widths = [0.0, 1e-16, 1e-13, 1e-9];
             let iv = pts.map(|q| {
                 q.map(|x| {
-                    let w = widths[(next() % 4) as usize] * x.abs();
+                    let w = widths[(rng.next_u64() % 4) as usize] * x.abs();
                     Interval::new(x - w, x + w)
                 })
             });

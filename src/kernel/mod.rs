@@ -285,10 +285,7 @@ mod tests {
         // rational path. The sign must be the same, on near-degenerate input.
         let tiny = Rational::new(1.into(), num_bigint::BigInt::from(1) << 200u32);
         let mut rng = crate::rng::SplitMix64(0x9e3779b97f4a7c15);
-        let mut next = || {
-            let seed = rng.next_u64();
-            (seed % 2001) as i64 - 1000
-        };
+        let mut next = || rng.within(1000);
         for _ in 0..500 {
             let pts: Vec<Point3<Rational>> = (0..4).map(|_| p(next(), next(), next())).collect();
             // make d nearly coplanar: d = a + (b - a) + (c - a) + tiny offset in z

@@ -91,10 +91,7 @@ mod tests {
     fn agrees_with_the_exact_predicate() {
         // Small fractions, including coplanar quadruples and the bound.
         let mut rng = crate::rng::SplitMix64(0x9e3779b97f4a7c15);
-        let mut next = |m: i64| {
-            let state = rng.next_u64();
-            (state % (2 * m as u64 + 1)) as i64 - m
-        };
+        let mut next = |m: i64| rng.within(m);
         for round in 0..2000 {
             let m = if round % 2 == 0 { 4 } else { 1 << 20 };
             let mut pts = Vec::new();

@@ -48,6 +48,7 @@
 //! two dimensional orthonormal chart of the face plane scaled to the face's
 //! diameter, so coordinates are of order one whatever the scene units.
 
+use crate::light::quadrature::compensated_sum;
 use glam::{DVec2, DVec3};
 use spade::handles::FixedVertexHandle;
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
@@ -155,26 +156,10 @@ fn newell(polygon: &[DVec3]) -> DVec3 {
     n
 }
 
-/// Compensated (Neumaier) sum.
-fn sum_compensated(values: impl IntoIterator<Item = f64>) -> f64 {
-    let mut sum = 0.0f64;
-    let mut c = 0.0f64;
-    for v in values {
-        let t = sum + v;
-        if sum.abs() >= v.abs() {
-            c += (sum - t) + v;
-        } else {
-            c += (v - t) + sum;
-        }
-        sum = t;
-    }
-    sum + c
-}
-
 impl FaceMesh {
     /// Sum of the weights (compensated summation): the face area.
     pub fn area(&self) -> f64 {
-        sum_compensated(self.weights.iter().copied())
+        compensated_sum(self.weights.iter().copied())
     }
 
     /// Number of points.

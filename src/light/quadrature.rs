@@ -149,7 +149,7 @@ fn kronrod15(f: &impl Fn(f64) -> f64, a: f64, b: f64) -> Segment {
 }
 
 /// Neumaier (improved Kahan) summation.
-fn compensated_sum(values: impl Iterator<Item = f64>) -> f64 {
+pub(crate) fn compensated_sum(values: impl IntoIterator<Item = f64>) -> f64 {
     let mut sum = 0.0f64;
     let mut comp = 0.0f64;
     for v in values {

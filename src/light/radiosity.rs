@@ -803,6 +803,20 @@ pub struct PatchFormFactor {
     pub points: (usize, usize),
 }
 
+/// The discretisation of the patches `only` alone at subface size `size`,
+/// the other options at their defaults.
+fn discretise_patches(
+    scene: &Scene<Rational>,
+    size: f64,
+    only: &[usize],
+) -> Result<Discretisation, RadiosityError> {
+    let options = Options {
+        size,
+        ..Options::default()
+    };
+    Discretisation::new(scene, &options, Some(only))
+}
+
 /// Computes F_AB and F_BA with exact visibility against every occluder.
 pub fn patch_form_factor(
     scene: &Scene<Rational>,
@@ -810,11 +824,7 @@ pub fn patch_form_factor(
     b: usize,
     size: f64,
 ) -> Result<PatchFormFactor, RadiosityError> {
-    let options = Options {
-        size,
-        ..Options::default()
-    };
-    let d = Discretisation::new(scene, &options, Some(&[a, b]))?;
+    let d = discretise_patches(scene, size, &[a, b])?;
     let c = coupling(scene, &d, &crate::progress::Silent);
     let area = |p: usize| d.range(p).map(|i| d.areas[i]).sum::<f64>();
     Ok(PatchFormFactor {
@@ -838,11 +848,7 @@ pub fn point_form_factor(
     b: usize,
     size: f64,
 ) -> Result<f64, RadiosityError> {
-    let options = Options {
-        size,
-        ..Options::default()
-    };
-    let d = Discretisation::new(scene, &options, Some(&[b]))?;
+    let d = discretise_patches(scene, size, &[b])?;
     let fscene: Scene<Filtered> = scene.convert();
     let blockers = blockers(scene);
     let exact = exact_point(point);

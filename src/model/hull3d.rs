@@ -164,6 +164,18 @@ pub(crate) fn hull_loops(
     }
     let orient = Orient::new(points);
     let simplex = initial_simplex(&orient.pts, &distinct)?;
+    let (mut builder, order) = start(orient, simplex, &distinct);
+    for q in order {
+        builder.insert(q)?;
+    }
+    let facets = builder.facets()?;
+    Ok(relabel(points, facets, faces))
+}
+
+/// The start of the incremental construction: the simplex, every other
+/// distinct point assigned to a facet it is outside of, and the order in
+/// which they are inserted (shuffled).
+fn start(orient: Orient, simplex: [usize; 4], distinct: &[usize]) -> (Builder, Vec<usize>) {
     let mut builder = Builder::new(orient, simplex);
     let mut order: Vec<usize> = distinct
         .iter()
@@ -172,11 +184,7 @@ pub(crate) fn hull_loops(
         .collect();
     builder.assign_initial(&order);
     shuffle(&mut order);
-    for q in order {
-        builder.insert(q)?;
-    }
-    let facets = builder.facets()?;
-    Ok(relabel(points, facets, faces))
+    (builder, order)
 }
 
 /// Indices of the first appearance of each distinct position, in input order.
@@ -648,14 +656,10 @@ mod tests {
     #[test]
     fn fast_orientation_agrees_with_kernel() {
         let mut rng = crate::rng::SplitMix64(0xdead_beef);
-        let mut next = || {
-            let s = rng.next_u64();
-            s
-        };
         let mut pts = Vec::new();
         for k in 0..400u64 {
             let mut c = |_: usize| {
-                let r = next();
+                let r = rng.next_u64();
                 let (num, den): (i64, i64) = match k % 4 {
                     0 => ((r % 7) as i64 - 3, 1),
                     1 => ((r % (1 << 29)) as i64 * if r & 1 == 0 { 1 } else { -1 }, 1),
@@ -682,7 +686,7 @@ mod tests {
             let idx = if k < 40 {
                 [k, k + 1, k + 2, 400 + k]
             } else {
-                let mut r = || (next() % n as u64) as usize;
+                let mut r = || (rng.next_u64() % n as u64) as usize;
                 [r(), r(), r(), r()]
             };
             let [a, b, c, d] = idx;
@@ -707,22 +711,12 @@ mod tests {
     #[test]
     fn working_hull_invariants() {
         let mut rng = crate::rng::SplitMix64(7);
-        let mut rnd = || {
-            let s = rng.next_u64();
-            (s % 7) as i64 - 3
-        };
+        let mut rnd = || rng.within(3);
         let pts: Vec<_> = (0..120).map(|_| p(rnd(), rnd(), rnd())).collect();
         let distinct = distinct_in_order(&pts);
         let orient = Orient::new(&pts);
         let simplex = initial_simplex(&orient.pts, &distinct).unwrap();
-        let mut b = Builder::new(orient, simplex);
-        let mut order: Vec<usize> = distinct
-            .iter()
-            .copied()
-            .filter(|i| !simplex.contains(i))
-            .collect();
-        b.assign_initial(&order);
-        shuffle(&mut order);
+        let (mut b, order) = start(orient, simplex, &distinct);
         let mut inserted: Vec<usize> = simplex.to_vec();
         for q in order {
             b.insert(q).unwrap();

@@ -762,10 +762,7 @@ mod tests {
     #[test]
     fn convexity_by_hull_climb_equals_full_scan() {
         let mut rng = crate::rng::SplitMix64(0x2545f4914f6cdd1d);
-        let mut next = |m: i64| {
-            let seed = rng.next_u64();
-            (seed % (2 * m as u64 + 1)) as i64 - m
-        };
+        let mut next = |m: i64| rng.within(m);
         let r = |x: i64| Rational::from_integer(x.into());
         let mut compared = 0;
         let mut rejected = 0;

@@ -53,7 +53,7 @@ pub use sample::SampleReport;
 use crate::io::scene::{
     parse_shadows_with, PairDoc, RegionDoc, SceneError, ShadowLimits, ShadowsDoc,
 };
-use crate::kernel::Rational;
+use crate::kernel::{Rational, Sign};
 use crate::model::scene::{Receiver, Scene};
 use crate::shadow::pipeline::{scene_shadows, Case, Construction, PairOptions, PairShadow};
 use geom::{dist2_3, sqrt_approx, sqrt_down, sqrt_up, tolerance, Metric, P2, P3};
@@ -172,12 +172,10 @@ pub enum Orientation {
 
 impl Orientation {
     fn of(twice_area: &Rational) -> Self {
-        if twice_area.is_positive() {
-            Orientation::CounterClockwise
-        } else if twice_area.is_negative() {
-            Orientation::Clockwise
-        } else {
-            Orientation::Zero
+        match crate::kernel::Scalar::sign(twice_area) {
+            Sign::Positive => Orientation::CounterClockwise,
+            Sign::Negative => Orientation::Clockwise,
+            Sign::Zero => Orientation::Zero,
         }
     }
 

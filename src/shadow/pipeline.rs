@@ -433,11 +433,7 @@ fn volume_pair<N: Scalar>(
     };
     let pen = clip_all(&rec.polygon, pen_hp.as_deref());
     let umb = clip_all(&rec.polygon, umb_hp.as_deref());
-    let case = if pen.is_empty() {
-        Case::None
-    } else if point_light {
-        Case::Point
-    } else {
+    let case = pair_case(pen.is_empty(), point_light, || {
         let mut lines: Vec<&HalfPlane<N>> = Vec::new();
         for hp in u1_hp.iter().chain(u2_hp.iter()) {
             lines.extend(hp.iter());
@@ -446,14 +442,46 @@ fn volume_pair<N: Scalar>(
         let a = clip_all(&bx, u1_hp.as_deref());
         let c = clip_all(&bx, u2_hp.as_deref());
         let both = clip_all(&a, u2_hp.as_deref());
-        if region_contains(&a, &c) || region_contains(&c, &a) {
-            Case::Nested
-        } else if both.len() < 3 {
-            Case::Separate
-        } else {
-            Case::Crossing
-        }
-    };
+        (
+            region_contains(&a, &c) || region_contains(&c, &a),
+            both.len() >= 3,
+        )
+    });
+    loops_pair(rec, ri, oi, case, pen, umb)
+}
+
+/// The case of a pair: `None` when its clipped penumbra is empty, `Point`
+/// under a point light, otherwise from `regions`, which tells whether the
+/// shadow regions of the light's two ends are nested and whether they
+/// overlap (their intersection has an interior).
+fn pair_case(
+    penumbra_empty: bool,
+    point_light: bool,
+    regions: impl FnOnce() -> (bool, bool),
+) -> Case {
+    if penumbra_empty {
+        return Case::None;
+    }
+    if point_light {
+        return Case::Point;
+    }
+    match regions() {
+        (true, _) => Case::Nested,
+        (false, false) => Case::Separate,
+        (false, true) => Case::Crossing,
+    }
+}
+
+/// A pair with its clipped chart loops (dropped when the case is `None`)
+/// lifted to space, without the unclipped detail.
+fn loops_pair<N: Scalar>(
+    rec: &Receiver<N>,
+    ri: usize,
+    oi: usize,
+    case: Case,
+    pen: Vec<Point2<N>>,
+    umb: Vec<Point2<N>>,
+) -> PairShadow<N> {
     let (pen, umb) = if case == Case::None {
         (vec![], vec![])
     } else {
@@ -524,38 +552,20 @@ fn projection_pair<N: Scalar>(
     };
     let pen_clip = intersect_canonical(&pen, &rec.polygon);
     let umb_clip = intersect_canonical(&umb, &rec.polygon);
-    let case = if pen_clip.is_empty() {
-        Case::None
-    } else if point_light {
-        Case::Point
-    } else if region_contains(&c1.points, &c2.points) || region_contains(&c2.points, &c1.points) {
-        Case::Nested
-    } else if umb_len < 3 {
-        Case::Separate
-    } else {
-        Case::Crossing
-    };
-    let (pen_clip, umb_clip) = if case == Case::None {
-        (vec![], vec![])
-    } else {
-        (pen_clip, umb_clip)
-    };
-    Ok(PairShadow {
-        receiver: ri,
-        occluder: oi,
-        case,
-        reason: None,
-        penumbra: lift_canonical(rec, &pen_clip),
-        umbra: lift_canonical(rec, &umb_clip),
-        penumbra_chart: pen_clip,
-        umbra_chart: umb_clip,
-        detail: options.detail.then_some(PairDetail {
-            c1,
-            c2,
-            penumbra: pen,
-            umbra: umb,
-        }),
-    })
+    let case = pair_case(pen_clip.is_empty(), point_light, || {
+        (
+            region_contains(&c1.points, &c2.points) || region_contains(&c2.points, &c1.points),
+            umb_len >= 3,
+        )
+    });
+    let mut pair = loops_pair(rec, ri, oi, case, pen_clip, umb_clip);
+    pair.detail = options.detail.then_some(PairDetail {
+        c1,
+        c2,
+        penumbra: pen,
+        umbra: umb,
+    });
+    Ok(pair)
 }
 
 /// O, where the light's line meets the receiver plane, in homogeneous chart

@@ -197,6 +197,12 @@ fn check_size(name: &str, v: f64) -> Result<f64, ExitCode> {
     }
 }
 
+/// The scene and the checked `--size` of the meshing commands.
+fn load_with_size(scene_path: Option<&str>, size: f64) -> Result<(Scene<Rational>, f64), ExitCode> {
+    let scene = load(scene_path)?;
+    Ok((scene, check_size("--size", size)?))
+}
+
 /// `penumbra radiosity`.
 pub fn run_radiosity(
     scene_path: Option<&str>,
@@ -206,13 +212,9 @@ pub fn run_radiosity(
     max_iterations: usize,
     out: Option<&str>,
 ) -> ExitCode {
-    let scene = match load(scene_path) {
-        Ok(s) => s,
+    let (scene, size) = match load_with_size(scene_path, size) {
+        Ok(x) => x,
         Err(code) => return code,
-    };
-    let size = match check_size("--size", size) {
-        Ok(s) => s,
-        Err(c) => return c,
     };
     if let Some(r) = refine {
         if let Err(c) = check_size("--refine", r) {
@@ -313,13 +315,9 @@ pub fn run_form_factor(
     size: f64,
     out: Option<&str>,
 ) -> ExitCode {
-    let scene = match load(scene_path) {
-        Ok(s) => s,
+    let (scene, size) = match load_with_size(scene_path, size) {
+        Ok(x) => x,
         Err(code) => return code,
-    };
-    let size = match check_size("--size", size) {
-        Ok(s) => s,
-        Err(c) => return c,
     };
     let patches = radiosity::patches(&scene);
     let find = |label: &str| {

@@ -116,10 +116,7 @@ fn a_recomputed_value_inside_its_enclosure_is_the_exact_value() {
 fn static_filters_agree_with_exact_orientation() {
     use crate::kernel::{orient2d, orient3d};
     let mut rng = crate::rng::SplitMix64(0x2545f4914f6cdd1d);
-    let mut unit = || {
-        let state = rng.next_u64();
-        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
+    let mut unit = || rng.next_f64() - 0.5;
     let q = |v: f64| Rational::from_float(v).unwrap();
     let (mut decided2, mut decided3) = (0, 0);
     let (mut decided_tiny, mut decided_huge) = (0, 0);
@@ -289,10 +286,6 @@ fn contains(iv: Interval, q: &Rational) -> bool {
 #[test]
 fn interval_operations_enclose_exact_results() {
     let mut rng = crate::rng::SplitMix64(0x2545_f491_4f6c_dd1d);
-    let mut next = move || {
-        let seed = rng.next_u64();
-        seed
-    };
     let mut points = 0;
     for i in 0..20_000 {
         // mostly moderate values, some extreme and subnormal ones
@@ -306,7 +299,10 @@ fn interval_operations_enclose_exact_results() {
                 }
             }
         };
-        let (x, y) = (pick(next(), next()), pick(next(), next()));
+        let (x, y) = (
+            pick(rng.next_u64(), rng.next_u64()),
+            pick(rng.next_u64(), rng.next_u64()),
+        );
         if !x.is_finite() || !y.is_finite() {
             continue;
         }
@@ -335,7 +331,7 @@ fn interval_operations_enclose_exact_results() {
         // wide intervals
         if i % 5 == 0 {
             let wx = Interval::new(x.min(y), x.max(y));
-            let z = pick(next(), 0);
+            let z = pick(rng.next_u64(), 0);
             let qz = Rational::from_float(z).unwrap();
             let mid = (&qx + &qy) / r(2, 1);
             let wz = Interval::point(z);
@@ -346,7 +342,10 @@ fn interval_operations_enclose_exact_results() {
             }
             // wide times wide, every sign pattern: the four corner
             // products (hence the whole range) are enclosed
-            let (u, w) = (pick(next(), next()), pick(next(), next()));
+            let (u, w) = (
+                pick(rng.next_u64(), rng.next_u64()),
+                pick(rng.next_u64(), rng.next_u64()),
+            );
             if u.is_finite() && w.is_finite() {
                 let wy = Interval::new(u.min(w), u.max(w));
                 let prod = wx.mul(wy);
@@ -489,21 +488,10 @@ fn p3(x: Filtered, y: Filtered, z: Filtered) -> Point3<Filtered> {
     Point3::new(x, y, z)
 }
 
-fn exact_point(p: &Point3<Filtered>) -> Point3<Rational> {
-    Point3::new(
-        p.x.to_rational().unwrap(),
-        p.y.to_rational().unwrap(),
-        p.z.to_rational().unwrap(),
-    )
-}
-
 #[test]
 fn orient3d_paths_agree_with_the_exact_kernel() {
     let mut rng = crate::rng::SplitMix64(0x9e37_79b9_7f4a_7c15);
-    let mut next = move || {
-        let seed = rng.next_u64();
-        (seed % 2001) as i64 - 1000
-    };
+    let mut next = || rng.within(1000);
     for round in 0..600 {
         // integers (robust path when degenerate), tenths (exact path) and
         // constructed values
@@ -523,12 +511,7 @@ fn orient3d_paths_agree_with_the_exact_kernel() {
             _ => p3(c(), c(), c()),
         };
         let got = Filtered::orient3d(&a, &b, &cc, &d);
-        let (ea, eb, ec, ed) = (
-            exact_point(&a),
-            exact_point(&b),
-            exact_point(&cc),
-            exact_point(&d),
-        );
+        let (ea, eb, ec, ed) = (rp3(&a), rp3(&b), rp3(&cc), rp3(&d));
         let want = super::super::predicates::orient3d_by_determinant(&ea, &eb, &ec, &ed);
         assert_eq!(got, want, "round {round}");
         if round % 4 < 2 {
@@ -547,9 +530,9 @@ fn default_scene_equals_the_exact_kernel() {
     assert_eq!(out.len(), exact.len());
     for (a, b) in out.iter().zip(&exact) {
         assert_eq!(a.case, b.case);
-        let pa: Vec<Point3<Rational>> = a.penumbra.iter().map(exact_point).collect();
+        let pa: Vec<Point3<Rational>> = a.penumbra.iter().map(rp3).collect();
         assert_eq!(pa, b.penumbra);
-        let ua: Vec<Point3<Rational>> = a.umbra.iter().map(exact_point).collect();
+        let ua: Vec<Point3<Rational>> = a.umbra.iter().map(rp3).collect();
         assert_eq!(ua, b.umbra);
     }
 }
