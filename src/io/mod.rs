@@ -7,5 +7,6 @@ pub mod output;
 pub mod pretty;
 pub mod report;
 pub mod scene;
+pub mod shadows;
 pub mod svg;
 pub mod xml;

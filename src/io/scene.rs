@@ -35,6 +35,10 @@
 //! geometry (index ranges, planarity, convexity, ...) is validated elsewhere.
 //! Every error names the JSON path of the offending value, such as
 //! `occluders[0].vertices[3][2]`.
+//!
+//! The reader of shadows documents (`penumbra-shadows/1`, the candidates
+//! the oracle judges) shares this JSON walker; it lives in
+//! [`super::shadows`] and is re-exported here under its former paths.
 
 use std::collections::HashMap;
 use std::fmt;
@@ -42,8 +46,12 @@ use std::fmt;
 use serde_json::{Map, Value};
 
 use super::number::{
-    check_range, from_json_number, parse_exact_str, parse_exact_str_within, quote, to_exact_string,
-    NumberError, Rational,
+    check_range, from_json_number, parse_exact_str, quote, to_exact_string, NumberError, Rational,
+};
+pub use super::shadows::{
+    document_kind, parse_shadows, parse_shadows_with, without_non_finite_tokens, BadCoordinate,
+    DocumentKind, PairDoc, RegionDoc, ShadowLimits, ShadowsDoc, DEFAULT_SHADOW_NUMBER_LEN,
+    SHADOWS_FORMAT,
 };
 
 /// The value of the `format` field.
@@ -315,22 +323,22 @@ pub enum SceneErrorKind {
 
 /// A JSON path, built on the stack while walking and rendered only on error.
 #[derive(Clone, Copy)]
-enum Path<'a> {
+pub(super) enum Path<'a> {
     Root,
     Field(&'a Path<'a>, &'static str),
     Index(&'a Path<'a>, usize),
 }
 
 impl<'a> Path<'a> {
-    fn field(&'a self, name: &'static str) -> Path<'a> {
+    pub(super) fn field(&'a self, name: &'static str) -> Path<'a> {
         Path::Field(self, name)
     }
 
-    fn index(&'a self, i: usize) -> Path<'a> {
+    pub(super) fn index(&'a self, i: usize) -> Path<'a> {
         Path::Index(self, i)
     }
 
-    fn error(&self, kind: SceneErrorKind) -> SceneError {
+    pub(super) fn error(&self, kind: SceneErrorKind) -> SceneError {
         SceneError {
             path: self.to_string(),
             kind,
@@ -437,7 +445,7 @@ fn duplicate_key(text: &str) -> Option<SceneError> {
 /// Parses JSON text for the readers: the size limit, a leading byte-order
 /// mark skipped, serde_json's syntax errors with line and column, and
 /// repeated keys refused.
-fn read_json(text: &str) -> Result<Value, SceneError> {
+pub(super) fn read_json(text: &str) -> Result<Value, SceneError> {
     let root = Path::Root;
     if text.len() > MAX_DOCUMENT_BYTES {
         return Err(root.error(SceneErrorKind::DocumentTooLarge { size: text.len() }));
@@ -468,7 +476,7 @@ fn type_name(v: &Value) -> &'static str {
     }
 }
 
-fn wrong_type(path: &Path<'_>, expected: &'static str, found: &Value) -> SceneError {
+pub(super) fn wrong_type(path: &Path<'_>, expected: &'static str, found: &Value) -> SceneError {
     path.error(SceneErrorKind::WrongType {
         expected,
         found: type_name(found),
@@ -476,7 +484,7 @@ fn wrong_type(path: &Path<'_>, expected: &'static str, found: &Value) -> SceneEr
 }
 
 /// Checks that `v` is an object with only `allowed` fields.
-fn as_object<'v>(
+pub(super) fn as_object<'v>(
     v: &'v Value,
     path: &Path<'_>,
     allowed: &'static [&'static str],
@@ -493,7 +501,7 @@ fn as_object<'v>(
     Ok(map)
 }
 
-fn required<'v>(
+pub(super) fn required<'v>(
     map: &'v Map<String, Value>,
     path: &Path<'_>,
     field: &'static str,
@@ -502,7 +510,7 @@ fn required<'v>(
         .ok_or_else(|| path.error(SceneErrorKind::MissingField { field }))
 }
 
-fn as_array<'v>(v: &'v Value, path: &Path<'_>) -> Result<&'v [Value], SceneError> {
+pub(super) fn as_array<'v>(v: &'v Value, path: &Path<'_>) -> Result<&'v [Value], SceneError> {
     match v {
         Value::Array(items) => Ok(items),
         _ => Err(wrong_type(path, "an array", v)),
@@ -1128,816 +1136,4 @@ fn camera_json(c: &CameraDesc) -> Value {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use num_bigint::BigInt;
-
-    const EXAMPLE: &str = r#"{
-      "format": "penumbra-scene/1",
-      "light": { "q1": [0, 0, 10], "q2": [4, 0, 10] },
-      "occluders": [
-        { "name": "box",
-          "vertices": [[0,0,1],[1,0,1],[1,1,1],[0,1,1],[0,0,2],[1,0,2],[1,1,2],[0,1,2]],
-          "faces": [[0,3,2,1],[4,5,6,7],[0,1,5,4],[1,2,6,5],[2,3,7,6],[3,0,4,7]] }
-      ],
-      "receivers": [
-        { "name": "floor", "vertices": [[-10,-10,0],[10,-10,0],[10,10,0],[-10,10,0]] }
-      ]
-    }"#;
-
-    fn q(n: i64, d: i64) -> Rational {
-        Rational::new(BigInt::from(n), BigInt::from(d))
-    }
-
-    fn int(n: i64) -> Rational {
-        q(n, 1)
-    }
-
-    fn pt(x: i64, y: i64, z: i64) -> Point {
-        [int(x), int(y), int(z)]
-    }
-
-    /// A minimal valid document with `light`, `occluders` and `receivers`
-    /// replaced by the given JSON fragments.
-    fn doc(light: &str, occluders: &str, receivers: &str) -> String {
-        format!(r#"{{"light": {light}, "occluders": {occluders}, "receivers": {receivers}}}"#)
-    }
-
-    const LIGHT: &str = r#"{"q1": [0, 0, 10], "q2": [4, 0, 10]}"#;
-
-    fn with_occluders(occluders: &str) -> String {
-        doc(LIGHT, occluders, "[]")
-    }
-
-    fn with_receivers(receivers: &str) -> String {
-        doc(LIGHT, "[]", receivers)
-    }
-
-    /// Parses `text`, expecting an error at `path` whose message contains
-    /// every string in `words`; returns the error kind.
-    fn expect_err(text: &str, path: &str, words: &[&str]) -> SceneErrorKind {
-        let err = match parse_scene(text) {
-            Ok(scene) => panic!("expected an error at {path}, parsed {scene:?}"),
-            Err(e) => e,
-        };
-        assert_eq!(err.path, path, "{err}");
-        let msg = err.to_string();
-        assert!(msg.starts_with(&format!("{path}: ")), "{msg}");
-        for w in words {
-            assert!(msg.contains(w), "{msg:?} should mention {w:?}");
-        }
-        err.kind
-    }
-
-    fn example_scene() -> SceneDesc {
-        SceneDesc {
-            light: LightDesc {
-                q1: pt(0, 0, 10),
-                q2: pt(4, 0, 10),
-            },
-            occluders: vec![OccluderDesc {
-                name: "box".to_owned(),
-                ..crate::testing::families::cuboid(pt(0, 0, 1), pt(1, 1, 2))
-            }],
-            receivers: vec![ReceiverDesc {
-                plane_through: None,
-                name: "floor".to_owned(),
-                vertices: vec![
-                    pt(-10, -10, 0),
-                    pt(10, -10, 0),
-                    pt(10, 10, 0),
-                    pt(-10, 10, 0),
-                ],
-            }],
-            optics: Default::default(),
-        }
-    }
-
-    #[test]
-    fn parses_example_scene() {
-        assert_eq!(parse_scene(EXAMPLE), Ok(example_scene()));
-    }
-
-    #[test]
-    fn format_is_optional_and_lists_may_be_empty() {
-        let scene = parse_scene(&doc(LIGHT, "[]", "[]")).unwrap();
-        assert!(scene.occluders.is_empty() && scene.receivers.is_empty());
-        assert_eq!(scene.light.q2, pt(4, 0, 10));
-    }
-
-    #[test]
-    fn string_coordinates_are_exact() {
-        let scene = parse_scene(&doc(
-            r#"{"q1": ["0.1", "1/3", "-2.5e-3"], "q2": ["-7/22", "1E5", "12"]}"#,
-            "[]",
-            "[]",
-        ))
-        .unwrap();
-        assert_eq!(scene.light.q1, [q(1, 10), q(1, 3), q(-1, 400)]);
-        assert_eq!(scene.light.q2, [q(-7, 22), int(100_000), int(12)]);
-    }
-
-    #[test]
-    fn number_coordinates_are_binary64_values() {
-        let scene = parse_scene(&doc(
-            r#"{"q1": [0.1, -0, 1e-150], "q2": [123456789012345678901234567890, 2.5, -1]}"#,
-            "[]",
-            "[]",
-        ))
-        .unwrap();
-        let tenth = Rational::new(
-            BigInt::from(3_602_879_701_896_397_i64),
-            BigInt::from(36_028_797_018_963_968_i64),
-        );
-        assert_eq!(scene.light.q1[0], tenth);
-        assert_ne!(scene.light.q1[0], q(1, 10));
-        assert_eq!(scene.light.q1[1], int(0));
-        assert_eq!(
-            Some(scene.light.q1[2].clone()),
-            Rational::from_float(1e-150)
-        );
-        assert_eq!(
-            Some(scene.light.q2[0].clone()),
-            Rational::from_float(123_456_789_012_345_678_901_234_567_890.0)
-        );
-        assert_eq!(scene.light.q2[1], q(5, 2));
-    }
-
-    #[test]
-    fn round_trip() {
-        let mut scene = example_scene();
-        scene.light.q1 = [q(1, 10), q(-1, 3), Rational::from_float(0.1).unwrap()];
-        scene.occluders.push(OccluderDesc {
-            hull: false,
-            name: "tiny \"quoted\" ünïcode".to_owned(),
-            vertices: vec![[
-                Rational::from_float(1e-150).unwrap(),
-                q(-123_456_789, 1024),
-                Rational::new(BigInt::from(1) << 500usize, BigInt::from(3)),
-            ]],
-            faces: vec![vec![], vec![0, 4_294_967_295]],
-        });
-        scene.receivers.push(ReceiverDesc {
-            plane_through: None,
-            name: "box".to_owned(),
-            vertices: vec![],
-        });
-        let text = scene.to_json().to_string();
-        assert_eq!(parse_scene(&text), Ok(scene.clone()));
-        let pretty = serde_json::to_string_pretty(&scene.to_json()).unwrap();
-        assert_eq!(parse_scene(&pretty), Ok(scene.clone()));
-        // The example document round-trips too.
-        let parsed = parse_scene(EXAMPLE).unwrap();
-        assert_eq!(parse_scene(&parsed.to_json().to_string()), Ok(parsed));
-        // Coordinates are written as exact strings.
-        let json = scene.to_json();
-        assert_eq!(json["format"], FORMAT);
-        assert_eq!(json["light"]["q1"][1], "-1/3");
-        assert_eq!(json["light"]["q2"][0], "4");
-        assert_eq!(json["occluders"][0]["faces"][0][1], 3);
-    }
-
-    #[test]
-    fn syntax_errors_have_line_and_column() {
-        let kind = expect_err("{\n  \"light\": [1,,2]\n}", "$", &["line 2", "column"]);
-        assert!(matches!(kind, SceneErrorKind::Syntax { line: 2, .. }));
-        let kind = expect_err("", "$", &["invalid JSON"]);
-        assert!(matches!(kind, SceneErrorKind::Syntax { .. }));
-        expect_err(&format!("{EXAMPLE} x"), "$", &["invalid JSON", "trailing"]);
-    }
-
-    #[test]
-    fn document_size_is_limited() {
-        let big = " ".repeat(MAX_DOCUMENT_BYTES + 1);
-        let kind = expect_err(&big, "$", &["64 MiB"]);
-        assert_eq!(
-            kind,
-            SceneErrorKind::DocumentTooLarge {
-                size: MAX_DOCUMENT_BYTES + 1
-            }
-        );
-    }
-
-    #[test]
-    fn wrong_types_are_reported_with_paths() {
-        let kind = expect_err("[]", "$", &["expected an object", "found an array"]);
-        assert_eq!(
-            kind,
-            SceneErrorKind::WrongType {
-                expected: "an object",
-                found: "an array"
-            }
-        );
-        expect_err(&doc("5", "[]", "[]"), "light", &["an object", "a number"]);
-        expect_err(&doc(LIGHT, "{}", "[]"), "occluders", &["an array"]);
-        expect_err(
-            &doc(LIGHT, "[]", "null"),
-            "receivers",
-            &["an array", "null"],
-        );
-        expect_err(
-            &doc(r#"{"q1": "0,0,0", "q2": [0,0,0]}"#, "[]", "[]"),
-            "light.q1",
-            &["an array", "a string"],
-        );
-        expect_err(
-            &doc(r#"{"q1": [0,0,0], "q2": [0,true,0]}"#, "[]", "[]"),
-            "light.q2[1]",
-            &["a number or a string", "a boolean"],
-        );
-        expect_err(&with_occluders("[3]"), "occluders[0]", &["an object"]);
-        expect_err(
-            &with_occluders(r#"[{"name": 1, "vertices": [], "faces": []}]"#),
-            "occluders[0].name",
-            &["a string", "a number"],
-        );
-        expect_err(
-            &with_occluders(r#"[{"name": "a", "vertices": [], "faces": [1]}]"#),
-            "occluders[0].faces[0]",
-            &["an array"],
-        );
-        expect_err(
-            &with_occluders(r#"[{"name": "a", "vertices": [], "faces": [[0, "1"]]}]"#),
-            "occluders[0].faces[0][1]",
-            &["a non-negative integer", "a string"],
-        );
-        expect_err(
-            &with_receivers(r#"[{"name": "a", "vertices": [[0,0,0], {}]}]"#),
-            "receivers[0].vertices[1]",
-            &["an array", "an object"],
-        );
-        expect_err(
-            &format!(r#"{{"format": 1, "light": {LIGHT}, "occluders": [], "receivers": []}}"#),
-            "format",
-            &["a string"],
-        );
-    }
-
-    #[test]
-    fn missing_fields_are_reported() {
-        let kind = expect_err(
-            r#"{"light": {"q1": [0,0,0], "q2": [0,0,1]}, "receivers": []}"#,
-            "$",
-            &["missing", "\"occluders\""],
-        );
-        assert_eq!(kind, SceneErrorKind::MissingField { field: "occluders" });
-        expect_err(r#"{"occluders": [], "receivers": []}"#, "$", &["\"light\""]);
-        expect_err(
-            r#"{"light": {"q1": [0,0,0], "q2": [0,0,1]}, "occluders": []}"#,
-            "$",
-            &["\"receivers\""],
-        );
-        expect_err(
-            &doc(r#"{"q1": [0,0,0]}"#, "[]", "[]"),
-            "light",
-            &["missing", "\"q2\""],
-        );
-        expect_err(
-            &with_occluders(r#"[{"name": "a", "vertices": []}]"#),
-            "occluders[0]",
-            &["\"faces\""],
-        );
-        expect_err(
-            &with_occluders(r#"[{"vertices": [], "faces": []}]"#),
-            "occluders[0]",
-            &["\"name\""],
-        );
-        expect_err(
-            &with_receivers(r#"[{"name": "a"}]"#),
-            "receivers[0]",
-            &["\"vertices\""],
-        );
-    }
-
-    #[test]
-    fn unknown_fields_are_reported_with_allowed_ones() {
-        let kind = expect_err(
-            &EXAMPLE.replace("\"light\"", "\"lihgt\""),
-            "$",
-            &[
-                "unknown field \"lihgt\"",
-                "format, light, occluders, receivers",
-            ],
-        );
-        assert!(matches!(kind, SceneErrorKind::UnknownField { .. }));
-        expect_err(
-            &doc(
-                r#"{"q1": [0,0,0], "q2": [0,0,1], "q3": [1,1,1]}"#,
-                "[]",
-                "[]",
-            ),
-            "light",
-            &["\"q3\"", "q1, q2"],
-        );
-        expect_err(
-            &EXAMPLE.replace("\"faces\"", "\"faces\": [], \"face\""),
-            "occluders[0]",
-            &["\"face\"", "name, vertices, faces"],
-        );
-        expect_err(
-            &with_receivers(r#"[{"name": "a", "vertices": [], "faces": []}]"#),
-            "receivers[0]",
-            &["\"faces\"", "name, vertices"],
-        );
-    }
-
-    #[test]
-    fn format_must_match() {
-        let kind = expect_err(
-            &EXAMPLE.replace("penumbra-scene/1", "penumbra-scene/2"),
-            "format",
-            &["unsupported format", "penumbra-scene/2"],
-        );
-        assert!(matches!(kind, SceneErrorKind::UnsupportedFormat { .. }));
-    }
-
-    #[test]
-    fn points_need_three_coordinates() {
-        let kind = expect_err(
-            &EXAMPLE.replace("[1,1,2]", "[1,1]"),
-            "occluders[0].vertices[6]",
-            &["exactly 3 coordinates", "found 2"],
-        );
-        assert_eq!(kind, SceneErrorKind::PointArity { len: 2 });
-        expect_err(
-            &doc(r#"{"q1": [0,0,0,0], "q2": [0,0,1]}"#, "[]", "[]"),
-            "light.q1",
-            &["found 4"],
-        );
-        expect_err(
-            &with_receivers(r#"[{"name": "a", "vertices": [[]]}]"#),
-            "receivers[0].vertices[0]",
-            &["found 0"],
-        );
-    }
-
-    #[test]
-    fn bad_coordinates_are_reported() {
-        let kind = expect_err(
-            &EXAMPLE.replace("[0,1,2]", "[0,1,\"abc\"]"),
-            "occluders[0].vertices[7][2]",
-            &["invalid coordinate", "\"abc\""],
-        );
-        assert!(matches!(
-            kind,
-            SceneErrorKind::Coordinate(NumberError::InvalidSyntax { .. })
-        ));
-        expect_err(
-            &doc(r#"{"q1": [0,0,0], "q2": [0,"1/0",0]}"#, "[]", "[]"),
-            "light.q2[1]",
-            &["denominator is zero"],
-        );
-        expect_err(
-            &doc(r#"{"q1": [0,0,0], "q2": [0,0,1e400]}"#, "[]", "[]"),
-            "light.q2[2]",
-            &["1e400", "binary64"],
-        );
-        expect_err(
-            &doc(r#"{"q1": ["1e99999",0,0], "q2": [0,0,1]}"#, "[]", "[]"),
-            "light.q1[0]",
-            &["exponent"],
-        );
-        let long = "1".repeat(2000);
-        expect_err(
-            &doc(
-                &format!(r#"{{"q1": [0,0,0], "q2": [0,0,"{long}"]}}"#),
-                "[]",
-                "[]",
-            ),
-            "light.q2[2]",
-            &["at most 1000 bytes"],
-        );
-        // Range: 1e200 is a valid binary64 value but above 2^512.
-        let kind = expect_err(
-            &with_receivers(r#"[{"name": "a", "vertices": [[0, 1e200, 0]]}]"#),
-            "receivers[0].vertices[0][1]",
-            &["too large", "2^512"],
-        );
-        assert!(matches!(
-            kind,
-            SceneErrorKind::Coordinate(NumberError::TooLarge { .. })
-        ));
-        expect_err(
-            &with_receivers(r#"[{"name": "a", "vertices": [[0, 0, "-1e-200"]]}]"#),
-            "receivers[0].vertices[0][2]",
-            &["too small", "2^-512"],
-        );
-    }
-
-    #[test]
-    fn face_indices_must_be_plain_non_negative_integers() {
-        let face = |f: &str| {
-            with_occluders(&format!(
-                r#"[{{"name": "a", "vertices": [], "faces": [[0, {f}]]}}]"#
-            ))
-        };
-        let kind = expect_err(&face("-1"), "occluders[0].faces[0][1]", &["-1", "negative"]);
-        assert!(matches!(kind, SceneErrorKind::NegativeIndex { .. }));
-        expect_err(&face("-0"), "occluders[0].faces[0][1]", &["negative"]);
-        for bad in ["1.0", "1e2", "1E0", "2.5"] {
-            let kind = expect_err(
-                &face(bad),
-                "occluders[0].faces[0][1]",
-                &["not an integer literal"],
-            );
-            assert!(matches!(kind, SceneErrorKind::IndexNotInteger { .. }));
-        }
-        for big in ["4294967296", "99999999999999999999999999"] {
-            let kind = expect_err(&face(big), "occluders[0].faces[0][1]", &[big, "too large"]);
-            assert!(matches!(kind, SceneErrorKind::IndexTooLarge { .. }));
-        }
-        let scene = parse_scene(&face("4294967295")).unwrap();
-        assert_eq!(scene.occluders[0].faces, vec![vec![0, 4_294_967_295]]);
-    }
-
-    #[test]
-    fn names_must_be_non_empty_and_unique() {
-        let kind = expect_err(
-            &with_receivers(r#"[{"name": "", "vertices": []}]"#),
-            "receivers[0].name",
-            &["empty"],
-        );
-        assert_eq!(kind, SceneErrorKind::EmptyName);
-        let kind = expect_err(
-            &with_occluders(
-                r#"[{"name": "a", "vertices": [], "faces": []},
-                    {"name": "b", "vertices": [], "faces": []},
-                    {"name": "a", "vertices": [], "faces": []}]"#,
-            ),
-            "occluders[2].name",
-            &["duplicate name \"a\"", "occluders[0]"],
-        );
-        assert_eq!(
-            kind,
-            SceneErrorKind::DuplicateName {
-                name: "a".to_owned(),
-                first: "occluders[0]".to_owned()
-            }
-        );
-        expect_err(
-            &with_receivers(r#"[{"name": "f", "vertices": []}, {"name": "f", "vertices": []}]"#),
-            "receivers[1].name",
-            &["duplicate", "receivers[0]"],
-        );
-        // An occluder and a receiver may share a name.
-        let scene = parse_scene(&doc(
-            LIGHT,
-            r#"[{"name": "x", "vertices": [], "faces": []}]"#,
-            r#"[{"name": "x", "vertices": []}]"#,
-        ))
-        .unwrap();
-        assert_eq!(scene.occluders[0].name, scene.receivers[0].name);
-    }
-
-    #[test]
-    fn long_texts_are_truncated_in_messages() {
-        let name = "n".repeat(500);
-        let err = parse_scene(&with_receivers(&format!(
-            r#"[{{"name": "{name}", "vertices": []}}, {{"name": "{name}", "vertices": []}}]"#
-        )))
-        .unwrap_err();
-        let msg = err.to_string();
-        assert!(msg.contains("...") && msg.len() < 200, "{msg}");
-        let err = parse_scene(&format!(r#"{{"{name}": 1}}"#)).unwrap_err();
-        assert!(err.to_string().len() < 200, "{err}");
-    }
-}
-
-/// The value of a shadows document's `format` field.
-pub const SHADOWS_FORMAT: &str = "penumbra-shadows/1";
-
-/// What kind of document a text is, as far as its root object tells
-/// ([`document_kind`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum DocumentKind {
-    /// A scene: `format` is `"penumbra-scene/1"`, or there is no `format`
-    /// and there is a `light` field.
-    Scene,
-    /// A shadows document: `format` is `"penumbra-shadows/1"`, or there is
-    /// no `format` and there is a `pairs` field.
-    Shadows,
-}
-
-/// Tells a scene from a shadows document by the root object's `format` (or,
-/// without one, by its `light` or `pairs` field); `None` for anything else
-/// (not JSON, not an object, another format). Used to explain a document
-/// given in the wrong place.
-pub fn document_kind(text: &str) -> Option<DocumentKind> {
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    if text.len() > MAX_DOCUMENT_BYTES {
-        return None;
-    }
-    let value: Value = serde_json::from_str(&without_non_finite_tokens(text)).ok()?;
-    let map = value.as_object()?;
-    match map.get("format") {
-        Some(Value::String(f)) if f == FORMAT => Some(DocumentKind::Scene),
-        Some(Value::String(f)) if f == SHADOWS_FORMAT => Some(DocumentKind::Shadows),
-        Some(_) => None,
-        None if map.contains_key("pairs") => Some(DocumentKind::Shadows),
-        None if map.contains_key("light") => Some(DocumentKind::Scene),
-        None => None,
-    }
-}
-
-/// Default longest exact-number string of a shadows document read without a
-/// scene ([`parse_shadows`]), in bytes: 2^17. `penumbra check` derives the
-/// limit from the exact answer instead ([`ShadowLimits`]).
-pub const DEFAULT_SHADOW_NUMBER_LEN: usize = 1 << 17;
-
-/// Limits of the shadows reader.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct ShadowLimits {
-    /// Longest exact-number string read, in bytes. A longer one is a broken
-    /// coordinate ([`BadCoordinate`]), refused before any digit is read.
-    pub max_number_len: usize,
-}
-
-impl Default for ShadowLimits {
-    fn default() -> Self {
-        ShadowLimits {
-            max_number_len: DEFAULT_SHADOW_NUMBER_LEN,
-        }
-    }
-}
-
-/// A coordinate of a candidate region that is a number, but not one that
-/// can be judged: not finite (`NaN`, `Infinity`, `-Infinity` as bare tokens
-/// or strings, `null`, a fraction over zero, a JSON number beyond binary64),
-/// outside the scene range, or longer than the reader's limit.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct BadCoordinate {
-    /// The vertex (index in `vertices`).
-    pub vertex: usize,
-    /// The coordinate (0 for x, 1 for y, 2 for z).
-    pub axis: usize,
-    /// What is wrong, in words.
-    pub problem: String,
-}
-
-/// One region of a shadow document, as read back.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct RegionDoc {
-    /// Vertices (exact; plain JSON numbers are allowed and taken as binary64).
-    /// Empty when `bad_coordinate` is set.
-    pub vertices: Vec<Point>,
-    /// `area_sq`, when present and readable.
-    pub area_sq: Option<Rational>,
-    /// The first broken coordinate of `vertices`, if any: the region cannot
-    /// be judged and fails.
-    pub bad_coordinate: Option<BadCoordinate>,
-    /// Why `area_sq` was present but not read (a broken number), if so.
-    pub bad_area_sq: Option<String>,
-}
-
-/// One pair of a shadow document, as read back.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PairDoc {
-    /// Receiver name.
-    pub receiver: String,
-    /// Occluder name.
-    pub occluder: String,
-    /// Case label (not checked against the known labels here).
-    pub case: String,
-    /// `reason`, when present.
-    pub reason: Option<String>,
-    /// Penumbra region.
-    pub penumbra: RegionDoc,
-    /// Umbra region.
-    pub umbra: RegionDoc,
-}
-
-/// A shadow document (`penumbra-shadows/1`) as read back. Unknown fields are
-/// ignored, as the format requires of readers.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ShadowsDoc {
-    /// The pairs, in document order.
-    pub pairs: Vec<PairDoc>,
-}
-
-/// Rewrites the bare tokens `NaN`, `Infinity` and `-Infinity` outside JSON
-/// strings (what Python's `json.dump` writes for non-finite floats) as the
-/// strings `"NaN"`, `"Infinity"` and `"-Infinity"`, so that a candidate
-/// holding them is read and its coordinates found broken. No valid JSON text
-/// has a capital `N` or `I` outside a string, so valid text is unchanged
-/// (borrowed, not copied). Columns of later syntax errors shift by two per
-/// rewritten token.
-pub fn without_non_finite_tokens(text: &str) -> std::borrow::Cow<'_, str> {
-    let bytes = text.as_bytes();
-    let mut in_string = false;
-    let mut escaped = false;
-    let mut out: Option<String> = None;
-    let mut copied = 0;
-    let mut i = 0;
-    while i < bytes.len() {
-        let b = bytes[i];
-        if in_string {
-            if escaped {
-                escaped = false;
-            } else if b == b'\\' {
-                escaped = true;
-            } else if b == b'"' {
-                in_string = false;
-            }
-            i += 1;
-            continue;
-        }
-        if b == b'"' {
-            in_string = true;
-            i += 1;
-            continue;
-        }
-        let token = ["-Infinity", "Infinity", "NaN"]
-            .into_iter()
-            .find(|t| bytes[i..].starts_with(t.as_bytes()));
-        if let Some(t) = token {
-            let o = out.get_or_insert_with(|| String::with_capacity(text.len() + 16));
-            o.push_str(&text[copied..i]);
-            o.push('"');
-            o.push_str(t);
-            o.push('"');
-            i += t.len();
-            copied = i;
-            continue;
-        }
-        i += 1;
-    }
-    match out {
-        None => std::borrow::Cow::Borrowed(text),
-        Some(mut o) => {
-            o.push_str(&text[copied..]);
-            std::borrow::Cow::Owned(o)
-        }
-    }
-}
-
-/// Reads one candidate number: `Ok(Ok(q))` a judged value, `Ok(Err(why))` a
-/// broken number (a failing candidate), `Err` a value that is not a number
-/// at all (unusable input).
-fn candidate_number(
-    v: &Value,
-    path: &Path<'_>,
-    limits: &ShadowLimits,
-) -> Result<Result<Rational, String>, SceneError> {
-    let q = match v {
-        Value::Null => return Ok(Err("null (not a finite number)".into())),
-        Value::String(s) if matches!(s.as_str(), "NaN" | "Infinity" | "-Infinity") => {
-            return Ok(Err(format!("{s} (not a finite number)")))
-        }
-        Value::String(s) => parse_exact_str_within(s, limits.max_number_len),
-        Value::Number(n) => from_json_number(n),
-        _ => return Err(wrong_type(path, "a number or a string", v)),
-    };
-    let q = match q {
-        Ok(q) => q,
-        Err(
-            e @ (NumberError::Empty
-            | NumberError::InvalidSyntax { .. }
-            | NumberError::InvalidJsonNumber { .. }),
-        ) => return Err(path.error(SceneErrorKind::Coordinate(e))),
-        Err(e) => return Ok(Err(e.to_string())),
-    };
-    Ok(check_range(&q).map(|()| q).map_err(|e| e.to_string()))
-}
-
-fn parse_region(
-    v: &Value,
-    path: &Path<'_>,
-    limits: &ShadowLimits,
-) -> Result<RegionDoc, SceneError> {
-    let Value::Object(map) = v else {
-        return Err(wrong_type(path, "an object", v));
-    };
-    let vpath = path.field("vertices");
-    let items = as_array(required(map, path, "vertices")?, &vpath)?;
-    let mut vertices = Vec::with_capacity(items.len());
-    let mut bad_coordinate = None;
-    for (i, item) in items.iter().enumerate() {
-        let ipath = vpath.index(i);
-        let coords = as_array(item, &ipath)?;
-        if coords.len() != 3 {
-            return Err(ipath.error(SceneErrorKind::PointArity { len: coords.len() }));
-        }
-        let mut point = Vec::with_capacity(3);
-        for (axis, c) in coords.iter().enumerate() {
-            match candidate_number(c, &ipath.index(axis), limits)? {
-                Ok(q) => point.push(q),
-                Err(problem) => {
-                    if bad_coordinate.is_none() {
-                        bad_coordinate = Some(BadCoordinate {
-                            vertex: i,
-                            axis,
-                            problem,
-                        });
-                    }
-                }
-            }
-        }
-        if let Ok(p) = <[Rational; 3]>::try_from(point) {
-            vertices.push(p);
-        }
-    }
-    if bad_coordinate.is_some() {
-        vertices.clear();
-    }
-    let (area_sq, bad_area_sq) = match map.get("area_sq") {
-        None => (None, None),
-        Some(a) => match candidate_number(a, &path.field("area_sq"), limits)? {
-            Ok(q) => (Some(q), None),
-            // The scene range does not apply to an area; a broken value is
-            // only noted.
-            Err(why) => (None, Some(why)),
-        },
-    };
-    Ok(RegionDoc {
-        vertices,
-        area_sq,
-        bad_coordinate,
-        bad_area_sq,
-    })
-}
-
-fn string_field(
-    map: &Map<String, Value>,
-    path: &Path<'_>,
-    field: &'static str,
-) -> Result<String, SceneError> {
-    match required(map, path, field)? {
-        Value::String(s) => Ok(s.clone()),
-        other => Err(wrong_type(&path.field(field), "a string", other)),
-    }
-}
-
-/// Reads a shadow document (`penumbra-shadows/1`), exactly: vertices given as
-/// strings are exact rationals, plain numbers their binary64 values; with
-/// the default [`ShadowLimits`].
-pub fn parse_shadows(text: &str) -> Result<ShadowsDoc, SceneError> {
-    parse_shadows_with(text, &ShadowLimits::default())
-}
-
-/// Reads a shadow document with the given limits. Broken coordinates (see
-/// [`BadCoordinate`]) are kept in the regions for the oracle to fail; the
-/// errors are for documents that are not shadow documents at all.
-pub fn parse_shadows_with(text: &str, limits: &ShadowLimits) -> Result<ShadowsDoc, SceneError> {
-    let root = Path::Root;
-    if text.len() > MAX_DOCUMENT_BYTES {
-        return Err(root.error(SceneErrorKind::DocumentTooLarge { size: text.len() }));
-    }
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let value = read_json(&without_non_finite_tokens(text))?;
-    let Value::Object(map) = &value else {
-        return Err(wrong_type(&root, "an object", &value));
-    };
-    let scene_error = || {
-        root.error(SceneErrorKind::WrongDocument {
-            found: "a scene (penumbra-scene/1)",
-            expected_kind: "a shadows document",
-            expected: SHADOWS_FORMAT,
-        })
-    };
-    match map.get("format") {
-        None if !map.contains_key("pairs") && map.contains_key("light") => {
-            return Err(scene_error())
-        }
-        None => {}
-        Some(format) => {
-            let path = root.field("format");
-            match format {
-                Value::String(s) if s == SHADOWS_FORMAT => {}
-                Value::String(s) if s == FORMAT => return Err(scene_error()),
-                Value::String(s) => {
-                    return Err(path.error(SceneErrorKind::UnsupportedFormat {
-                        found: quote(s),
-                        expected: SHADOWS_FORMAT,
-                    }))
-                }
-                other => return Err(wrong_type(&path, "a string", other)),
-            }
-        }
-    }
-    let pairs_path = root.field("pairs");
-    let items = as_array(required(map, &root, "pairs")?, &pairs_path)?;
-    let mut pairs = Vec::with_capacity(items.len());
-    for (i, item) in items.iter().enumerate() {
-        let path = pairs_path.index(i);
-        let Value::Object(m) = item else {
-            return Err(wrong_type(&path, "an object", item));
-        };
-        let reason = match m.get("reason") {
-            Some(Value::String(s)) => Some(s.clone()),
-            _ => None,
-        };
-        pairs.push(PairDoc {
-            receiver: string_field(m, &path, "receiver")?,
-            occluder: string_field(m, &path, "occluder")?,
-            case: string_field(m, &path, "case")?,
-            reason,
-            penumbra: parse_region(
-                required(m, &path, "penumbra")?,
-                &path.field("penumbra"),
-                limits,
-            )?,
-            umbra: parse_region(required(m, &path, "umbra")?, &path.field("umbra"), limits)?,
-        });
-    }
-    Ok(ShadowsDoc { pairs })
-}
+mod tests;
