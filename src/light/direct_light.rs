@@ -3,9 +3,9 @@
 //!
 //! For a point P on a face with front plane h (h > 0 on the lit side):
 //! 1. every occluder but the one the face belongs to hides the closed
-//!    parameter interval [`crate::hidden_interval`] of the light (exact, in the
+//!    parameter interval [`crate::shadow::hidden_interval`] of the light (exact, in the
 //!    caller's kernel); the part of the light with `h(Q(t)) <= 0` is hidden
-//!    too ([`crate::back_interval`]), which clips the light to the face's lit
+//!    too ([`crate::shadow::back_interval`]), which clips the light to the face's lit
 //!    side as the seed's step 3 requires;
 //! 2. the union of these intervals and its complement are the exact shadow
 //!    function ([`ShadowFunction`]);

@@ -12,8 +12,8 @@
 //!    [`Chart::lift`]ed, which gives a rational point exactly on the plane,
 //!    within rounding of the pixel-centre hit;
 //! 2. its exact shadow function (the hidden interval of the light past each
-//!    occluder, [`crate::hidden_interval`], plus the part behind the face's
-//!    plane, [`crate::back_interval`]) gives the lit / penumbra / umbra class
+//!    occluder, [`crate::shadow::hidden_interval`], plus the part behind the face's
+//!    plane, [`crate::shadow::back_interval`]) gives the lit / penumbra / umbra class
 //!    of that point, per occluder and combined, with no rounding;
 //! 3. the closed-form illuminance over the visible parts
 //!    ([`LineLight::illuminance`](crate::light::illuminance::LineLight::illuminance))

@@ -97,13 +97,15 @@ impl Case {
 /// Which construction builds the loops from C1' and C2'.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Construction {
-    /// Convex hull and convex intersection ([`crate::shadow::hull`], [`crate::shadow::clip`]).
+    /// Convex hull and convex intersection ([`crate::shadow::convex_hull`],
+    /// [`crate::shadow::intersect_convex`]).
     #[default]
     HullIntersection,
-    /// The seed's P_L / P_R strings ([`crate::shadow::strings`]).
+    /// The seed's P_L / P_R strings ([`crate::shadow::string_loops`]).
     Strings,
     /// The shadow volumes traced on the receiver plane
-    /// ([`crate::shadow::halfplanes`]); the method used outside the projection regime.
+    /// ([`crate::shadow::trace`], [`crate::shadow::clip_to`]); the method used
+    /// outside the projection regime.
     Volumes,
 }
 

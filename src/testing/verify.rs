@@ -52,10 +52,10 @@ pub enum Path {
     /// Membership of a point in a pair's loops (closed regions).
     Loops,
     /// The hidden part of the light seen from a point
-    /// ([`hidden_interval`](crate::shadow::hidden_interval)).
+    /// ([`crate::shadow::hidden_interval`]).
     ShadowFunction,
     /// The classification by the definitions
-    /// ([`classify_direct`](crate::shadow::classify_direct)).
+    /// ([`crate::shadow::classify_direct`]).
     Direct,
     /// The penumbra volume's half-spaces.
     PenumbraVolume,
