@@ -608,6 +608,18 @@ fn classroom_predicate() -> [(&'static str, usize, usize); 3] {
     out
 }
 
+/// The same binary64 points as `Filtered` values.
+fn filtered_points(pf: &[Point2<f64>]) -> Vec<Point2<Filtered>> {
+    pf.iter()
+        .map(|p| {
+            Point2::new(
+                Filtered::from_rational(&rf(p.x)),
+                Filtered::from_rational(&rf(p.y)),
+            )
+        })
+        .collect()
+}
+
 /// Time of one `orient2d` on three binary64 points (random, in [-4, 4]^2),
 /// in ns: (f64, filtered).
 fn orient_probe(seed: u64) -> (f64, f64) {
@@ -615,15 +627,7 @@ fn orient_probe(seed: u64) -> (f64, f64) {
     let pf: Vec<Point2<f64>> = (0..3000)
         .map(|_| Point2::new(r.unit(-4.0, 4.0), r.unit(-4.0, 4.0)))
         .collect();
-    let pl: Vec<Point2<Filtered>> = pf
-        .iter()
-        .map(|p| {
-            Point2::new(
-                Filtered::from_rational(&rf(p.x)),
-                Filtered::from_rational(&rf(p.y)),
-            )
-        })
-        .collect();
+    let pl = filtered_points(&pf);
     fn time<N: Scalar>(pts: &[Point2<N>]) -> f64 {
         let mut ts = Vec::new();
         for _ in 0..7 {
@@ -656,15 +660,7 @@ fn area_probe(quick: bool) -> Vec<(usize, f64, f64, u32)> {
                     Point2::new(3.0 * a.cos() + 0.1, 3.0 * a.sin() - 0.2)
                 })
                 .collect();
-            let pl: Vec<Point2<Filtered>> = pf
-                .iter()
-                .map(|p| {
-                    Point2::new(
-                        Filtered::from_rational(&rf(p.x)),
-                        Filtered::from_rational(&rf(p.y)),
-                    )
-                })
-                .collect();
+            let pl = filtered_points(&pf);
             let reps = (20_000 / n).max(5);
             let time = |f: &mut dyn FnMut() -> Sign| {
                 let mut ts = Vec::new();

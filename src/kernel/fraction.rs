@@ -174,10 +174,7 @@ impl PartialEq for Fraction {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn q(n: i64, d: i64) -> Rational {
-        Rational::new(n.into(), d.into())
-    }
+    use crate::kernel::test_values::q;
 
     #[test]
     fn operations_agree_with_rationals() {

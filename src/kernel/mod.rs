@@ -257,17 +257,26 @@ pub fn min_of<N: Scalar>(a: N, b: N) -> N {
 
 pub mod constructions;
 
+/// Helpers of the unit tests: small exact numbers and points.
+#[cfg(test)]
+pub(crate) mod test_values {
+    use super::{Point3, Rational};
+
+    /// The rational `n / d`.
+    pub(crate) fn q(n: i64, d: i64) -> Rational {
+        Rational::new(n.into(), d.into())
+    }
+
+    /// The point of integer coordinates `(x, y, z)`.
+    pub(crate) fn p(x: i64, y: i64, z: i64) -> Point3<Rational> {
+        Point3::new(q(x, 1), q(y, 1), q(z, 1))
+    }
+}
+
 #[cfg(test)]
 mod tests {
+    use super::test_values::p;
     use super::*;
-
-    fn p(x: i64, y: i64, z: i64) -> Point3<Rational> {
-        Point3::new(
-            Rational::from_integer(x.into()),
-            Rational::from_integer(y.into()),
-            Rational::from_integer(z.into()),
-        )
-    }
 
     #[test]
     fn orient3d_sign_convention() {

@@ -67,10 +67,7 @@ fn det4(r0: [i64; 4], r1: [i64; 4], r2: [i64; 4], r3: [i64; 4]) -> i128 {
 mod tests {
     use super::*;
     use crate::kernel::orient3d;
-
-    fn q(n: i64, d: i64) -> Rational {
-        Rational::new(n.into(), d.into())
-    }
+    use crate::kernel::test_values::q;
 
     #[test]
     fn det4_orientation_sign() {

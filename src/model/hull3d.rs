@@ -612,14 +612,7 @@ fn relabel(pts: &[Point3<Rational>], facets: Vec<Vec<usize>>, mode: HullFaces) -
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn p(x: i64, y: i64, z: i64) -> Point3<Rational> {
-        Point3::new(
-            Rational::from_integer(x.into()),
-            Rational::from_integer(y.into()),
-            Rational::from_integer(z.into()),
-        )
-    }
+    use crate::kernel::test_values::p;
 
     #[test]
     fn distinct_keeps_first_appearance() {
