@@ -209,3 +209,31 @@ impl<N: Scalar> Chart<N> {
         Point3::new(x, y, z)
     }
 }
+
+#[cfg(test)]
+mod plane_equality_tests {
+    use super::Plane;
+    use crate::kernel::test_values::p;
+
+    /// Equal planes are the same oriented plane with the same coefficients:
+    /// a plane equals its copy, and differs from the plane of the opposite
+    /// orientation, from a parallel one and from one through another point.
+    #[test]
+    fn planes_are_equal_exactly_when_their_coefficients_are() {
+        let (a, b, c) = (p(1, 0, 2), p(3, 1, 2), p(0, 4, 5));
+        let plane = Plane::through(&a, &b, &c);
+        assert_eq!(plane, Plane::through(&a, &b, &c));
+        assert_eq!(plane, plane.map(|x| x.clone()));
+        assert_ne!(plane, Plane::through(&a, &c, &b));
+        let parallel = Plane::with_normal(plane.normal.clone(), &p(9, 9, 9));
+        assert_eq!(parallel.normal, plane.normal);
+        assert_ne!(plane, parallel);
+        let tilted = Plane::with_normal(p(0, 0, 1), &a);
+        assert_ne!(plane.offset, tilted.offset);
+        let same_offset = Plane {
+            normal: tilted.normal.clone(),
+            offset: plane.offset.clone(),
+        };
+        assert_ne!(plane, same_offset);
+    }
+}

@@ -274,6 +274,9 @@ pub(crate) mod test_values {
 }
 
 #[cfg(test)]
+mod defaults_tests;
+
+#[cfg(test)]
 mod tests {
     use super::test_values::p;
     use super::*;
