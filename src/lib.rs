@@ -43,6 +43,7 @@ pub mod oracle;
 pub mod progress;
 #[cfg(feature = "render")]
 pub mod render;
+mod rng;
 pub mod shadow;
 pub mod testing;
 

@@ -612,6 +612,18 @@ fn classroom_predicate() -> [(&'static str, usize, usize); 3] {
     out
 }
 
+/// The same binary64 points as `Filtered` values.
+fn filtered_points(pf: &[Point2<f64>]) -> Vec<Point2<Filtered>> {
+    pf.iter()
+        .map(|p| {
+            Point2::new(
+                Filtered::from_rational(&rf(p.x)),
+                Filtered::from_rational(&rf(p.y)),
+            )
+        })
+        .collect()
+}
+
 /// Time of one `orient2d` on three binary64 points (random, in [-4, 4]^2),
 /// in ns: (f64, filtered).
 fn orient_probe(seed: u64) -> (f64, f64) {
@@ -619,15 +631,7 @@ fn orient_probe(seed: u64) -> (f64, f64) {
     let pf: Vec<Point2<f64>> = (0..3000)
         .map(|_| Point2::new(r.unit(-4.0, 4.0), r.unit(-4.0, 4.0)))
         .collect();
-    let pl: Vec<Point2<Filtered>> = pf
-        .iter()
-        .map(|p| {
-            Point2::new(
-                Filtered::from_rational(&rf(p.x)),
-                Filtered::from_rational(&rf(p.y)),
-            )
-        })
-        .collect();
+    let pl = filtered_points(&pf);
     fn time<N: Scalar>(pts: &[Point2<N>]) -> f64 {
         let mut ts = Vec::new();
         for _ in 0..7 {
@@ -660,15 +664,7 @@ fn area_probe(quick: bool) -> Vec<(usize, f64, f64, u32)> {
                     Point2::new(3.0 * a.cos() + 0.1, 3.0 * a.sin() - 0.2)
                 })
                 .collect();
-            let pl: Vec<Point2<Filtered>> = pf
-                .iter()
-                .map(|p| {
-                    Point2::new(
-                        Filtered::from_rational(&rf(p.x)),
-                        Filtered::from_rational(&rf(p.y)),
-                    )
-                })
-                .collect();
+            let pl = filtered_points(&pf);
             let reps = (20_000 / n).max(5);
             let time = |f: &mut dyn FnMut() -> Sign| {
                 let mut ts = Vec::new();
@@ -791,6 +787,27 @@ struct Verdict {
     random_ok: bool,
     family_ok: bool,
     bugs: Vec<String>,
+}
+
+impl Verdict {
+    /// The two speed targets, each as (long description, short one, met,
+    /// worst ratio and where), for the report and the summary.
+    fn targets(&self) -> [(&'static str, &'static str, bool, &(f64, String)); 2] {
+        [
+            (
+                "Filtered within 3x of f64 per pair on non-degenerate random scenes (the `random` family, the sphere hulls, the box counts)",
+                "target filtered <= 3x f64 on random scenes",
+                self.random_ok,
+                &self.random_worst,
+            ),
+            (
+                "Filtered never more than 50x f64 on any hard family",
+                "target filtered <= 50x f64 on hard families",
+                self.family_ok,
+                &self.family_worst,
+            ),
+        ]
+    }
 }
 
 fn verdict(ms: &[Measured]) -> Verdict {
@@ -1005,20 +1022,14 @@ fn report_markdown(
         cfg.min_reps
     );
     let _ = writeln!(o, "## Targets\n");
-    let _ = writeln!(
-        o,
-        "* Filtered within 3x of f64 per pair on non-degenerate random scenes (the `random` family, the sphere hulls, the box counts): **{}**, worst {} ({}).",
-        if v.random_ok { "met" } else { "not met" },
-        fmt_ratio(v.random_worst.0),
-        v.random_worst.1
-    );
-    let _ = writeln!(
-        o,
-        "* Filtered never more than 50x f64 on any hard family: **{}**, worst {} ({}).",
-        if v.family_ok { "met" } else { "not met" },
-        fmt_ratio(v.family_worst.0),
-        v.family_worst.1
-    );
+    for (long, _, ok, (worst, at)) in v.targets() {
+        let met = if ok { "met" } else { "not met" };
+        let _ = writeln!(
+            o,
+            "* {long}: **{met}**, worst {} ({at}).",
+            fmt_ratio(*worst)
+        );
+    }
     if v.bugs.is_empty() {
         let _ = writeln!(
             o,
@@ -1463,20 +1474,10 @@ fn summary(
             r.crossed.0.as_secs_f64() * 1e3
         );
     }
-    let _ = writeln!(
-        o,
-        "target filtered <= 3x f64 on random scenes: {} (worst {} on {})",
-        if v.random_ok { "met" } else { "NOT met" },
-        fmt_ratio(v.random_worst.0),
-        v.random_worst.1
-    );
-    let _ = writeln!(
-        o,
-        "target filtered <= 50x f64 on hard families: {} (worst {} on {})",
-        if v.family_ok { "met" } else { "NOT met" },
-        fmt_ratio(v.family_worst.0),
-        v.family_worst.1
-    );
+    for (_, short, ok, (worst, at)) in v.targets() {
+        let met = if ok { "met" } else { "NOT met" };
+        let _ = writeln!(o, "{short}: {met} (worst {} on {at})", fmt_ratio(*worst));
+    }
     for b in &v.bugs {
         let _ = writeln!(o, "BUG: {b}");
     }

@@ -1,5 +1,5 @@
 //! Reading and writing: exact numbers, the scene format, the shadow format
-//! and SVG pictures (docs/formats.md).
+//! and SVG pictures (docs/formats.md), and the XML escape they share.
 
 pub mod files;
 pub mod number;
@@ -7,4 +7,6 @@ pub mod output;
 pub mod pretty;
 pub mod report;
 pub mod scene;
+pub mod shadows;
 pub mod svg;
+pub mod xml;

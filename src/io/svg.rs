@@ -5,6 +5,7 @@
 //! Penumbrae are drawn light and translucent, umbrae dark, each labelled with
 //! its occluder; the coordinates are the binary64 values of the exact loops.
 
+use super::xml::escape as xml_escape;
 use crate::kernel::{Point2, Scalar};
 use crate::model::scene::Scene;
 use crate::shadow::pipeline::PairShadow;
@@ -12,13 +13,6 @@ use std::fmt::Write;
 
 const PANEL: f64 = 480.0;
 const MARGIN: f64 = 24.0;
-
-fn xml_escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
 
 /// Renders the picture.
 pub fn render<N: Scalar>(scene: &Scene<N>, pairs: &[PairShadow<N>]) -> String {

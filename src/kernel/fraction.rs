@@ -174,27 +174,18 @@ impl PartialEq for Fraction {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn q(n: i64, d: i64) -> Rational {
-        Rational::new(n.into(), d.into())
-    }
+    use crate::kernel::test_values::q;
 
     #[test]
     fn operations_agree_with_rationals() {
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            seed
-        };
+        let mut rng = crate::rng::SplitMix64(0x9e37_79b9_7f4a_7c15);
         let mut values: Vec<Rational> = vec![q(0, 1), q(1, 1), q(-3, 4), q(1, 3), q(-10, 7)];
         for _ in 0..40 {
-            let bits = next();
+            let bits = rng.next_u64();
             let v = match bits % 3 {
-                0 => f64::from_bits(next()),
+                0 => f64::from_bits(rng.next_u64()),
                 1 => (bits % 1000) as f64 / 64.0 - 7.0,
-                _ => f64::from_bits(next() >> 12), // subnormal
+                _ => f64::from_bits(rng.next_u64() >> 12), // subnormal
             };
             if let Some(r) = Rational::from_float(v) {
                 values.push(r);

@@ -64,7 +64,7 @@ const ROBUST_EXP: i32 = 150;
 // Directed rounding on binary64
 
 /// The least binary64 value greater than `x` (`+inf` and NaN are kept).
-pub(super) fn next_up(x: f64) -> f64 {
+pub(crate) fn next_up(x: f64) -> f64 {
     if x.is_nan() || x == f64::INFINITY {
         return x;
     }
@@ -80,7 +80,7 @@ pub(super) fn next_up(x: f64) -> f64 {
 }
 
 /// The greatest binary64 value less than `x` (`-inf` and NaN are kept).
-pub(super) fn next_down(x: f64) -> f64 {
+pub(crate) fn next_down(x: f64) -> f64 {
     -next_up(-x)
 }
 
@@ -667,20 +667,19 @@ mod tests {
         // Near-collinear points, each coordinate an interval of random
         // width around a binary64 centre; the decision must hold for the
         // interval's corners and for its centre.
-        let mut s = 0x853c49e6748fea9bu64;
-        let mut next = || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            s
-        };
+        let mut rng = crate::rng::SplitMix64(0x853c49e6748fea9b);
         let (mut decided, mut total) = (0, 0);
         for round in 0..20000 {
             let f = |k: u64| (k % 2_000_001) as f64 / 1000.0 - 1000.0;
-            let (ax, ay, bx, by) = (f(next()), f(next()), f(next()), f(next()));
-            let t = f(next()) / 1000.0;
+            let (ax, ay, bx, by) = (
+                f(rng.next_u64()),
+                f(rng.next_u64()),
+                f(rng.next_u64()),
+                f(rng.next_u64()),
+            );
+            let t = f(rng.next_u64()) / 1000.0;
             let scale = [1.0, 1e-8, 1e-30, 1e200, 1e-300][round % 5];
-            let off = f(next()) * [1e-12, 1e-6, 1e-2][round % 3];
+            let off = f(rng.next_u64()) * [1e-12, 1e-6, 1e-2][round % 3];
             let pts = [
                 [ax, ay],
                 [bx, by],
@@ -690,7 +689,7 @@ mod tests {
             let widths = [0.0, 1e-16, 1e-13, 1e-9];
             let iv = pts.map(|q| {
                 q.map(|x| {
-                    let w = widths[(next() % 4) as usize] * x.abs();
+                    let w = widths[(rng.next_u64() % 4) as usize] * x.abs();
                     Interval::new(x - w, x + w)
                 })
             });

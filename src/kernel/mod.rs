@@ -30,6 +30,7 @@ pub use exact::Rational;
 pub use filtered::Filtered;
 pub(crate) use interval::Interval;
 pub use interval::{filter_stats, reset_filter_stats};
+pub(crate) use interval::{next_down, next_up};
 pub use point::{Point2, Point3};
 pub use predicates::{orient2d, orient2d_homogeneous, Homogeneous2};
 #[doc(hidden)]
@@ -257,17 +258,29 @@ pub fn min_of<N: Scalar>(a: N, b: N) -> N {
 
 pub mod constructions;
 
+/// Helpers of the unit tests: small exact numbers and points.
+#[cfg(test)]
+pub(crate) mod test_values {
+    use super::{Point3, Rational};
+
+    /// The rational `n / d`.
+    pub(crate) fn q(n: i64, d: i64) -> Rational {
+        Rational::new(n.into(), d.into())
+    }
+
+    /// The point of integer coordinates `(x, y, z)`.
+    pub(crate) fn p(x: i64, y: i64, z: i64) -> Point3<Rational> {
+        Point3::new(q(x, 1), q(y, 1), q(z, 1))
+    }
+}
+
+#[cfg(test)]
+mod defaults_tests;
+
 #[cfg(test)]
 mod tests {
+    use super::test_values::p;
     use super::*;
-
-    fn p(x: i64, y: i64, z: i64) -> Point3<Rational> {
-        Point3::new(
-            Rational::from_integer(x.into()),
-            Rational::from_integer(y.into()),
-            Rational::from_integer(z.into()),
-        )
-    }
 
     #[test]
     fn orient3d_sign_convention() {
@@ -284,13 +297,8 @@ mod tests {
         // configuration scaled by 2^-200 (outside the safe range) takes the
         // rational path. The sign must be the same, on near-degenerate input.
         let tiny = Rational::new(1.into(), num_bigint::BigInt::from(1) << 200u32);
-        let mut seed = 0x9e3779b97f4a7c15u64;
-        let mut next = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed % 2001) as i64 - 1000
-        };
+        let mut rng = crate::rng::SplitMix64(0x9e3779b97f4a7c15);
+        let mut next = || rng.within(1000);
         for _ in 0..500 {
             let pts: Vec<Point3<Rational>> = (0..4).map(|_| p(next(), next(), next())).collect();
             // make d nearly coplanar: d = a + (b - a) + (c - a) + tiny offset in z

@@ -67,10 +67,7 @@ fn det4(r0: [i64; 4], r1: [i64; 4], r2: [i64; 4], r3: [i64; 4]) -> i128 {
 mod tests {
     use super::*;
     use crate::kernel::orient3d;
-
-    fn q(n: i64, d: i64) -> Rational {
-        Rational::new(n.into(), d.into())
-    }
+    use crate::kernel::test_values::q;
 
     #[test]
     fn det4_orientation_sign() {
@@ -90,13 +87,8 @@ mod tests {
     #[test]
     fn agrees_with_the_exact_predicate() {
         // Small fractions, including coplanar quadruples and the bound.
-        let mut state = 0x9e3779b97f4a7c15u64;
-        let mut next = |m: i64| {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state % (2 * m as u64 + 1)) as i64 - m
-        };
+        let mut rng = crate::rng::SplitMix64(0x9e3779b97f4a7c15);
+        let mut next = |m: i64| rng.within(m);
         for round in 0..2000 {
             let m = if round % 2 == 0 { 4 } else { 1 << 20 };
             let mut pts = Vec::new();

@@ -761,13 +761,8 @@ mod tests {
     /// report the same (face, vertex), on exact and on filtered numbers.
     #[test]
     fn convexity_by_hull_climb_equals_full_scan() {
-        let mut seed = 0x2545f4914f6cdd1du64;
-        let mut next = |m: i64| {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed % (2 * m as u64 + 1)) as i64 - m
-        };
+        let mut rng = crate::rng::SplitMix64(0x2545f4914f6cdd1d);
+        let mut next = |m: i64| rng.within(m);
         let r = |x: i64| Rational::from_integer(x.into());
         let mut compared = 0;
         let mut rejected = 0;

@@ -54,7 +54,7 @@ pub use sample::SampleReport;
 use crate::io::scene::{
     parse_shadows_with, PairDoc, RegionDoc, SceneError, ShadowLimits, ShadowsDoc,
 };
-use crate::kernel::{Filtered, Rational};
+use crate::kernel::{Filtered, Rational, Sign};
 use crate::model::scene::{Receiver, Scene};
 use crate::shadow::pipeline::{
     scene_shadows, Case, Construction, PairOptions, PairShadow, ShadowError,
@@ -175,12 +175,10 @@ pub enum Orientation {
 
 impl Orientation {
     fn of(twice_area: &Rational) -> Self {
-        if twice_area.is_positive() {
-            Orientation::CounterClockwise
-        } else if twice_area.is_negative() {
-            Orientation::Clockwise
-        } else {
-            Orientation::Zero
+        match crate::kernel::Scalar::sign(twice_area) {
+            Sign::Positive => Orientation::CounterClockwise,
+            Sign::Negative => Orientation::Clockwise,
+            Sign::Zero => Orientation::Zero,
         }
     }
 
