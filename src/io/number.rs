@@ -484,9 +484,10 @@ pub fn to_exact_string(q: &Rational) -> String {
         // Not a valid rational; written as a (non-parsable) fraction.
         return format!("{}{}/0", if negative { "-" } else { "" }, n);
     }
-    let g = n.gcd(&d);
-    let n = n / &g;
-    let d = d / &g;
+    // (a Rational is in lowest terms unless built by `new_raw`: then the
+    // gcd is 1, found fast on machine words for the usual sizes)
+    let g = crate::kernel::gcd(&n, &d);
+    let (n, d) = if g.is_one() { (n, d) } else { (n / &g, d / &g) };
     let sign = if negative { "-" } else { "" };
     if d.is_one() {
         format!("{sign}{n}")

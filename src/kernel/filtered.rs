@@ -51,7 +51,6 @@ use super::interval::{
     orient3d_adaptive, orient3d_enclosed, orient3d_static, robust_points, Interval,
 };
 use super::{Deferred, Point2, Point3, Probe, Rational, Scalar, Sign};
-use crate::io::number::nearest_f64;
 use std::borrow::Cow;
 use std::cmp::Ordering;
 use std::fmt;
@@ -698,7 +697,7 @@ impl Scalar for Filtered {
         if self.interval.is_point() {
             self.interval.lo
         } else {
-            nearest_f64(&self.exact().to_rational())
+            self.exact().nearest_f64()
         }
     }
 

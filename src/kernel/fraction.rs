@@ -12,7 +12,7 @@
 //! [`Fraction::to_rational`] reduces once, at the boundary.
 
 use super::Rational;
-use num_bigint::{BigInt, Sign as BigSign};
+use num_bigint::{BigInt, BigUint, Sign as BigSign};
 use num_traits::{One, Signed, Zero};
 use std::cmp::Ordering;
 
@@ -94,11 +94,10 @@ impl Fraction {
     /// is already in lowest terms and needs no gcd; otherwise one gcd of the
     /// two odd parts reduces it.
     pub(crate) fn to_rational(&self) -> Rational {
-        use num_integer::Integer;
         let (mut n, mut d) = if self.den.is_one() || self.num.is_zero() {
             (self.num.clone(), self.den.clone())
         } else {
-            let g = self.num.gcd(&self.den);
+            let g = BigInt::from(gcd(self.num.magnitude(), self.den.magnitude()));
             if g.is_one() {
                 (self.num.clone(), self.den.clone())
             } else {
@@ -112,6 +111,17 @@ impl Fraction {
         }
         // lowest terms with a positive denominator: no reduction left to do
         Rational::new_raw(n, d)
+    }
+
+    /// The binary64 value nearest to this one (ties to even), without
+    /// reducing: the quotient is rounded from the value, whatever its terms.
+    pub(crate) fn nearest_f64(&self) -> f64 {
+        let (n, d) = if self.exp >= 0 {
+            (&self.num << self.exp as u64, self.den.clone())
+        } else {
+            (self.num.clone(), &self.den << self.exp.unsigned_abs())
+        };
+        crate::io::number::nearest_f64(&Rational::new_raw(n, d))
     }
 
     pub(crate) fn signum(&self) -> Ordering {
@@ -229,6 +239,65 @@ mod tests {
     }
 
     #[test]
+    fn gcd_equals_the_library_gcd_at_every_size() {
+        use num_integer::Integer;
+        let mut rng = crate::rng::SplitMix64(7);
+        let mut random = |limbs: u64| {
+            let mut x = BigUint::from(0u32);
+            for _ in 0..limbs {
+                x = (x << 64u32) + BigUint::from(rng.next_u64());
+            }
+            x
+        };
+        let mut checked = [0usize; 3];
+        for round in 0..600u64 {
+            // a common factor of 0 to 3 limbs times two cofactors, so sizes
+            // cross the machine-word path's 128-bit edge on either side
+            let common = random(round % 4).max(BigUint::from(1u32));
+            let a = &common * random((round / 4) % 4);
+            let b = &common * random((round / 16) % 4);
+            let g = gcd(&a, &b);
+            assert_eq!(g, a.gcd(&b), "gcd({a}, {b})");
+            assert_eq!(g, gcd(&b, &a));
+            let path = match (a.bits() <= 128, b.bits() <= 128) {
+                (true, true) => 0,
+                (false, false) => 2,
+                _ => 1,
+            };
+            checked[path] += 1;
+        }
+        assert!(checked.iter().all(|&n| n > 50), "{checked:?}");
+        let zero = BigUint::from(0u32);
+        assert_eq!(gcd(&zero, &zero), zero);
+        let big = BigUint::from(3u32) << 300u32;
+        assert_eq!(gcd(&big, &zero), big);
+        assert_eq!(gcd(&zero, &BigUint::from(12u32)), BigUint::from(12u32));
+    }
+
+    #[test]
+    fn nearest_f64_rounds_the_value_as_the_reduced_rational_does() {
+        let mut rng = crate::rng::SplitMix64(11);
+        let mut n = 0;
+        for _ in 0..300 {
+            let a = f64::from_bits(rng.next_u64() >> 2);
+            let b = (rng.next_u64() % 1_000_003) as f64 * 3.0 + 1.0;
+            let (Some(x), Some(y)) = (Rational::from_float(a), Rational::from_float(b)) else {
+                continue;
+            };
+            for f in [
+                Fraction::from_rational(&x).div(&Fraction::from_rational(&y)),
+                Fraction::from_rational(&x).mul(&Fraction::from_rational(&y)),
+                Fraction::from_rational(&x).neg(),
+            ] {
+                let reference = crate::io::number::nearest_f64(&f.to_rational());
+                assert_eq!(f.nearest_f64().to_bits(), reference.to_bits(), "{f:?}");
+                n += 1;
+            }
+        }
+        assert!(n > 600);
+    }
+
+    #[test]
     fn binary64_values_convert_exactly() {
         for v in [
             0.0,
@@ -252,5 +321,54 @@ mod tests {
             Fraction::from_f64(2.0).div(&Fraction::zero()).to_rational(),
             q(0, 1)
         );
+    }
+}
+
+/// The greatest common divisor of `|a|` and `|b|` (`gcd(0, 0) = 0`).
+///
+/// The values the kernel reduces are mostly below 2^128 (output
+/// coordinates: about 120 bits each part), where `num-integer`'s binary gcd
+/// on `BigInt`s allocates a new number at every shift; this one runs the
+/// binary algorithm on `u128`. When only one of the two is larger, one
+/// Euclidean division brings it below the other first; two large values
+/// take `num-integer`'s gcd.
+pub(crate) fn gcd(a: &BigUint, b: &BigUint) -> BigUint {
+    use num_integer::Integer;
+    let (big, small) = if a.bits() >= b.bits() { (a, b) } else { (b, a) };
+    match (to_u128(big), to_u128(small)) {
+        (Some(x), Some(y)) => BigUint::from(gcd_u128(x, y)),
+        (None, Some(0)) => big.clone(),
+        (None, Some(y)) => {
+            let r = to_u128(&(big % small)).expect("a remainder is below the divisor");
+            BigUint::from(gcd_u128(y, r))
+        }
+        _ => big.gcd(small),
+    }
+}
+
+fn to_u128(x: &BigUint) -> Option<u128> {
+    use num_traits::ToPrimitive;
+    x.to_u128()
+}
+
+/// Stein's binary gcd on machine words.
+fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
+    if a == 0 {
+        return b;
+    }
+    if b == 0 {
+        return a;
+    }
+    let shift = (a | b).trailing_zeros();
+    a >>= a.trailing_zeros();
+    loop {
+        b >>= b.trailing_zeros();
+        if a > b {
+            std::mem::swap(&mut a, &mut b);
+        }
+        b -= a;
+        if b == 0 {
+            return a << shift;
+        }
     }
 }

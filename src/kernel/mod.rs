@@ -20,7 +20,7 @@ mod exact;
 mod filtered;
 mod float;
 mod fraction;
-pub(crate) use fraction::Fraction;
+pub(crate) use fraction::{gcd, Fraction};
 mod interval;
 mod point;
 mod predicates;
