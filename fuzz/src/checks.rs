@@ -312,7 +312,7 @@ pub fn check_polyhedron(poly: &ConvexPolyhedron<Rational>) {
             );
             strictly_inside |= s == Sign::Negative;
             assert_eq!(
-                face.plane.side(&poly.vertices()[v]),
+                face.plane().side(&poly.vertices()[v]),
                 s,
                 "face {f}: plane and orient3d disagree on vertex {v}"
             );

@@ -129,6 +129,10 @@ fn digits_to_biguint(digits: &str) -> Option<BigUint> {
     if digits.is_empty() {
         return None;
     }
+    // up to 38 digits fit a u128 (the usual binary64 and dyadic numerators)
+    if digits.len() <= 38 {
+        return digits.parse::<u128>().ok().map(BigUint::from);
+    }
     BigUint::parse_bytes(digits.as_bytes(), 10)
 }
 
@@ -145,7 +149,12 @@ fn ratio(num: BigInt, den: BigUint) -> Rational {
             return Rational::new_raw(num >> shift, BigInt::from(den >> shift));
         }
     }
-    Rational::new(num, BigInt::from(den))
+    let g = crate::kernel::gcd(num.magnitude(), &den);
+    if g.is_one() {
+        Rational::new_raw(num, BigInt::from(den))
+    } else {
+        Rational::new_raw(num / BigInt::from(g.clone()), BigInt::from(den / g))
+    }
 }
 
 /// Parses an exact rational written as an integer, a decimal or a fraction.
@@ -474,6 +483,16 @@ pub fn nearest_f64(q: &Rational) -> f64 {
     let qv = quotient.iter_u64_digits().next().unwrap_or(0);
     // Exact, or overflows to infinity when the rounded value is 2^1024.
     signed(qv as f64 * pow2(u))
+}
+
+/// [`to_exact_string`] of a rational known to be in lowest terms (every
+/// `Rational` but those built by `new_raw`): no gcd.
+pub(crate) fn reduced_string(q: &Rational) -> String {
+    if q.denom().is_one() {
+        q.numer().to_string()
+    } else {
+        format!("{}/{}", q.numer(), q.denom())
+    }
 }
 
 /// Writes `q` exactly: `"p/q"` in lowest terms, or `"p"` when the denominator
@@ -942,5 +961,37 @@ mod tests {
         }
         let q = parse_exact_str("-2.5e-3").unwrap();
         assert_eq!(parse_exact_str(&to_exact_string(&q)), Ok(q));
+        // unreduced input is reduced by the gcd
+        let raw = Rational::new_raw(BigInt::from(-10), BigInt::from(15));
+        assert_eq!(to_exact_string(&raw), "-2/3");
+    }
+
+    /// The no-gcd writer of reduced rationals writes what the reducing one
+    /// writes, and parsing (which reduces by the crate's own gcd, or by
+    /// shifts for powers of two) gives reduced values: numerator and
+    /// denominator are compared with num-rational's own reduction.
+    #[test]
+    fn reduced_strings_and_parsed_fractions_are_in_lowest_terms() {
+        let mut rng = crate::rng::SplitMix64(3);
+        for _ in 0..400 {
+            let big = |rng: &mut crate::rng::SplitMix64| {
+                let limbs = rng.next_u64() % 4;
+                let mut x = BigInt::from(rng.next_u64() % 1000 + 1);
+                for _ in 0..limbs {
+                    x = (x << 64u32) + BigInt::from(rng.next_u64());
+                }
+                x
+            };
+            let (n, d) = (big(&mut rng), big(&mut rng));
+            let common = big(&mut rng);
+            let text = format!("-{}/{}", &n * &common, &d * &common);
+            let parsed = parse_exact_str(&text).unwrap();
+            let reference = Rational::new(-(&n * &common), &d * &common);
+            assert_eq!(
+                (parsed.numer(), parsed.denom()),
+                (reference.numer(), reference.denom())
+            );
+            assert_eq!(reduced_string(&reference), to_exact_string(&reference));
+        }
     }
 }

@@ -1,6 +1,6 @@
 //! The shadow format `penumbra-shadows/1` (docs/formats.md).
 
-use super::number::{nearest_f64, to_exact_string};
+use super::number::{nearest_f64, reduced_string};
 use crate::kernel::{next_down, next_up, Fraction, Point3, Rational, Scalar};
 use crate::model::scene::Scene;
 use crate::shadow::pipeline::{Case, PairShadow};
@@ -70,7 +70,8 @@ pub fn sqrt_nearest(q: &Rational) -> f64 {
 /// An exact-or-rounded scalar as the format's exact string.
 fn exact_string<N: Scalar>(v: &N) -> String {
     match v.to_rational() {
-        Some(q) => to_exact_string(&q),
+        // (a scalar's rational is in lowest terms: no second gcd)
+        Some(q) => reduced_string(&q),
         None => "NaN".into(),
     }
 }
@@ -93,7 +94,7 @@ pub fn region_json<N: Scalar>(pts: &[Point3<N>]) -> Value {
         .collect();
     let a2 = area_squared(pts);
     let (a2s, area) = match a2.to_rational() {
-        Some(q) => (to_exact_string(&q), sqrt_nearest(&q)),
+        Some(q) => (reduced_string(&q), sqrt_nearest(&q)),
         None => ("NaN".to_string(), f64::NAN),
     };
     json!({

@@ -250,12 +250,13 @@ mod tests {
             x
         };
         let mut checked = [0usize; 3];
-        for round in 0..600u64 {
-            // a common factor of 0 to 3 limbs times two cofactors, so sizes
-            // cross the machine-word path's 128-bit edge on either side
-            let common = random(round % 4).max(BigUint::from(1u32));
-            let a = &common * random((round / 4) % 4);
-            let b = &common * random((round / 16) % 4);
+        for round in 0..1500u64 {
+            // a common factor of 0 to 4 limbs times two cofactors of 0 to 5,
+            // so sizes cross the machine-word path's 128-bit edge on either
+            // side and reach several Lehmer steps
+            let common = random(round % 5).max(BigUint::from(1u32));
+            let a = &common * random((round / 5) % 6);
+            let b = &common * random((round / 30) % 6);
             let g = gcd(&a, &b);
             assert_eq!(g, a.gcd(&b), "gcd({a}, {b})");
             assert_eq!(g, gcd(&b, &a));
@@ -324,25 +325,65 @@ mod tests {
     }
 }
 
-/// The greatest common divisor of `|a|` and `|b|` (`gcd(0, 0) = 0`).
+/// The greatest common divisor of `a` and `b` (`gcd(0, 0) = 0`).
 ///
-/// The values the kernel reduces are mostly below 2^128 (output
-/// coordinates: about 120 bits each part), where `num-integer`'s binary gcd
-/// on `BigInt`s allocates a new number at every shift; this one runs the
-/// binary algorithm on `u128`. When only one of the two is larger, one
-/// Euclidean division brings it below the other first; two large values
-/// take `num-integer`'s gcd.
+/// The values the kernel reduces are a few limbs long (output coordinates:
+/// about 120 bits each part, some a few hundred), where `num-integer`'s
+/// binary gcd allocates a new number at every one-bit step. This one runs
+/// Lehmer's algorithm (Knuth, TAOCP vol. 2, 4.5.2, Algorithm L): the
+/// quotients of the leading 64 bits are simulated on machine words and
+/// applied to the full numbers as one 2 x 2 step, about 60 bits at a time;
+/// below 2^128 the binary algorithm finishes on `u128`.
 pub(crate) fn gcd(a: &BigUint, b: &BigUint) -> BigUint {
-    use num_integer::Integer;
-    let (big, small) = if a.bits() >= b.bits() { (a, b) } else { (b, a) };
-    match (to_u128(big), to_u128(small)) {
-        (Some(x), Some(y)) => BigUint::from(gcd_u128(x, y)),
-        (None, Some(0)) => big.clone(),
-        (None, Some(y)) => {
-            let r = to_u128(&(big % small)).expect("a remainder is below the divisor");
-            BigUint::from(gcd_u128(y, r))
+    let (mut a, mut b) = if a >= b {
+        (a.clone(), b.clone())
+    } else {
+        (b.clone(), a.clone())
+    };
+    loop {
+        if let (Some(x), Some(y)) = (to_u128(&a), to_u128(&b)) {
+            return BigUint::from(gcd_u128(x, y));
         }
-        _ => big.gcd(small),
+        if b.is_zero() {
+            return a;
+        }
+        // a >= b > 0, a at least 2^128
+        let shift = a.bits() - 64;
+        let x = to_u128(&(&a >> shift)).expect("64 bits") as i128;
+        let y = to_u128(&(&b >> shift)).expect("at most 64 bits") as i128;
+        // cofactors: a' = ca a + cb b, b' = cc a + cd b
+        let (mut ca, mut cb, mut cc, mut cd) = (1i128, 0i128, 0i128, 1i128);
+        let (mut x, mut y) = (x, y);
+        while y + cc != 0 && y + cd != 0 {
+            let q = (x + ca) / (y + cc);
+            if q != (x + cb) / (y + cd) {
+                break;
+            }
+            (ca, cc) = (cc, ca - q * cc);
+            (cb, cd) = (cd, cb - q * cd);
+            (x, y) = (y, x - q * y);
+        }
+        if cb != 0 {
+            // the step is unimodular, so the gcd is kept; Knuth's conditions
+            // keep both results non-negative and smaller (magnitudes are
+            // taken, and progress checked, anyway)
+            let (ba, bb) = (BigInt::from(a.clone()), BigInt::from(b.clone()));
+            let na = (&ba * BigInt::from(ca) + &bb * BigInt::from(cb))
+                .into_parts()
+                .1;
+            let nb = (&ba * BigInt::from(cc) + &bb * BigInt::from(cd))
+                .into_parts()
+                .1;
+            let (na, nb) = if na >= nb { (na, nb) } else { (nb, na) };
+            if na < a {
+                (a, b) = (na, nb);
+                continue;
+            }
+        }
+        // no quotient simulated: one full division step
+        let r = &a % &b;
+        a = b;
+        b = r;
     }
 }
 

@@ -49,7 +49,7 @@ pub fn site_plane<N: Scalar>(scene: &Scene<N>, site: Site) -> Plane<N> {
     match site {
         Site::Receiver(r) => scene.receivers[r].chart.plane().clone(),
         Site::OccluderFace { occluder, face } => scene.occluders[occluder].polyhedron.faces()[face]
-            .plane
+            .plane()
             .clone(),
     }
 }

@@ -112,7 +112,7 @@ pub fn patches(scene: &Scene<Rational>) -> Vec<Patch> {
                     face: f,
                 },
                 polygon: face.vertices.iter().map(|&v| dvec(&verts[v])).collect(),
-                normal: unit_normal(&face.plane),
+                normal: unit_normal(face.plane()),
                 surface: scene.optics.occluder_face(o, f),
             });
         }

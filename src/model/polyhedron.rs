@@ -29,7 +29,7 @@ use crate::model::hull3d::filtered_points;
 use crate::model::polygon::is_convex_loop;
 use std::cmp::Ordering;
 use std::collections::HashMap;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 /// Why a set of vertices and faces is not a valid convex polyhedron.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -199,8 +199,43 @@ pub struct Face<N> {
     /// turn: `orient3d(a, b, c, p)` is positive exactly when `p` is outside
     /// the face plane.
     pub triple: [usize; 3],
-    /// The face plane with outward normal.
-    pub plane: Plane<N>,
+    /// The face plane, or (for a validated exact polyhedron) the exact
+    /// vertices it is evaluated from on first demand.
+    plane: OnceLock<Plane<N>>,
+    exact_from: Option<Arc<[Point3<Rational>]>>,
+}
+
+impl<N: Scalar> Face<N> {
+    fn with_plane(vertices: Arc<[usize]>, triple: [usize; 3], plane: Plane<N>) -> Face<N> {
+        Face {
+            vertices,
+            triple,
+            plane: OnceLock::from(plane),
+            exact_from: None,
+        }
+    }
+
+    /// The face plane with outward normal: `plane().side(p)` is
+    /// `orient3d` of the triple and `p`.
+    ///
+    /// A validated exact polyhedron evaluates it on first demand (most runs
+    /// decide everything on the filtered twin and never ask): the plane
+    /// through the triple, computed as the filtered kernel's expression and
+    /// reduced once, the value the eager construction had.
+    pub fn plane(&self) -> &Plane<N> {
+        self.plane.get_or_init(|| {
+            let v = self
+                .exact_from
+                .as_ref()
+                .expect("a face without a plane has its exact vertices");
+            let p = |i: usize| v[self.triple[i]].map(Filtered::from_rational);
+            let exact = |x: &Filtered| {
+                let q = x.to_rational().expect("a filtered value is finite");
+                N::from_rational(&q)
+            };
+            Plane::through(&p(0), &p(1), &p(2)).map(exact)
+        })
+    }
 }
 
 /// A validated convex polyhedron over the scalar `N`.
@@ -322,7 +357,7 @@ impl<N: Scalar> ConvexPolyhedron<N> {
     /// coordinates and face planes), nothing rebuilt or decided again.
     pub fn map<M: Scalar>(&self, mut f: impl FnMut(&N) -> M) -> ConvexPolyhedron<M> {
         let vertices = self.vertices.iter().map(|v| v.map(&mut f)).collect();
-        self.with_planes(vertices, |face| face.plane.map(&mut f))
+        self.with_planes(vertices, |face| face.plane().map(&mut f))
     }
 
     /// The same topology and face triples on `vertices`, each face plane
@@ -336,11 +371,7 @@ impl<N: Scalar> ConvexPolyhedron<N> {
         let faces = self
             .faces
             .iter()
-            .map(|face| Face {
-                vertices: Arc::clone(&face.vertices),
-                triple: face.triple,
-                plane: plane(face),
-            })
+            .map(|face| Face::with_plane(Arc::clone(&face.vertices), face.triple, plane(face)))
             .collect();
         ConvexPolyhedron {
             vertices: vertices.into(),
@@ -405,8 +436,8 @@ impl<N: Scalar> ConvexPolyhedron<N> {
         let mut hi: Option<N> = None;
         for f in self.faces.iter() {
             // g(t) = a + t (b - a) <= 0 is the constraint of this face.
-            let a = f.plane.eval(p);
-            let b = f.plane.eval(q);
+            let a = f.plane().eval(p);
+            let b = f.plane().eval(q);
             let slope = b - a.clone();
             match slope.sign() {
                 Sign::Zero => {
@@ -488,7 +519,7 @@ fn check_convex<N: Scalar>(
         }
     }
     for (fi, face) in poly.faces.iter().enumerate() {
-        let normal = &face.plane.normal;
+        let normal = &face.plane().normal;
         let mut cur = face
             .vertices
             .iter()
@@ -551,8 +582,8 @@ fn check_convex_by_filtered_scan(poly: &ConvexPolyhedron<Filtered>) -> Result<()
         .map(|p| [iv(&p.x), iv(&p.y), iv(&p.z)])
         .collect();
     for (fi, face) in poly.faces.iter().enumerate() {
-        let n = &face.plane.normal;
-        let (nx, ny, nz, d) = (iv(&n.x), iv(&n.y), iv(&n.z), iv(&face.plane.offset));
+        let n = &face.plane().normal;
+        let (nx, ny, nz, d) = (iv(&n.x), iv(&n.y), iv(&n.z), iv(&face.plane().offset));
         for (vi, v) in verts.iter().enumerate() {
             let g = nx.mul(v[0]).add(ny.mul(v[1])).add(nz.mul(v[2])).sub(d);
             if g.hi < 0.0 || face.vertices.contains(&vi) {
@@ -586,16 +617,30 @@ fn check_convex_by_scan<N: Scalar>(poly: &ConvexPolyhedron<N>) -> Result<(), Pol
 
 /// The exact polyhedron of a validated filtered one: the same topology and
 /// face triples on the exact `vertices` (the values the filtered ones hold),
-/// each face plane the exact value of the filtered plane through the same
-/// triple. Each coefficient is evaluated once from its expression over the
-/// input coordinates (unreduced dyadic fractions) and reduced once, instead
-/// of reducing every intermediate product.
+/// each face plane evaluated on first demand ([`Face::plane`]) as the exact
+/// value of the filtered plane through the same triple: each coefficient
+/// from its expression over the input coordinates (unreduced dyadic
+/// fractions), reduced once.
 fn exact_twin(
     fast: &ConvexPolyhedron<Filtered>,
     vertices: Vec<Point3<Rational>>,
 ) -> ConvexPolyhedron<Rational> {
-    let exact = |x: &Filtered| x.to_rational().expect("a filtered value is finite");
-    fast.with_planes(vertices, |face| face.plane.map(exact))
+    let vertices: Arc<[Point3<Rational>]> = vertices.into();
+    let faces = fast
+        .faces
+        .iter()
+        .map(|face| Face {
+            vertices: Arc::clone(&face.vertices),
+            triple: face.triple,
+            plane: OnceLock::new(),
+            exact_from: Some(Arc::clone(&vertices)),
+        })
+        .collect();
+    ConvexPolyhedron {
+        vertices,
+        faces,
+        edge_face: Arc::clone(&fast.edge_face),
+    }
 }
 
 /// Every rule but the last (convexity), decided on the numbers of `N`.
@@ -792,11 +837,7 @@ fn build_unchecked<N: Scalar>(
         }
         let triple = triple.ok_or(E::DegenerateFace { face: fi })?;
         let plane = Plane::through(&v[triple[0]], &v[triple[1]], &v[triple[2]]);
-        built.push(Face {
-            vertices: f.as_slice().into(),
-            triple,
-            plane,
-        });
+        built.push(Face::with_plane(f.as_slice().into(), triple, plane));
     }
     // Orientation: signed volume (six times), by fans from vertex 0.
     let mut vol = N::zero();

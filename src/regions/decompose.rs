@@ -702,7 +702,7 @@ fn attempt(
             }
         }
         for f in ph.faces() {
-            lines.push((oi, ctx.aff_of(|p| f.plane.eval(p)).curve()));
+            lines.push((oi, ctx.aff_of(|p| f.plane().eval(p)).curve()));
         }
         for v in ph.vertices() {
             let pl =

@@ -355,7 +355,7 @@ impl<'a> Shader<'a> {
         for (o, occ) in scene.occluders.iter().enumerate() {
             for (f, face) in occ.polyhedron.faces().iter().enumerate() {
                 // A validated face has a non-zero normal.
-                let chart = Chart::new(face.plane.clone()).ok_or_else(|| {
+                let chart = Chart::new(face.plane().clone()).ok_or_else(|| {
                     PictureError::Render(RenderError::DegeneratePolygon(format!(
                         "occluder {} face {f} has a zero normal",
                         occ.name
@@ -367,7 +367,7 @@ impl<'a> Shader<'a> {
                         face: f,
                     },
                     chart,
-                    normal: unit_normal(&face.plane),
+                    normal: unit_normal(face.plane()),
                     surface: scene.optics.occluder_face(o, f),
                 });
             }

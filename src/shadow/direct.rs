@@ -87,7 +87,7 @@ pub fn triangle_meets<N: Scalar>(
     let verts = poly.vertices();
     let mut axes: Vec<Point3<N>> = vec![normal];
     for f in poly.faces() {
-        axes.push(f.plane.normal.clone());
+        axes.push(f.plane().normal.clone());
     }
     let tri_edges = [b.sub(a), c.sub(b), a.sub(c)];
     for (i, j) in undirected_edges(poly) {
@@ -294,7 +294,7 @@ impl TriangleFilter {
             });
         };
         for f in poly.faces() {
-            add(f.plane.normal.clone());
+            add(f.plane().normal.clone());
         }
         let mut edges = Vec::new();
         for (i, j) in undirected_edges(poly) {

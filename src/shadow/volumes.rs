@@ -158,7 +158,7 @@ pub fn point_volume<N: Scalar>(
     for (f, face) in poly.faces().iter().enumerate() {
         if sil.is_front(f) {
             out.push(BoundingPlane {
-                plane: face.plane.clone(),
+                plane: face.plane().clone(),
                 source: PlaneSource::FrontFace { face: f },
             });
         }
