@@ -135,12 +135,12 @@ pub fn convex_hull_3d(
     convex_hull_both(points, faces).map(|(exact, _)| exact)
 }
 
-/// [`convex_hull_3d`] with the polyhedron's filtered twin (as
+/// [`convex_hull_3d`] with the polyhedron's fast twin (as
 /// `ConvexPolyhedron::validated` gives it).
 pub(crate) fn convex_hull_both(
     points: &[Point3<Rational>],
     faces: HullFaces,
-) -> Result<(ConvexPolyhedron<Rational>, ConvexPolyhedron<Filtered>), HullError> {
+) -> Result<(ConvexPolyhedron<Rational>, crate::model::polyhedron::Twin), HullError> {
     let (vertices, loops) = hull_loops(points, faces)?;
     ConvexPolyhedron::validated_hull(vertices, loops)
         .map_err(|e| HullError::Internal(format!("the hull failed validation: {e}")))

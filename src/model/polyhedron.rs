@@ -24,7 +24,9 @@
 //! geometry uses only the kernel's `orient3d` and exact plane evaluation.
 
 use crate::kernel::constructions::{Chart, Plane};
-use crate::kernel::{orient2d, orient3d, Filtered, Point3, Rational, Scalar, Sign};
+use crate::kernel::{
+    certified, orient2d, orient3d, Filtered, Point3, Probe, Rational, Scalar, Sign,
+};
 use crate::model::hull3d::filtered_points;
 use crate::model::polygon::is_convex_loop;
 use std::cmp::Ordering;
@@ -250,6 +252,17 @@ pub struct ConvexPolyhedron<N> {
     edge_face: Arc<HashMap<(usize, usize), usize>>,
 }
 
+/// The twin of a validated exact polyhedron over a fast scalar (see
+/// [`ConvexPolyhedron::validated`]): the same topology, face triples and
+/// vertex values, for the scene's further rules.
+#[derive(Debug, Clone)]
+pub(crate) enum Twin {
+    /// Every decision of validation was certain on probes.
+    Probe(ConvexPolyhedron<Probe>),
+    /// Some were not: the filtered polyhedron that decided them.
+    Filtered(ConvexPolyhedron<Filtered>),
+}
+
 impl ConvexPolyhedron<Rational> {
     /// Validates exact vertices and faces (see the module docs for the rules).
     pub fn new(
@@ -259,18 +272,22 @@ impl ConvexPolyhedron<Rational> {
         Self::validated(vertices, faces).map(|(exact, _)| exact)
     }
 
-    /// Validates exact vertices and faces, returning the polyhedron and its
-    /// filtered twin (the same polyhedron over [`Filtered`], for further
-    /// exact decisions at floating-point speed).
+    /// Validates exact vertices and faces, returning the polyhedron and a
+    /// twin over a fast scalar (for the scene's further rules).
     ///
-    /// Every rule is decided on the filtered copies (floating-point
-    /// enclosures whose uncertain signs are decided exactly, so each answer,
-    /// and the face or vertex it names, is the exact one); the exact face
-    /// planes are then evaluated once, through the validated triples.
+    /// Every rule is decided first on [`Probe`]s (binary64 enclosures, no
+    /// allocation) inside [`certified`]: when every decision was certain,
+    /// the probes took the exact branches, so the answer (and the face or
+    /// vertex an error names) is the exact one, and the twin is the probe
+    /// polyhedron. Otherwise (ties the enclosures cannot decide: a quad face
+    /// with coordinates that are not binary64, a vertex next to a plane) the
+    /// rules run again on [`Filtered`] copies, whose uncertain signs are
+    /// decided exactly, and the twin is the filtered polyhedron. The exact
+    /// face planes are evaluated on first demand ([`Face::plane`]).
     pub(crate) fn validated(
         vertices: Vec<Point3<Rational>>,
         faces: Vec<Vec<usize>>,
-    ) -> Result<(Self, ConvexPolyhedron<Filtered>), PolyhedronError> {
+    ) -> Result<(Self, Twin), PolyhedronError> {
         Self::validated_with(vertices, faces, true)
     }
 
@@ -283,7 +300,7 @@ impl ConvexPolyhedron<Rational> {
     pub(crate) fn validated_hull(
         vertices: Vec<Point3<Rational>>,
         faces: Vec<Vec<usize>>,
-    ) -> Result<(Self, ConvexPolyhedron<Filtered>), PolyhedronError> {
+    ) -> Result<(Self, Twin), PolyhedronError> {
         Self::validated_with(vertices, faces, false)
     }
 
@@ -292,7 +309,7 @@ impl ConvexPolyhedron<Rational> {
         vertices: Vec<Point3<Rational>>,
         faces: Vec<Vec<usize>>,
         check_convexity: bool,
-    ) -> Result<(Self, ConvexPolyhedron<Filtered>), PolyhedronError> {
+    ) -> Result<(Self, Twin), PolyhedronError> {
         for (i, v) in vertices.iter().enumerate() {
             for axis in 0..3 {
                 if crate::io::number::check_range(v.coord(axis)).is_err() {
@@ -300,15 +317,36 @@ impl ConvexPolyhedron<Rational> {
                 }
             }
         }
-        let fast = build_unchecked(filtered_points(&vertices), faces)?;
+        let scan = vertices.len() * faces.len() <= SCAN_LIMIT;
+        // First pass: probes. Convexity by the scan only (the climb on the
+        // hull graph needs the exact hull builder: it runs on the filtered
+        // twin below).
+        if scan || !check_convexity {
+            let probes = vertices
+                .iter()
+                .map(|p| p.map(Probe::from_rational))
+                .collect();
+            let (first, sure) = certified(|| {
+                let poly = build_unchecked(probes, &faces)?;
+                if check_convexity {
+                    check_convex_off_faces(&poly)?;
+                }
+                Ok(poly)
+            });
+            if sure {
+                let probe = first?;
+                return Ok((exact_twin(&probe, vertices), Twin::Probe(probe)));
+            }
+        }
+        let fast = build_unchecked(filtered_points(&vertices), &faces)?;
         if check_convexity {
-            if fast.vertices.len() * fast.faces.len() <= SCAN_LIMIT {
+            if scan {
                 check_convex_by_filtered_scan(&fast)?;
             } else {
                 check_convex(&fast, &vertices)?;
             }
         }
-        Ok((exact_twin(&fast, vertices), fast))
+        Ok((exact_twin(&fast, vertices), Twin::Filtered(fast)))
     }
 
     /// Validates binary64 vertices (each taken as its exact value).
@@ -600,6 +638,25 @@ fn check_convex_by_filtered_scan(poly: &ConvexPolyhedron<Filtered>) -> Result<()
     Ok(())
 }
 
+/// The O(V F) convexity check on any scalar, skipping each face's own
+/// vertices (on its plane, checked before: on probes, deciding those exact
+/// ties would need exact arithmetic). Names the first face, in face order,
+/// with a vertex strictly outside, and its first such vertex, as the other
+/// checks do.
+fn check_convex_off_faces<N: Scalar>(poly: &ConvexPolyhedron<N>) -> Result<(), PolyhedronError> {
+    for (fi, face) in poly.faces.iter().enumerate() {
+        for (vi, v) in poly.vertices.iter().enumerate() {
+            if !face.vertices.contains(&vi) && poly.face_side(fi, v) == Sign::Positive {
+                return Err(PolyhedronError::NonConvex {
+                    vertex: vi,
+                    face: fi,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
 /// The plain O(V F) convexity check (fallback).
 fn check_convex_by_scan<N: Scalar>(poly: &ConvexPolyhedron<N>) -> Result<(), PolyhedronError> {
     for fi in 0..poly.faces.len() {
@@ -615,14 +672,15 @@ fn check_convex_by_scan<N: Scalar>(poly: &ConvexPolyhedron<N>) -> Result<(), Pol
     Ok(())
 }
 
-/// The exact polyhedron of a validated filtered one: the same topology and
-/// face triples on the exact `vertices` (the values the filtered ones hold),
+/// The exact polyhedron of a validated fast one (probes or filtered): the
+/// same topology and face triples on the exact `vertices` (the values the
+/// fast ones enclose or hold),
 /// each face plane evaluated on first demand ([`Face::plane`]) as the exact
 /// value of the filtered plane through the same triple: each coefficient
 /// from its expression over the input coordinates (unreduced dyadic
 /// fractions), reduced once.
-fn exact_twin(
-    fast: &ConvexPolyhedron<Filtered>,
+fn exact_twin<M: Scalar>(
+    fast: &ConvexPolyhedron<M>,
     vertices: Vec<Point3<Rational>>,
 ) -> ConvexPolyhedron<Rational> {
     let vertices: Arc<[Point3<Rational>]> = vertices.into();
@@ -646,7 +704,7 @@ fn exact_twin(
 /// Every rule but the last (convexity), decided on the numbers of `N`.
 fn build_unchecked<N: Scalar>(
     vertices: Vec<Point3<N>>,
-    faces: Vec<Vec<usize>>,
+    faces: &[Vec<usize>],
 ) -> Result<ConvexPolyhedron<N>, PolyhedronError> {
     use PolyhedronError as E;
     let nv = vertices.len();
@@ -695,7 +753,7 @@ fn build_unchecked<N: Scalar>(
         }
     }
     let mut used = vec![false; nv];
-    for f in &faces {
+    for f in faces {
         for &i in f {
             used[i] = true;
         }
@@ -766,7 +824,9 @@ fn build_unchecked<N: Scalar>(
             if v[k].sub(&v[0]).cross(&v[j].sub(&v[0])).is_zero() {
                 continue;
             }
-            for l in 0..nv {
+            // (the three points themselves are on their plane: skipped, an
+            // exact tie the probes could not decide)
+            for l in (0..nv).filter(|&l| l != 0 && l != j && l != k) {
                 if orient3d(&v[0], &v[j], &v[k], &v[l]) != Sign::Zero {
                     basis = Some((0, j, k, l));
                     break 'outer;
@@ -887,14 +947,14 @@ mod tests {
             let mut verts = verts;
             let k = (next(100).unsigned_abs() as usize) % verts.len();
             verts[k] = verts[k].add(&Point3::new(r(next(3)), r(next(3)), r(next(3))));
-            let Ok(poly) = build_unchecked(verts.clone(), loops.clone()) else {
+            let Ok(poly) = build_unchecked(verts.clone(), &loops) else {
                 continue;
             };
             let fast = check_convex(&poly, &verts);
             let slow = check_convex_by_scan(&poly);
             assert_eq!(fast, slow);
             // the same decisions on filtered numbers (what `new` runs)
-            let filtered = build_unchecked(filtered_points(&verts), loops).expect("valid");
+            let filtered = build_unchecked(filtered_points(&verts), &loops).expect("valid");
             assert_eq!(check_convex(&filtered, &verts), slow);
             assert_eq!(check_convex_by_scan(&filtered), slow);
             assert_eq!(check_convex_by_filtered_scan(&filtered), slow);
@@ -943,6 +1003,9 @@ mod tests {
                 .collect()
         };
         let mut outcomes = std::collections::HashSet::new();
+        // accepted polyhedra whose rules the probes decided, and those
+        // that needed the filtered kernel
+        let mut twins = [0usize; 2];
         for (faces, offset) in [
             (&quads, q(0, 1)),
             (&quads, q(1, 10)),
@@ -961,11 +1024,25 @@ mod tests {
                                 1 => p.y = p.y.clone() + d,
                                 _ => p.z = p.z.clone() + d,
                             }
-                            let exact = build_unchecked(pts.clone(), faces.clone())
+                            let exact = build_unchecked(pts.clone(), &faces)
                                 .and_then(|poly| check_convex(&poly, &pts));
-                            let fast = build_unchecked(filtered_points(&pts), faces.clone())
+                            let fast = build_unchecked(filtered_points(&pts), &faces)
                                 .and_then(|poly| check_convex(&poly, &pts));
                             assert_eq!(fast, exact, "vertex {v} axis {axis} by {sign} 2^-{k}");
+                            // validation itself (probes first, filtered when
+                            // they cannot decide) answers as the exact rules
+                            let validated =
+                                ConvexPolyhedron::validated(pts.clone(), faces.to_vec());
+                            match &validated {
+                                Ok((_, Twin::Probe(_))) => twins[0] += 1,
+                                Ok((_, Twin::Filtered(_))) => twins[1] += 1,
+                                Err(_) => {}
+                            }
+                            assert_eq!(
+                                validated.map(|_| ()),
+                                exact.clone(),
+                                "validated: vertex {v} axis {axis} by {sign} 2^-{k}"
+                            );
                             outcomes.insert(
                                 format!("{:?}", exact.err())
                                     .chars()
@@ -979,5 +1056,6 @@ mod tests {
         }
         // accepted boxes and several kinds of rejection were compared
         assert!(outcomes.len() >= 4, "{outcomes:?}");
+        assert!(twins[0] > 10 && twins[1] > 10, "{twins:?}");
     }
 }

@@ -9,9 +9,9 @@ use crate::io::scene::{
     parse_scene_all, CameraDesc, OpticsDesc, PerFace, SceneDesc, SceneError, SurfaceDesc,
 };
 use crate::kernel::constructions::{Chart, Plane};
-use crate::kernel::{orient2d, Filtered, Point2, Point3, Rational, Scalar, Sign};
+use crate::kernel::{certified, orient2d, Filtered, Point2, Point3, Rational, Scalar, Sign};
 use crate::light::illuminance::Distribution;
-use crate::model::polyhedron::{ConvexPolyhedron, PolyhedronError};
+use crate::model::polyhedron::{ConvexPolyhedron, PolyhedronError, Twin};
 use crate::shadow::silhouette::{silhouette, SilhouetteError};
 
 /// The linear light source: the segment from `q1` to `q2` (a point if equal).
@@ -550,6 +550,33 @@ impl<N: Scalar> Scene<N> {
     }
 }
 
+/// What the light's rules find on one occluder: each endpoint inside or on
+/// its surface (`(endpoint, what)` as [`SceneProblem::LightInOccluder`]
+/// words it), and whether the segment between them, when neither is, passes
+/// through it.
+struct LightRules {
+    inside: Vec<(&'static str, &'static str)>,
+    through: bool,
+}
+
+/// The light's rules on one occluder, on any scalar (exact answers on the
+/// filtered kernel; on probes, when [`certified`]).
+fn light_rules<N: Scalar>(poly: &ConvexPolyhedron<N>, light: &[Point3<N>; 2]) -> LightRules {
+    let mut inside = Vec::new();
+    for (endpoint, q) in [("q1", &light[0]), ("q2", &light[1])] {
+        if let Err(e) = silhouette(poly, q) {
+            let what = match e {
+                SilhouetteError::OnSurface { .. } => "on the surface of",
+                _ => "inside",
+            };
+            inside.push((endpoint, what));
+        }
+    }
+    let through =
+        inside.is_empty() && crate::shadow::direct::segment_meets(poly, &light[0], &light[1]);
+    LightRules { inside, through }
+}
+
 impl Scene<Rational> {
     /// Parses and validates a scene from JSON text.
     pub fn from_json(text: &str) -> Result<Self, Vec<SceneProblem>> {
@@ -598,30 +625,26 @@ impl Scene<Rational> {
                 ConvexPolyhedron::validated(verts, o.faces.clone())
             };
             match built {
-                Ok((polyhedron, fast)) => {
-                    let mut ok = true;
-                    for (endpoint, q) in [("q1", &fast_light[0]), ("q2", &fast_light[1])] {
-                        if let Err(e) = silhouette(&fast, q) {
-                            let what = match e {
-                                SilhouetteError::OnSurface { .. } => "on the surface of",
-                                _ => "inside",
-                            };
-                            problems.push(SceneProblem::LightInOccluder {
-                                endpoint,
-                                what,
-                                index,
-                                name: o.name.clone(),
-                            });
-                            ok = false;
+                Ok((polyhedron, twin)) => {
+                    let rules = match &twin {
+                        Twin::Probe(probe) => {
+                            let light = fast_light.clone().map(|q| q.map(|x| x.to_probe()));
+                            match certified(|| light_rules(probe, &light)) {
+                                (rules, true) => rules,
+                                (_, false) => light_rules(&polyhedron.convert(), &fast_light),
+                            }
                         }
+                        Twin::Filtered(fast) => light_rules(fast, &fast_light),
+                    };
+                    for (endpoint, what) in rules.inside {
+                        problems.push(SceneProblem::LightInOccluder {
+                            endpoint,
+                            what,
+                            index,
+                            name: o.name.clone(),
+                        });
                     }
-                    if ok
-                        && crate::shadow::direct::segment_meets(
-                            &fast,
-                            &fast_light[0],
-                            &fast_light[1],
-                        )
-                    {
+                    if rules.through {
                         problems.push(SceneProblem::LightThroughOccluder {
                             index,
                             name: o.name.clone(),
