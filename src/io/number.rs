@@ -319,7 +319,14 @@ fn f64_to_rational(x: f64) -> Rational {
     if exponent >= 0 {
         Rational::from_integer(numer << exponent as usize)
     } else {
-        Rational::new(numer, BigInt::one() << exponent.unsigned_abs() as usize)
+        // lowest terms by shifting out the common factors of two (no gcd)
+        let shift = mantissa
+            .trailing_zeros()
+            .min(exponent.unsigned_abs() as u32);
+        Rational::new_raw(
+            numer >> shift,
+            BigInt::one() << (exponent.unsigned_abs() as usize - shift as usize),
+        )
     }
 }
 

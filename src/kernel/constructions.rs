@@ -166,19 +166,30 @@ impl<N: Scalar> Chart<N> {
         if n.is_zero() {
             return None;
         }
-        let abs = |v: &N| {
-            if v.sign() == Sign::Negative {
-                -v.clone()
-            } else {
-                v.clone()
+        // The first coordinate of largest magnitude, compared by squares (the
+        // same order as magnitudes, without asking signs). When one is known
+        // to be larger than both others without exact work, it is that one,
+        // and the ties between the others (exact zeros of an axis-aligned
+        // normal, costly on the filtered kernels) are never asked.
+        let mags = [
+            n.x.clone() * n.x.clone(),
+            n.y.clone() * n.y.clone(),
+            n.z.clone() * n.z.clone(),
+        ];
+        let known_largest = (0..3).find(|&i| {
+            (0..3)
+                .filter(|&j| j != i)
+                .all(|j| mags[i].apart(&mags[j]) && mags[i].cmp_to(&mags[j]) == Ordering::Greater)
+        });
+        let drop = known_largest.unwrap_or_else(|| {
+            let mut drop = 0;
+            for i in 1..3 {
+                if mags[i].cmp_to(&mags[drop]) == Ordering::Greater {
+                    drop = i;
+                }
             }
-        };
-        let mut drop = 0;
-        for i in 1..3 {
-            if abs(n.coord(i)).cmp_to(&abs(n.coord(drop))) == Ordering::Greater {
-                drop = i;
-            }
-        }
+            drop
+        });
         let (mut u, mut v) = ((drop + 1) % 3, (drop + 2) % 3);
         if n.coord(drop).sign() == Sign::Negative {
             std::mem::swap(&mut u, &mut v);

@@ -118,6 +118,13 @@ impl<N: Scalar> Point3<N> {
 
     /// True when all three coordinates are zero.
     pub fn is_zero(&self) -> bool {
+        // A coordinate known to be non-zero without exact work settles it,
+        // before the others' signs are asked: on the filtered kernels those
+        // may be exact zeros (axis-aligned normals), the costly signs.
+        let zero = N::zero();
+        if [&self.x, &self.y, &self.z].iter().any(|c| c.apart(&zero)) {
+            return false;
+        }
         self.x.sign() == super::Sign::Zero
             && self.y.sign() == super::Sign::Zero
             && self.z.sign() == super::Sign::Zero
