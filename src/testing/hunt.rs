@@ -37,10 +37,10 @@ use crate::progress::Progress;
 use crate::shadow::pipeline::Case;
 use num_bigint::BigInt;
 use num_traits::Zero;
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 use std::fmt;
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
+use std::sync::{mpsc, Mutex};
 use std::time::{Duration, Instant};
 
 // ------------------------------------------------------------ verdicts
@@ -77,6 +77,15 @@ impl FailureKind {
                 _ => None,
             },
         }
+    }
+
+    /// Whether only a scene with a pair (a receiver and an occluder) can
+    /// fail this way: every defect the oracle finds belongs to a pair except
+    /// `extra-pair`, the one defect of the document itself; so a scene
+    /// without a receiver or without an occluder cannot show the others,
+    /// whatever the candidate writes.
+    pub fn needs_pair(&self) -> bool {
+        matches!(self, FailureKind::Defect { kind, .. } if kind != "extra-pair")
     }
 
     /// A short name: `crash`, `timeout`, `not-a-document` or the defect's
@@ -380,6 +389,9 @@ pub struct ShrinkStats {
     pub steps: usize,
     /// Simplifications that gave an invalid scene (not run).
     pub invalid: usize,
+    /// Simplifications not run because their verdict was known: a scene
+    /// without a pair cannot show a pair's defect.
+    pub foregone: usize,
     /// Runs made ahead (with `jobs` above 1) whose verdicts the shrinking
     /// did not need in the end.
     pub unused: usize,
@@ -960,6 +972,11 @@ struct Cursor {
     /// The last verdict was a kept step (what a look-ahead assumes next).
     last_kept: bool,
     done: bool,
+    /// The failure kept needs a pair ([`FailureKind::needs_pair`]):
+    /// candidates without one are misses known in advance, never run.
+    needs_pair: bool,
+    /// Candidates passed over as such misses.
+    foregone: usize,
     /// The candidates of (pass, chunk) for the current scene.
     list: Option<(usize, usize, std::sync::Arc<Vec<SceneDesc>>)>,
 }
@@ -973,8 +990,10 @@ struct Proposal {
 }
 
 impl Cursor {
-    fn new(desc: &SceneDesc) -> Cursor {
+    fn new(desc: &SceneDesc, kind: &FailureKind) -> Cursor {
         Cursor {
+            needs_pair: kind.needs_pair(),
+            foregone: 0,
             size: SceneSize::of(desc),
             current: desc.clone(),
             pass: 0,
@@ -1053,7 +1072,7 @@ impl Cursor {
     /// when the shrinking is over.
     fn propose(
         &mut self,
-        cache: &std::collections::HashMap<String, Kept>,
+        cache: &HashMap<String, Kept>,
         invalid: &mut HashSet<String>,
         on_known: &mut dyn FnMut(usize, &str, Option<&Failure>),
     ) -> Option<Proposal> {
@@ -1065,6 +1084,12 @@ impl Cursor {
             };
             let s = SceneSize::of(c);
             if !s.at_most(&self.size) || s == self.size {
+                self.miss();
+                continue;
+            }
+            if self.needs_pair && (c.receivers.is_empty() || c.occluders.is_empty()) {
+                // known in advance: no pair, so not the same failure
+                self.foregone += 1;
                 self.miss();
                 continue;
             }
@@ -1105,13 +1130,15 @@ impl Cursor {
 ///
 /// The shrinking is the greedy sequence of a single cursor: each
 /// candidate is judged in turn and the first that still fails is kept.
-/// With `jobs` above 1, the next `jobs` candidates of that sequence are
-/// judged at once, each proposed by a copy of the cursor that assumes the
-/// verdicts before it (a miss, except a kept step after a kept step in a
-/// galloping pass, where runs of kept steps are common); the real cursor
-/// then walks the verdicts, and those of candidates it does not reach stay
-/// in the cache of verdicts (by the scene's JSON) in case it reaches them
-/// later. The minimal scene is therefore the one of `jobs = 1`.
+/// With `jobs` above 1, `jobs` runs are kept under way: the next candidate
+/// of that sequence and the ones after it, each proposed by a copy of the
+/// cursor that assumes the verdicts before it (a miss, except a kept step
+/// after a kept step in a galloping pass, where runs of kept steps are
+/// common). Whenever a run ends, the real cursor walks the verdicts known
+/// so far and a new run starts in its place; verdicts of candidates the
+/// cursor does not reach stay in the cache of verdicts (by the scene's
+/// JSON) in case it reaches them later. The minimal scene is therefore the
+/// one of `jobs = 1`.
 pub fn shrink(
     scene: &SceneDesc,
     failure: &Failure,
@@ -1130,66 +1157,117 @@ pub fn shrink(
             .collect(),
         ..ShrinkStats::default()
     };
-    let mut cursor = Cursor::new(scene);
+    let mut cursor = Cursor::new(scene, kind);
     let mut current_failure = failure.clone();
-    let mut cache: std::collections::HashMap<String, Kept> = std::collections::HashMap::new();
+    let mut cache: HashMap<String, Kept> = HashMap::new();
     let mut invalid: HashSet<String> = HashSet::new();
     let mut used: HashSet<String> = HashSet::new();
-    loop {
-        if stats.runs >= config.shrink_runs
-            || config.shrink_time.is_some_and(|t| start.elapsed() >= t)
-        {
-            stats.cut_short = true;
-            break;
-        }
-        // the real cursor takes the known verdicts up to the first unknown
-        let first = {
-            let (steps, passes, cf) = (&mut stats.steps, &mut stats.passes, &mut current_failure);
-            cursor.propose(&cache, &mut invalid, &mut |p, key, f| {
-                used.insert(key.to_string());
-                if let Some(f) = f {
-                    *steps += 1;
-                    passes[p].2 += 1;
-                    *cf = f.clone();
-                }
-            })
+    let take = |stats: &mut ShrinkStats, cache: &mut HashMap<String, Kept>, p: Proposal, v| {
+        stats.runs += 1;
+        stats.passes[p.pass].1 += 1;
+        let kept = match v {
+            Verdict::Fail(f) if f.shows(kind) => Some(f),
+            _ => None,
         };
-        let Some(first) = first else { break };
-        // look ahead: the candidates after it, assuming verdicts
-        let mut plan = vec![first];
-        let mut ahead = cursor.clone();
-        let mut scratch = invalid.clone();
-        let budget = config.shrink_runs - stats.runs;
-        while plan.len() < jobs.min(budget) {
-            let assume = ahead.last_kept && gallops(ahead.pass_of());
-            let last = plan[plan.len() - 1].desc.clone();
-            ahead.advance(&last, assume);
-            match ahead.propose(&cache, &mut scratch, &mut |_, _, _| {}) {
-                Some(p) if plan.iter().all(|q| q.key != p.key) => plan.push(p),
-                _ => break,
+        cache.insert(p.key, kept);
+    };
+    type Ran = (Proposal, std::thread::Result<Verdict>);
+    let (to_run, runs) = mpsc::channel::<Proposal>();
+    let runs = Mutex::new(runs);
+    let (ran, results) = mpsc::channel::<Ran>();
+    let mut panicked = None;
+    std::thread::scope(|s| {
+        for _ in 0..jobs {
+            let (runs, ran) = (&runs, ran.clone());
+            s.spawn(move || loop {
+                let next = runs.lock().unwrap_or_else(|e| e.into_inner()).recv();
+                let Ok(p) = next else { break };
+                let v = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                    judge(&p.desc, &p.scene)
+                }));
+                if ran.send((p, v)).is_err() {
+                    break;
+                }
+            });
+        }
+        // the keys of the runs under way, and how many runs were started
+        let mut running: HashSet<String> = HashSet::new();
+        let mut started = 0usize;
+        loop {
+            if config.shrink_time.is_some_and(|t| start.elapsed() >= t) {
+                stats.cut_short = true;
+                break;
             }
-        }
-        let scenes: Vec<(SceneDesc, Scene<Rational>)> = plan
-            .iter()
-            .map(|p| (p.desc.clone(), p.scene.clone()))
-            .collect();
-        let verdicts = judge_all(&scenes, judge, jobs, false);
-        for (p, v) in plan.iter().zip(verdicts) {
-            let Some(v) = v else { continue };
-            stats.runs += 1;
-            stats.passes[p.pass].1 += 1;
-            let kept = match v {
-                Verdict::Fail(f) if f.shows(kind) => Some(f),
-                _ => None,
+            // the real cursor takes the known verdicts up to the first unknown
+            let first = {
+                let (steps, passes, cf) =
+                    (&mut stats.steps, &mut stats.passes, &mut current_failure);
+                cursor.propose(&cache, &mut invalid, &mut |p, key, f| {
+                    used.insert(key.to_string());
+                    if let Some(f) = f {
+                        *steps += 1;
+                        passes[p].2 += 1;
+                        *cf = f.clone();
+                    }
+                })
             };
-            cache.insert(p.key.clone(), kept);
+            let Some(first) = first else { break };
+            if !running.contains(&first.key) && started >= config.shrink_runs {
+                stats.cut_short = true;
+                break;
+            }
+            // keep `jobs` runs under way: the first unknown candidate, then
+            // the ones after it, assuming verdicts
+            let mut ahead = cursor.clone();
+            let mut scratch = invalid.clone();
+            let mut next = Some(first);
+            for _ in 0..2 * jobs {
+                let Some(p) = next.take() else { break };
+                let desc = p.desc.clone();
+                if !running.contains(&p.key) {
+                    if running.len() >= jobs || started >= config.shrink_runs {
+                        break;
+                    }
+                    running.insert(p.key.clone());
+                    started += 1;
+                    if to_run.send(p).is_err() {
+                        break;
+                    }
+                }
+                let assume = ahead.last_kept && gallops(ahead.pass_of());
+                ahead.advance(&desc, assume);
+                next = ahead.propose(&cache, &mut scratch, &mut |_, _, _| {});
+            }
+            // the next verdict
+            let Ok((p, v)) = results.recv() else { break };
+            running.remove(&p.key);
+            match v {
+                Ok(v) => take(&mut stats, &mut cache, p, v),
+                Err(payload) => {
+                    panicked = Some(payload);
+                    break;
+                }
+            }
+            progress.update(
+                (stats.runs as f64 / config.shrink_runs.max(1) as f64).min(1.0),
+                "shrink",
+            );
         }
-        progress.update(
-            (stats.runs as f64 / config.shrink_runs.max(1) as f64).min(1.0),
-            "shrink",
-        );
+        // the workers end after the runs under way
+        drop(to_run);
+        drop(ran);
+    });
+    if let Some(payload) = panicked {
+        std::panic::resume_unwind(payload);
+    }
+    // the runs that were under way when the shrinking ended
+    for (p, v) in results.try_iter() {
+        if let Ok(v) = v {
+            take(&mut stats, &mut cache, p, v);
+        }
     }
     stats.invalid = invalid.len();
+    stats.foregone = cursor.foregone;
     stats.unused = cache.keys().filter(|k| !used.contains(*k)).count();
     progress.finish("shrink");
     stats.time = start.elapsed();

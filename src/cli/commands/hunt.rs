@@ -554,7 +554,8 @@ fn report_found(
          first failing scene: {origin} (scene {index} of the search), {first_size}\n\
          minimal scene: {min_size}\n\
          search: {cases} scene(s) in {st:.2} s; shrinking: {runs} run(s) ({unused} of them \
-         ahead and not needed), {steps} step(s) kept, {invalid} invalid scene(s) skipped, \
+         ahead and not needed), {steps} step(s) kept, {invalid} invalid scene(s) and \
+         {foregone} without a pair skipped, \
          {sh:.2} s{cut}\n\
          shrinking by pass (runs/kept): {passes}\n\
          reproduce: {repro}\n",
@@ -567,6 +568,7 @@ fn report_found(
         runs = found.shrink.runs,
         steps = found.shrink.steps,
         invalid = found.shrink.invalid,
+        foregone = found.shrink.foregone,
         unused = found.shrink.unused,
         sh = found.shrink.time.as_secs_f64(),
         passes = found
