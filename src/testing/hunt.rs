@@ -40,7 +40,7 @@ use num_traits::Zero;
 use std::collections::{HashMap, HashSet};
 use std::fmt;
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::{mpsc, Mutex};
+use std::sync::{mpsc, Arc, Mutex};
 use std::time::{Duration, Instant};
 
 // ------------------------------------------------------------ verdicts
@@ -978,14 +978,14 @@ struct Cursor {
     /// Candidates passed over as such misses.
     foregone: usize,
     /// The candidates of (pass, chunk) for the current scene.
-    list: Option<(usize, usize, std::sync::Arc<Vec<SceneDesc>>)>,
+    list: Option<(usize, usize, Arc<Vec<SceneDesc>>)>,
 }
 
 /// A candidate to judge: where the cursor was and the scene.
 struct Proposal {
     pass: usize,
     desc: SceneDesc,
-    scene: Scene<Rational>,
+    scene: Arc<Scene<Rational>>,
     key: String,
 }
 
@@ -1010,11 +1010,11 @@ impl Cursor {
         PASSES.get(self.pass).copied().unwrap_or(FINAL_PASS)
     }
 
-    fn candidates(&mut self) -> std::sync::Arc<Vec<SceneDesc>> {
+    fn candidates(&mut self) -> Arc<Vec<SceneDesc>> {
         match &self.list {
             Some((p, c, l)) if *p == self.pass && *c == self.chunk => l.clone(),
             _ => {
-                let l = std::sync::Arc::new(candidates(self.pass_of(), &self.current, self.chunk));
+                let l = Arc::new(candidates(self.pass_of(), &self.current, self.chunk));
                 self.list = Some((self.pass, self.chunk, l.clone()));
                 l
             }
@@ -1068,13 +1068,16 @@ impl Cursor {
 
     /// The next candidate whose verdict is not in `cache`, taking the known
     /// verdicts on the way (`on_known(pass, key, failure)` for each, the
-    /// failure when it was kept, so the real cursor can count them); `None`
-    /// when the shrinking is over.
+    /// failure when it was kept, so the real cursor can count them, and
+    /// `on_invalid(key)` for each invalid scene passed over); `None` when
+    /// the shrinking is over. Scenes are validated once: `checked` keeps
+    /// the outcome by key.
     fn propose(
         &mut self,
         cache: &HashMap<String, Kept>,
-        invalid: &mut HashSet<String>,
+        checked: &mut Checked,
         on_known: &mut dyn FnMut(usize, &str, Option<&Failure>),
+        on_invalid: &mut dyn FnMut(&str),
     ) -> Option<Proposal> {
         while !self.done {
             let all = self.candidates();
@@ -1100,12 +1103,12 @@ impl Cursor {
                 self.advance(&c.clone(), kept);
                 continue;
             }
-            if invalid.contains(&key) {
-                self.miss();
-                continue;
-            }
-            match Scene::from_desc(c) {
-                Ok(scene) => {
+            let scene = checked
+                .entry(key.clone())
+                .or_insert_with(|| Scene::from_desc(c).ok().map(Arc::new))
+                .clone();
+            match scene {
+                Some(scene) => {
                     return Some(Proposal {
                         pass: self.pass,
                         desc: c.clone(),
@@ -1113,8 +1116,8 @@ impl Cursor {
                         key,
                     })
                 }
-                Err(_) => {
-                    invalid.insert(key);
+                None => {
+                    on_invalid(&key);
                     self.miss();
                 }
             }
@@ -1122,6 +1125,10 @@ impl Cursor {
         None
     }
 }
+
+/// Candidate scenes validated so far, by key: the scene, or `None` when it
+/// is invalid.
+type Checked = HashMap<String, Option<Arc<Scene<Rational>>>>;
 
 /// Shrinks `scene` (on which the judge gave `failure`) while the judge
 /// keeps failing with `kind`: the minimal scene, the failure on it and what
@@ -1160,6 +1167,7 @@ pub fn shrink(
     let mut cursor = Cursor::new(scene, kind);
     let mut current_failure = failure.clone();
     let mut cache: HashMap<String, Kept> = HashMap::new();
+    let mut checked = Checked::new();
     let mut invalid: HashSet<String> = HashSet::new();
     let mut used: HashSet<String> = HashSet::new();
     let take = |stats: &mut ShrinkStats, cache: &mut HashMap<String, Kept>, p: Proposal, v| {
@@ -1202,14 +1210,21 @@ pub fn shrink(
             let first = {
                 let (steps, passes, cf) =
                     (&mut stats.steps, &mut stats.passes, &mut current_failure);
-                cursor.propose(&cache, &mut invalid, &mut |p, key, f| {
-                    used.insert(key.to_string());
-                    if let Some(f) = f {
-                        *steps += 1;
-                        passes[p].2 += 1;
-                        *cf = f.clone();
-                    }
-                })
+                cursor.propose(
+                    &cache,
+                    &mut checked,
+                    &mut |p, key, f| {
+                        used.insert(key.to_string());
+                        if let Some(f) = f {
+                            *steps += 1;
+                            passes[p].2 += 1;
+                            *cf = f.clone();
+                        }
+                    },
+                    &mut |key| {
+                        invalid.insert(key.to_string());
+                    },
+                )
             };
             let Some(first) = first else { break };
             if !running.contains(&first.key) && started >= config.shrink_runs {
@@ -1219,7 +1234,6 @@ pub fn shrink(
             // keep `jobs` runs under way: the first unknown candidate, then
             // the ones after it, assuming verdicts
             let mut ahead = cursor.clone();
-            let mut scratch = invalid.clone();
             let mut next = Some(first);
             for _ in 0..2 * jobs {
                 let Some(p) = next.take() else { break };
@@ -1236,7 +1250,7 @@ pub fn shrink(
                 }
                 let assume = ahead.last_kept && gallops(ahead.pass_of());
                 ahead.advance(&desc, assume);
-                next = ahead.propose(&cache, &mut scratch, &mut |_, _, _| {});
+                next = ahead.propose(&cache, &mut checked, &mut |_, _, _| {}, &mut |_| {});
             }
             // the next verdict
             let Ok((p, v)) = results.recv() else { break };
@@ -1367,6 +1381,7 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::testing::candidate;
     use crate::testing::families::sample;
 
     #[test]
@@ -1397,6 +1412,141 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The scene without its receivers (`receivers`) or without its
+    /// occluders.
+    fn without(d: &SceneDesc, receivers: bool) -> SceneDesc {
+        let mut c = d.clone();
+        if receivers {
+            c.receivers.clear();
+            c.optics.receivers.clear();
+        } else {
+            c.occluders.clear();
+            c.optics.occluders.clear();
+        }
+        c
+    }
+
+    /// A document with one pair that no scene here has.
+    fn ghost_pair() -> crate::io::scene::PairDoc {
+        let text = r#"{"format": "penumbra-shadows/1", "pairs": [{"receiver": "ghost",
+            "occluder": "ghost", "case": "none", "penumbra": {"vertices": []},
+            "umbra": {"vertices": []}}]}"#;
+        crate::io::shadows::parse_shadows(text)
+            .expect("a document")
+            .pairs[0]
+            .clone()
+    }
+
+    /// What the shrinker's skip rule rests on, checked on the oracle: on a
+    /// scene without a receiver or without an occluder, whatever the
+    /// candidate writes (the loops of another scene, wrong labels, no pair,
+    /// a pair of unknown names), no failure kind that needs a pair shows;
+    /// on the scene itself, the same documents do show such kinds.
+    #[test]
+    fn a_scene_without_a_pair_shows_no_failure_that_needs_one() {
+        let tol = Tolerances {
+            samples: 0,
+            ..Tolerances::default()
+        };
+        let mut scenes: Vec<SceneDesc> = sample(Family::Flat, 2, 1)
+            .into_iter()
+            .chain(sample(Family::RandomHull, 2, 1))
+            .map(|g| g.desc)
+            .collect();
+        scenes.push(crate::io::scene::parse_scene(crate::DEFAULT_SCENE).unwrap());
+        let mut pair_kinds = 0;
+        for d in &scenes {
+            let full = Scene::from_desc(d).unwrap();
+            let exact = candidate::binary64(&full).expect("a binary64 answer");
+            let mut wrong = exact.clone();
+            for p in &mut wrong.pairs {
+                p.case = "no-such-case".into();
+            }
+            let mut ghost = exact.clone();
+            ghost.pairs.push(ghost_pair());
+            let docs = [exact, wrong.clone(), ShadowsDoc { pairs: vec![] }, ghost];
+            if let Verdict::Fail(f) = verdict_of(check(&full, &wrong, &tol), None) {
+                pair_kinds += f.kinds.iter().filter(|k| k.needs_pair()).count();
+            }
+            for receivers in [true, false] {
+                let bare = Scene::from_desc(&without(d, receivers)).expect("a valid scene");
+                for doc in &docs {
+                    match verdict_of(check(&bare, doc, &tol), None) {
+                        Verdict::Pass => assert!(doc.pairs.is_empty()),
+                        Verdict::Fail(f) => {
+                            assert!(!f.kinds.is_empty());
+                            for k in &f.kinds {
+                                assert!(!k.needs_pair(), "{k} on a scene without a pair");
+                            }
+                        }
+                        Verdict::Skip(e) => panic!("{e}"),
+                    }
+                }
+            }
+        }
+        assert!(pair_kinds >= scenes.len(), "wrong labels are pair defects");
+    }
+
+    /// For a failure that needs a pair, the shrinker never runs a scene
+    /// without one (it counts them as foregone); for the one defect of the
+    /// document itself, `extra-pair`, it does, and reaches the empty scene.
+    #[test]
+    fn only_failures_that_need_a_pair_forgo_the_scenes_without_one() {
+        let first = sample(Family::Flat, 1, 2).remove(0).desc;
+        assert!(first.receivers.len() >= 2 && !first.occluders.is_empty());
+        let area = FailureKind::Defect {
+            kind: "area".into(),
+            region: Some(Region::Penumbra),
+            expected: None,
+        };
+        assert!(area.needs_pair());
+        let pairless = AtomicUsize::new(0);
+        let judge = |d: &SceneDesc, _s: &Scene<Rational>| {
+            if d.receivers.is_empty() || d.occluders.is_empty() {
+                pairless.fetch_add(1, Ordering::SeqCst);
+                Verdict::Pass
+            } else {
+                Verdict::Fail(Box::new(Failure::new(area.clone(), "planted")))
+            }
+        };
+        let Verdict::Fail(failure) = judge(&first, &Scene::from_desc(&first).unwrap()) else {
+            panic!("the first scene fails");
+        };
+        let config = HuntConfig {
+            jobs: 2,
+            ..HuntConfig::default()
+        };
+        let silent = &crate::progress::Silent;
+        let (m, _, stats) = shrink(&first, &failure, &area, &judge, &config, silent);
+        assert_eq!((m.receivers.len(), m.occluders.len()), (1, 1));
+        assert_eq!(
+            pairless.load(Ordering::SeqCst),
+            0,
+            "a scene without a pair was run"
+        );
+        assert!(stats.foregone >= 2, "{} foregone", stats.foregone);
+        // the same scenes, a candidate that adds a pair of unknown names
+        let tol = Tolerances {
+            samples: 0,
+            ..Tolerances::default()
+        };
+        let judge = judge_fn(&tol, |scene: &Scene<Rational>| {
+            let mut doc = candidate::binary64(scene)?;
+            doc.pairs.push(ghost_pair());
+            Some(doc)
+        });
+        let Verdict::Fail(failure) = judge(&first, &Scene::from_desc(&first).unwrap()) else {
+            panic!("the first scene fails");
+        };
+        let extra = failure.kind().clone();
+        assert_eq!(extra.name(), "extra-pair");
+        assert!(!extra.needs_pair());
+        let (m, f, stats) = shrink(&first, &failure, &extra, &judge, &config, silent);
+        assert!(m.receivers.is_empty() && m.occluders.is_empty(), "{m:?}");
+        assert!(f.shows(&extra));
+        assert_eq!(stats.foregone, 0);
     }
 
     /// A judge that fails exactly when the scene has a receiver and an
