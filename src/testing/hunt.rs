@@ -1021,6 +1021,15 @@ impl Cursor {
         }
     }
 
+    /// What a look-ahead assumes of the candidate at the cursor: kept after
+    /// a kept step in a galloping pass, where runs of kept steps are
+    /// common, and for a box turned into the hull of its corners (the same
+    /// solid); otherwise a miss, the common verdict.
+    fn likely_kept(&self) -> bool {
+        let pass = self.pass_of();
+        (self.last_kept && gallops(pass)) || pass == Pass::HullOfBox
+    }
+
     /// The candidate at the cursor was not kept (or not usable).
     fn miss(&mut self) {
         if self.chunk > 1 {
@@ -1138,10 +1147,11 @@ type Checked = HashMap<String, Option<Arc<Scene<Rational>>>>;
 /// The shrinking is the greedy sequence of a single cursor: each
 /// candidate is judged in turn and the first that still fails is kept.
 /// With `jobs` above 1, `jobs` runs are kept under way: the next candidate
-/// of that sequence and the ones after it, each proposed by a copy of the
-/// cursor that assumes the verdicts before it (a miss, except a kept step
-/// after a kept step in a galloping pass, where runs of kept steps are
-/// common). Whenever a run ends, the real cursor walks the verdicts known
+/// of that sequence and the ones after it, up to `jobs` candidates ahead,
+/// each proposed by a copy of the cursor that assumes the verdicts before
+/// it (a miss, except a kept step after a kept step in a galloping pass,
+/// where runs of kept steps are common, and a box turned into the hull of
+/// its corners, the same solid). Whenever a run ends, the real cursor walks the verdicts known
 /// so far and a new run starts in its place; verdicts of candidates the
 /// cursor does not reach stay in the cache of verdicts (by the scene's
 /// JSON) in case it reaches them later. The minimal scene is therefore the
@@ -1231,12 +1241,17 @@ pub fn shrink(
                 stats.cut_short = true;
                 break;
             }
-            // keep `jobs` runs under way: the first unknown candidate, then
-            // the ones after it, assuming verdicts
+            // keep up to `jobs` runs under way on the next `jobs` candidates
+            // of the sequence (known ones included), assuming verdicts: a
+            // run on a wrong guess costs a run, so no further
             let mut ahead = cursor.clone();
             let mut next = Some(first);
-            for _ in 0..2 * jobs {
-                let Some(p) = next.take() else { break };
+            let mut depth = 0;
+            while let Some(p) = next.take() {
+                if depth >= jobs {
+                    break;
+                }
+                depth += 1;
                 let desc = p.desc.clone();
                 if !running.contains(&p.key) {
                     if running.len() >= jobs || started >= config.shrink_runs {
@@ -1248,9 +1263,10 @@ pub fn shrink(
                         break;
                     }
                 }
-                let assume = ahead.last_kept && gallops(ahead.pass_of());
-                ahead.advance(&desc, assume);
-                next = ahead.propose(&cache, &mut checked, &mut |_, _, _| {}, &mut |_| {});
+                ahead.advance(&desc, ahead.likely_kept());
+                let mut known = 0;
+                next = ahead.propose(&cache, &mut checked, &mut |_, _, _| known += 1, &mut |_| {});
+                depth += known;
             }
             // the next verdict
             let Ok((p, v)) = results.recv() else { break };
