@@ -22,7 +22,9 @@
 //! smaller in some measure of [`SceneSize`] and larger in none, so the
 //! minimal scene is at most as large as the first failing one in every
 //! measure, and the shrinking ends. Verdicts are cached by the scene's
-//! JSON, so a scene is never judged twice. With several jobs the next
+//! JSON, so a scene is never judged twice, and a scene without a pair is
+//! never judged at all when the failure is a pair's defect
+//! ([`FailureKind::needs_pair`]): it cannot show one. With several jobs the next
 //! candidates of the same greedy sequence are judged at once, each
 //! assuming the verdicts before it; the sequence followed is the one of a
 //! single job, so the result depends neither on `jobs` nor on timing (only
