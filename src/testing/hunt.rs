@@ -22,7 +22,9 @@
 //! smaller in some measure of [`SceneSize`] and larger in none, so the
 //! minimal scene is at most as large as the first failing one in every
 //! measure, and the shrinking ends. Verdicts are cached by the scene's
-//! JSON, so a scene is never judged twice. With several jobs the next
+//! JSON, so a scene is never judged twice, and a scene without a pair is
+//! never judged at all when the failure is a pair's defect
+//! ([`FailureKind::needs_pair`]): it cannot show one. With several jobs the next
 //! candidates of the same greedy sequence are judged at once, each
 //! assuming the verdicts before it; the sequence followed is the one of a
 //! single job, so the result depends neither on `jobs` nor on timing (only
@@ -37,10 +39,10 @@ use crate::progress::Progress;
 use crate::shadow::pipeline::Case;
 use num_bigint::BigInt;
 use num_traits::Zero;
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 use std::fmt;
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
+use std::sync::{mpsc, Arc, Mutex};
 use std::time::{Duration, Instant};
 
 // ------------------------------------------------------------ verdicts
@@ -77,6 +79,15 @@ impl FailureKind {
                 _ => None,
             },
         }
+    }
+
+    /// Whether only a scene with a pair (a receiver and an occluder) can
+    /// fail this way: every defect the oracle finds belongs to a pair except
+    /// `extra-pair`, the one defect of the document itself; so a scene
+    /// without a receiver or without an occluder cannot show the others,
+    /// whatever the candidate writes.
+    pub fn needs_pair(&self) -> bool {
+        matches!(self, FailureKind::Defect { kind, .. } if kind != "extra-pair")
     }
 
     /// A short name: `crash`, `timeout`, `not-a-document` or the defect's
@@ -380,6 +391,9 @@ pub struct ShrinkStats {
     pub steps: usize,
     /// Simplifications that gave an invalid scene (not run).
     pub invalid: usize,
+    /// Simplifications not run because their verdict was known: a scene
+    /// without a pair cannot show a pair's defect.
+    pub foregone: usize,
     /// Runs made ahead (with `jobs` above 1) whose verdicts the shrinking
     /// did not need in the end.
     pub unused: usize,
@@ -960,21 +974,28 @@ struct Cursor {
     /// The last verdict was a kept step (what a look-ahead assumes next).
     last_kept: bool,
     done: bool,
+    /// The failure kept needs a pair ([`FailureKind::needs_pair`]):
+    /// candidates without one are misses known in advance, never run.
+    needs_pair: bool,
+    /// Candidates passed over as such misses.
+    foregone: usize,
     /// The candidates of (pass, chunk) for the current scene.
-    list: Option<(usize, usize, std::sync::Arc<Vec<SceneDesc>>)>,
+    list: Option<(usize, usize, Arc<Vec<SceneDesc>>)>,
 }
 
 /// A candidate to judge: where the cursor was and the scene.
 struct Proposal {
     pass: usize,
     desc: SceneDesc,
-    scene: Scene<Rational>,
+    scene: Arc<Scene<Rational>>,
     key: String,
 }
 
 impl Cursor {
-    fn new(desc: &SceneDesc) -> Cursor {
+    fn new(desc: &SceneDesc, kind: &FailureKind) -> Cursor {
         Cursor {
+            needs_pair: kind.needs_pair(),
+            foregone: 0,
             size: SceneSize::of(desc),
             current: desc.clone(),
             pass: 0,
@@ -991,15 +1012,24 @@ impl Cursor {
         PASSES.get(self.pass).copied().unwrap_or(FINAL_PASS)
     }
 
-    fn candidates(&mut self) -> std::sync::Arc<Vec<SceneDesc>> {
+    fn candidates(&mut self) -> Arc<Vec<SceneDesc>> {
         match &self.list {
             Some((p, c, l)) if *p == self.pass && *c == self.chunk => l.clone(),
             _ => {
-                let l = std::sync::Arc::new(candidates(self.pass_of(), &self.current, self.chunk));
+                let l = Arc::new(candidates(self.pass_of(), &self.current, self.chunk));
                 self.list = Some((self.pass, self.chunk, l.clone()));
                 l
             }
         }
+    }
+
+    /// What a look-ahead assumes of the candidate at the cursor: kept after
+    /// a kept step in a galloping pass, where runs of kept steps are
+    /// common, and for a box turned into the hull of its corners (the same
+    /// solid); otherwise a miss, the common verdict.
+    fn likely_kept(&self) -> bool {
+        let pass = self.pass_of();
+        (self.last_kept && gallops(pass)) || pass == Pass::HullOfBox
     }
 
     /// The candidate at the cursor was not kept (or not usable).
@@ -1049,13 +1079,16 @@ impl Cursor {
 
     /// The next candidate whose verdict is not in `cache`, taking the known
     /// verdicts on the way (`on_known(pass, key, failure)` for each, the
-    /// failure when it was kept, so the real cursor can count them); `None`
-    /// when the shrinking is over.
+    /// failure when it was kept, so the real cursor can count them, and
+    /// `on_invalid(key)` for each invalid scene passed over); `None` when
+    /// the shrinking is over. Scenes are validated once: `checked` keeps
+    /// the outcome by key.
     fn propose(
         &mut self,
-        cache: &std::collections::HashMap<String, Kept>,
-        invalid: &mut HashSet<String>,
+        cache: &HashMap<String, Kept>,
+        checked: &mut Checked,
         on_known: &mut dyn FnMut(usize, &str, Option<&Failure>),
+        on_invalid: &mut dyn FnMut(&str),
     ) -> Option<Proposal> {
         while !self.done {
             let all = self.candidates();
@@ -1068,6 +1101,12 @@ impl Cursor {
                 self.miss();
                 continue;
             }
+            if self.needs_pair && (c.receivers.is_empty() || c.occluders.is_empty()) {
+                // known in advance: no pair, so not the same failure
+                self.foregone += 1;
+                self.miss();
+                continue;
+            }
             let key = c.to_json().to_string();
             if let Some(known) = cache.get(&key) {
                 on_known(self.pass, &key, known.as_deref());
@@ -1075,12 +1114,12 @@ impl Cursor {
                 self.advance(&c.clone(), kept);
                 continue;
             }
-            if invalid.contains(&key) {
-                self.miss();
-                continue;
-            }
-            match Scene::from_desc(c) {
-                Ok(scene) => {
+            let scene = checked
+                .entry(key.clone())
+                .or_insert_with(|| Scene::from_desc(c).ok().map(Arc::new))
+                .clone();
+            match scene {
+                Some(scene) => {
                     return Some(Proposal {
                         pass: self.pass,
                         desc: c.clone(),
@@ -1088,8 +1127,8 @@ impl Cursor {
                         key,
                     })
                 }
-                Err(_) => {
-                    invalid.insert(key);
+                None => {
+                    on_invalid(&key);
                     self.miss();
                 }
             }
@@ -1098,6 +1137,10 @@ impl Cursor {
     }
 }
 
+/// Candidate scenes validated so far, by key: the scene, or `None` when it
+/// is invalid.
+type Checked = HashMap<String, Option<Arc<Scene<Rational>>>>;
+
 /// Shrinks `scene` (on which the judge gave `failure`) while the judge
 /// keeps failing with `kind`: the minimal scene, the failure on it and what
 /// the shrinking did. See the module documentation for the order of the
@@ -1105,13 +1148,16 @@ impl Cursor {
 ///
 /// The shrinking is the greedy sequence of a single cursor: each
 /// candidate is judged in turn and the first that still fails is kept.
-/// With `jobs` above 1, the next `jobs` candidates of that sequence are
-/// judged at once, each proposed by a copy of the cursor that assumes the
-/// verdicts before it (a miss, except a kept step after a kept step in a
-/// galloping pass, where runs of kept steps are common); the real cursor
-/// then walks the verdicts, and those of candidates it does not reach stay
-/// in the cache of verdicts (by the scene's JSON) in case it reaches them
-/// later. The minimal scene is therefore the one of `jobs = 1`.
+/// With `jobs` above 1, `jobs` runs are kept under way: the next candidate
+/// of that sequence and the ones after it, up to `jobs` candidates ahead,
+/// each proposed by a copy of the cursor that assumes the verdicts before
+/// it (a miss, except a kept step after a kept step in a galloping pass,
+/// where runs of kept steps are common, and a box turned into the hull of
+/// its corners, the same solid). Whenever a run ends, the real cursor walks the verdicts known
+/// so far and a new run starts in its place; verdicts of candidates the
+/// cursor does not reach stay in the cache of verdicts (by the scene's
+/// JSON) in case it reaches them later. The minimal scene is therefore the
+/// one of `jobs = 1`.
 pub fn shrink(
     scene: &SceneDesc,
     failure: &Failure,
@@ -1130,66 +1176,130 @@ pub fn shrink(
             .collect(),
         ..ShrinkStats::default()
     };
-    let mut cursor = Cursor::new(scene);
+    let mut cursor = Cursor::new(scene, kind);
     let mut current_failure = failure.clone();
-    let mut cache: std::collections::HashMap<String, Kept> = std::collections::HashMap::new();
+    let mut cache: HashMap<String, Kept> = HashMap::new();
+    let mut checked = Checked::new();
     let mut invalid: HashSet<String> = HashSet::new();
     let mut used: HashSet<String> = HashSet::new();
-    loop {
-        if stats.runs >= config.shrink_runs
-            || config.shrink_time.is_some_and(|t| start.elapsed() >= t)
-        {
-            stats.cut_short = true;
-            break;
-        }
-        // the real cursor takes the known verdicts up to the first unknown
-        let first = {
-            let (steps, passes, cf) = (&mut stats.steps, &mut stats.passes, &mut current_failure);
-            cursor.propose(&cache, &mut invalid, &mut |p, key, f| {
-                used.insert(key.to_string());
-                if let Some(f) = f {
-                    *steps += 1;
-                    passes[p].2 += 1;
-                    *cf = f.clone();
-                }
-            })
+    let take = |stats: &mut ShrinkStats, cache: &mut HashMap<String, Kept>, p: Proposal, v| {
+        stats.runs += 1;
+        stats.passes[p.pass].1 += 1;
+        let kept = match v {
+            Verdict::Fail(f) if f.shows(kind) => Some(f),
+            _ => None,
         };
-        let Some(first) = first else { break };
-        // look ahead: the candidates after it, assuming verdicts
-        let mut plan = vec![first];
-        let mut ahead = cursor.clone();
-        let mut scratch = invalid.clone();
-        let budget = config.shrink_runs - stats.runs;
-        while plan.len() < jobs.min(budget) {
-            let assume = ahead.last_kept && gallops(ahead.pass_of());
-            let last = plan[plan.len() - 1].desc.clone();
-            ahead.advance(&last, assume);
-            match ahead.propose(&cache, &mut scratch, &mut |_, _, _| {}) {
-                Some(p) if plan.iter().all(|q| q.key != p.key) => plan.push(p),
-                _ => break,
+        cache.insert(p.key, kept);
+    };
+    type Ran = (Proposal, std::thread::Result<Verdict>);
+    let (to_run, runs) = mpsc::channel::<Proposal>();
+    let runs = Mutex::new(runs);
+    let (ran, results) = mpsc::channel::<Ran>();
+    let mut panicked = None;
+    std::thread::scope(|s| {
+        for _ in 0..jobs {
+            let (runs, ran) = (&runs, ran.clone());
+            s.spawn(move || loop {
+                let next = runs.lock().unwrap_or_else(|e| e.into_inner()).recv();
+                let Ok(p) = next else { break };
+                let v = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                    judge(&p.desc, &p.scene)
+                }));
+                if ran.send((p, v)).is_err() {
+                    break;
+                }
+            });
+        }
+        // the keys of the runs under way, and how many runs were started
+        let mut running: HashSet<String> = HashSet::new();
+        let mut started = 0usize;
+        loop {
+            if config.shrink_time.is_some_and(|t| start.elapsed() >= t) {
+                stats.cut_short = true;
+                break;
             }
-        }
-        let scenes: Vec<(SceneDesc, Scene<Rational>)> = plan
-            .iter()
-            .map(|p| (p.desc.clone(), p.scene.clone()))
-            .collect();
-        let verdicts = judge_all(&scenes, judge, jobs, false);
-        for (p, v) in plan.iter().zip(verdicts) {
-            let Some(v) = v else { continue };
-            stats.runs += 1;
-            stats.passes[p.pass].1 += 1;
-            let kept = match v {
-                Verdict::Fail(f) if f.shows(kind) => Some(f),
-                _ => None,
+            // the real cursor takes the known verdicts up to the first unknown
+            let first = {
+                let (steps, passes, cf) =
+                    (&mut stats.steps, &mut stats.passes, &mut current_failure);
+                cursor.propose(
+                    &cache,
+                    &mut checked,
+                    &mut |p, key, f| {
+                        used.insert(key.to_string());
+                        if let Some(f) = f {
+                            *steps += 1;
+                            passes[p].2 += 1;
+                            *cf = f.clone();
+                        }
+                    },
+                    &mut |key| {
+                        invalid.insert(key.to_string());
+                    },
+                )
             };
-            cache.insert(p.key.clone(), kept);
+            let Some(first) = first else { break };
+            if !running.contains(&first.key) && started >= config.shrink_runs {
+                stats.cut_short = true;
+                break;
+            }
+            // keep up to `jobs` runs under way on the next `jobs` candidates
+            // of the sequence (known ones included), assuming verdicts: a
+            // run on a wrong guess costs a run, so no further
+            let mut ahead = cursor.clone();
+            let mut next = Some(first);
+            let mut depth = 0;
+            while let Some(p) = next.take() {
+                if depth >= jobs {
+                    break;
+                }
+                depth += 1;
+                let desc = p.desc.clone();
+                if !running.contains(&p.key) {
+                    if running.len() >= jobs || started >= config.shrink_runs {
+                        break;
+                    }
+                    running.insert(p.key.clone());
+                    started += 1;
+                    if to_run.send(p).is_err() {
+                        break;
+                    }
+                }
+                ahead.advance(&desc, ahead.likely_kept());
+                let mut known = 0;
+                next = ahead.propose(&cache, &mut checked, &mut |_, _, _| known += 1, &mut |_| {});
+                depth += known;
+            }
+            // the next verdict
+            let Ok((p, v)) = results.recv() else { break };
+            running.remove(&p.key);
+            match v {
+                Ok(v) => take(&mut stats, &mut cache, p, v),
+                Err(payload) => {
+                    panicked = Some(payload);
+                    break;
+                }
+            }
+            progress.update(
+                (stats.runs as f64 / config.shrink_runs.max(1) as f64).min(1.0),
+                "shrink",
+            );
         }
-        progress.update(
-            (stats.runs as f64 / config.shrink_runs.max(1) as f64).min(1.0),
-            "shrink",
-        );
+        // the workers end after the runs under way
+        drop(to_run);
+        drop(ran);
+    });
+    if let Some(payload) = panicked {
+        std::panic::resume_unwind(payload);
+    }
+    // the runs that were under way when the shrinking ended
+    for (p, v) in results.try_iter() {
+        if let Ok(v) = v {
+            take(&mut stats, &mut cache, p, v);
+        }
     }
     stats.invalid = invalid.len();
+    stats.foregone = cursor.foregone;
     stats.unused = cache.keys().filter(|k| !used.contains(*k)).count();
     progress.finish("shrink");
     stats.time = start.elapsed();
@@ -1289,6 +1399,7 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::testing::candidate;
     use crate::testing::families::sample;
 
     #[test]
@@ -1319,6 +1430,141 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The scene without its receivers (`receivers`) or without its
+    /// occluders.
+    fn without(d: &SceneDesc, receivers: bool) -> SceneDesc {
+        let mut c = d.clone();
+        if receivers {
+            c.receivers.clear();
+            c.optics.receivers.clear();
+        } else {
+            c.occluders.clear();
+            c.optics.occluders.clear();
+        }
+        c
+    }
+
+    /// A document with one pair that no scene here has.
+    fn ghost_pair() -> crate::io::scene::PairDoc {
+        let text = r#"{"format": "penumbra-shadows/1", "pairs": [{"receiver": "ghost",
+            "occluder": "ghost", "case": "none", "penumbra": {"vertices": []},
+            "umbra": {"vertices": []}}]}"#;
+        crate::io::shadows::parse_shadows(text)
+            .expect("a document")
+            .pairs[0]
+            .clone()
+    }
+
+    /// What the shrinker's skip rule rests on, checked on the oracle: on a
+    /// scene without a receiver or without an occluder, whatever the
+    /// candidate writes (the loops of another scene, wrong labels, no pair,
+    /// a pair of unknown names), no failure kind that needs a pair shows;
+    /// on the scene itself, the same documents do show such kinds.
+    #[test]
+    fn a_scene_without_a_pair_shows_no_failure_that_needs_one() {
+        let tol = Tolerances {
+            samples: 0,
+            ..Tolerances::default()
+        };
+        let mut scenes: Vec<SceneDesc> = sample(Family::Flat, 2, 1)
+            .into_iter()
+            .chain(sample(Family::RandomHull, 2, 1))
+            .map(|g| g.desc)
+            .collect();
+        scenes.push(crate::io::scene::parse_scene(crate::DEFAULT_SCENE).unwrap());
+        let mut pair_kinds = 0;
+        for d in &scenes {
+            let full = Scene::from_desc(d).unwrap();
+            let exact = candidate::binary64(&full).expect("a binary64 answer");
+            let mut wrong = exact.clone();
+            for p in &mut wrong.pairs {
+                p.case = "no-such-case".into();
+            }
+            let mut ghost = exact.clone();
+            ghost.pairs.push(ghost_pair());
+            let docs = [exact, wrong.clone(), ShadowsDoc { pairs: vec![] }, ghost];
+            if let Verdict::Fail(f) = verdict_of(check(&full, &wrong, &tol), None) {
+                pair_kinds += f.kinds.iter().filter(|k| k.needs_pair()).count();
+            }
+            for receivers in [true, false] {
+                let bare = Scene::from_desc(&without(d, receivers)).expect("a valid scene");
+                for doc in &docs {
+                    match verdict_of(check(&bare, doc, &tol), None) {
+                        Verdict::Pass => assert!(doc.pairs.is_empty()),
+                        Verdict::Fail(f) => {
+                            assert!(!f.kinds.is_empty());
+                            for k in &f.kinds {
+                                assert!(!k.needs_pair(), "{k} on a scene without a pair");
+                            }
+                        }
+                        Verdict::Skip(e) => panic!("{e}"),
+                    }
+                }
+            }
+        }
+        assert!(pair_kinds >= scenes.len(), "wrong labels are pair defects");
+    }
+
+    /// For a failure that needs a pair, the shrinker never runs a scene
+    /// without one (it counts them as foregone); for the one defect of the
+    /// document itself, `extra-pair`, it does, and reaches the empty scene.
+    #[test]
+    fn only_failures_that_need_a_pair_forgo_the_scenes_without_one() {
+        let first = sample(Family::Flat, 1, 2).remove(0).desc;
+        assert!(first.receivers.len() >= 2 && !first.occluders.is_empty());
+        let area = FailureKind::Defect {
+            kind: "area".into(),
+            region: Some(Region::Penumbra),
+            expected: None,
+        };
+        assert!(area.needs_pair());
+        let pairless = AtomicUsize::new(0);
+        let judge = |d: &SceneDesc, _s: &Scene<Rational>| {
+            if d.receivers.is_empty() || d.occluders.is_empty() {
+                pairless.fetch_add(1, Ordering::SeqCst);
+                Verdict::Pass
+            } else {
+                Verdict::Fail(Box::new(Failure::new(area.clone(), "planted")))
+            }
+        };
+        let Verdict::Fail(failure) = judge(&first, &Scene::from_desc(&first).unwrap()) else {
+            panic!("the first scene fails");
+        };
+        let config = HuntConfig {
+            jobs: 2,
+            ..HuntConfig::default()
+        };
+        let silent = &crate::progress::Silent;
+        let (m, _, stats) = shrink(&first, &failure, &area, &judge, &config, silent);
+        assert_eq!((m.receivers.len(), m.occluders.len()), (1, 1));
+        assert_eq!(
+            pairless.load(Ordering::SeqCst),
+            0,
+            "a scene without a pair was run"
+        );
+        assert!(stats.foregone >= 2, "{} foregone", stats.foregone);
+        // the same scenes, a candidate that adds a pair of unknown names
+        let tol = Tolerances {
+            samples: 0,
+            ..Tolerances::default()
+        };
+        let judge = judge_fn(&tol, |scene: &Scene<Rational>| {
+            let mut doc = candidate::binary64(scene)?;
+            doc.pairs.push(ghost_pair());
+            Some(doc)
+        });
+        let Verdict::Fail(failure) = judge(&first, &Scene::from_desc(&first).unwrap()) else {
+            panic!("the first scene fails");
+        };
+        let extra = failure.kind().clone();
+        assert_eq!(extra.name(), "extra-pair");
+        assert!(!extra.needs_pair());
+        let (m, f, stats) = shrink(&first, &failure, &extra, &judge, &config, silent);
+        assert!(m.receivers.is_empty() && m.occluders.is_empty(), "{m:?}");
+        assert!(f.shows(&extra));
+        assert_eq!(stats.foregone, 0);
     }
 
     /// A judge that fails exactly when the scene has a receiver and an
