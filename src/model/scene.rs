@@ -600,7 +600,7 @@ impl Scene<Rational> {
             q1: point(&desc.light.q1),
             q2: point(&desc.light.q2),
         };
-        // the light's rules are decided on the filtered twins (exact signs)
+        // the light's rules are decided on the fast twins (exact signs)
         let fast_light = [&light.q1, &light.q2].map(|q| q.map(Filtered::from_rational));
         let mut occluders = Vec::new();
         for (index, o) in desc.occluders.iter().enumerate() {
