@@ -194,6 +194,95 @@ impl PartialEq for Fraction {
     }
 }
 
+/// The greatest common divisor of `a` and `b` (`gcd(0, 0) = 0`).
+///
+/// The values the kernel reduces are a few limbs long (output coordinates:
+/// about 120 bits each part, some a few hundred), where `num-integer`'s
+/// binary gcd allocates a new number at every one-bit step. This one runs
+/// Lehmer's algorithm (Knuth, TAOCP vol. 2, 4.5.2, Algorithm L): the
+/// quotients of the leading 64 bits are simulated on machine words and
+/// applied to the full numbers as one 2 x 2 step, about 60 bits at a time;
+/// below 2^128 the binary algorithm finishes on `u128`.
+pub(crate) fn gcd(a: &BigUint, b: &BigUint) -> BigUint {
+    let (mut a, mut b) = if a >= b {
+        (a.clone(), b.clone())
+    } else {
+        (b.clone(), a.clone())
+    };
+    loop {
+        if let (Some(x), Some(y)) = (to_u128(&a), to_u128(&b)) {
+            return BigUint::from(gcd_u128(x, y));
+        }
+        if b.is_zero() {
+            return a;
+        }
+        // a >= b > 0, a at least 2^128
+        let shift = a.bits() - 64;
+        let x = to_u128(&(&a >> shift)).expect("64 bits") as i128;
+        let y = to_u128(&(&b >> shift)).expect("at most 64 bits") as i128;
+        // cofactors: a' = ca a + cb b, b' = cc a + cd b
+        let (mut ca, mut cb, mut cc, mut cd) = (1i128, 0i128, 0i128, 1i128);
+        let (mut x, mut y) = (x, y);
+        while y + cc != 0 && y + cd != 0 {
+            let q = (x + ca) / (y + cc);
+            if q != (x + cb) / (y + cd) {
+                break;
+            }
+            (ca, cc) = (cc, ca - q * cc);
+            (cb, cd) = (cd, cb - q * cd);
+            (x, y) = (y, x - q * y);
+        }
+        if cb != 0 {
+            // the step is unimodular, so the gcd is kept; Knuth's conditions
+            // keep both results non-negative and smaller (magnitudes are
+            // taken, and progress checked, anyway)
+            let (ba, bb) = (BigInt::from(a.clone()), BigInt::from(b.clone()));
+            let na = (&ba * BigInt::from(ca) + &bb * BigInt::from(cb))
+                .into_parts()
+                .1;
+            let nb = (&ba * BigInt::from(cc) + &bb * BigInt::from(cd))
+                .into_parts()
+                .1;
+            let (na, nb) = if na >= nb { (na, nb) } else { (nb, na) };
+            if na < a {
+                (a, b) = (na, nb);
+                continue;
+            }
+        }
+        // no quotient simulated: one full division step
+        let r = &a % &b;
+        a = b;
+        b = r;
+    }
+}
+
+fn to_u128(x: &BigUint) -> Option<u128> {
+    use num_traits::ToPrimitive;
+    x.to_u128()
+}
+
+/// Stein's binary gcd on machine words.
+fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
+    if a == 0 {
+        return b;
+    }
+    if b == 0 {
+        return a;
+    }
+    let shift = (a | b).trailing_zeros();
+    a >>= a.trailing_zeros();
+    loop {
+        b >>= b.trailing_zeros();
+        if a > b {
+            std::mem::swap(&mut a, &mut b);
+        }
+        b -= a;
+        if b == 0 {
+            return a << shift;
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -322,94 +411,5 @@ mod tests {
             Fraction::from_f64(2.0).div(&Fraction::zero()).to_rational(),
             q(0, 1)
         );
-    }
-}
-
-/// The greatest common divisor of `a` and `b` (`gcd(0, 0) = 0`).
-///
-/// The values the kernel reduces are a few limbs long (output coordinates:
-/// about 120 bits each part, some a few hundred), where `num-integer`'s
-/// binary gcd allocates a new number at every one-bit step. This one runs
-/// Lehmer's algorithm (Knuth, TAOCP vol. 2, 4.5.2, Algorithm L): the
-/// quotients of the leading 64 bits are simulated on machine words and
-/// applied to the full numbers as one 2 x 2 step, about 60 bits at a time;
-/// below 2^128 the binary algorithm finishes on `u128`.
-pub(crate) fn gcd(a: &BigUint, b: &BigUint) -> BigUint {
-    let (mut a, mut b) = if a >= b {
-        (a.clone(), b.clone())
-    } else {
-        (b.clone(), a.clone())
-    };
-    loop {
-        if let (Some(x), Some(y)) = (to_u128(&a), to_u128(&b)) {
-            return BigUint::from(gcd_u128(x, y));
-        }
-        if b.is_zero() {
-            return a;
-        }
-        // a >= b > 0, a at least 2^128
-        let shift = a.bits() - 64;
-        let x = to_u128(&(&a >> shift)).expect("64 bits") as i128;
-        let y = to_u128(&(&b >> shift)).expect("at most 64 bits") as i128;
-        // cofactors: a' = ca a + cb b, b' = cc a + cd b
-        let (mut ca, mut cb, mut cc, mut cd) = (1i128, 0i128, 0i128, 1i128);
-        let (mut x, mut y) = (x, y);
-        while y + cc != 0 && y + cd != 0 {
-            let q = (x + ca) / (y + cc);
-            if q != (x + cb) / (y + cd) {
-                break;
-            }
-            (ca, cc) = (cc, ca - q * cc);
-            (cb, cd) = (cd, cb - q * cd);
-            (x, y) = (y, x - q * y);
-        }
-        if cb != 0 {
-            // the step is unimodular, so the gcd is kept; Knuth's conditions
-            // keep both results non-negative and smaller (magnitudes are
-            // taken, and progress checked, anyway)
-            let (ba, bb) = (BigInt::from(a.clone()), BigInt::from(b.clone()));
-            let na = (&ba * BigInt::from(ca) + &bb * BigInt::from(cb))
-                .into_parts()
-                .1;
-            let nb = (&ba * BigInt::from(cc) + &bb * BigInt::from(cd))
-                .into_parts()
-                .1;
-            let (na, nb) = if na >= nb { (na, nb) } else { (nb, na) };
-            if na < a {
-                (a, b) = (na, nb);
-                continue;
-            }
-        }
-        // no quotient simulated: one full division step
-        let r = &a % &b;
-        a = b;
-        b = r;
-    }
-}
-
-fn to_u128(x: &BigUint) -> Option<u128> {
-    use num_traits::ToPrimitive;
-    x.to_u128()
-}
-
-/// Stein's binary gcd on machine words.
-fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
-    if a == 0 {
-        return b;
-    }
-    if b == 0 {
-        return a;
-    }
-    let shift = (a | b).trailing_zeros();
-    a >>= a.trailing_zeros();
-    loop {
-        b >>= b.trailing_zeros();
-        if a > b {
-            std::mem::swap(&mut a, &mut b);
-        }
-        b -= a;
-        if b == 0 {
-            return a << shift;
-        }
     }
 }

@@ -1024,9 +1024,9 @@ mod tests {
                                 1 => p.y = p.y.clone() + d,
                                 _ => p.z = p.z.clone() + d,
                             }
-                            let exact = build_unchecked(pts.clone(), &faces)
+                            let exact = build_unchecked(pts.clone(), faces)
                                 .and_then(|poly| check_convex(&poly, &pts));
-                            let fast = build_unchecked(filtered_points(&pts), &faces)
+                            let fast = build_unchecked(filtered_points(&pts), faces)
                                 .and_then(|poly| check_convex(&poly, &pts));
                             assert_eq!(fast, exact, "vertex {v} axis {axis} by {sign} 2^-{k}");
                             // validation itself (probes first, filtered when
