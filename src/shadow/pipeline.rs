@@ -374,6 +374,59 @@ pub fn pair_shadow<N: Scalar>(
     }
 }
 
+/// [`pair_shadow`] with its own occluder view, for the recomputation of a
+/// pair whose certified first pass found it inside the penumbra volume and
+/// took the same branches (`crate::shadow::two_pass`): on the common path
+/// (both light endpoints lit, the projection regime, the default
+/// construction) the loops need only the silhouettes, so the tangency and
+/// the shadow volumes (most of the view's work) are not computed and the
+/// test against the penumbra volume, already decided, is not asked again.
+/// Every other path computes the whole view and runs [`pair_shadow`].
+/// Either way the result is [`pair_shadow`]'s, value for value.
+pub(crate) fn pair_shadow_recomputed<N: Scalar>(
+    scene: &Scene<N>,
+    ri: usize,
+    oi: usize,
+    options: PairOptions,
+) -> Result<PairShadow<N>, ShadowError> {
+    let rec = &scene.receivers[ri];
+    let poly = &scene.occluders[oi].polyhedron;
+    let light = &scene.light;
+    let whole =
+        || occluder_view(oi, poly, light).and_then(|v| pair_shadow(scene, ri, oi, &v, options));
+    if options.construction != Construction::HullIntersection {
+        return whole();
+    }
+    let plane = rec.chart.plane();
+    let (h1, h2) = (plane.eval(&light.q1), plane.eval(&light.q2));
+    let lit = |h: &N| h.sign() == Sign::Positive;
+    if !lit(&h1)
+        || !lit(&h2)
+        || regime(&rec.chart, poly, &light.q1, &light.q2) != Regime::Projection
+    {
+        return whole();
+    }
+    let sil = |q: &Point3<N>, endpoint: &'static str| {
+        silhouette(poly, q).map_err(|error| ShadowError::Silhouette {
+            occluder: oi,
+            endpoint,
+            error,
+        })
+    };
+    let view = OccluderView {
+        sil1: sil(&light.q1, "q1")?,
+        sil2: sil(&light.q2, "q2")?,
+        // (read by the strings construction and the volume paths only)
+        tangency: None,
+        volumes: ShadowVolumes {
+            u1: Vec::new(),
+            u2: Vec::new(),
+            penumbra: Vec::new(),
+        },
+    };
+    projection_pair(scene, ri, oi, &view, options, &h1, &h2)
+}
+
 /// A pair whose light segment reaches the receiver plane: the light is
 /// clipped to its closed part on the lit side (docs/geometry.md, section 1).
 fn clipped_light_pair<N: Scalar>(

@@ -18,7 +18,8 @@
 use crate::kernel::{certified, Deferred, Scalar};
 use crate::model::scene::Scene;
 use crate::shadow::pipeline::{
-    occluder_view, pair_shadow, OccluderView, PairOptions, PairShadow, ShadowError,
+    occluder_view, pair_shadow, pair_shadow_recomputed, OccluderView, PairOptions, PairShadow,
+    ShadowError,
 };
 use std::cell::Cell;
 use std::sync::{Arc, OnceLock};
@@ -151,8 +152,7 @@ fn deferred_pair<'a, N: Scalar>(
     let scene = Arc::clone(scene());
     let later = Arc::new(Deferred::new(move || {
         let s = &*scene;
-        let pair = occluder_view(oi, &s.occluders[oi].polyhedron, &s.light)
-            .and_then(|v| pair_shadow(s, ri, oi, &v, options));
+        let pair = pair_shadow_recomputed(s, ri, oi, options);
         let mut values = Vec::new();
         if let Ok(pair) = pair {
             pair.map(|v| {
