@@ -221,7 +221,7 @@ impl<N: Scalar> Face<N> {
     /// `orient3d` of the triple and `p`.
     ///
     /// A validated exact polyhedron evaluates it on first demand (most runs
-    /// decide everything on the filtered twin and never ask): the plane
+    /// decide everything on the fast twin and never ask): the plane
     /// through the triple, computed as the filtered kernel's expression and
     /// reduced once, the value the eager construction had.
     pub fn plane(&self) -> &Plane<N> {
