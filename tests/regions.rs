@@ -87,6 +87,21 @@ fn assert_area_near(r: &ReceiverRegions, c: PointClass, want: f64, tol: f64) {
     );
 }
 
+/// Every component's certified area has a relative width of at most 1e-12.
+fn assert_tight_areas(r: &ReceiverRegions) {
+    for c in &r.components {
+        let (lo, hi) = (c.area.lo, c.area.hi);
+        assert!(lo > 0.0 && lo <= hi, "{:?}", c.area);
+        assert!(
+            hi - lo <= 1e-12 * lo,
+            "{:?} component of {} cells: relative width {:e}",
+            c.class,
+            c.cells,
+            (hi - lo) / lo
+        );
+    }
+}
+
 fn class_area(r: &ReceiverRegions, c: PointClass) -> (f64, f64) {
     r.of_class(c)
         .fold((0.0, 0.0), |a, k| (a.0 + k.area.lo, a.1 + k.area.hi))
@@ -194,10 +209,13 @@ fn one_occluder(light: ([&str; 3], [&str; 3]), penumbra_components: usize) {
         penumbra_components
     );
     assert_eq!(r.of_class(PointClass::Lit).count(), 1);
-    let tol = 1e-9;
-    assert_area_near(r, PointClass::Umbra, umbra, tol);
-    assert_area_near(r, PointClass::Penumbra, pen - umbra, tol);
-    assert_area_near(r, PointClass::Lit, 36.0 - pen, tol);
+    // the loops' exact areas, rounded to binary64 (and the differences):
+    // within a few ulps
+    assert_tight_areas(r);
+    let tol = 1e-14;
+    assert_area_near(r, PointClass::Umbra, umbra, tol * umbra);
+    assert_area_near(r, PointClass::Penumbra, pen - umbra, tol * pen);
+    assert_area_near(r, PointClass::Lit, 36.0 - pen, tol * 36.0);
     // every point: the loops' containment decides the class
     let mut rng = Mix(7);
     for _ in 0..300 {
@@ -242,9 +260,10 @@ fn disjoint_penumbrae_are_the_two_pairs_loops() {
     assert_eq!(r.of_class(PointClass::Umbra).count(), 2);
     assert_eq!(r.of_class(PointClass::Penumbra).count(), 2);
     assert_eq!(r.of_class(PointClass::Lit).count(), 1);
-    let tol = 1e-9;
-    assert_area_near(r, PointClass::Umbra, umbra, tol);
-    assert_area_near(r, PointClass::Penumbra, pen - umbra, tol);
+    assert_tight_areas(r);
+    let tol = 1e-14;
+    assert_area_near(r, PointClass::Umbra, umbra, tol * pen);
+    assert_area_near(r, PointClass::Penumbra, pen - umbra, tol * pen);
     let mut rng = Mix(5);
     for _ in 0..300 {
         let c = Point2::new(rng.rat(-3, 3), rng.rat(-3, 3));
@@ -288,6 +307,7 @@ fn locate_agrees_with_classify_on_box_scenes() {
                 r.components.len(),
                 r.of_class(PointClass::Umbra).count()
             );
+            assert_tight_areas(r);
             check_locate(&scene, r, 100, seed);
             check_boundary_points(&scene, r, 2);
         }
@@ -387,10 +407,17 @@ fn two_blades_cast_four_umbra_components() {
         .iter()
         .fold((0.0, 0.0), |a, k| (a.0 + k.area.lo, a.1 + k.area.hi));
     let floor = f(&area2(&scene.receivers[0].polygon)) / 2.0;
+    let tol = 1e-14 * floor; // the binary64 sums of the bounds
     assert!(
-        total.0 - 1e-9 <= floor && floor <= total.1 + 1e-9,
+        total.0 - tol <= floor && floor <= total.1 + tol,
         "{total:?} vs {floor}"
     );
+    // the certified widths (the conic components' were about 1e-10 with
+    // the binary64 closed form)
+    assert_tight_areas(r);
+    assert!(umbra
+        .iter()
+        .all(|c| c.area.hi - c.area.lo <= 1e-12 * c.area.lo));
     // Monte Carlo: the points are uniform on the floor (its bounding box is
     // the floor), so the umbra fraction estimates the umbra's share of the
     // area; the certified areas must agree within 4 standard deviations.

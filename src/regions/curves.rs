@@ -12,9 +12,10 @@
 //!
 //! Areas: `integral sqrt(a x^2 + b x + c) dx` in closed form (e.g. Gradshteyn
 //! and Ryzhik, Table of Integrals, 2.262.1 with 2.261), evaluated in
-//! binary64 with an error bound (see [`Curve::antiderivative`]).
+//! rational interval arithmetic (see [`Curve::antiderivative_precise`]).
 
 use super::algebra::{quadratic_roots, Iv, Quad};
+use super::precise::Ball;
 use crate::kernel::Rational;
 use num_bigint::BigInt;
 use num_traits::{One, Signed, Zero};
@@ -248,97 +249,28 @@ impl Curve {
         let signed = if sign < 0 { root.negated() } else { root };
         bx.negated().plus(signed).over(Iv::point(2.0).times(iv(c)))
     }
-
-    /// The antiderivative `G(x)` of a branch `y(x)` (in whatever coordinates
-    /// the curve is written; callers shift the curve so that x and y are
-    /// small), enclosed for `x` in the interval: `G(x) = m x^2 / 2 + q x` for
-    /// a line; for a conic `(-(B x^2 / 2 + E x) + s F(x)) / (2 C)` with
-    /// `F' = sqrt(disc)`. F is evaluated in binary64 at the interval's
-    /// midpoint; the bound adds `2^-45` times the sum of the magnitudes of
-    /// its terms (far above the few roundings and the library's `ln`,
-    /// `asin` and `sqrt`, documented within an ulp or two) and the width of
-    /// the interval times a bound of `|y|`.
-    pub fn antiderivative(&self, sign: i8, x: Iv) -> Iv {
-        let xm = x.mid();
-        let w = x.hi - x.lo;
-        let ymag = {
-            let v = self.branch_interval(sign, x);
-            v.lo.abs().max(v.hi.abs())
-        };
-        let (val, mag) = if self.is_line() {
-            let (m, q) = self.slope_intercept();
-            let (m, q) = (
-                crate::io::number::nearest_f64(&m),
-                crate::io::number::nearest_f64(&q),
-            );
-            let t1 = 0.5 * m * xm * xm;
-            let t2 = q * xm;
-            (
-                t1 + t2,
-                t1.abs() + t2.abs() + m.abs() * xm * xm + q.abs() * xm.abs(),
-            )
-        } else {
-            let f = |v: &Rational| crate::io::number::nearest_f64(v);
-            let [_, b, c, _, e, _] = &self.c;
-            let [p0, p1, p2] = self.disc();
-            let (g, gm) = sqrt_quadratic_integral(f(&p2), f(&p1), f(&p0), xm);
-            let (b, c, e) = (f(b), f(c), f(e));
-            let t1 = -(0.5 * b * xm * xm + e * xm);
-            let s = if sign < 0 { -1.0 } else { 1.0 };
-            let val = (t1 + s * g) / (2.0 * c);
-            (
-                val,
-                (t1.abs() + gm + (b * xm * xm).abs() + (e * xm).abs()) / (2.0 * c).abs()
-                    + val.abs(),
-            )
-        };
-        let err = mag * 2f64.powi(-45) + ymag * w + f64::MIN_POSITIVE;
-        Iv {
-            lo: val - err,
-            hi: val + err,
-        }
-    }
 }
 
-/// `F(x)` with `F' = sqrt(a x^2 + b x + c)` (where positive), and the sum of
-/// the magnitudes of its terms.
-pub fn sqrt_quadratic_integral(a: f64, b: f64, c: f64, x: f64) -> (f64, f64) {
-    let disc = (a * x * x + b * x + c).max(0.0);
-    let s = disc.sqrt();
-    if a == 0.0 {
-        if b == 0.0 {
-            return (c.max(0.0).sqrt() * x, (c.max(0.0).sqrt() * x).abs());
+impl Curve {
+    /// The antiderivative `G(x)` of a branch `y(x)`: `m x^2 / 2 + q x` for a
+    /// line; for a conic `(-(B x^2 / 2 + E x) + s F(x)) / (2 C)` with
+    /// `F' = sqrt(disc)` (`precise::sqrt_quadratic_integral`). Enclosed for
+    /// `x` in the ball with rational arithmetic at about `p` bits: no
+    /// binary64 function is involved. `None` when the precision does not
+    /// suffice to choose a branch of the closed form.
+    pub fn antiderivative_precise(&self, sign: i8, x: &Ball, p: u32) -> Option<Ball> {
+        let x2 = x.mul(x, p);
+        if self.is_line() {
+            let (m, q) = self.slope_intercept();
+            return Some(x2.scale(&(m / r(2)), p).add(&x.scale(&q, p), p));
         }
-        let v = 2.0 / (3.0 * b) * disc * s;
-        return (v, v.abs());
+        let [_, b, c, _, e, _] = &self.c;
+        let [p0, p1, p2] = self.disc();
+        let f = super::precise::sqrt_quadratic_integral(&p2, &p1, &p0, x, p)?;
+        let t1 = x2.scale(&(b / r(2)), p).add(&x.scale(e, p), p).neg();
+        let f = if sign < 0 { f.neg() } else { f };
+        Some(t1.add(&f, p).scale(&(Rational::one() / (r(2) * c)), p))
     }
-    let u = 2.0 * a * x + b;
-    let t1 = u * s / (4.0 * a);
-    let k = (4.0 * a * c - b * b) / (8.0 * a);
-    if k == 0.0 {
-        return (t1, t1.abs());
-    }
-    let integral_inv = if a > 0.0 {
-        // (1 / sqrt a) ln |2 sqrt(a) s + u|, written without cancellation
-        let sa = a.sqrt();
-        let l = if u >= 0.0 {
-            (2.0 * sa * s + u).ln()
-        } else {
-            (4.0 * a * c - b * b).abs().ln() - (2.0 * sa * s - u).ln()
-        };
-        l / sa
-    } else {
-        let sa = (-a).sqrt();
-        let root = (b * b - 4.0 * a * c).max(0.0).sqrt();
-        let arg = if root > 0.0 {
-            (u / root).clamp(-1.0, 1.0)
-        } else {
-            0.0
-        };
-        -arg.asin() / sa
-    };
-    let t2 = k * integral_inv;
-    (t1 + t2, t1.abs() + t2.abs())
 }
 
 #[cfg(test)]
@@ -347,6 +279,48 @@ mod tests {
 
     fn q(n: i64, d: i64) -> Rational {
         Rational::new(BigInt::from(n), BigInt::from(d))
+    }
+
+    /// A binary64 transcription of the closed form of
+    /// `precise::sqrt_quadratic_integral` (value and the sum of the
+    /// magnitudes of its terms), checked here by differentiating back.
+    fn sqrt_quadratic_integral(a: f64, b: f64, c: f64, x: f64) -> (f64, f64) {
+        let disc = (a * x * x + b * x + c).max(0.0);
+        let s = disc.sqrt();
+        if a == 0.0 {
+            if b == 0.0 {
+                return (c.max(0.0).sqrt() * x, (c.max(0.0).sqrt() * x).abs());
+            }
+            let v = 2.0 / (3.0 * b) * disc * s;
+            return (v, v.abs());
+        }
+        let u = 2.0 * a * x + b;
+        let t1 = u * s / (4.0 * a);
+        let k = (4.0 * a * c - b * b) / (8.0 * a);
+        if k == 0.0 {
+            return (t1, t1.abs());
+        }
+        let integral_inv = if a > 0.0 {
+            // (1 / sqrt a) ln |2 sqrt(a) s + u|, written without cancellation
+            let sa = a.sqrt();
+            let l = if u >= 0.0 {
+                (2.0 * sa * s + u).ln()
+            } else {
+                (4.0 * a * c - b * b).abs().ln() - (2.0 * sa * s - u).ln()
+            };
+            l / sa
+        } else {
+            let sa = (-a).sqrt();
+            let root = (b * b - 4.0 * a * c).max(0.0).sqrt();
+            let arg = if root > 0.0 {
+                (u / root).clamp(-1.0, 1.0)
+            } else {
+                0.0
+            };
+            -arg.asin() / sa
+        };
+        let t2 = k * integral_inv;
+        (t1 + t2, t1.abs() + t2.abs())
     }
 
     /// F' = sqrt(disc): checked against central differences for the three
@@ -381,12 +355,17 @@ mod tests {
         assert_eq!(v.len(), 2);
         assert_eq!(v[0].1, Quad::rational(q(-4, 5)));
         assert_eq!(v[1].1, Quad::rational(q(4, 5)));
-        let g1 = circle.antiderivative(1, Iv::point(1.0));
-        let g0 = circle.antiderivative(1, Iv::point(-1.0));
-        let area = g1.minus(g0);
-        let half = std::f64::consts::FRAC_PI_2;
-        assert!(area.lo <= half && half <= area.hi, "{area:?}");
-        assert!(area.hi - area.lo < 1e-12);
+        let p = 80;
+        let g = |x: i64| {
+            circle
+                .antiderivative_precise(1, &Ball::point(q(x, 1)), p)
+                .expect("defined")
+        };
+        let area = g(1).sub(&g(-1), p);
+        let f = crate::io::number::nearest_f64;
+        let half = std::f64::consts::FRAC_PI_2; // within half an ulp of pi / 2
+        assert!(f(&area.lo) <= half * (1.0 + 2e-16) && half * (1.0 - 2e-16) <= f(&area.hi));
+        assert!(f(&area.width()) < 1e-20, "{area:?}");
         let vt = circle.vertical_tangents();
         assert_eq!(vt, vec![Quad::rational(q(-1, 1)), Quad::rational(q(1, 1))]);
         // the line y = x / 2 meets it at x = +-2/sqrt5

@@ -35,6 +35,7 @@
 
 use super::algebra::{rational_between, Iv, Quad};
 use super::curves::{Branch, Curve};
+use super::precise::{self, Ball};
 use crate::kernel::{Filtered, Point2, Point3, Rational, Scalar, Sign};
 use crate::model::polyhedron::ConvexPolyhedron;
 use crate::model::scene::Scene;
@@ -160,8 +161,10 @@ pub struct Cell {
     pub class: PointClass,
     /// An exact interior point (sheared chart).
     pub sample: (Rational, Rational),
-    /// Its area, enclosed.
+    /// Its area, enclosed (binary64, rounded outwards from `area_bounds`).
     pub area: Iv,
+    /// Rational bounds of its area.
+    pub area_bounds: (Rational, Rational),
     /// Its component.
     pub component: usize,
 }
@@ -937,6 +940,7 @@ fn attempt(
     let mut comp_of: HashMap<usize, usize> = HashMap::new();
     let mut comps: Vec<Component> = Vec::new();
     let mut biggest: Vec<f64> = Vec::new();
+    let mut sums: Vec<(Rational, Rational)> = Vec::new();
     #[allow(clippy::needless_range_loop)]
     for ci in 0..cells.len() {
         let root = uf.find(ci);
@@ -950,11 +954,13 @@ fn attempt(
                 cells: 0,
             });
             biggest.push(-1.0);
+            sums.push((q(0), q(0)));
             comps.len() - 1
         });
         cells[ci].component = k;
         let c = &mut comps[k];
-        c.area = c.area.plus(cells[ci].area);
+        sums[k].0 += &cells[ci].area_bounds.0;
+        sums[k].1 += &cells[ci].area_bounds.1;
         c.cells += 1;
         if cells[ci].area.lo > biggest[k] {
             biggest[k] = cells[ci].area.lo;
@@ -962,6 +968,14 @@ fn attempt(
             c.sample_chart = Point2::new(x - &shear * y, y.clone());
             c.sample = ctx.lift(x, y);
         }
+    }
+    // The component areas: exact sums of the cells' bounds, rounded
+    // outwards once.
+    for (c, (lo, hi)) in comps.iter_mut().zip(&sums) {
+        c.area = Iv {
+            lo: Iv::of(lo).lo,
+            hi: Iv::of(hi).hi,
+        };
     }
     let mut out_pieces = Vec::new();
     for (b, x0, x1, below, above) in pieces {
@@ -1256,6 +1270,7 @@ fn trapezoid(
                 class,
                 sample: (xsamp.clone(), ysamp),
                 area: Iv::point(0.0),
+                area_bounds: (q(0), q(0)),
                 component: 0,
             });
         }
@@ -1276,14 +1291,12 @@ fn trapezoid(
             }))
             .collect();
         for (j, &ci) in sub_cells.iter().enumerate() {
-            cells[ci].area = cell_area(
-                &ctx.curves,
-                &lower[j],
-                &upper[j],
-                &xs[k],
-                &xs[k + 1],
-                &cells[ci].sample,
-            );
+            let (lo, hi) = cell_area(&ctx.curves, &lower[j], &upper[j], &xs[k], &xs[k + 1]);
+            cells[ci].area = Iv {
+                lo: Iv::of(&lo).lo,
+                hi: Iv::of(&hi).hi,
+            };
+            cells[ci].area_bounds = (lo, hi);
         }
         subs.push(Sub {
             branches,
@@ -1300,43 +1313,89 @@ fn trapezoid(
     Ok(trap)
 }
 
-/// The area of a cell between two branches over `(x0, x1)`, enclosed.
+/// The area of a cell between two branches over `(x0, x1)`: rational
+/// bounds (dyadic, so that sums stay short) whose relative width is at most
+/// `2^-50`, or at most what 1024-bit arithmetic achieves.
 fn cell_area(
     curves: &[Curve],
     lower: &Branch,
     upper: &Branch,
     x0: &Quad,
     x1: &Quad,
-    s: &(Rational, Rational),
-) -> Iv {
+) -> (Rational, Rational) {
     // Two lines: the area dm (x1^2 - x0^2) / 2 + dq (x1 - x0) exactly, when
     // the ends share their radical (or are rational).
     if lower.sign == 0 && upper.sign == 0 {
         let (m1, q1) = curves[lower.curve].slope_intercept();
         let (m2, q2) = curves[upper.curve].slope_intercept();
         if let Some(v) = line_strip_area(&(m2 - m1), &(q2 - q1), x0, x1) {
-            let iv = v.interval();
-            return Iv {
-                lo: iv.lo.max(0.0),
-                hi: iv.hi,
-            };
+            if let Some(r) = v.as_rational() {
+                return (r.clone(), r.clone());
+            }
+            let mut bits = 64;
+            loop {
+                let (lo, hi) = v.bounds(bits);
+                let (lo, hi) = (precise::down(&lo, 64), precise::up(&hi, 64));
+                if lo.is_positive() && (&hi - &lo) * precise_factor() <= lo || bits >= 1024 {
+                    return (lo.max(q(0)), hi);
+                }
+                bits *= 2;
+            }
         }
     }
-    let one = q(1);
-    let a = x0.affine(&one, &-&s.0).interval();
-    let b = x1.affine(&one, &-&s.0).interval();
-    let g = |br: &Branch, x: Iv| {
-        curves[br.curve]
-            .shifted(&s.0, &s.1)
-            .antiderivative(br.sign, x)
-    };
-    let top = g(upper, b).minus(g(upper, a));
-    let bot = g(lower, b).minus(g(lower, a));
-    let v = top.minus(bot);
-    Iv {
-        lo: v.lo.max(0.0),
-        hi: v.hi,
+    let mut best: Option<Ball> = None;
+    for p in [64u32, 128, 256, 512, 1024] {
+        let a = Ball::of_quad(x0, p);
+        let b = Ball::of_quad(x1, p);
+        let g = |br: &Branch, x: &Ball| curves[br.curve].antiderivative_precise(br.sign, x, p);
+        let v = (|| {
+            let top = g(upper, &b)?.sub(&g(upper, &a)?, p);
+            let bot = g(lower, &b)?.sub(&g(lower, &a)?, p);
+            Some(top.sub(&bot, p))
+        })();
+        if let Some(v) = v {
+            let v = Ball {
+                lo: v.lo.max(q(0)),
+                hi: v.hi,
+            };
+            if v.lo.is_positive() && v.width() * precise_factor() <= v.lo {
+                return (v.lo, v.hi);
+            }
+            best = Some(v);
+        }
     }
+    match best {
+        Some(v) => (v.lo, v.hi),
+        // No precision sufficed to choose a branch of the closed form (not
+        // seen): the bound of the cell's bounding box.
+        None => (q(0), bounding_area(curves, lower, upper, x0, x1)),
+    }
+}
+
+/// `2^50`: the cells' areas are computed to a relative width of `2^-50`.
+fn precise_factor() -> Rational {
+    Rational::from_integer(BigInt::from(1u64 << 50))
+}
+
+/// An upper bound of a cell's area: its abscissa range times the largest
+/// difference of the two branches' enclosures over it.
+fn bounding_area(
+    curves: &[Curve],
+    lower: &Branch,
+    upper: &Branch,
+    x0: &Quad,
+    x1: &Quad,
+) -> Rational {
+    let x = Iv {
+        lo: x0.interval().lo,
+        hi: x1.interval().hi,
+    };
+    let t = curves[upper.curve].branch_interval(upper.sign, x);
+    let b = curves[lower.curve].branch_interval(lower.sign, x);
+    let h = t.hi - b.lo;
+    let w = x.hi - x.lo;
+    let v = (h * w * (1.0 + 1e-9)).abs();
+    Rational::from_float(v).unwrap_or_else(|| Rational::from_integer(BigInt::from(u64::MAX)))
 }
 
 /// `dm (b^2 - a^2) / 2 + dq (b - a)` exactly, if `a` and `b` are rational

@@ -7,12 +7,15 @@
 //! * `algebra`: exact numbers `a + b sqrt(d)` and binary64 enclosures (the
 //!   curve kernel's numbers; no geometry);
 //! * `curves`: lines and conics, branches, meets, antiderivatives;
+//! * `precise`: certified enclosures at any precision (rational interval
+//!   ends, `ln`, `atan`, `asin` by series with bounded tails), for areas;
 //! * `decompose`: the algorithm (the two-level vertical decomposition, the
 //!   components, point location).
 
 pub mod algebra;
 pub mod curves;
 mod decompose;
+pub mod precise;
 
 pub use decompose::{
     class_at, class_rank, closure_class, receiver_regions, scene_regions, Cell, Component,
