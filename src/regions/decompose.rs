@@ -313,6 +313,36 @@ pub fn class_rank(c: PointClass) -> u8 {
     }
 }
 
+/// Per occluder, its clip polygon's edge inequalities (exact, binary64).
+type ClipLines = Vec<Option<Vec<([Rational; 3], [f64; 3])>>>;
+
+/// The edges of convex counter-clockwise polygons as inequalities
+/// `c0 x + c1 y + c2 >= 0`: a point is in the closed polygon when it
+/// satisfies all of them.
+fn clip_lines(clips: &[Option<Vec<(Rational, Rational)>>]) -> ClipLines {
+    clips
+        .iter()
+        .map(|c| {
+            c.as_ref().map(|poly| {
+                let n = poly.len();
+                if n < 3 {
+                    return Vec::new();
+                }
+                (0..n)
+                    .map(|i| {
+                        let (a, b) = (&poly[i], &poly[(i + 1) % n]);
+                        // (b.x - a.x)(y - a.y) - (b.y - a.y)(x - a.x)
+                        let (dx, dy) = (&b.0 - &a.0, &b.1 - &a.1);
+                        let c = [-dy.clone(), dx.clone(), &dy * &a.0 - &dx * &a.1];
+                        let cf = c.clone().map(|v| crate::io::number::nearest_f64(&v));
+                        (c, cf)
+                    })
+                    .collect()
+            })
+        })
+        .collect()
+}
+
 /// Per-receiver context.
 struct Ctx<'a> {
     scene: &'a Scene<Rational>,
@@ -329,8 +359,14 @@ struct Ctx<'a> {
     curves: Vec<Curve>,
     index: HashMap<Curve, usize>,
     /// Per occluder, the sheared closed penumbra outside which it hides
-    /// nothing.
-    clips: Vec<Option<Vec<(Rational, Rational)>>>,
+    /// nothing, as edge inequalities `c0 x + c1 y + c2 >= 0`, exact
+    /// and rounded to binary64 (empty for fewer than three vertices).
+    clip_lines: ClipLines,
+    /// The meets of two curves (`(i, i)`: a conic's vertical tangents),
+    /// with enclosures, computed once.
+    meets: HashMap<(usize, usize), std::rc::Rc<Vec<(Quad, Iv)>>>,
+    /// `edge_ratio` of an occluder's edge `(oi, a, b)`, computed once.
+    ratios: std::cell::RefCell<HashMap<(usize, usize, usize), (Aff, Aff)>>,
 }
 
 fn add3(a: &Point3<Rational>, b: &Point3<Rational>) -> Point3<Rational> {
@@ -378,6 +414,43 @@ impl<'a> Ctx<'a> {
         (n, dd)
     }
 
+    /// The abscissas where curve `i` meets the line `j` (or, for `i == j`,
+    /// where the conic `i` has a vertical tangent), with enclosures.
+    fn meets(&mut self, i: usize, j: usize) -> std::rc::Rc<Vec<(Quad, Iv)>> {
+        if let Some(m) = self.meets.get(&(i, j)) {
+            return m.clone();
+        }
+        let (g, h) = (&self.curves[i], &self.curves[j]);
+        let xs = if i == j {
+            g.vertical_tangents()
+        } else if h.is_line() {
+            g.meets_line(h)
+        } else {
+            h.meets_line(g)
+        };
+        let m = std::rc::Rc::new(
+            xs.into_iter()
+                .map(|x| {
+                    let iv = x.interval();
+                    (x, iv)
+                })
+                .collect(),
+        );
+        self.meets.insert((i, j), std::rc::Rc::clone(&m));
+        m
+    }
+
+    /// `edge_ratio` of the edge `(a, b)` of occluder `oi`, remembered.
+    fn edge_ratio_of(&self, oi: usize, a: usize, b: usize) -> (Aff, Aff) {
+        if let Some(r) = self.ratios.borrow().get(&(oi, a, b)) {
+            return r.clone();
+        }
+        let v = self.scene.occluders[oi].polyhedron.vertices();
+        let r = self.edge_ratio(&v[a], &v[b]);
+        self.ratios.borrow_mut().insert((oi, a, b), r.clone());
+        r
+    }
+
     fn curve_id(&mut self, c: Curve) -> usize {
         let c = c.normalized();
         if let Some(&i) = self.index.get(&c) {
@@ -388,18 +461,47 @@ impl<'a> Ctx<'a> {
         self.curves.len() - 1
     }
 
+    /// True when `(x, y)` (binary64 values `xf`, `yf`, nearest) is in the
+    /// closed penumbra of occluder `oi` (or the occluder is not clipped):
+    /// each edge's sign decided in binary64 when the value is far enough
+    /// from zero for the rounding errors, exactly otherwise.
+    fn in_clip(&self, oi: usize, x: &Rational, y: &Rational, xf: f64, yf: f64) -> bool {
+        let Some(lines) = &self.clip_lines[oi] else {
+            return true;
+        };
+        if lines.is_empty() {
+            return false; // fewer than three vertices
+        }
+        lines.iter().all(|(c, cf)| {
+            // c0 x + c1 y + c2 >= 0; each of the coefficients, x, y, the
+            // two products and the two sums is within a relative 2^-53 of
+            // its exact value, so the error is below 8 2^-53 times the sum
+            // of the magnitudes (with room to spare)
+            let t = [cf[0] * xf, cf[1] * yf, cf[2]];
+            let v = t[0] + t[1] + t[2];
+            // (and a subnormal x or y may be off by 2^-1074 absolutely)
+            let bound = (t[0].abs() + t[1].abs() + t[2].abs()) * (16.0 * f64::EPSILON)
+                + (cf[0].abs() + cf[1].abs() + 1.0) * f64::MIN_POSITIVE;
+            if v.is_finite() && v.abs() > bound {
+                v > 0.0
+            } else {
+                !(&c[0] * x + &c[1] * y + &c[2]).is_negative()
+            }
+        })
+    }
+
     fn class_at(&self, x: &Rational, y: &Rational) -> PointClass {
+        let (xf, yf) = (
+            crate::io::number::nearest_f64(x),
+            crate::io::number::nearest_f64(y),
+        );
         // An occluder hides nothing outside its pair's closed penumbra, so
         // leaving it out changes no union.
         let polys: Vec<&ConvexPolyhedron<Filtered>> = self
             .polys_f
             .iter()
             .enumerate()
-            .filter(|(i, _)| {
-                self.clips[*i]
-                    .as_ref()
-                    .is_none_or(|c| inside_closed(c, x, y))
-            })
+            .filter(|(i, _)| self.in_clip(*i, x, y, xf, yf))
             .map(|(_, p)| *p)
             .collect();
         class_at(&polys, &self.q1f, &self.q2f, &self.back, &self.lift(x, y))
@@ -411,12 +513,14 @@ impl<'a> Ctx<'a> {
         let p = self.lift(x, y);
         let pf = p.map(Filtered::from_rational);
         let mut out = Vec::new();
+        let (xf, yf) = (
+            crate::io::number::nearest_f64(x),
+            crate::io::number::nearest_f64(y),
+        );
         for (oi, poly) in self.polys_f.iter().enumerate() {
-            if let Some(clip) = &self.clips[oi] {
-                if !inside_closed(clip, x, y) {
-                    out.push(Occ::Inactive);
-                    continue;
-                }
+            if !self.in_clip(oi, x, y, xf, yf) {
+                out.push(Occ::Inactive);
+                continue;
             }
             let sil = match silhouette(poly, &pf) {
                 Ok(s) => s,
@@ -445,8 +549,7 @@ impl<'a> Ctx<'a> {
                             // everywhere): a constant constraint, whose
                             // side changes only across the pencil plane
                             // through the edge (a first-level line).
-                            let v = self.scene.occluders[oi].polyhedron.vertices();
-                            let (_, d) = self.edge_ratio(&v[a], &v[b]);
+                            let (_, d) = self.edge_ratio_of(oi, a, b);
                             if d.0.iter().any(|c| !c.is_zero()) {
                                 return None; // on a D_e = 0 line
                             }
@@ -492,13 +595,11 @@ impl<'a> Ctx<'a> {
                     Ordering::Less => {}
                 }
             }
-            let poly_q = &self.scene.occluders[oi].polyhedron;
             let end = |s: &Option<(Filtered, PlaneSource)>| -> Option<End> {
                 let (t, src) = s.as_ref()?;
                 Some(match src {
                     PlaneSource::SilhouetteEdge { a, b, .. } => {
-                        let v = poly_q.vertices();
-                        let (n, d) = self.edge_ratio(&v[*a], &v[*b]);
+                        let (n, d) = self.edge_ratio_of(oi, *a, *b);
                         End::Ratio(n, d)
                     }
                     _ => End::Const(t.to_rational().expect("finite")),
@@ -672,7 +773,9 @@ fn attempt(
         py,
         curves: Vec::new(),
         index: HashMap::new(),
-        clips: clips.clone(),
+        clip_lines: clip_lines(&clips),
+        meets: HashMap::new(),
+        ratios: std::cell::RefCell::new(HashMap::new()),
     };
     // The receiver polygon in the sheared chart (x = u + k v).
     let poly: Vec<(Rational, Rational)> = rec
@@ -1008,18 +1111,6 @@ fn attempt(
     })
 }
 
-/// True when `(x, y)` is in the closed convex counter-clockwise polygon.
-fn inside_closed(poly: &[(Rational, Rational)], x: &Rational, y: &Rational) -> bool {
-    let n = poly.len();
-    if n < 3 {
-        return false;
-    }
-    (0..n).all(|i| {
-        let (a, b) = (&poly[i], &poly[(i + 1) % n]);
-        !((&b.0 - &a.0) * (y - &a.1) - (&b.1 - &a.1) * (x - &a.0)).is_negative()
-    })
-}
-
 /// The x-range of the line `y = m x + c` inside a convex counter-clockwise
 /// polygon (closed), if it is a segment of positive length.
 fn clip_line(
@@ -1072,6 +1163,18 @@ fn min_q(a: &Quad, b: &Quad) -> Quad {
         b.clone()
     } else {
         a.clone()
+    }
+}
+
+/// The exact order of two numbers, decided by their enclosures when these
+/// are disjoint (then the exact order is theirs) and exactly otherwise.
+fn cmp_filtered(a: &Quad, ai: Iv, b: &Quad, bi: Iv) -> Ordering {
+    if ai.hi < bi.lo {
+        Ordering::Less
+    } else if ai.lo > bi.hi {
+        Ordering::Greater
+    } else {
+        a.cmp_exact(b)
     }
 }
 
@@ -1171,21 +1274,36 @@ fn trapezoid(
         }
     }
     // Events: (abscissa, pairs of items that meet there).
-    let mut events: Vec<(Quad, Vec<(Item, Item)>)> = Vec::new();
+    let mut events: Vec<(Quad, Iv, Vec<(Item, Item)>)> = Vec::new();
     {
-        let curves = &ctx.curves;
-        let bl = &curves[bottom.curve];
-        let tl = &curves[top.curve];
-        let mut push = |v: Vec<Quad>, a: Item, b: Item| {
-            for x in v {
-                if x.cmp_rational(x0) == Ordering::Greater && x.cmp_rational(x1) == Ordering::Less {
-                    events.push((x, vec![(a, b)]));
+        let (x0i, x1i) = (Iv::of(x0), Iv::of(x1));
+        let mut push = |v: &[(Quad, Iv)], a: Item, b: Item| {
+            for (x, xi) in v {
+                // strictly inside (x0, x1): the enclosures decide unless
+                // they overlap the ends, then the exact comparison
+                let after = if xi.lo > x0i.hi {
+                    true
+                } else if xi.hi < x0i.lo {
+                    false
+                } else {
+                    x.cmp_rational(x0) == Ordering::Greater
+                };
+                let before = after
+                    && if xi.hi < x1i.lo {
+                        true
+                    } else if xi.lo > x1i.hi {
+                        false
+                    } else {
+                        x.cmp_rational(x1) == Ordering::Less
+                    };
+                if before {
+                    events.push((x.clone(), *xi, vec![(a, b)]));
                 }
             }
         };
         for (n, &i) in ids.iter().enumerate() {
-            let g = &curves[i];
-            let items: Vec<Item> = if g.is_line() {
+            let g_line = ctx.curves[i].is_line();
+            let items: Vec<Item> = if g_line {
                 vec![Item::B(Branch { curve: i, sign: 0 })]
             } else {
                 vec![
@@ -1193,16 +1311,18 @@ fn trapezoid(
                     Item::B(Branch { curve: i, sign: 1 }),
                 ]
             };
+            let with_bottom = ctx.meets(i, bottom.curve);
+            let with_top = ctx.meets(i, top.curve);
             for &it in &items {
-                push(g.meets_line(bl), it, Item::Bottom);
-                push(g.meets_line(tl), it, Item::Top);
+                push(&with_bottom, it, Item::Bottom);
+                push(&with_top, it, Item::Top);
             }
-            if !g.is_line() {
-                push(g.vertical_tangents(), items[0], items[1]);
+            if !g_line {
+                push(&ctx.meets(i, i), items[0], items[1]);
             }
             for &j in &ids[n + 1..] {
-                let h = &curves[j];
-                let hitems: Vec<Item> = if h.is_line() {
+                let h_line = ctx.curves[j].is_line();
+                let hitems: Vec<Item> = if h_line {
                     vec![Item::B(Branch { curve: j, sign: 0 })]
                 } else {
                     vec![
@@ -1210,33 +1330,32 @@ fn trapezoid(
                         Item::B(Branch { curve: j, sign: 1 }),
                     ]
                 };
-                let meets = if h.is_line() {
-                    g.meets_line(h)
-                } else if g.is_line() {
-                    h.meets_line(g)
-                } else {
+                if !h_line && !g_line {
                     continue; // two conics: see the module docs
-                };
+                }
+                let meets = ctx.meets(i, j);
                 for &a in &items {
                     for &b in &hitems {
-                        push(meets.clone(), a, b);
+                        push(&meets, a, b);
                     }
                 }
             }
         }
     }
-    events.sort_by(|a, b| a.0.cmp_exact(&b.0));
-    let mut merged: Vec<(Quad, Vec<(Item, Item)>)> = Vec::new();
-    for (x, p) in events {
+    events.sort_by(|a, b| cmp_filtered(&a.0, a.1, &b.0, b.1));
+    let mut merged: Vec<(Quad, Iv, Vec<(Item, Item)>)> = Vec::new();
+    for (x, xi, p) in events {
         match merged.last_mut() {
-            Some(last) if last.0.cmp_exact(&x) == Ordering::Equal => last.1.extend(p),
-            _ => merged.push((x, p)),
+            Some(last) if cmp_filtered(&last.0, last.1, &x, xi) == Ordering::Equal => {
+                last.2.extend(p)
+            }
+            _ => merged.push((x, xi, p)),
         }
     }
     let mut xs = vec![Quad::rational(x0.clone())];
     xs.extend(merged.iter().map(|e| e.0.clone()));
     xs.push(Quad::rational(x1.clone()));
-    let explained: Vec<Vec<(Item, Item)>> = merged.into_iter().map(|e| e.1).collect();
+    let explained: Vec<Vec<(Item, Item)>> = merged.into_iter().map(|e| e.2).collect();
     let mut subs = Vec::new();
     for k in 0..xs.len() - 1 {
         let xsamp = rational_between(&xs[k], &xs[k + 1]);

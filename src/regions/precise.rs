@@ -63,12 +63,21 @@ fn mag(v: &Rational) -> i64 {
     v.numer().bits() as i64 - v.denom().bits() as i64
 }
 
+/// `n 2^-s` in lowest terms, without a gcd (`s >= 0`).
+fn dyadic(n: BigInt, s: u64) -> Rational {
+    if n.is_zero() {
+        return Rational::zero();
+    }
+    let tz = n.trailing_zeros().unwrap_or(0).min(s);
+    Rational::new_raw(n >> (tz as usize), BigInt::one() << ((s - tz) as usize))
+}
+
 /// `floor(v 2^s) / 2^s`.
 fn floor_at(v: &Rational, s: i64) -> Rational {
     let (n, d) = (v.numer(), v.denom());
     if s >= 0 {
         let f = (n << (s as usize)).div_floor(d);
-        Rational::new(f, BigInt::one() << (s as usize))
+        dyadic(f, s as u64)
     } else {
         let f = n.div_floor(&(d << ((-s) as usize)));
         Rational::from_integer(f << ((-s) as usize))
@@ -99,13 +108,12 @@ fn sqrt_point(v: &Rational, p: u32) -> (Rational, Rational) {
     // floor(sqrt(x)) = isqrt(floor(x)) for real x >= 0
     let scaled = (v.numer() << (2 * t as usize)).div_floor(v.denom());
     let s = scaled.sqrt();
-    let den = BigInt::one() << (t as usize);
     let exact = &s * &s == scaled && (v.numer() << (2 * t as usize)).is_multiple_of(v.denom());
-    let lo = Rational::new(s.clone(), den.clone());
+    let lo = dyadic(s.clone(), t as u64);
     let hi = if exact {
         lo.clone()
     } else {
-        Rational::new(s + BigInt::one(), den)
+        dyadic(s + BigInt::one(), t as u64)
     };
     (lo, hi)
 }
@@ -122,7 +130,7 @@ fn fix_ceil(v: &Rational, s: u32) -> BigInt {
 
 /// `n 2^-s`.
 fn from_fix(n: BigInt, s: u32) -> Rational {
-    Rational::new(n, BigInt::one() << (s as usize))
+    dyadic(n, s as u64)
 }
 
 /// `atanh t` for `0 <= t <= 1/3`, enclosed (absolute error about `2^-p`).
