@@ -1357,6 +1357,10 @@ fn trapezoid(
     xs.push(Quad::rational(x1.clone()));
     let explained: Vec<Vec<(Item, Item)>> = merged.into_iter().map(|e| e.2).collect();
     let mut subs = Vec::new();
+    // each branch's antiderivative at each abscissa of `xs` (and precision)
+    // is shared by the cells on its two sides and the sub-slabs on its two
+    // sides
+    let mut prims = Prims::default();
     for k in 0..xs.len() - 1 {
         let xsamp = rational_between(&xs[k], &xs[k + 1]);
         let (b, t) = (yb(&xsamp), yt(&xsamp));
@@ -1410,7 +1414,7 @@ fn trapezoid(
             }))
             .collect();
         for (j, &ci) in sub_cells.iter().enumerate() {
-            let (lo, hi) = cell_area(&ctx.curves, &lower[j], &upper[j], &xs[k], &xs[k + 1]);
+            let (lo, hi) = cell_area(&ctx.curves, &lower[j], &upper[j], &xs, k, &mut prims);
             cells[ci].area = Iv {
                 lo: Iv::of(&lo).lo,
                 hi: Iv::of(&hi).hi,
@@ -1439,9 +1443,11 @@ fn cell_area(
     curves: &[Curve],
     lower: &Branch,
     upper: &Branch,
-    x0: &Quad,
-    x1: &Quad,
+    xs: &[Quad],
+    k: usize,
+    prims: &mut Prims,
 ) -> (Rational, Rational) {
+    let (x0, x1) = (&xs[k], &xs[k + 1]);
     // Two lines: the area dm (x1^2 - x0^2) / 2 + dq (x1 - x0) exactly, when
     // the ends share their radical (or are rational).
     if lower.sign == 0 && upper.sign == 0 {
@@ -1464,12 +1470,10 @@ fn cell_area(
     }
     let mut best: Option<Ball> = None;
     for p in [64u32, 128, 256, 512, 1024] {
-        let a = Ball::of_quad(x0, p);
-        let b = Ball::of_quad(x1, p);
-        let g = |br: &Branch, x: &Ball| curves[br.curve].antiderivative_precise(br.sign, x, p);
+        let mut g = |br: &Branch, i: usize| prims.get(curves, br, xs, i, p);
         let v = (|| {
-            let top = g(upper, &b)?.sub(&g(upper, &a)?, p);
-            let bot = g(lower, &b)?.sub(&g(lower, &a)?, p);
+            let top = g(upper, k + 1)?.sub(&g(upper, k)?, p);
+            let bot = g(lower, k + 1)?.sub(&g(lower, k)?, p);
             Some(top.sub(&bot, p))
         })();
         if let Some(v) = v {
@@ -1488,6 +1492,36 @@ fn cell_area(
         // No precision sufficed to choose a branch of the closed form (not
         // seen): the bound of the cell's bounding box.
         None => (q(0), bounding_area(curves, lower, upper, x0, x1)),
+    }
+}
+
+/// Antiderivatives of branches at the abscissas of one trapezoid, by
+/// (branch, index in `xs`, precision), computed once.
+#[derive(Default)]
+struct Prims {
+    values: HashMap<(Branch, usize, u32), Option<Ball>>,
+    abscissas: HashMap<(usize, u32), Ball>,
+}
+
+impl Prims {
+    fn get(
+        &mut self,
+        curves: &[Curve],
+        br: &Branch,
+        xs: &[Quad],
+        i: usize,
+        p: u32,
+    ) -> Option<Ball> {
+        if let Some(v) = self.values.get(&(*br, i, p)) {
+            return v.clone();
+        }
+        let x = self
+            .abscissas
+            .entry((i, p))
+            .or_insert_with(|| Ball::of_quad(&xs[i], p));
+        let v = curves[br.curve].antiderivative_precise(br.sign, x, p);
+        self.values.insert((*br, i, p), v.clone());
+        v
     }
 }
 
