@@ -376,6 +376,12 @@ fn dump_family_scenes() {
         let text = penumbra::io::pretty::to_pretty(&desc.to_json());
         std::fs::write(dir.join(format!("hulls-{seed}.json")), text).unwrap();
     }
+    // the bench's regions series (seed 1): k boxes
+    for k in [1, 2, 3, 4, 6, 8] {
+        let desc = penumbra::testing::families::boxes_scene(k, 1);
+        let text = penumbra::io::pretty::to_pretty(&desc.to_json());
+        std::fs::write(dir.join(format!("boxes-k{k}.json")), text).unwrap();
+    }
 }
 
 /// examples/scenes/two-blades.json: a segment light and two thin triangular

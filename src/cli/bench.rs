@@ -455,6 +455,10 @@ struct Config {
     whole: Vec<usize>,
     /// Prism sides of the check series (`crate::check_series`).
     check: Vec<usize>,
+    /// Occluder counts of the regions series (`crate::regions_series`),
+    /// and its repetitions.
+    regions_k: Vec<usize>,
+    regions_reps: usize,
     /// Target wall time of the repetitions of one workload.
     budget: Duration,
     min_reps: usize,
@@ -474,6 +478,8 @@ impl Config {
                 classroom_scenes: 32,
                 whole: vec![1, 10, 100],
                 check: vec![10, 100],
+                regions_k: vec![1, 2, 3],
+                regions_reps: 1,
                 budget: Duration::from_millis(150),
                 min_reps: 3,
                 max_reps: 7,
@@ -489,6 +495,8 @@ impl Config {
                 classroom_scenes: 2048,
                 whole: vec![1, 10, 100, 400, 1000, 10000],
                 check: vec![10, 32, 100, 316, 1000],
+                regions_k: vec![1, 2, 3, 4, 6, 8],
+                regions_reps: 3,
                 budget: Duration::from_secs(4),
                 min_reps: 3,
                 max_reps: 21,
@@ -1012,6 +1020,7 @@ fn report_markdown(
     ms: &[Measured],
     whole: &[crate::whole::WholeRun],
     checks: &[crate::check_series::CheckRun],
+    regions: &[crate::regions_series::RegionsRun],
     v: &Verdict,
     pred: &[(&str, usize, usize); 3],
     probe: &[(usize, f64, f64, u32)],
@@ -1260,6 +1269,7 @@ fn report_markdown(
     // Stability.
     whole_section(&mut o, whole);
     check_section(&mut o, checks);
+    regions_section(&mut o, regions);
     let _ = writeln!(o, "## Numerical stability\n");
     let _ = writeln!(
         o,
@@ -1402,6 +1412,23 @@ Scaling exponents of the check time against the exact loops' vertices: f64 loops
     }
 }
 
+/// The regions section: `penumbra regions` against k and n.
+fn regions_section(o: &mut String, runs: &[crate::regions_series::RegionsRun]) {
+    use crate::regions_series::{exponent, table};
+    o.push_str("## Combined regions\n\n");
+    o.push_str(
+        "`penumbra regions` on the floor of the boxes family (docs/regions.md), the least of the repetitions, \
+         against the number of occluders k (the total complexity is n = 8 k). Demouth et al. (SoCG 2007) bound the \
+         umbra's complexity by O(n k^3) and its components from below by Omega(n k^2 + k^4) in the worst case.\n\n",
+    );
+    o.push_str(&table(runs));
+    let _ = writeln!(
+        o,
+        "\nScaling exponent of the time against k (and n = 8 k): {:.2}.\n",
+        exponent(runs, "occluders")
+    );
+}
+
 /// The whole-run section: the end-to-end series, its exponents and the
 /// figures the whole-run targets name.
 fn whole_section(o: &mut String, whole: &[crate::whole::WholeRun]) {
@@ -1451,6 +1478,7 @@ fn summary(
     ms: &[Measured],
     whole: &[crate::whole::WholeRun],
     checks: &[crate::check_series::CheckRun],
+    regions: &[crate::regions_series::RegionsRun],
     v: &Verdict,
 ) -> String {
     let mut o = String::new();
@@ -1494,6 +1522,29 @@ fn summary(
             r.crossed.0.as_secs_f64() * 1e3
         );
     }
+    for r in regions {
+        let what = match &r.outcome {
+            Ok((curves, cells, comps, _)) => {
+                format!("{curves} curves, {cells} cells, {comps} components")
+            }
+            Err(e) => format!("failed: {e}"),
+        };
+        let _ = writeln!(
+            o,
+            "regions, {} series, k = {}, n = {}: {:.1} ms ({what})",
+            r.series,
+            r.occluders,
+            r.vertices,
+            r.time.as_secs_f64() * 1e3
+        );
+    }
+    if !regions.is_empty() {
+        let _ = writeln!(
+            o,
+            "regions exponent: {:.2} against k (n = 8 k)",
+            crate::regions_series::exponent(regions, "occluders")
+        );
+    }
     for (_, short, ok, (worst, at)) in v.targets() {
         let met = if ok { "met" } else { "NOT met" };
         let _ = writeln!(o, "{short}: {met} (worst {} on {at})", fmt_ratio(*worst));
@@ -1514,7 +1565,7 @@ pub fn run(report: Option<&str>, quick: bool, seed: u64) -> ExitCode {
     let mut cfg = Config::new(quick, seed);
     cfg.report = report.unwrap_or_default().to_string();
     let wall = Instant::now();
-    let steps = cfg.sizes.len() + cfg.counts.len() + Family::ALL.len() + 3;
+    let steps = cfg.sizes.len() + cfg.counts.len() + Family::ALL.len() + 4;
     let mut progress = Steps::new(steps as f64);
     let previous_hook = std::panic::take_hook();
     std::panic::set_hook(Box::new(|info| {
@@ -1564,6 +1615,11 @@ pub fn run(report: Option<&str>, quick: bool, seed: u64) -> ExitCode {
     progress.step("whole runs");
     let checks = crate::check_series::check_runs(&cfg.check, |what| progress.show(0.0, what));
     progress.step("check series");
+    let regions =
+        crate::regions_series::regions_runs(&cfg.regions_k, seed, cfg.regions_reps, |what| {
+            progress.show(0.0, what)
+        });
+    progress.step("regions series");
     progress.show(0.0, "probes");
     let pred = classroom_predicate();
     progress.step("probes");
@@ -1583,6 +1639,13 @@ pub fn run(report: Option<&str>, quick: bool, seed: u64) -> ExitCode {
         Ok(c) => c,
         Err(e) => {
             v.bugs.push(format!("check series: {e}"));
+            Vec::new()
+        }
+    };
+    let regions = match regions {
+        Ok(r) => r,
+        Err(e) => {
+            v.bugs.push(format!("regions series: {e}"));
             Vec::new()
         }
     };
@@ -1620,6 +1683,7 @@ pub fn run(report: Option<&str>, quick: bool, seed: u64) -> ExitCode {
                 &ms,
                 &whole,
                 &checks,
+                &regions,
                 &v,
                 &pred,
                 &probe,
@@ -1633,10 +1697,10 @@ pub fn run(report: Option<&str>, quick: bool, seed: u64) -> ExitCode {
                 eprintln!("error: {path}: {e}");
                 return ExitCode::from(2);
             }
-            eprint!("{}", summary(&ms, &whole, &checks, &v));
+            eprint!("{}", summary(&ms, &whole, &checks, &regions, &v));
             eprintln!("wrote {} and {}", p.display(), svg_path.display());
         }
-        None => print!("{}", summary(&ms, &whole, &checks, &v)),
+        None => print!("{}", summary(&ms, &whole, &checks, &regions, &v)),
     }
     code
 }

@@ -6,6 +6,7 @@ mod commands;
 mod gen;
 mod plot;
 mod progress;
+mod regions_series;
 mod whole;
 
 use clap::{Parser, Subcommand, ValueEnum};
