@@ -313,6 +313,16 @@ pub fn class_rank(c: PointClass) -> u8 {
     }
 }
 
+/// Abscissas where two curves meet, with enclosures (shared).
+type Meets = std::rc::Rc<Vec<(Quad, Iv)>>;
+
+/// An occluder's edge: (occluder, vertex, vertex).
+type EdgeKey = (usize, usize, usize);
+
+/// An event of a trapezoid: its abscissa, an enclosure, and the pairs of
+/// items meeting there.
+type Event = (Quad, Iv, Vec<(Item, Item)>);
+
 /// Per occluder, its clip polygon's edge inequalities (exact, binary64).
 type ClipLines = Vec<Option<Vec<([Rational; 3], [f64; 3])>>>;
 
@@ -364,9 +374,9 @@ struct Ctx<'a> {
     clip_lines: ClipLines,
     /// The meets of two curves (`(i, i)`: a conic's vertical tangents),
     /// with enclosures, computed once.
-    meets: HashMap<(usize, usize), std::rc::Rc<Vec<(Quad, Iv)>>>,
+    meets: HashMap<(usize, usize), Meets>,
     /// `edge_ratio` of an occluder's edge `(oi, a, b)`, computed once.
-    ratios: std::cell::RefCell<HashMap<(usize, usize, usize), (Aff, Aff)>>,
+    ratios: std::cell::RefCell<HashMap<EdgeKey, (Aff, Aff)>>,
 }
 
 fn add3(a: &Point3<Rational>, b: &Point3<Rational>) -> Point3<Rational> {
@@ -416,7 +426,7 @@ impl<'a> Ctx<'a> {
 
     /// The abscissas where curve `i` meets the line `j` (or, for `i == j`,
     /// where the conic `i` has a vertical tangent), with enclosures.
-    fn meets(&mut self, i: usize, j: usize) -> std::rc::Rc<Vec<(Quad, Iv)>> {
+    fn meets(&mut self, i: usize, j: usize) -> Meets {
         if let Some(m) = self.meets.get(&(i, j)) {
             return m.clone();
         }
@@ -1274,7 +1284,7 @@ fn trapezoid(
         }
     }
     // Events: (abscissa, pairs of items that meet there).
-    let mut events: Vec<(Quad, Iv, Vec<(Item, Item)>)> = Vec::new();
+    let mut events: Vec<Event> = Vec::new();
     {
         let (x0i, x1i) = (Iv::of(x0), Iv::of(x1));
         let mut push = |v: &[(Quad, Iv)], a: Item, b: Item| {
@@ -1343,7 +1353,7 @@ fn trapezoid(
         }
     }
     events.sort_by(|a, b| cmp_filtered(&a.0, a.1, &b.0, b.1));
-    let mut merged: Vec<(Quad, Iv, Vec<(Item, Item)>)> = Vec::new();
+    let mut merged: Vec<Event> = Vec::new();
     for (x, xi, p) in events {
         match merged.last_mut() {
             Some(last) if cmp_filtered(&last.0, last.1, &x, xi) == Ordering::Equal => {
