@@ -35,6 +35,7 @@
 
 use super::algebra::{rational_between, Iv, Quad};
 use super::curves::{Branch, Curve};
+use super::precise::{self, Ball};
 use crate::kernel::{Filtered, Point2, Point3, Rational, Scalar, Sign};
 use crate::model::polyhedron::ConvexPolyhedron;
 use crate::model::scene::Scene;
@@ -160,8 +161,10 @@ pub struct Cell {
     pub class: PointClass,
     /// An exact interior point (sheared chart).
     pub sample: (Rational, Rational),
-    /// Its area, enclosed.
+    /// Its area, enclosed (binary64, rounded outwards from `area_bounds`).
     pub area: Iv,
+    /// Rational bounds of its area.
+    pub area_bounds: (Rational, Rational),
     /// Its component.
     pub component: usize,
 }
@@ -310,6 +313,46 @@ pub fn class_rank(c: PointClass) -> u8 {
     }
 }
 
+/// Abscissas where two curves meet, with enclosures (shared).
+type Meets = std::rc::Rc<Vec<(Quad, Iv)>>;
+
+/// An occluder's edge: (occluder, vertex, vertex).
+type EdgeKey = (usize, usize, usize);
+
+/// An event of a trapezoid: its abscissa, an enclosure, and the pairs of
+/// items meeting there.
+type Event = (Quad, Iv, Vec<(Item, Item)>);
+
+/// Per occluder, its clip polygon's edge inequalities (exact, binary64).
+type ClipLines = Vec<Option<Vec<([Rational; 3], [f64; 3])>>>;
+
+/// The edges of convex counter-clockwise polygons as inequalities
+/// `c0 x + c1 y + c2 >= 0`: a point is in the closed polygon when it
+/// satisfies all of them.
+fn clip_lines(clips: &[Option<Vec<(Rational, Rational)>>]) -> ClipLines {
+    clips
+        .iter()
+        .map(|c| {
+            c.as_ref().map(|poly| {
+                let n = poly.len();
+                if n < 3 {
+                    return Vec::new();
+                }
+                (0..n)
+                    .map(|i| {
+                        let (a, b) = (&poly[i], &poly[(i + 1) % n]);
+                        // (b.x - a.x)(y - a.y) - (b.y - a.y)(x - a.x)
+                        let (dx, dy) = (&b.0 - &a.0, &b.1 - &a.1);
+                        let c = [-dy.clone(), dx.clone(), &dy * &a.0 - &dx * &a.1];
+                        let cf = c.clone().map(|v| crate::io::number::nearest_f64(&v));
+                        (c, cf)
+                    })
+                    .collect()
+            })
+        })
+        .collect()
+}
+
 /// Per-receiver context.
 struct Ctx<'a> {
     scene: &'a Scene<Rational>,
@@ -326,8 +369,14 @@ struct Ctx<'a> {
     curves: Vec<Curve>,
     index: HashMap<Curve, usize>,
     /// Per occluder, the sheared closed penumbra outside which it hides
-    /// nothing.
-    clips: Vec<Option<Vec<(Rational, Rational)>>>,
+    /// nothing, as edge inequalities `c0 x + c1 y + c2 >= 0`, exact
+    /// and rounded to binary64 (empty for fewer than three vertices).
+    clip_lines: ClipLines,
+    /// The meets of two curves (`(i, i)`: a conic's vertical tangents),
+    /// with enclosures, computed once.
+    meets: HashMap<(usize, usize), Meets>,
+    /// `edge_ratio` of an occluder's edge `(oi, a, b)`, computed once.
+    ratios: std::cell::RefCell<HashMap<EdgeKey, (Aff, Aff)>>,
 }
 
 fn add3(a: &Point3<Rational>, b: &Point3<Rational>) -> Point3<Rational> {
@@ -375,6 +424,43 @@ impl<'a> Ctx<'a> {
         (n, dd)
     }
 
+    /// The abscissas where curve `i` meets the line `j` (or, for `i == j`,
+    /// where the conic `i` has a vertical tangent), with enclosures.
+    fn meets(&mut self, i: usize, j: usize) -> Meets {
+        if let Some(m) = self.meets.get(&(i, j)) {
+            return m.clone();
+        }
+        let (g, h) = (&self.curves[i], &self.curves[j]);
+        let xs = if i == j {
+            g.vertical_tangents()
+        } else if h.is_line() {
+            g.meets_line(h)
+        } else {
+            h.meets_line(g)
+        };
+        let m = std::rc::Rc::new(
+            xs.into_iter()
+                .map(|x| {
+                    let iv = x.interval();
+                    (x, iv)
+                })
+                .collect(),
+        );
+        self.meets.insert((i, j), std::rc::Rc::clone(&m));
+        m
+    }
+
+    /// `edge_ratio` of the edge `(a, b)` of occluder `oi`, remembered.
+    fn edge_ratio_of(&self, oi: usize, a: usize, b: usize) -> (Aff, Aff) {
+        if let Some(r) = self.ratios.borrow().get(&(oi, a, b)) {
+            return r.clone();
+        }
+        let v = self.scene.occluders[oi].polyhedron.vertices();
+        let r = self.edge_ratio(&v[a], &v[b]);
+        self.ratios.borrow_mut().insert((oi, a, b), r.clone());
+        r
+    }
+
     fn curve_id(&mut self, c: Curve) -> usize {
         let c = c.normalized();
         if let Some(&i) = self.index.get(&c) {
@@ -385,18 +471,47 @@ impl<'a> Ctx<'a> {
         self.curves.len() - 1
     }
 
+    /// True when `(x, y)` (binary64 values `xf`, `yf`, nearest) is in the
+    /// closed penumbra of occluder `oi` (or the occluder is not clipped):
+    /// each edge's sign decided in binary64 when the value is far enough
+    /// from zero for the rounding errors, exactly otherwise.
+    fn in_clip(&self, oi: usize, x: &Rational, y: &Rational, xf: f64, yf: f64) -> bool {
+        let Some(lines) = &self.clip_lines[oi] else {
+            return true;
+        };
+        if lines.is_empty() {
+            return false; // fewer than three vertices
+        }
+        lines.iter().all(|(c, cf)| {
+            // c0 x + c1 y + c2 >= 0; each of the coefficients, x, y, the
+            // two products and the two sums is within a relative 2^-53 of
+            // its exact value, so the error is below 8 2^-53 times the sum
+            // of the magnitudes (with room to spare)
+            let t = [cf[0] * xf, cf[1] * yf, cf[2]];
+            let v = t[0] + t[1] + t[2];
+            // (and a subnormal x or y may be off by 2^-1074 absolutely)
+            let bound = (t[0].abs() + t[1].abs() + t[2].abs()) * (16.0 * f64::EPSILON)
+                + (cf[0].abs() + cf[1].abs() + 1.0) * f64::MIN_POSITIVE;
+            if v.is_finite() && v.abs() > bound {
+                v > 0.0
+            } else {
+                !(&c[0] * x + &c[1] * y + &c[2]).is_negative()
+            }
+        })
+    }
+
     fn class_at(&self, x: &Rational, y: &Rational) -> PointClass {
+        let (xf, yf) = (
+            crate::io::number::nearest_f64(x),
+            crate::io::number::nearest_f64(y),
+        );
         // An occluder hides nothing outside its pair's closed penumbra, so
         // leaving it out changes no union.
         let polys: Vec<&ConvexPolyhedron<Filtered>> = self
             .polys_f
             .iter()
             .enumerate()
-            .filter(|(i, _)| {
-                self.clips[*i]
-                    .as_ref()
-                    .is_none_or(|c| inside_closed(c, x, y))
-            })
+            .filter(|(i, _)| self.in_clip(*i, x, y, xf, yf))
             .map(|(_, p)| *p)
             .collect();
         class_at(&polys, &self.q1f, &self.q2f, &self.back, &self.lift(x, y))
@@ -408,12 +523,14 @@ impl<'a> Ctx<'a> {
         let p = self.lift(x, y);
         let pf = p.map(Filtered::from_rational);
         let mut out = Vec::new();
+        let (xf, yf) = (
+            crate::io::number::nearest_f64(x),
+            crate::io::number::nearest_f64(y),
+        );
         for (oi, poly) in self.polys_f.iter().enumerate() {
-            if let Some(clip) = &self.clips[oi] {
-                if !inside_closed(clip, x, y) {
-                    out.push(Occ::Inactive);
-                    continue;
-                }
+            if !self.in_clip(oi, x, y, xf, yf) {
+                out.push(Occ::Inactive);
+                continue;
             }
             let sil = match silhouette(poly, &pf) {
                 Ok(s) => s,
@@ -442,8 +559,7 @@ impl<'a> Ctx<'a> {
                             // everywhere): a constant constraint, whose
                             // side changes only across the pencil plane
                             // through the edge (a first-level line).
-                            let v = self.scene.occluders[oi].polyhedron.vertices();
-                            let (_, d) = self.edge_ratio(&v[a], &v[b]);
+                            let (_, d) = self.edge_ratio_of(oi, a, b);
                             if d.0.iter().any(|c| !c.is_zero()) {
                                 return None; // on a D_e = 0 line
                             }
@@ -489,13 +605,11 @@ impl<'a> Ctx<'a> {
                     Ordering::Less => {}
                 }
             }
-            let poly_q = &self.scene.occluders[oi].polyhedron;
             let end = |s: &Option<(Filtered, PlaneSource)>| -> Option<End> {
                 let (t, src) = s.as_ref()?;
                 Some(match src {
                     PlaneSource::SilhouetteEdge { a, b, .. } => {
-                        let v = poly_q.vertices();
-                        let (n, d) = self.edge_ratio(&v[*a], &v[*b]);
+                        let (n, d) = self.edge_ratio_of(oi, *a, *b);
                         End::Ratio(n, d)
                     }
                     _ => End::Const(t.to_rational().expect("finite")),
@@ -669,7 +783,9 @@ fn attempt(
         py,
         curves: Vec::new(),
         index: HashMap::new(),
-        clips: clips.clone(),
+        clip_lines: clip_lines(&clips),
+        meets: HashMap::new(),
+        ratios: std::cell::RefCell::new(HashMap::new()),
     };
     // The receiver polygon in the sheared chart (x = u + k v).
     let poly: Vec<(Rational, Rational)> = rec
@@ -937,6 +1053,7 @@ fn attempt(
     let mut comp_of: HashMap<usize, usize> = HashMap::new();
     let mut comps: Vec<Component> = Vec::new();
     let mut biggest: Vec<f64> = Vec::new();
+    let mut sums: Vec<(Rational, Rational)> = Vec::new();
     #[allow(clippy::needless_range_loop)]
     for ci in 0..cells.len() {
         let root = uf.find(ci);
@@ -950,11 +1067,13 @@ fn attempt(
                 cells: 0,
             });
             biggest.push(-1.0);
+            sums.push((q(0), q(0)));
             comps.len() - 1
         });
         cells[ci].component = k;
         let c = &mut comps[k];
-        c.area = c.area.plus(cells[ci].area);
+        sums[k].0 += &cells[ci].area_bounds.0;
+        sums[k].1 += &cells[ci].area_bounds.1;
         c.cells += 1;
         if cells[ci].area.lo > biggest[k] {
             biggest[k] = cells[ci].area.lo;
@@ -962,6 +1081,14 @@ fn attempt(
             c.sample_chart = Point2::new(x - &shear * y, y.clone());
             c.sample = ctx.lift(x, y);
         }
+    }
+    // The component areas: exact sums of the cells' bounds, rounded
+    // outwards once.
+    for (c, (lo, hi)) in comps.iter_mut().zip(&sums) {
+        c.area = Iv {
+            lo: Iv::of(lo).lo,
+            hi: Iv::of(hi).hi,
+        };
     }
     let mut out_pieces = Vec::new();
     for (b, x0, x1, below, above) in pieces {
@@ -991,18 +1118,6 @@ fn attempt(
         pieces: out_pieces,
         slabs,
         polygon: poly,
-    })
-}
-
-/// True when `(x, y)` is in the closed convex counter-clockwise polygon.
-fn inside_closed(poly: &[(Rational, Rational)], x: &Rational, y: &Rational) -> bool {
-    let n = poly.len();
-    if n < 3 {
-        return false;
-    }
-    (0..n).all(|i| {
-        let (a, b) = (&poly[i], &poly[(i + 1) % n]);
-        !((&b.0 - &a.0) * (y - &a.1) - (&b.1 - &a.1) * (x - &a.0)).is_negative()
     })
 }
 
@@ -1058,6 +1173,18 @@ fn min_q(a: &Quad, b: &Quad) -> Quad {
         b.clone()
     } else {
         a.clone()
+    }
+}
+
+/// The exact order of two numbers, decided by their enclosures when these
+/// are disjoint (then the exact order is theirs) and exactly otherwise.
+fn cmp_filtered(a: &Quad, ai: Iv, b: &Quad, bi: Iv) -> Ordering {
+    if ai.hi < bi.lo {
+        Ordering::Less
+    } else if ai.lo > bi.hi {
+        Ordering::Greater
+    } else {
+        a.cmp_exact(b)
     }
 }
 
@@ -1157,21 +1284,36 @@ fn trapezoid(
         }
     }
     // Events: (abscissa, pairs of items that meet there).
-    let mut events: Vec<(Quad, Vec<(Item, Item)>)> = Vec::new();
+    let mut events: Vec<Event> = Vec::new();
     {
-        let curves = &ctx.curves;
-        let bl = &curves[bottom.curve];
-        let tl = &curves[top.curve];
-        let mut push = |v: Vec<Quad>, a: Item, b: Item| {
-            for x in v {
-                if x.cmp_rational(x0) == Ordering::Greater && x.cmp_rational(x1) == Ordering::Less {
-                    events.push((x, vec![(a, b)]));
+        let (x0i, x1i) = (Iv::of(x0), Iv::of(x1));
+        let mut push = |v: &[(Quad, Iv)], a: Item, b: Item| {
+            for (x, xi) in v {
+                // strictly inside (x0, x1): the enclosures decide unless
+                // they overlap the ends, then the exact comparison
+                let after = if xi.lo > x0i.hi {
+                    true
+                } else if xi.hi < x0i.lo {
+                    false
+                } else {
+                    x.cmp_rational(x0) == Ordering::Greater
+                };
+                let before = after
+                    && if xi.hi < x1i.lo {
+                        true
+                    } else if xi.lo > x1i.hi {
+                        false
+                    } else {
+                        x.cmp_rational(x1) == Ordering::Less
+                    };
+                if before {
+                    events.push((x.clone(), *xi, vec![(a, b)]));
                 }
             }
         };
         for (n, &i) in ids.iter().enumerate() {
-            let g = &curves[i];
-            let items: Vec<Item> = if g.is_line() {
+            let g_line = ctx.curves[i].is_line();
+            let items: Vec<Item> = if g_line {
                 vec![Item::B(Branch { curve: i, sign: 0 })]
             } else {
                 vec![
@@ -1179,16 +1321,18 @@ fn trapezoid(
                     Item::B(Branch { curve: i, sign: 1 }),
                 ]
             };
+            let with_bottom = ctx.meets(i, bottom.curve);
+            let with_top = ctx.meets(i, top.curve);
             for &it in &items {
-                push(g.meets_line(bl), it, Item::Bottom);
-                push(g.meets_line(tl), it, Item::Top);
+                push(&with_bottom, it, Item::Bottom);
+                push(&with_top, it, Item::Top);
             }
-            if !g.is_line() {
-                push(g.vertical_tangents(), items[0], items[1]);
+            if !g_line {
+                push(&ctx.meets(i, i), items[0], items[1]);
             }
             for &j in &ids[n + 1..] {
-                let h = &curves[j];
-                let hitems: Vec<Item> = if h.is_line() {
+                let h_line = ctx.curves[j].is_line();
+                let hitems: Vec<Item> = if h_line {
                     vec![Item::B(Branch { curve: j, sign: 0 })]
                 } else {
                     vec![
@@ -1196,34 +1340,37 @@ fn trapezoid(
                         Item::B(Branch { curve: j, sign: 1 }),
                     ]
                 };
-                let meets = if h.is_line() {
-                    g.meets_line(h)
-                } else if g.is_line() {
-                    h.meets_line(g)
-                } else {
+                if !h_line && !g_line {
                     continue; // two conics: see the module docs
-                };
+                }
+                let meets = ctx.meets(i, j);
                 for &a in &items {
                     for &b in &hitems {
-                        push(meets.clone(), a, b);
+                        push(&meets, a, b);
                     }
                 }
             }
         }
     }
-    events.sort_by(|a, b| a.0.cmp_exact(&b.0));
-    let mut merged: Vec<(Quad, Vec<(Item, Item)>)> = Vec::new();
-    for (x, p) in events {
+    events.sort_by(|a, b| cmp_filtered(&a.0, a.1, &b.0, b.1));
+    let mut merged: Vec<Event> = Vec::new();
+    for (x, xi, p) in events {
         match merged.last_mut() {
-            Some(last) if last.0.cmp_exact(&x) == Ordering::Equal => last.1.extend(p),
-            _ => merged.push((x, p)),
+            Some(last) if cmp_filtered(&last.0, last.1, &x, xi) == Ordering::Equal => {
+                last.2.extend(p)
+            }
+            _ => merged.push((x, xi, p)),
         }
     }
     let mut xs = vec![Quad::rational(x0.clone())];
     xs.extend(merged.iter().map(|e| e.0.clone()));
     xs.push(Quad::rational(x1.clone()));
-    let explained: Vec<Vec<(Item, Item)>> = merged.into_iter().map(|e| e.1).collect();
+    let explained: Vec<Vec<(Item, Item)>> = merged.into_iter().map(|e| e.2).collect();
     let mut subs = Vec::new();
+    // each branch's antiderivative at each abscissa of `xs` (and precision)
+    // is shared by the cells on its two sides and the sub-slabs on its two
+    // sides
+    let mut prims = Prims::default();
     for k in 0..xs.len() - 1 {
         let xsamp = rational_between(&xs[k], &xs[k + 1]);
         let (b, t) = (yb(&xsamp), yt(&xsamp));
@@ -1256,6 +1403,7 @@ fn trapezoid(
                 class,
                 sample: (xsamp.clone(), ysamp),
                 area: Iv::point(0.0),
+                area_bounds: (q(0), q(0)),
                 component: 0,
             });
         }
@@ -1276,14 +1424,12 @@ fn trapezoid(
             }))
             .collect();
         for (j, &ci) in sub_cells.iter().enumerate() {
-            cells[ci].area = cell_area(
-                &ctx.curves,
-                &lower[j],
-                &upper[j],
-                &xs[k],
-                &xs[k + 1],
-                &cells[ci].sample,
-            );
+            let (lo, hi) = cell_area(&ctx.curves, &lower[j], &upper[j], &xs, k, &mut prims);
+            cells[ci].area = Iv {
+                lo: Iv::of(&lo).lo,
+                hi: Iv::of(&hi).hi,
+            };
+            cells[ci].area_bounds = (lo, hi);
         }
         subs.push(Sub {
             branches,
@@ -1300,43 +1446,119 @@ fn trapezoid(
     Ok(trap)
 }
 
-/// The area of a cell between two branches over `(x0, x1)`, enclosed.
+/// The area of a cell between two branches over `(x0, x1)`: rational
+/// bounds (dyadic, so that sums stay short) whose relative width is at most
+/// `2^-50`, or at most what 1024-bit arithmetic achieves.
 fn cell_area(
     curves: &[Curve],
     lower: &Branch,
     upper: &Branch,
-    x0: &Quad,
-    x1: &Quad,
-    s: &(Rational, Rational),
-) -> Iv {
+    xs: &[Quad],
+    k: usize,
+    prims: &mut Prims,
+) -> (Rational, Rational) {
+    let (x0, x1) = (&xs[k], &xs[k + 1]);
     // Two lines: the area dm (x1^2 - x0^2) / 2 + dq (x1 - x0) exactly, when
     // the ends share their radical (or are rational).
     if lower.sign == 0 && upper.sign == 0 {
         let (m1, q1) = curves[lower.curve].slope_intercept();
         let (m2, q2) = curves[upper.curve].slope_intercept();
         if let Some(v) = line_strip_area(&(m2 - m1), &(q2 - q1), x0, x1) {
-            let iv = v.interval();
-            return Iv {
-                lo: iv.lo.max(0.0),
-                hi: iv.hi,
-            };
+            if let Some(r) = v.as_rational() {
+                return (r.clone(), r.clone());
+            }
+            let mut bits = 64;
+            loop {
+                let (lo, hi) = v.bounds(bits);
+                let (lo, hi) = (precise::down(&lo, 64), precise::up(&hi, 64));
+                if lo.is_positive() && (&hi - &lo) * precise_factor() <= lo || bits >= 1024 {
+                    return (lo.max(q(0)), hi);
+                }
+                bits *= 2;
+            }
         }
     }
-    let one = q(1);
-    let a = x0.affine(&one, &-&s.0).interval();
-    let b = x1.affine(&one, &-&s.0).interval();
-    let g = |br: &Branch, x: Iv| {
-        curves[br.curve]
-            .shifted(&s.0, &s.1)
-            .antiderivative(br.sign, x)
-    };
-    let top = g(upper, b).minus(g(upper, a));
-    let bot = g(lower, b).minus(g(lower, a));
-    let v = top.minus(bot);
-    Iv {
-        lo: v.lo.max(0.0),
-        hi: v.hi,
+    let mut best: Option<Ball> = None;
+    for p in [64u32, 128, 256, 512, 1024] {
+        let mut g = |br: &Branch, i: usize| prims.get(curves, br, xs, i, p);
+        let v = (|| {
+            let top = g(upper, k + 1)?.sub(&g(upper, k)?, p);
+            let bot = g(lower, k + 1)?.sub(&g(lower, k)?, p);
+            Some(top.sub(&bot, p))
+        })();
+        if let Some(v) = v {
+            let v = Ball {
+                lo: v.lo.max(q(0)),
+                hi: v.hi,
+            };
+            if v.lo.is_positive() && v.width() * precise_factor() <= v.lo {
+                return (v.lo, v.hi);
+            }
+            best = Some(v);
+        }
     }
+    match best {
+        Some(v) => (v.lo, v.hi),
+        // No precision sufficed to choose a branch of the closed form (not
+        // seen): the bound of the cell's bounding box.
+        None => (q(0), bounding_area(curves, lower, upper, x0, x1)),
+    }
+}
+
+/// Antiderivatives of branches at the abscissas of one trapezoid, by
+/// (branch, index in `xs`, precision), computed once.
+#[derive(Default)]
+struct Prims {
+    values: HashMap<(Branch, usize, u32), Option<Ball>>,
+    abscissas: HashMap<(usize, u32), Ball>,
+}
+
+impl Prims {
+    fn get(
+        &mut self,
+        curves: &[Curve],
+        br: &Branch,
+        xs: &[Quad],
+        i: usize,
+        p: u32,
+    ) -> Option<Ball> {
+        if let Some(v) = self.values.get(&(*br, i, p)) {
+            return v.clone();
+        }
+        let x = self
+            .abscissas
+            .entry((i, p))
+            .or_insert_with(|| Ball::of_quad(&xs[i], p));
+        let v = curves[br.curve].antiderivative_precise(br.sign, x, p);
+        self.values.insert((*br, i, p), v.clone());
+        v
+    }
+}
+
+/// `2^50`: the cells' areas are computed to a relative width of `2^-50`.
+fn precise_factor() -> Rational {
+    Rational::from_integer(BigInt::from(1u64 << 50))
+}
+
+/// An upper bound of a cell's area: its abscissa range times the largest
+/// difference of the two branches' enclosures over it.
+fn bounding_area(
+    curves: &[Curve],
+    lower: &Branch,
+    upper: &Branch,
+    x0: &Quad,
+    x1: &Quad,
+) -> Rational {
+    let x = Iv {
+        lo: x0.interval().lo,
+        hi: x1.interval().hi,
+    };
+    let t = curves[upper.curve].branch_interval(upper.sign, x);
+    let b = curves[lower.curve].branch_interval(lower.sign, x);
+    let h = t.hi - b.lo;
+    let w = x.hi - x.lo;
+    let v = (h * w * (1.0 + 1e-9)).abs();
+    Rational::from_float(v).unwrap_or_else(|| Rational::from_integer(BigInt::from(u64::MAX)))
 }
 
 /// `dm (b^2 - a^2) / 2 + dq (b - a)` exactly, if `a` and `b` are rational
