@@ -285,15 +285,7 @@ pub fn occluder_view<N: Scalar>(
     poly: &ConvexPolyhedron<N>,
     light: &Light<N>,
 ) -> Result<OccluderView<N>, ShadowError> {
-    let sil = |q: &Point3<N>, endpoint: &'static str| {
-        silhouette(poly, q).map_err(|error| ShadowError::Silhouette {
-            occluder: index,
-            endpoint,
-            error,
-        })
-    };
-    let sil1 = sil(&light.q1, "q1")?;
-    let sil2 = sil(&light.q2, "q2")?;
+    let (sil1, sil2) = silhouettes(index, poly, light)?;
     let tangency = tangency(poly, &light.q1, &light.q2);
     let volumes = shadow_volumes(poly, &light.q1, &light.q2, &sil1, &sil2, tangency.as_ref());
     Ok(OccluderView {
@@ -302,6 +294,22 @@ pub fn occluder_view<N: Scalar>(
         tangency,
         volumes,
     })
+}
+
+/// The silhouettes of occluder `index` seen from Q1 and from Q2.
+fn silhouettes<N: Scalar>(
+    index: usize,
+    poly: &ConvexPolyhedron<N>,
+    light: &Light<N>,
+) -> Result<(Silhouette, Silhouette), ShadowError> {
+    let sil = |q: &Point3<N>, endpoint: &'static str| {
+        silhouette(poly, q).map_err(|error| ShadowError::Silhouette {
+            occluder: index,
+            endpoint,
+            error,
+        })
+    };
+    Ok((sil(&light.q1, "q1")?, sil(&light.q2, "q2")?))
 }
 
 fn empty_pair<N>(
@@ -406,16 +414,10 @@ pub(crate) fn pair_shadow_recomputed<N: Scalar>(
     {
         return whole();
     }
-    let sil = |q: &Point3<N>, endpoint: &'static str| {
-        silhouette(poly, q).map_err(|error| ShadowError::Silhouette {
-            occluder: oi,
-            endpoint,
-            error,
-        })
-    };
+    let (sil1, sil2) = silhouettes(oi, poly, light)?;
     let view = OccluderView {
-        sil1: sil(&light.q1, "q1")?,
-        sil2: sil(&light.q2, "q2")?,
+        sil1,
+        sil2,
         // (read by the strings construction and the volume paths only)
         tangency: None,
         volumes: ShadowVolumes {
