@@ -637,3 +637,102 @@ fn two_passes_defer_exact_values_and_redo_uncertain_pairs() {
     );
     assert!(deferred_before > 0);
 }
+
+/// The streamed run (`scene_shadows_each`, as the `shadow` command writes
+/// its output) hands over the pairs of `scene_shadows`, in its order and
+/// with the same values, whatever the chunk size; with one receiver the
+/// occluders run in blocks on copies of their geometry, so the occluder
+/// indices are renumbered back. The text written chunk by chunk is the
+/// document `shadows_text` writes from all the pairs at once.
+#[test]
+fn streamed_chunks_are_the_whole_run() {
+    use penumbra::io::output::{shadows_text, ShadowsWriter};
+    use penumbra::testing::families::{boxes_scene, hulls_scene, sample, Family};
+    let _g = serial();
+    let mut scenes: Vec<(String, Scene<Rational>)> = Vec::new();
+    for f in [
+        "random",
+        "edge-line",
+        "through-vertex",
+        "nested",
+        "coplanar-faces",
+    ] {
+        let family = Family::from_name(f).unwrap();
+        for g in sample(family, 3, 11) {
+            if let Ok(s) = Scene::from_desc(&g.desc) {
+                scenes.push((f.to_string(), s));
+            }
+        }
+    }
+    for seed in 0..3 {
+        scenes.push((
+            format!("boxes {seed}"),
+            Scene::from_desc(&boxes_scene(7, seed)).unwrap(),
+        ));
+        scenes.push((
+            format!("hulls {seed}"),
+            Scene::from_desc(&hulls_scene(5, seed)).unwrap(),
+        ));
+    }
+    scenes.push((
+        "default".into(),
+        Scene::from_json(penumbra::DEFAULT_SCENE).unwrap(),
+    ));
+    for spec in degenerate_scenes() {
+        scenes.push((
+            spec.name.to_string(),
+            Scene::from_json(&spec.json()).unwrap(),
+        ));
+    }
+    fn check<N: Scalar>(name: &str, scene: &Scene<N>, blocks: &mut usize) {
+        let whole = scene_shadows(scene, Construction::HullIntersection);
+        let whole_text = whole.as_ref().ok().map(|p| shadows_text(scene, p, N::NAME));
+        for chunk in [1, 2, 3, 1000] {
+            let mut streamed = Vec::new();
+            let mut writer = ShadowsWriter::begin(Vec::new(), N::NAME).unwrap();
+            let mut sizes = Vec::new();
+            let run = penumbra::scene_shadows_each(
+                scene,
+                Construction::HullIntersection,
+                chunk,
+                |pairs| {
+                    sizes.push(pairs.len());
+                    writer.pairs(scene, &pairs).unwrap();
+                    streamed.extend(pairs);
+                    Ok::<(), penumbra::ShadowError>(())
+                },
+            );
+            match (&whole, run) {
+                (Ok(whole), Ok(())) => {
+                    assert!(sizes.iter().all(|&n| n <= chunk), "{name}: {sizes:?}");
+                    if scene.receivers.len() == 1 && scene.occluders.len() > chunk {
+                        *blocks += 1;
+                    }
+                    let key = |p: &PairShadow<N>| (p.receiver, p.occluder);
+                    assert_eq!(
+                        streamed.iter().map(key).collect::<Vec<_>>(),
+                        whole.iter().map(key).collect::<Vec<_>>(),
+                        "{name} ({}, chunk {chunk})",
+                        N::NAME
+                    );
+                    let text = String::from_utf8(writer.finish().unwrap()).unwrap();
+                    assert_eq!(
+                        Some(&text),
+                        whole_text.as_ref(),
+                        "{name} ({}, chunk {chunk})",
+                        N::NAME
+                    );
+                }
+                (Err(a), Err(b)) => assert_eq!(*a, b, "{name} ({}, chunk {chunk})", N::NAME),
+                (a, b) => panic!("{name} chunk {chunk}: {:?} vs {:?}", a.is_ok(), b.is_ok()),
+            }
+        }
+    }
+    let mut blocks = 0;
+    for (name, scene) in &scenes {
+        check(name, scene, &mut blocks);
+        check(name, &scene.convert::<Filtered>(), &mut blocks);
+        check(name, &scene.convert::<f64>(), &mut blocks);
+    }
+    assert!(blocks > 10, "{blocks} runs in blocks of occluders");
+}

@@ -414,12 +414,73 @@ fn write_out(path: Option<&str>, text: &str) -> Result<(), String> {
     }
 }
 
+/// Pairs computed and written per chunk by the streamed `shadow` output.
+const SHADOW_CHUNK: usize = 1024;
+
+/// What stops a streamed `shadow` run.
+enum StreamError {
+    Shadow(penumbra::ShadowError),
+    Output(String),
+}
+
+impl From<penumbra::ShadowError> for StreamError {
+    fn from(e: penumbra::ShadowError) -> Self {
+        StreamError::Shadow(e)
+    }
+}
+
+impl From<String> for StreamError {
+    fn from(e: String) -> Self {
+        StreamError::Output(e)
+    }
+}
+
+/// `shadow` without a picture: the pairs are computed a chunk at a time and
+/// each chunk is written and dropped, so memory does not grow with the
+/// pairs already written. The bytes are those of `output::shadows_text`.
+fn stream_shadow<N: Scalar>(scene: &Scene<N>, construction: Construction, out: &str) -> ExitCode {
+    let result = penumbra::io::files::write_streamed(out, |w| {
+        let io = |e: std::io::Error| StreamError::Output(format!("{}: {e}", shown(out)));
+        let mut doc = output::ShadowsWriter::begin(w, N::NAME).map_err(io)?;
+        penumbra::scene_shadows_each(
+            scene,
+            PairOptions::loops(construction),
+            SHADOW_CHUNK,
+            |pairs| doc.pairs(scene, &pairs).map_err(io),
+        )?;
+        doc.finish().and_then(|w| w.write_all(b"\n")).map_err(io)
+    });
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(StreamError::Shadow(e)) => {
+            eprintln!("error: {e}");
+            ExitCode::from(3)
+        }
+        Err(StreamError::Output(e)) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// An output path as messages name it.
+fn shown(path: &str) -> &str {
+    if path == "-" {
+        "standard output"
+    } else {
+        path
+    }
+}
+
 fn run_shadow<N: Scalar>(
     scene: &Scene<N>,
     construction: Construction,
     svg_path: Option<&str>,
     out: Option<&str>,
 ) -> ExitCode {
+    if svg_path.is_none() {
+        return stream_shadow(scene, construction, out.unwrap_or("-"));
+    }
     let pairs = match scene_shadows(scene, PairOptions::loops(construction)) {
         Ok(p) => p,
         Err(e) => {
@@ -836,27 +897,27 @@ fn main() -> ExitCode {
                     return ExitCode::from(2);
                 }
             };
+            drop(text);
             let construction = match construction {
                 ConstructionArg::Hull => Construction::HullIntersection,
                 ConstructionArg::Strings => Construction::Strings,
                 ConstructionArg::Volumes => Construction::Volumes,
             };
+            // (the exact scene is dropped once converted: the run holds
+            // one copy of the scene)
+            let (svg, output) = (svg.as_deref(), output.as_deref());
             match kernel {
-                KernelArg::Exact => {
-                    run_shadow(&exact, construction, svg.as_deref(), output.as_deref())
+                KernelArg::Exact => run_shadow(&exact, construction, svg, output),
+                KernelArg::Filtered => {
+                    let fast = exact.convert::<penumbra::kernel::Filtered>();
+                    drop(exact);
+                    run_shadow(&fast, construction, svg, output)
                 }
-                KernelArg::Filtered => run_shadow(
-                    &exact.convert::<penumbra::kernel::Filtered>(),
-                    construction,
-                    svg.as_deref(),
-                    output.as_deref(),
-                ),
-                KernelArg::F64 => run_shadow(
-                    &exact.convert::<f64>(),
-                    construction,
-                    svg.as_deref(),
-                    output.as_deref(),
-                ),
+                KernelArg::F64 => {
+                    let fast = exact.convert::<f64>();
+                    drop(exact);
+                    run_shadow(&fast, construction, svg, output)
+                }
             }
         }
     }

@@ -95,6 +95,40 @@ pub fn write_all(files: &[(&str, &[u8])]) -> Result<(), String> {
     Ok(())
 }
 
+/// Writes one output as `write` produces it, without holding it in memory:
+/// a file goes to a temporary name and is renamed only when `write`
+/// succeeded (on failure it is removed, and the path is left as it was);
+/// standard output (`-`) is written through a buffer as it comes, so a
+/// failure part way leaves a truncated document there (the caller reports
+/// it and exits non-zero). `write`'s error passes through unchanged; an
+/// error of the output itself names the path.
+pub fn write_streamed<E: From<String>>(
+    path: &str,
+    write: impl FnOnce(&mut dyn std::io::Write) -> Result<(), E>,
+) -> Result<(), E> {
+    use std::io::Write;
+    if path == "-" {
+        let mut out = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
+        write(&mut out)?;
+        return out
+            .flush()
+            .map_err(|e| E::from(format!("standard output: {e}")));
+    }
+    let target = Path::new(path);
+    let tmp = temporary(target);
+    let result = (|| {
+        let file = std::fs::File::create(&tmp).map_err(|e| E::from(format!("{path}: {e}")))?;
+        let mut out = std::io::BufWriter::with_capacity(1 << 16, file);
+        write(&mut out)?;
+        out.flush().map_err(|e| E::from(format!("{path}: {e}")))?;
+        std::fs::rename(&tmp, target).map_err(|e| E::from(format!("{path}: {e}")))
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -123,6 +157,32 @@ mod tests {
         write_all(&[(a, b"1")]).unwrap();
         assert_eq!(std::fs::read(a).unwrap(), b"1");
         assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    /// A streamed file appears whole or not at all: a failing writer
+    /// leaves the old file (and no temporary) behind.
+    #[test]
+    fn streamed_writes_are_all_or_nothing() {
+        use std::io::Write;
+        let dir = std::env::temp_dir().join(format!("penumbra-stream-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let a = dir.join("a.json");
+        let a = a.to_str().unwrap();
+        write_streamed(a, |w| w.write_all(b"old").map_err(|e| e.to_string())).unwrap();
+        let failed = write_streamed(a, |w| {
+            w.write_all(b"partial").map_err(|e| e.to_string())?;
+            Err::<(), String>("the writer failed".into())
+        });
+        assert_eq!(failed.unwrap_err(), "the writer failed");
+        assert_eq!(std::fs::read(a).unwrap(), b"old");
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
+        write_streamed(a, |w| w.write_all(b"new").map_err(|e| e.to_string())).unwrap();
+        assert_eq!(std::fs::read(a).unwrap(), b"new");
+        let missing = dir.join("no/such/b.json");
+        let e = write_streamed(missing.to_str().unwrap(), |_| Ok::<(), String>(())).unwrap_err();
+        assert!(e.contains("b.json"), "{e}");
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -123,29 +123,69 @@ pub fn pair_json<N: Scalar>(scene: &Scene<N>, p: &PairShadow<N>) -> Value {
 /// gives, built pair by pair (in parallel), without the document's value
 /// tree: each pair's value lives only while its text is written.
 pub fn shadows_text<N: Scalar>(scene: &Scene<N>, pairs: &[PairShadow<N>], kernel: &str) -> String {
-    use super::pretty::to_pretty_at;
-    let mut out = format!(
-        "{{\n  \"format\": {},\n  \"kernel\": {},\n  \"pairs\": ",
-        to_pretty_at(&json!(FORMAT), 0),
-        to_pretty_at(&json!(kernel), 0)
-    );
-    if pairs.is_empty() {
-        out.push_str("[]\n}");
-        return out;
+    let mut out = ShadowsWriter::begin(Vec::new(), kernel).expect("writing to memory");
+    out.pairs(scene, pairs).expect("writing to memory");
+    let bytes = out.finish().expect("writing to memory");
+    String::from_utf8(bytes).expect("the writer writes UTF-8")
+}
+
+/// The document's text written as the pairs come, for scenes with more
+/// pairs than are worth holding at once: [`ShadowsWriter::begin`], then
+/// [`ShadowsWriter::pairs`] for each chunk of pairs in order, then
+/// [`ShadowsWriter::finish`]. The bytes are those of [`shadows_text`] on
+/// all the pairs (without a final newline).
+pub struct ShadowsWriter<W: std::io::Write> {
+    out: W,
+    written: usize,
+}
+
+impl<W: std::io::Write> ShadowsWriter<W> {
+    /// Writes the document's head (format and kernel).
+    pub fn begin(mut out: W, kernel: &str) -> std::io::Result<Self> {
+        use super::pretty::to_pretty_at;
+        write!(
+            out,
+            "{{\n  \"format\": {},\n  \"kernel\": {},\n  \"pairs\": ",
+            to_pretty_at(&json!(FORMAT), 0),
+            to_pretty_at(&json!(kernel), 0)
+        )?;
+        Ok(ShadowsWriter { out, written: 0 })
     }
-    let parts: Vec<String> = pairs
-        .par_iter()
-        .map(|p| to_pretty_at(&pair_json(scene, p), 2))
-        .collect();
-    out.reserve(parts.iter().map(|p| p.len() + 6).sum::<usize>() + 8);
-    out.push_str("[\n");
-    for (i, part) in parts.iter().enumerate() {
-        out.push_str("    ");
-        out.push_str(part);
-        out.push_str(if i + 1 < parts.len() { ",\n" } else { "\n" });
+
+    /// Writes the next pairs (their texts built in parallel).
+    pub fn pairs<N: Scalar>(
+        &mut self,
+        scene: &Scene<N>,
+        pairs: &[PairShadow<N>],
+    ) -> std::io::Result<()> {
+        use super::pretty::to_pretty_at;
+        let parts: Vec<String> = pairs
+            .par_iter()
+            .map(|p| to_pretty_at(&pair_json(scene, p), 2))
+            .collect();
+        for part in &parts {
+            let gap: &[u8] = if self.written == 0 {
+                b"[\n    "
+            } else {
+                b",\n    "
+            };
+            self.out.write_all(gap)?;
+            self.out.write_all(part.as_bytes())?;
+            self.written += 1;
+        }
+        Ok(())
     }
-    out.push_str("  ]\n}");
-    out
+
+    /// Writes the document's tail and hands back the output.
+    pub fn finish(mut self) -> std::io::Result<W> {
+        let tail: &[u8] = if self.written == 0 {
+            b"[]\n}"
+        } else {
+            b"\n  ]\n}"
+        };
+        self.out.write_all(tail)?;
+        Ok(self.out)
+    }
 }
 
 /// The whole document.

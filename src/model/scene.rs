@@ -303,8 +303,8 @@ impl SceneProblem {
     }
 }
 
-fn point(p: &[Rational; 3]) -> Point3<Rational> {
-    Point3::new(p[0].clone(), p[1].clone(), p[2].clone())
+fn point([x, y, z]: [Rational; 3]) -> Point3<Rational> {
+    Point3::new(x, y, z)
 }
 
 /// The vertices with every one but `ijk` replaced by its exact orthogonal
@@ -442,10 +442,15 @@ impl<N: Scalar> Scene<N> {
     /// A copy of the geometry (light, occluders, receivers) with the
     /// default optics and empty names (see [`Scene::map_geometry`]).
     pub fn geometry(&self) -> Scene<N> {
+        self.geometry_of(0..self.occluders.len())
+    }
+
+    /// [`Scene::geometry`] with only the occluders of `range` (the first of
+    /// them is the copy's occluder 0).
+    pub fn geometry_of(&self, range: std::ops::Range<usize>) -> Scene<N> {
         Scene {
             light: self.light.clone(),
-            occluders: self
-                .occluders
+            occluders: self.occluders[range]
                 .iter()
                 .map(|o| Occluder {
                     name: String::new(),
@@ -583,7 +588,7 @@ impl Scene<Rational> {
         let (desc, duplicates) = parse_scene_all(text).map_err(|e| vec![SceneProblem::Parse(e)])?;
         let mut problems: Vec<SceneProblem> =
             duplicates.into_iter().map(SceneProblem::Parse).collect();
-        match Self::from_desc(&desc) {
+        match Self::from_desc_owned(desc) {
             Ok(scene) if problems.is_empty() => Ok(scene),
             Ok(_) => Err(problems),
             Err(more) => {
@@ -595,16 +600,30 @@ impl Scene<Rational> {
 
     /// Validates a parsed scene, reporting every problem found.
     pub fn from_desc(desc: &SceneDesc) -> Result<Self, Vec<SceneProblem>> {
+        Self::from_desc_owned(desc.clone())
+    }
+
+    /// [`Scene::from_desc`] on a description it may take apart: the
+    /// coordinates move into the scene instead of being copied (a large
+    /// scene is held once, not twice, while it is validated).
+    pub fn from_desc_owned(desc: SceneDesc) -> Result<Self, Vec<SceneProblem>> {
+        let SceneDesc {
+            light,
+            occluders: occluder_descs,
+            receivers: receiver_descs,
+            optics,
+        } = desc;
         let mut problems = Vec::new();
         let light = Light {
-            q1: point(&desc.light.q1),
-            q2: point(&desc.light.q2),
+            q1: point(light.q1),
+            q2: point(light.q2),
         };
         // the light's rules are decided on the fast twins (exact signs)
         let fast_light = [&light.q1, &light.q2].map(|q| q.map(Filtered::from_rational));
         let mut occluders = Vec::new();
-        for (index, o) in desc.occluders.iter().enumerate() {
-            let verts: Vec<Point3<Rational>> = o.vertices.iter().map(point).collect();
+        let receiver_count = receiver_descs.len();
+        for (index, o) in occluder_descs.into_iter().enumerate() {
+            let verts: Vec<Point3<Rational>> = o.vertices.into_iter().map(point).collect();
             let built = if o.hull {
                 // the exact hull of the points, validated by the builder
                 match crate::model::hull3d::convex_hull_both(
@@ -622,7 +641,7 @@ impl Scene<Rational> {
                     }
                 }
             } else {
-                ConvexPolyhedron::validated(verts, o.faces.clone())
+                ConvexPolyhedron::validated(verts, o.faces)
             };
             match built {
                 Ok((polyhedron, twin)) => {
@@ -651,20 +670,20 @@ impl Scene<Rational> {
                         });
                     }
                     occluders.push(Occluder {
-                        name: o.name.clone(),
+                        name: o.name,
                         polyhedron,
                     });
                 }
                 Err(error) => problems.push(SceneProblem::Occluder {
                     index,
-                    name: o.name.clone(),
+                    name: o.name,
                     error,
                 }),
             }
         }
         let mut receivers = Vec::new();
-        for (index, r) in desc.receivers.iter().enumerate() {
-            let vertices: Vec<Point3<Rational>> = r.vertices.iter().map(point).collect();
+        for (index, r) in receiver_descs.into_iter().enumerate() {
+            let vertices: Vec<Point3<Rational>> = r.vertices.into_iter().map(point).collect();
             let vertices = match r.plane_through {
                 None => Ok(vertices),
                 Some(ijk) => project_onto_plane_through(vertices, ijk),
@@ -701,7 +720,7 @@ impl Scene<Rational> {
                 light,
                 occluders,
                 receivers,
-                optics: Optics::from_desc(&desc.optics, &faces, desc.receivers.len()),
+                optics: Optics::from_desc(&optics, &faces, receiver_count),
             })
         } else {
             Err(problems)

@@ -44,12 +44,13 @@ pub use halfplanes::{clip_to, trace, HalfPlane, Trace};
 pub use hull::convex_hull;
 pub use pipeline::{
     at_kernel_scale, lift_canonical, occluder_view, pair_shadow, pencil_centre, scene_shadows,
-    Case, Construction, OccluderView, PairDetail, PairOptions, PairShadow, ShadowError,
+    scene_shadows_each, Case, Construction, OccluderView, PairDetail, PairOptions, PairShadow,
+    ShadowError,
 };
 pub use projection::{project_contour, regime, ProjectedContour, Regime};
 pub use silhouette::{classify_faces, silhouette, FaceClass, Silhouette, SilhouetteError};
 pub use strings::{string_loops, StringError, StringInput};
-pub use two_pass::{scene_pairs, take_pass_stats};
+pub use two_pass::{scene_pairs, scene_pairs_each, take_pass_stats};
 pub use visibility::{
     back_interval, hidden_interval, shadow_function, Hidden, PointVolume, ShadowFunction,
 };

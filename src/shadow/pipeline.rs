@@ -178,6 +178,19 @@ pub enum ShadowError {
     },
 }
 
+impl ShadowError {
+    /// The same error with `offset` added to its occluder index (for a
+    /// scene whose occluders are a block of another's, numbered from 0).
+    pub(crate) fn renumbered(mut self, offset: usize) -> Self {
+        match &mut self {
+            ShadowError::Silhouette { occluder, .. }
+            | ShadowError::Projection { occluder, .. }
+            | ShadowError::Strings { occluder, .. } => *occluder += offset,
+        }
+        self
+    }
+}
+
 /// Per-occluder data shared by all receivers.
 #[derive(Debug, Clone)]
 pub struct OccluderView<N> {
@@ -667,8 +680,36 @@ pub fn scene_shadows<N: Scalar>(
     scene: &Scene<N>,
     options: impl Into<PairOptions>,
 ) -> Result<Vec<PairShadow<N>>, ShadowError> {
+    let mut all = Vec::new();
+    scene_shadows_each(scene, options, usize::MAX, |chunk| {
+        all.extend(chunk);
+        Ok::<(), ShadowError>(())
+    })?;
+    Ok(all)
+}
+
+/// The pairs of [`scene_shadows`], in the same order, handed to `sink` in
+/// consecutive chunks of at most `chunk` pairs: a caller that writes each
+/// chunk and drops it (the `shadow` command) holds one chunk of pairs at a
+/// time, however many pairs the scene has. Each chunk is computed in
+/// parallel. Stops at the first error in pair order (a shadow error or the
+/// sink's own), after handing over the chunks before it.
+pub fn scene_shadows_each<N: Scalar, E: From<ShadowError>>(
+    scene: &Scene<N>,
+    options: impl Into<PairOptions>,
+    chunk: usize,
+    mut sink: impl FnMut(Vec<PairShadow<N>>) -> Result<(), E>,
+) -> Result<(), E> {
+    use crate::shadow::two_pass::scene_pairs_each;
     let options = options.into();
-    at_kernel_scale(scene, |s| scene_shadows_as_given(s, options))
+    if N::UNIT_SCALE {
+        if let Some((unit, back)) = scene.unit_scaled() {
+            return scene_pairs_each(&unit, options, true, chunk, |pairs| {
+                sink(pairs.into_iter().map(|p| p.scaled(&back)).collect())
+            });
+        }
+    }
+    scene_pairs_each(scene, options, true, chunk, sink)
 }
 
 /// Runs `pairs` on the scene, or, for a kernel with [`Scalar::UNIT_SCALE`],
@@ -685,14 +726,4 @@ pub fn at_kernel_scale<N: Scalar, E>(
         }
     }
     pairs(scene)
-}
-
-fn scene_shadows_as_given<N: Scalar>(
-    scene: &Scene<N>,
-    options: PairOptions,
-) -> Result<Vec<PairShadow<N>>, ShadowError> {
-    // Per-occluder work once, shared by all receivers; then every pair, in
-    // parallel, collected in scene order (receivers major); in two passes
-    // for the filtered kernel.
-    crate::shadow::two_pass::scene_pairs(scene, options, true)
 }

@@ -57,30 +57,97 @@ pub fn scene_pairs<N: Scalar>(
     options: impl Into<PairOptions>,
     parallel: bool,
 ) -> Result<Vec<PairShadow<N>>, ShadowError> {
+    let mut all = Vec::new();
+    scene_pairs_each(scene, options, parallel, usize::MAX, |chunk| {
+        all.extend(chunk);
+        Ok::<(), ShadowError>(())
+    })?;
+    Ok(all)
+}
+
+/// The pairs of [`scene_pairs`], in the same order, handed to `sink` in
+/// consecutive chunks of at most `chunk` pairs (each chunk computed on the
+/// rayon pool when `parallel`), so that a caller that writes each chunk
+/// and drops it holds at most one chunk of pairs at a time. Stops at the
+/// first error in pair order (a shadow error, or the sink's own); the
+/// chunks before it have been handed over.
+pub fn scene_pairs_each<N: Scalar, E: From<ShadowError>>(
+    scene: &Scene<N>,
+    options: impl Into<PairOptions>,
+    parallel: bool,
+    chunk: usize,
+    mut sink: impl FnMut(Vec<PairShadow<N>>) -> Result<(), E>,
+) -> Result<(), E> {
     let options = options.into();
+    let chunk = chunk.max(1);
     let no = scene.occluders.len();
+    if scene.receivers.len() > 1 || no <= chunk {
+        return block_pairs(scene, 0, options, parallel, chunk, &mut sink);
+    }
+    // One receiver: the pairs of each block of `chunk` occluders are one
+    // chunk, computed on a copy of the block's geometry, so that nothing
+    // computed for a block (its views, the exact face planes asked for,
+    // the scene of its deferred values) outlives the block. (With several
+    // receivers the views serve every receiver and are kept for the run.)
+    let mut o0 = 0;
+    while o0 < no {
+        let o1 = (o0 + chunk).min(no);
+        let block = scene.geometry_of(o0..o1);
+        block_pairs(&block, o0, options, parallel, chunk, &mut sink)?;
+        o0 = o1;
+    }
+    Ok(())
+}
+
+/// The pairs of `scene` in chunks, as [`scene_pairs_each`], for a scene
+/// whose occluder `i` is occluder `offset + i` of the caller's: the pairs
+/// and errors handed on are numbered the caller's way.
+fn block_pairs<N: Scalar, E: From<ShadowError>>(
+    scene: &Scene<N>,
+    offset: usize,
+    options: PairOptions,
+    parallel: bool,
+    chunk: usize,
+    sink: &mut impl FnMut(Vec<PairShadow<N>>) -> Result<(), E>,
+) -> Result<(), E> {
+    let no = scene.occluders.len();
+    let total = scene.receivers.len() * no;
+    let renumbered = |e: ShadowError| E::from(e.renumbered(offset));
+    let mut in_chunks =
+        |f: &(dyn Fn(usize) -> Result<PairShadow<N>, ShadowError> + Sync)| -> Result<(), E> {
+            let mut start = 0;
+            while start < total {
+                let end = start + chunk.min(total - start);
+                let mut pairs = indexed(start..end, parallel, f).map_err(renumbered)?;
+                for p in &mut pairs {
+                    p.occluder += offset;
+                }
+                sink(pairs)?;
+                start = end;
+            }
+            Ok(())
+        };
     let own_view = |i: usize| occluder_view(i, &scene.occluders[i].polyhedron, &scene.light);
     if !N::PROBE_FIRST {
-        let views = indexed(no, parallel, own_view)?;
-        return indexed(scene.receivers.len() * no, parallel, |k| {
-            pair_shadow(scene, k / no, k % no, &views[k % no], options)
-        });
+        let views = indexed(0..no, parallel, own_view).map_err(renumbered)?;
+        return in_chunks(&|k| pair_shadow(scene, k / no, k % no, &views[k % no], options));
     }
     let probe = scene.map_geometry(|v| v.to_probe());
-    let views = indexed(no, parallel, |i| {
+    let views = indexed(0..no, parallel, |i| {
         let poly = &probe.occluders[i].polyhedron;
         if let Some(Ok(v)) = first_pass(|| occluder_view(i, poly, &probe.light)) {
             return Ok(View::<N>::Probe(v));
         }
         own_view(i).map(View::Own)
-    })?;
+    })
+    .map_err(renumbered)?;
     // Views in the kernel's own scalar for occluders whose pairs need pass
     // two, computed once each on first need; after one pair of an occluder
     // needed it, its other pairs skip the first pass.
     let own_views: Vec<OnceLock<Result<OccluderView<N>, ShadowError>>> =
         (0..no).map(|_| OnceLock::new()).collect();
     let shared = OnceLock::new();
-    indexed(scene.receivers.len() * no, parallel, |k| {
+    in_chunks(&|k| {
         let (ri, oi) = (k / no, k % no);
         let view = match &views[oi] {
             View::Own(v) => v,
@@ -117,20 +184,20 @@ fn first_pass<T>(f: impl FnOnce() -> T) -> Option<T> {
     }
 }
 
-/// `f(0), ..., f(n - 1)`, in order, computed on the rayon pool when
-/// `parallel`; or the first error in that order (the serial loop stops at
-/// it).
+/// `f(k)` for every `k` of `range`, in order, computed on the rayon pool
+/// when `parallel`; or the first error in that order (the serial loop stops
+/// at it).
 fn indexed<T: Send, E: Send>(
-    n: usize,
+    range: std::ops::Range<usize>,
     parallel: bool,
     f: impl Fn(usize) -> Result<T, E> + Sync,
 ) -> Result<Vec<T>, E> {
     use rayon::prelude::*;
     if parallel {
-        let all: Vec<Result<T, E>> = (0..n).into_par_iter().map(&f).collect();
+        let all: Vec<Result<T, E>> = range.into_par_iter().map(&f).collect();
         all.into_iter().collect()
     } else {
-        (0..n).map(f).collect()
+        range.map(f).collect()
     }
 }
 

@@ -198,6 +198,36 @@ fn edge_plane<N: Scalar>(
     Some(oriented(Plane::through(q, &v[a], &v[b]), side))
 }
 
+/// The side of `x` for the plane [`edge_plane`] builds through `q` and the
+/// edge `ab` (`None` where it builds none), decided by orientations of the
+/// points themselves instead of the plane's coefficients: the plane's
+/// linear function is a non-zero multiple of `orient3d(q, a, b, .)`, and
+/// the face's other vertex it was oriented by lies on its negative side.
+/// The answer is the same on every kernel; on probes of binary64 points it
+/// is also decided when `x` lies on the plane (a light parallel to a
+/// silhouette edge), where the constructed coefficients could not say zero.
+fn edge_plane_side<N: Scalar>(
+    poly: &ConvexPolyhedron<N>,
+    q: &Point3<N>,
+    a: usize,
+    b: usize,
+    x: &Point3<N>,
+) -> Option<Sign> {
+    let v = poly.vertices();
+    let f = poly.face_of_edge(a, b)?;
+    let inside = poly.faces()[f]
+        .vertices
+        .iter()
+        .filter(|&&c| c != a && c != b)
+        .map(|&c| orient3d(q, &v[a], &v[b], &v[c]))
+        .find(|&s| s != Sign::Zero)?;
+    Some(match orient3d(q, &v[a], &v[b], x) {
+        Sign::Zero => Sign::Zero,
+        s if s == inside => Sign::Negative,
+        _ => Sign::Positive,
+    })
+}
+
 /// The three shadow volumes of an occluder under the light, as half-spaces.
 #[derive(Debug, Clone)]
 pub struct ShadowVolumes<N> {
@@ -259,10 +289,15 @@ fn penumbra_from_cones<N: Scalar>(
         .filter(|bp| is_face(bp) && u2.iter().any(|o| o.source == bp.source))
         .cloned()
         .collect();
-    for (cone, other) in [(u1, q2), (u2, q1)] {
+    for (cone, q, other) in [(u1, q1, q2), (u2, q2, q1)] {
         out.extend(
             cone.iter()
-                .filter(|bp| !is_face(bp) && bp.plane.side(other) != Sign::Negative)
+                .filter(|bp| match bp.source {
+                    PlaneSource::SilhouetteEdge { a, b, .. } => {
+                        edge_plane_side(poly, q, a, b, other) != Some(Sign::Negative)
+                    }
+                    _ => false,
+                })
                 .cloned(),
         );
     }
@@ -296,4 +331,68 @@ pub fn separating<'a, N: Scalar>(
     planes
         .iter()
         .find(|bp| points.iter().all(|p| bp.plane.side(p) == Sign::Positive))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kernel::Rational;
+    use crate::model::scene::Scene;
+    use crate::shadow::silhouette::silhouette;
+    use crate::testing::families::{sample, Family};
+
+    /// `edge_plane_side` is the side the constructed plane gives, exactly:
+    /// on the exact kernel, for every silhouette edge of occluders of the
+    /// degenerate families, at the other light endpoint, at every vertex,
+    /// and at points built on the plane (q + s (a - q) + t (b - q)), where
+    /// the answer must be zero.
+    #[test]
+    fn edge_plane_side_is_the_planes_side() {
+        let (mut compared, mut zeros) = (0, 0);
+        for name in [
+            "edge-line",
+            "through-vertex",
+            "edge-on",
+            "random",
+            "coplanar-faces",
+        ] {
+            for g in sample(Family::from_name(name).unwrap(), 3, 5) {
+                let Ok(scene) = Scene::<Rational>::from_desc(&g.desc) else {
+                    continue;
+                };
+                let (q1, q2) = (&scene.light.q1, &scene.light.q2);
+                for o in &scene.occluders {
+                    let poly = &o.polyhedron;
+                    for (q, other) in [(q1, q2), (q2, q1)] {
+                        let Ok(sil) = silhouette(poly, q) else {
+                            continue;
+                        };
+                        for bp in point_volume(poly, q, &sil, None) {
+                            let PlaneSource::SilhouetteEdge { a, b, .. } = bp.source else {
+                                continue;
+                            };
+                            let v = poly.vertices();
+                            let half = Rational::new(1.into(), 2.into());
+                            let third = Rational::new(1.into(), 3.into());
+                            let on = q
+                                .add(&v[a].sub(q).scale(&half))
+                                .add(&v[b].sub(q).scale(&third));
+                            let mut points: Vec<&Point3<Rational>> = vec![other, &on];
+                            points.extend(v.iter());
+                            for x in points {
+                                let want = bp.plane.side(x);
+                                assert_eq!(edge_plane_side(poly, q, a, b, x), Some(want), "{name}");
+                                compared += 1;
+                                zeros += usize::from(want == Sign::Zero);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        assert!(
+            compared > 200 && zeros > 50,
+            "{compared} compared, {zeros} zeros"
+        );
+    }
 }
