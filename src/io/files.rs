@@ -164,7 +164,6 @@ mod tests {
     /// leaves the old file (and no temporary) behind.
     #[test]
     fn streamed_writes_are_all_or_nothing() {
-        use std::io::Write;
         let dir = std::env::temp_dir().join(format!("penumbra-stream-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
