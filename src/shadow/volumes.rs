@@ -96,7 +96,7 @@ pub fn tangency<N: Scalar>(
     q1: &Point3<N>,
     q2: &Point3<N>,
 ) -> Option<Tangency> {
-    if q1 == q2 || poly.line_interval(q1, q2).is_some() {
+    if q1 == q2 || line_meets(poly, q1, q2) {
         return None;
     }
     let v = poly.vertices();
@@ -137,6 +137,50 @@ pub fn tangency<N: Scalar>(
 /// Orients `plane` so that a vertex of V on side `side` of it (not zero)
 /// is on the negative side. The callers know that side already: for
 /// `Plane::through(a, b, c)`, the side of `d` is `orient3d(a, b, c, d)`.
+/// Whether the line through `q1 != q2` meets the closed polyhedron: the
+/// answer of `poly.line_interval(q1, q2).is_some()`, decided by
+/// orientations of the points alone (so exactly, and on probes of binary64
+/// points also when the line is parallel to a face, which the face planes'
+/// constructed coefficients could not decide).
+///
+/// Seen along the line, the line is a point `p` and the polyhedron the
+/// convex hull of its projected vertices; `orient3d(q1, q2, a, b)` is the
+/// orientation of `(p, a', b')`. The line misses the polyhedron exactly
+/// when the projected vertices lie in an open half-plane bounded by a line
+/// through `p`, together with one open ray from `p` on that line: when some
+/// vertex `c` has every other vertex `w` strictly on one side of the plane
+/// through the line and `c`, or in that plane on `c`'s side of the line.
+/// The candidate `c` is the extreme one found by one pass (if the vertices
+/// lie in such a half-plane, the pass ends on its bounding ray); the second
+/// pass checks it. Two vertices in the plane through the line and `c` are
+/// on the same side of the line when a vertex `u` off that plane sees them
+/// on the same side (`orient3d(q1, q2, c, u) == orient3d(q1, q2, w, u)`);
+/// a vertex on the line sees every vertex at zero, so it is never on a
+/// side, as it should not be.
+fn line_meets<N: Scalar>(poly: &ConvexPolyhedron<N>, q1: &Point3<N>, q2: &Point3<N>) -> bool {
+    let v = poly.vertices();
+    let mut c = 0;
+    for w in 1..v.len() {
+        if orient3d(q1, q2, &v[c], &v[w]) == Sign::Negative {
+            c = w;
+        }
+    }
+    // a vertex off the plane through the line and c (none: c is on the line)
+    let Some(u) = (0..v.len()).find(|&u| orient3d(q1, q2, &v[c], &v[u]) != Sign::Zero) else {
+        return true;
+    };
+    let c_side = orient3d(q1, q2, &v[c], &v[u]);
+    let misses = (0..v.len()).all(|w| {
+        w == c
+            || match orient3d(q1, q2, &v[c], &v[w]) {
+                Sign::Positive => true,
+                Sign::Negative => false,
+                Sign::Zero => orient3d(q1, q2, &v[w], &v[u]) == c_side,
+            }
+    });
+    !misses
+}
+
 fn oriented<N: Scalar>(plane: Plane<N>, side: Sign) -> Plane<N> {
     if side == Sign::Positive {
         plane.flipped()
@@ -394,5 +438,58 @@ mod tests {
             compared > 200 && zeros > 50,
             "{compared} compared, {zeros} zeros"
         );
+    }
+
+    /// `line_meets` is `line_interval(..).is_some()`, on the exact kernel:
+    /// for the light of every family scene, and for lines through pairs of
+    /// vertices, along edges moved by small lattice offsets, and through a
+    /// vertex or the light's Q1 and a face's centre.
+    #[test]
+    fn line_meets_is_the_line_interval_test() {
+        let int = |k: i64| Rational::from_integer(k.into());
+        let (mut meets, mut misses) = (0, 0);
+        let mut rng = crate::rng::SplitMix64(0x11ae);
+        for &family in Family::ALL {
+            for g in sample(family, 2, 9) {
+                let Ok(scene) = Scene::<Rational>::from_desc(&g.desc) else {
+                    continue;
+                };
+                for o in &scene.occluders {
+                    let poly = &o.polyhedron;
+                    let v = poly.vertices();
+                    let mut lines = vec![(scene.light.q1.clone(), scene.light.q2.clone())];
+                    let n = v.len();
+                    for i in 0..n.min(6) {
+                        lines.push((v[i].clone(), v[(i + 1) % n].clone()));
+                        lines.push((v[i].clone(), v[(i + 2) % n].clone()));
+                        let mut step = || int((rng.next_u64() % 5) as i64 - 2) / int(64);
+                        let d = Point3::new(step(), step(), step());
+                        lines.push((v[i].add(&d), v[(i + 1) % n].add(&d)));
+                    }
+                    for f in poly.faces().iter().take(4) {
+                        let mut centre = Point3::new(int(0), int(0), int(0));
+                        for &i in f.vertices.iter() {
+                            centre = centre.add(&v[i]);
+                        }
+                        let centre = centre.scale(&(int(1) / int(f.vertices.len() as i64)));
+                        lines.push((v[0].clone(), centre.clone()));
+                        lines.push((scene.light.q1.clone(), centre));
+                    }
+                    for (a, b) in lines {
+                        if a == b {
+                            continue;
+                        }
+                        let want = poly.line_interval(&a, &b).is_some();
+                        assert_eq!(line_meets(poly, &a, &b), want, "{}", family.name());
+                        if want {
+                            meets += 1;
+                        } else {
+                            misses += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(meets > 100 && misses > 100, "{meets} meet, {misses} miss");
     }
 }
