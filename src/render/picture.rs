@@ -493,7 +493,7 @@ impl<'a> Shader<'a> {
         let sf = self.shadow_function(id, &point, pf);
         let per_occluder = sf.per_occluder[..self.scene.occluders.len()]
             .iter()
-            .map(hidden_class)
+            .map(Hidden::class)
             .collect();
         let face = &self.faces[id];
         let direct = self.light.illuminance(pf, face.normal, &visible_f64(&sf));
@@ -509,15 +509,6 @@ impl<'a> Shader<'a> {
             reflected,
             radiance,
         }
-    }
-}
-
-/// The class of one occluder's hidden interval.
-fn hidden_class<N: Scalar>(h: &Hidden<N>) -> PointClass {
-    match h {
-        Hidden::Nothing => PointClass::Lit,
-        h if h.is_all() => PointClass::Umbra,
-        _ => PointClass::Penumbra,
     }
 }
 

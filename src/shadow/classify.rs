@@ -69,14 +69,6 @@ impl std::fmt::Display for Disagreement {
 
 impl std::error::Error for Disagreement {}
 
-fn class_of<N: Scalar>(h: &Hidden<N>) -> PointClass {
-    match h {
-        Hidden::Nothing => PointClass::Lit,
-        h if h.is_all() => PointClass::Umbra,
-        _ => PointClass::Penumbra,
-    }
-}
-
 fn exact(x: &Filtered) -> Rational {
     // a filtered value is always finite and has an exact value
     x.to_rational().unwrap_or_default()
@@ -127,7 +119,7 @@ impl<'a> PointClassifier<'a> {
             let (q1, q2) = (&self.fast.light.q1, &self.fast.light.q2);
             let d = classify_direct_given(poly, pf, q1, q2, triangle);
             let h = exact_hidden(&hidden_interval(poly, pf, q1, q2));
-            let by_interval = class_of(&h);
+            let by_interval = h.class();
             if d != by_interval {
                 return Err(Box::new(Disagreement {
                     point: p.clone(),

@@ -19,6 +19,7 @@
 use crate::kernel::constructions::Plane;
 use crate::kernel::{Point3, Scalar, Sign};
 use crate::model::polyhedron::ConvexPolyhedron;
+use crate::shadow::direct::PointClass;
 use crate::shadow::silhouette::{silhouette, SilhouetteError};
 use crate::shadow::volumes::point_volume;
 use std::cmp::Ordering;
@@ -40,6 +41,16 @@ impl<N: Scalar> Hidden<N> {
             Hidden::Interval(a, b) => {
                 a.sign() == Sign::Zero && b.cmp_to(&N::one()) == Ordering::Equal
             }
+        }
+    }
+
+    /// The class of a point whose hidden part of the light this is:
+    /// lit when nothing is hidden, umbra when all of it is, else penumbra.
+    pub fn class(&self) -> PointClass {
+        match self {
+            Hidden::Nothing => PointClass::Lit,
+            h if h.is_all() => PointClass::Umbra,
+            _ => PointClass::Penumbra,
         }
     }
 }
