@@ -142,6 +142,19 @@ pub fn polygon_area(polygon: &[DVec3]) -> f64 {
     newell(polygon).length() * 0.5
 }
 
+/// Squared distance from `c` to the segment `[a, b]` (a point for
+/// `a = b`), in binary64.
+pub(crate) fn segment_distance2(c: DVec3, a: DVec3, b: DVec3) -> f64 {
+    let d = b - a;
+    let l2 = d.length_squared();
+    let t = if l2 > 0.0 {
+        ((c - a).dot(d) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (a + d * t - c).length_squared()
+}
+
 /// Twice the vector area of a polygon (Newell's method, relative to the
 /// first vertex for accuracy).
 fn newell(polygon: &[DVec3]) -> DVec3 {
@@ -1041,16 +1054,10 @@ impl Buckets {
         let Some(list) = self.map.get(&(c.x as i64, c.y as i64)) else {
             return false;
         };
+        // in the plane z = 0 (the same values as in two dimensions)
         list.iter().any(|&s| {
             let (a, b) = segments[s];
-            let e = b - a;
-            let l2 = e.length_squared();
-            let t = if l2 > 0.0 {
-                ((p - a).dot(e) / l2).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            (a + e * t - p).length() < dist
+            segment_distance2(p.extend(0.0), a.extend(0.0), b.extend(0.0)).sqrt() < dist
         })
     }
 }

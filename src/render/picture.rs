@@ -37,6 +37,7 @@ use crate::kernel::constructions::Chart;
 use crate::kernel::{Filtered, Point2, Point3, Rational, Scalar};
 use crate::light::direct_light::{dvec, line_light, site_plane, unit_normal, visible_f64, Site};
 use crate::light::illuminance::LineLight;
+use crate::light::mesh::segment_distance2;
 use crate::light::radiosity::{self, RadiosityError, Solution};
 use crate::model::scene::{Scene, Surface};
 use crate::progress::{Progress, Silent};
@@ -305,18 +306,6 @@ struct Shader<'a> {
     faces: Vec<FaceInfo>,
     spheres: Vec<Sphere>,
     solution: Option<Solution>,
-}
-
-/// Squared distance from `c` to the segment `[a, b]`.
-fn segment_distance2(c: DVec3, a: DVec3, b: DVec3) -> f64 {
-    let d = b - a;
-    let l2 = d.length_squared();
-    let t = if l2 > 0.0 {
-        ((c - a).dot(d) / l2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (a + d * t - c).length_squared()
 }
 
 /// Distance from `c` to the closed triangle `(a, b, q)` (degenerate ones
