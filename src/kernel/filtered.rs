@@ -47,7 +47,7 @@
 use super::constructions::{self, Plane};
 use super::fraction::Fraction;
 use super::interval::{
-    count_exact, count_interval, dot3_interval, orient2d_enclosed, orient2d_points,
+    count_decided, count_exact, count_interval, dot3_interval, orient2d_enclosed, orient2d_points,
     orient3d_adaptive, orient3d_enclosed, orient3d_static, robust_points, Interval,
 };
 use super::{Deferred, Point2, Point3, Probe, Rational, Scalar, Sign};
@@ -706,8 +706,7 @@ impl Scalar for Filtered {
     }
 
     fn sign(&self) -> Sign {
-        if let Some(s) = self.interval.sign() {
-            count_interval();
+        if let Some(s) = count_decided(self.interval.sign()) {
             return s;
         }
         count_exact();
@@ -795,8 +794,7 @@ impl Scalar for Filtered {
 
     fn dot3_minus_sign(a: [&Self; 3], b: [&Self; 3], c: &Self) -> Sign {
         let iv = dot3_interval(a.map(|v| v.interval), b.map(|v| v.interval)).sub(c.interval);
-        if let Some(s) = iv.sign() {
-            count_interval();
+        if let Some(s) = count_decided(iv.sign()) {
             return s;
         }
         (Self::dot3(a, b) - c.clone()).sign()
@@ -833,8 +831,7 @@ impl Scalar for Filtered {
             return s;
         }
         // (b - a) x (c - a), as the default evaluates it, with no DAG nodes
-        if let Some(s) = orient2d_enclosed(p) {
-            count_interval();
+        if let Some(s) = count_decided(orient2d_enclosed(p)) {
             return s;
         }
         count_exact();
@@ -852,14 +849,12 @@ impl Scalar for Filtered {
         let points = robust_points(&flat);
         if points {
             let [pa, pb, pc, pd] = p.map(|q| q.map(|x| x.lo));
-            if let Some(s) = orient3d_static(pa, pb, pc, pd) {
-                count_interval();
+            if let Some(s) = count_decided(orient3d_static(pa, pb, pc, pd)) {
                 return s;
             }
         }
         // (u x v) . w, as orient3d_by_determinant evaluates it
-        if let Some(s) = orient3d_enclosed(p) {
-            count_interval();
+        if let Some(s) = count_decided(orient3d_enclosed(p)) {
             return s;
         }
         count_exact();

@@ -48,6 +48,15 @@ pub(super) fn count_interval() {
     });
 }
 
+/// `decided`, counted as a decision of the filters when there is one.
+#[inline]
+pub(super) fn count_decided<T>(decided: Option<T>) -> Option<T> {
+    if decided.is_some() {
+        count_interval();
+    }
+    decided
+}
+
 /// Counts a decision that the filters could not take.
 #[inline]
 pub(super) fn count_exact() {
@@ -174,25 +183,28 @@ pub(super) fn exact_product(x: f64, y: f64, p: f64) -> bool {
     }
 }
 
+/// The rounded product `x y` (finite operands) moved one step by `step`
+/// ([`down`] or [`up`]), or exactly 0 when a factor is 0.
+#[inline(always)]
+fn mul_stepped(x: f64, y: f64, step: fn(f64) -> f64) -> f64 {
+    if x == 0.0 || y == 0.0 {
+        0.0
+    } else {
+        step(x * y)
+    }
+}
+
 /// A lower bound of `x y` (finite operands): the rounded product one step
 /// down, or exactly 0 when a factor is 0.
 #[inline(always)]
 pub(super) fn mul_down(x: f64, y: f64) -> f64 {
-    if x == 0.0 || y == 0.0 {
-        0.0
-    } else {
-        down(x * y)
-    }
+    mul_stepped(x, y, down)
 }
 
 /// An upper bound of `x y` (finite operands), as [`mul_down`].
 #[inline(always)]
 pub(super) fn mul_up(x: f64, y: f64) -> f64 {
-    if x == 0.0 || y == 0.0 {
-        0.0
-    } else {
-        up(x * y)
-    }
+    mul_stepped(x, y, up)
 }
 
 /// The product of two intervals with finite bounds: only the end products
@@ -326,19 +338,33 @@ impl Interval {
         Interval::new(-self.hi, -self.lo)
     }
 
+    /// A binary operation: the whole line when an operand is; on two
+    /// points, the bounds `points` gives from their values (which keep an
+    /// exact result exact); else the outward bounds `wide` gives.
     #[inline(always)]
-    pub(crate) fn add(self, o: Interval) -> Interval {
+    fn binary(
+        self,
+        o: Interval,
+        points: impl FnOnce(f64, f64) -> (f64, f64),
+        wide: impl FnOnce(Interval, Interval) -> (f64, f64),
+    ) -> Interval {
         if !self.is_finite() || !o.is_finite() {
             return Interval::ENTIRE;
         }
-        if self.is_point() && o.is_point() {
-            // keep exact sums exact (TwoSum tells)
-            let (lo, hi) = add_bounds(self.lo, o.lo);
-            return Interval::new(lo, hi);
-        }
-        // The rounded sum is within half an ulp: one step outward encloses
-        // the exact one (a sum of binary64 values cannot underflow).
-        Interval::new(down(self.lo + o.lo), up(self.hi + o.hi))
+        let (lo, hi) = if self.is_point() && o.is_point() {
+            points(self.lo, o.lo)
+        } else {
+            wide(self, o)
+        };
+        Interval::new(lo, hi)
+    }
+
+    #[inline(always)]
+    pub(crate) fn add(self, o: Interval) -> Interval {
+        // Points: TwoSum tells whether the sum is exact. Else the rounded
+        // sum is within half an ulp: one step outward encloses the exact one
+        // (a sum of binary64 values cannot underflow).
+        self.binary(o, add_bounds, |a, b| (down(a.lo + b.lo), up(a.hi + b.hi)))
     }
 
     #[inline(always)]
@@ -348,15 +374,7 @@ impl Interval {
 
     #[inline(always)]
     pub(crate) fn mul(self, o: Interval) -> Interval {
-        if !self.is_finite() || !o.is_finite() {
-            return Interval::ENTIRE;
-        }
-        if self.is_point() && o.is_point() {
-            let (lo, hi) = mul_bounds(self.lo, o.lo);
-            return Interval::new(lo, hi);
-        }
-        let (lo, hi) = mul_intervals(self, o);
-        Interval::new(lo, hi)
+        self.binary(o, mul_bounds, mul_intervals)
     }
 
     /// An enclosure of the interval times `2^k` (`|k| <= 1022`): exact
