@@ -510,6 +510,30 @@ pub(super) fn required<'v>(
         .ok_or_else(|| path.error(SceneErrorKind::MissingField { field }))
 }
 
+/// The required field `field` of `map` (the object at `path`), parsed
+/// by `parse` at the field's own path.
+fn parse_field<T>(
+    map: &Map<String, Value>,
+    path: &Path<'_>,
+    field: &'static str,
+    parse: impl FnOnce(&Value, &Path<'_>) -> Result<T, SceneError>,
+) -> Result<T, SceneError> {
+    parse(required(map, path, field)?, &path.field(field))
+}
+
+/// The optional field `field` of `map` (the object at `path`): `None`
+/// when absent, else parsed by `parse` at the field's own path.
+fn parse_optional<T>(
+    map: &Map<String, Value>,
+    path: &Path<'_>,
+    field: &'static str,
+    parse: impl FnOnce(&Value, &Path<'_>) -> Result<T, SceneError>,
+) -> Result<Option<T>, SceneError> {
+    map.get(field)
+        .map(|v| parse(v, &path.field(field)))
+        .transpose()
+}
+
 pub(super) fn as_array<'v>(v: &'v Value, path: &Path<'_>) -> Result<&'v [Value], SceneError> {
     match v {
         Value::Array(items) => Ok(items),
@@ -596,21 +620,42 @@ fn parse_name(v: &Value, path: &Path<'_>) -> Result<String, SceneError> {
     }
 }
 
-/// Parses the elements of a named-object list, checking that names are unique.
-fn parse_named_list<T>(
-    v: &Value,
-    path: &Path<'_>,
-    parse_item: impl Fn(&Value, &Path<'_>) -> Result<T, SceneError>,
-    name_of: impl Fn(&T) -> &str,
+/// An object of a root list whose names must be unique.
+trait Named {
+    fn name(&self) -> &str;
+}
+
+impl Named for OccluderDesc {
+    fn name(&self) -> &str {
+        &self.name
+    }
+}
+
+impl Named for ReceiverDesc {
+    fn name(&self) -> &str {
+        &self.name
+    }
+}
+
+/// Parses the root list `field` (required) of named objects with their
+/// surface fields, noting each name already used in `duplicates`: the
+/// objects and their surfaces, in order.
+fn parse_named_list<T: Named>(
+    map: &Map<String, Value>,
+    root: &Path<'_>,
+    field: &'static str,
+    parse_item: impl Fn(&Value, &Path<'_>) -> Result<(T, SurfaceDesc), SceneError>,
     duplicates: &mut Vec<SceneError>,
-) -> Result<Vec<T>, SceneError> {
+) -> Result<(Vec<T>, Vec<SurfaceDesc>), SceneError> {
+    let v = required(map, root, field)?;
+    let path = &root.field(field);
     let items = as_array(v, path)?;
     let mut seen: HashMap<String, usize> = HashMap::with_capacity(items.len());
     let mut out = Vec::with_capacity(items.len());
     for (i, item) in items.iter().enumerate() {
         let item_path = path.index(i);
         let parsed = parse_item(item, &item_path)?;
-        let name = name_of(&parsed);
+        let name = parsed.0.name();
         if let Some(&first) = seen.get(name) {
             duplicates.push(
                 item_path
@@ -625,7 +670,7 @@ fn parse_named_list<T>(
         }
         out.push(parsed);
     }
-    Ok(out)
+    Ok(out.into_iter().unzip())
 }
 
 const ROOT_FIELDS: &[&str] = &["format", "light", "occluders", "receivers", "camera"];
@@ -745,14 +790,12 @@ fn parse_surface(
     path: &Path<'_>,
     faces: Option<usize>,
 ) -> Result<SurfaceDesc, SceneError> {
-    let reflectance = map
-        .get("reflectance")
-        .map(|v| parse_per_face(v, &path.field("reflectance"), "reflectance", &UNIT, faces))
-        .transpose()?;
-    let emission = map
-        .get("emission")
-        .map(|v| parse_per_face(v, &path.field("emission"), "emission", &NON_NEGATIVE, faces))
-        .transpose()?;
+    let reflectance = parse_optional(map, path, "reflectance", |v, p| {
+        parse_per_face(v, p, "reflectance", &UNIT, faces)
+    })?;
+    let emission = parse_optional(map, path, "emission", |v, p| {
+        parse_per_face(v, p, "emission", &NON_NEGATIVE, faces)
+    })?;
     Ok(SurfaceDesc {
         reflectance,
         emission,
@@ -778,24 +821,12 @@ fn parse_pixels(v: &Value, path: &Path<'_>, field: &'static str) -> Result<u32, 
 
 fn parse_camera(v: &Value, path: &Path<'_>) -> Result<CameraDesc, SceneError> {
     let map = as_object(v, path, CAMERA_FIELDS)?;
-    let eye = parse_point(required(map, path, "eye")?, &path.field("eye"))?;
-    let target = parse_point(required(map, path, "target")?, &path.field("target"))?;
-    let up = map
-        .get("up")
-        .map(|u| parse_point(u, &path.field("up")))
-        .transpose()?;
-    let fov = map
-        .get("fov")
-        .map(|f| parse_ranged(f, &path.field("fov"), "fov", &FOV))
-        .transpose()?;
-    let width = map
-        .get("width")
-        .map(|w| parse_pixels(w, &path.field("width"), "width"))
-        .transpose()?;
-    let height = map
-        .get("height")
-        .map(|h| parse_pixels(h, &path.field("height"), "height"))
-        .transpose()?;
+    let eye = parse_field(map, path, "eye", parse_point)?;
+    let target = parse_field(map, path, "target", parse_point)?;
+    let up = parse_optional(map, path, "up", parse_point)?;
+    let fov = parse_optional(map, path, "fov", |f, p| parse_ranged(f, p, "fov", &FOV))?;
+    let width = parse_optional(map, path, "width", |w, p| parse_pixels(w, p, "width"))?;
+    let height = parse_optional(map, path, "height", |h, p| parse_pixels(h, p, "height"))?;
     Ok(CameraDesc {
         eye,
         target,
@@ -811,12 +842,11 @@ type LightParts = (LightDesc, Option<Rational>, Option<String>);
 
 fn parse_light(v: &Value, path: &Path<'_>) -> Result<LightParts, SceneError> {
     let map = as_object(v, path, LIGHT_FIELDS)?;
-    let q1 = parse_point(required(map, path, "q1")?, &path.field("q1"))?;
-    let q2 = parse_point(required(map, path, "q2")?, &path.field("q2"))?;
-    let intensity = map
-        .get("intensity")
-        .map(|x| parse_ranged(x, &path.field("intensity"), "intensity", &NON_NEGATIVE))
-        .transpose()?;
+    let q1 = parse_field(map, path, "q1", parse_point)?;
+    let q2 = parse_field(map, path, "q2", parse_point)?;
+    let intensity = parse_optional(map, path, "intensity", |x, p| {
+        parse_ranged(x, p, "intensity", &NON_NEGATIVE)
+    })?;
     let distribution = match map.get("distribution") {
         None => None,
         Some(Value::String(s)) if DISTRIBUTIONS.contains(&s.as_str()) => Some(s.clone()),
@@ -832,7 +862,7 @@ fn parse_light(v: &Value, path: &Path<'_>) -> Result<LightParts, SceneError> {
 
 fn parse_occluder(v: &Value, path: &Path<'_>) -> Result<(OccluderDesc, SurfaceDesc), SceneError> {
     let map = as_object(v, path, OCCLUDER_FIELDS)?;
-    let name = parse_name(required(map, path, "name")?, &path.field("name"))?;
+    let name = parse_field(map, path, "name", parse_name)?;
     if let Some(points) = map.get("hull") {
         // the exact convex hull of the points: no vertices or faces beside it,
         // and one reflectance and emission for every face (the face count is
@@ -854,8 +884,8 @@ fn parse_occluder(v: &Value, path: &Path<'_>) -> Result<(OccluderDesc, SurfaceDe
             surface,
         ));
     }
-    let vertices = parse_points(required(map, path, "vertices")?, &path.field("vertices"))?;
-    let faces = parse_faces(required(map, path, "faces")?, &path.field("faces"))?;
+    let vertices = parse_field(map, path, "vertices", parse_points)?;
+    let faces = parse_field(map, path, "faces", parse_faces)?;
     let surface = parse_surface(map, path, Some(faces.len()))?;
     Ok((
         OccluderDesc {
@@ -870,8 +900,8 @@ fn parse_occluder(v: &Value, path: &Path<'_>) -> Result<(OccluderDesc, SurfaceDe
 
 fn parse_receiver(v: &Value, path: &Path<'_>) -> Result<(ReceiverDesc, SurfaceDesc), SceneError> {
     let map = as_object(v, path, RECEIVER_FIELDS)?;
-    let name = parse_name(required(map, path, "name")?, &path.field("name"))?;
-    let vertices = parse_points(required(map, path, "vertices")?, &path.field("vertices"))?;
+    let name = parse_field(map, path, "name", parse_name)?;
+    let vertices = parse_field(map, path, "vertices", parse_points)?;
     let plane_through = match map.get("plane_through") {
         None => None,
         Some(v) => {
@@ -944,30 +974,12 @@ pub fn parse_scene_all(text: &str) -> Result<(SceneDesc, Vec<SceneError>), Scene
             other => return Err(wrong_type(&path, "a string", other)),
         }
     }
-    let (light, intensity, distribution) =
-        parse_light(required(map, &root, "light")?, &root.field("light"))?;
-    let (occluders, occluder_surfaces): (Vec<_>, Vec<_>) = parse_named_list(
-        required(map, &root, "occluders")?,
-        &root.field("occluders"),
-        parse_occluder,
-        |o| &o.0.name,
-        &mut duplicates,
-    )?
-    .into_iter()
-    .unzip();
-    let (receivers, receiver_surfaces): (Vec<_>, Vec<_>) = parse_named_list(
-        required(map, &root, "receivers")?,
-        &root.field("receivers"),
-        parse_receiver,
-        |r| &r.0.name,
-        &mut duplicates,
-    )?
-    .into_iter()
-    .unzip();
-    let camera = map
-        .get("camera")
-        .map(|c| parse_camera(c, &root.field("camera")))
-        .transpose()?;
+    let (light, intensity, distribution) = parse_field(map, &root, "light", parse_light)?;
+    let (occluders, occluder_surfaces) =
+        parse_named_list(map, &root, "occluders", parse_occluder, &mut duplicates)?;
+    let (receivers, receiver_surfaces) =
+        parse_named_list(map, &root, "receivers", parse_receiver, &mut duplicates)?;
+    let camera = parse_optional(map, &root, "camera", parse_camera)?;
     // Canonical form: no trailing entries without fields, so that a scene
     // built with `OpticsDesc::default()` reads back equal.
     let trim = |mut v: Vec<SurfaceDesc>| {
@@ -1005,7 +1017,7 @@ pub fn parse_point_list(text: &str) -> Result<Vec<Point>, SceneError> {
         Value::Array(_) => parse_points(&value, &root),
         _ => {
             let map = as_object(&value, &root, &["points"])?;
-            parse_points(required(map, &root, "points")?, &root.field("points"))
+            parse_field(map, &root, "points", parse_points)
         }
     }
 }
@@ -1041,47 +1053,21 @@ impl SceneDesc {
             light.insert("distribution".to_owned(), Value::String(d.clone()));
         }
 
-        let occluders = self
-            .occluders
-            .iter()
-            .enumerate()
-            .map(|(i, o)| {
-                let mut m = Map::new();
-                m.insert("name".to_owned(), Value::String(o.name.clone()));
-                if o.hull {
-                    m.insert("hull".to_owned(), points_json(&o.vertices));
-                } else {
-                    m.insert("vertices".to_owned(), points_json(&o.vertices));
-                    let faces = o
-                        .faces
-                        .iter()
-                        .map(|f| Value::Array(f.iter().map(|&i| Value::from(i)).collect()))
-                        .collect();
-                    m.insert("faces".to_owned(), Value::Array(faces));
-                }
-                surface_json(&mut m, self.optics.occluders.get(i));
-                Value::Object(m)
-            })
-            .collect();
-
-        let receivers = self
-            .receivers
-            .iter()
-            .enumerate()
-            .map(|(i, r)| {
-                let mut m = Map::new();
-                m.insert("name".to_owned(), Value::String(r.name.clone()));
-                m.insert("vertices".to_owned(), points_json(&r.vertices));
-                if let Some(ijk) = r.plane_through {
-                    m.insert(
-                        "plane_through".to_owned(),
-                        Value::Array(ijk.iter().map(|&i| Value::from(i)).collect()),
-                    );
-                }
-                surface_json(&mut m, self.optics.receivers.get(i));
-                Value::Object(m)
-            })
-            .collect();
+        let occluders = list_json(&self.occluders, &self.optics.occluders, |o, m| {
+            if o.hull {
+                m.insert("hull".to_owned(), points_json(&o.vertices));
+            } else {
+                m.insert("vertices".to_owned(), points_json(&o.vertices));
+                let faces = o.faces.iter().map(|f| indices_json(f)).collect();
+                m.insert("faces".to_owned(), Value::Array(faces));
+            }
+        });
+        let receivers = list_json(&self.receivers, &self.optics.receivers, |r, m| {
+            m.insert("vertices".to_owned(), points_json(&r.vertices));
+            if let Some(ijk) = r.plane_through {
+                m.insert("plane_through".to_owned(), indices_json(&ijk));
+            }
+        });
 
         let mut root = Map::new();
         root.insert("format".to_owned(), Value::String(FORMAT.to_owned()));
@@ -1093,6 +1079,31 @@ impl SceneDesc {
         }
         Value::Object(root)
     }
+}
+
+/// The objects of a root list (`occluders`, `receivers`) as JSON: each
+/// one's `name`, the fields `fields` writes, then its surface fields.
+fn list_json<T: Named>(
+    items: &[T],
+    surfaces: &[SurfaceDesc],
+    fields: impl Fn(&T, &mut Map<String, Value>),
+) -> Vec<Value> {
+    items
+        .iter()
+        .enumerate()
+        .map(|(i, item)| {
+            let mut m = Map::new();
+            m.insert("name".to_owned(), Value::String(item.name().to_owned()));
+            fields(item, &mut m);
+            surface_json(&mut m, surfaces.get(i));
+            Value::Object(m)
+        })
+        .collect()
+}
+
+/// Vertex indices as a JSON array.
+fn indices_json(indices: &[usize]) -> Value {
+    Value::Array(indices.iter().map(|&i| Value::from(i)).collect())
 }
 
 fn per_face_json(v: &PerFace) -> Value {
