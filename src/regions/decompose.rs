@@ -629,8 +629,37 @@ enum Item {
     B(Branch),
 }
 
+/// The items of curve `curve`: its one branch for a line, else its two
+/// branches (signs -1 and 1).
+fn curve_items(curve: usize, line: bool) -> Vec<Item> {
+    if line {
+        vec![Item::B(Branch { curve, sign: 0 })]
+    } else {
+        vec![
+            Item::B(Branch { curve, sign: -1 }),
+            Item::B(Branch { curve, sign: 1 }),
+        ]
+    }
+}
+
 /// A boundary piece before numbering: branch, x-range, cells below and above.
 type RawPiece = (Branch, Quad, Quad, Option<usize>, Option<usize>);
+
+/// The pieces of the receiver's boundary along the bottom line of `t`
+/// (`bottom`, cells above them) or its top line (cells below), one per
+/// sub-trapezoid.
+fn boundary_pieces(t: &Trap, bottom: bool, pieces: &mut Vec<RawPiece>) {
+    let curve = if bottom { t.bottom } else { t.top };
+    for (k, sub) in t.subs.iter().enumerate() {
+        let (below, above) = if bottom {
+            (None, Some(sub.cells[0]))
+        } else {
+            (Some(*sub.cells.last().expect("cells")), None)
+        };
+        let edge = Branch { curve, sign: 0 };
+        pieces.push((edge, t.xs[k].clone(), t.xs[k + 1].clone(), below, above));
+    }
+}
 
 /// A line segment of the first level: a line over `[x0, x1]`.
 #[derive(Debug, Clone)]
@@ -975,32 +1004,10 @@ fn attempt(
             }
             // the receiver's boundary
             if ti == 0 {
-                for (k, sub) in t.subs.iter().enumerate() {
-                    pieces.push((
-                        Branch {
-                            curve: t.bottom,
-                            sign: 0,
-                        },
-                        t.xs[k].clone(),
-                        t.xs[k + 1].clone(),
-                        None,
-                        Some(sub.cells[0]),
-                    ));
-                }
+                boundary_pieces(t, true, &mut pieces);
             }
             if ti + 1 == slab.traps.len() {
-                for (k, sub) in t.subs.iter().enumerate() {
-                    pieces.push((
-                        Branch {
-                            curve: t.top,
-                            sign: 0,
-                        },
-                        t.xs[k].clone(),
-                        t.xs[k + 1].clone(),
-                        Some(*sub.cells.last().expect("cells")),
-                        None,
-                    ));
-                }
+                boundary_pieces(t, false, &mut pieces);
             }
             // across the top line, to the next trapezoid up
             if ti + 1 < slab.traps.len() {
@@ -1313,14 +1320,7 @@ fn trapezoid(
         };
         for (n, &i) in ids.iter().enumerate() {
             let g_line = ctx.curves[i].is_line();
-            let items: Vec<Item> = if g_line {
-                vec![Item::B(Branch { curve: i, sign: 0 })]
-            } else {
-                vec![
-                    Item::B(Branch { curve: i, sign: -1 }),
-                    Item::B(Branch { curve: i, sign: 1 }),
-                ]
-            };
+            let items = curve_items(i, g_line);
             let with_bottom = ctx.meets(i, bottom.curve);
             let with_top = ctx.meets(i, top.curve);
             for &it in &items {
@@ -1332,14 +1332,7 @@ fn trapezoid(
             }
             for &j in &ids[n + 1..] {
                 let h_line = ctx.curves[j].is_line();
-                let hitems: Vec<Item> = if h_line {
-                    vec![Item::B(Branch { curve: j, sign: 0 })]
-                } else {
-                    vec![
-                        Item::B(Branch { curve: j, sign: -1 }),
-                        Item::B(Branch { curve: j, sign: 1 }),
-                    ]
-                };
+                let hitems = curve_items(j, h_line);
                 if !h_line && !g_line {
                     continue; // two conics: see the module docs
                 }

@@ -133,34 +133,72 @@ fn from_fix(n: BigInt, s: u32) -> Rational {
     dyadic(n, s as u64)
 }
 
+/// The odd powers `x^(2k+1)` of an odd power series (atanh, atan) at
+/// precision `p`, in fixed point: integers counting `2^-s` with
+/// `s = p + 16`, each power rounded down (`lo`) and up (`hi`), and `stop`,
+/// the term size `2^-(p + 8)` at which a sum ends.
+struct OddPowers {
+    s: u32,
+    unit: BigInt,
+    stop: BigInt,
+    x2_lo: BigInt,
+    x2_hi: BigInt,
+    lo: BigInt,
+    hi: BigInt,
+}
+
+impl OddPowers {
+    /// The first power, `x` itself (`x >= 0`).
+    fn new(x: &Rational, p: u32) -> OddPowers {
+        let s = p + 16;
+        let unit = BigInt::one() << (s as usize);
+        let stop = BigInt::one() << 8; // 2^-(p + 8)
+        let (lo, hi) = (fix_floor(x, s), fix_ceil(x, s));
+        let x2_lo = (&lo * &lo).div_floor(&unit);
+        let x2_hi = (&hi * &hi).div_ceil(&unit);
+        OddPowers {
+            s,
+            unit,
+            stop,
+            x2_lo,
+            x2_hi,
+            lo,
+            hi,
+        }
+    }
+
+    /// On to the next power: both bounds times `x^2`, rounded outward.
+    fn advance(&mut self) {
+        self.lo = (&self.lo * &self.x2_lo).div_floor(&self.unit);
+        self.hi = (&self.hi * &self.x2_hi).div_ceil(&self.unit);
+    }
+
+    /// The fixed-point sums `lo`, `hi` as rationals.
+    fn enclosure(&self, lo: BigInt, hi: BigInt) -> (Rational, Rational) {
+        (from_fix(lo, self.s), from_fix(hi, self.s))
+    }
+}
+
 /// `atanh t` for `0 <= t <= 1/3`, enclosed (absolute error about `2^-p`).
 /// The series is summed in fixed point (integers counting `2^-s`), each
 /// power and term rounded down for the lower sum and up for the upper one.
 fn atanh_abs(t: &Rational, p: u32) -> (Rational, Rational) {
     debug_assert!(!t.is_negative() && t <= &Rational::new(BigInt::from(1), BigInt::from(3)));
-    let s = p + 16;
-    let unit = BigInt::one() << (s as usize);
-    let stop = BigInt::one() << 8; // 2^-(p + 8)
-    let (t_lo, t_hi) = (fix_floor(t, s), fix_ceil(t, s));
-    let t2_lo = (&t_lo * &t_lo).div_floor(&unit);
-    let t2_hi = (&t_hi * &t_hi).div_ceil(&unit);
-    let (mut pw_lo, mut pw_hi) = (t_lo, t_hi);
+    let mut pw = OddPowers::new(t, p);
     let (mut lo, mut hi) = (BigInt::zero(), BigInt::zero());
     let mut k = 0i64;
     loop {
         let den = BigInt::from(2 * k + 1);
-        lo += pw_lo.div_floor(&den);
-        hi += pw_hi.div_ceil(&den);
+        lo += pw.lo.div_floor(&den);
+        hi += pw.hi.div_ceil(&den);
+        pw.advance();
         // the rest, sum over j > k of t^(2j+1) / (2j+1), is at most
         // t^(2k+3) / ((2k+3) (1 - t^2)) <= 9 t^(2k+3) / (8 (2k+3))
-        let next_hi = (&pw_hi * &t2_hi).div_ceil(&unit);
-        let tail = (&next_hi * BigInt::from(9)).div_ceil(&BigInt::from(8 * (2 * k + 3)));
-        if tail <= stop {
+        let tail = (&pw.hi * BigInt::from(9)).div_ceil(&BigInt::from(8 * (2 * k + 3)));
+        if tail <= pw.stop {
             hi += tail;
-            return (from_fix(lo, s), from_fix(hi, s));
+            return pw.enclosure(lo, hi);
         }
-        pw_lo = (&pw_lo * &t2_lo).div_floor(&unit);
-        pw_hi = next_hi;
         k += 1;
     }
 }
@@ -228,18 +266,12 @@ fn atan_point(w: &Rational, p: u32) -> (Rational, Rational) {
         let hi = atan_point(&j_hi, p).1;
         return (int(2) * lo, int(2) * hi);
     }
-    let s = p + 16;
-    let unit = BigInt::one() << (s as usize);
-    let stop = BigInt::one() << 8; // 2^-(p + 8)
-    let (w_lo, w_hi) = (fix_floor(w, s), fix_ceil(w, s));
-    let w2_lo = (&w_lo * &w_lo).div_floor(&unit);
-    let w2_hi = (&w_hi * &w_hi).div_ceil(&unit);
-    let (mut pw_lo, mut pw_hi) = (w_lo, w_hi);
+    let mut pw = OddPowers::new(w, p);
     let (mut lo, mut hi) = (BigInt::zero(), BigInt::zero());
     let mut k = 0i64;
     loop {
         let den = BigInt::from(2 * k + 1);
-        let (t_lo, t_hi) = (pw_lo.div_floor(&den), pw_hi.div_ceil(&den));
+        let (t_lo, t_hi) = (pw.lo.div_floor(&den), pw.hi.div_ceil(&den));
         if k % 2 == 0 {
             lo += t_lo;
             hi += t_hi;
@@ -247,12 +279,11 @@ fn atan_point(w: &Rational, p: u32) -> (Rational, Rational) {
             lo -= t_hi;
             hi -= t_lo;
         }
-        pw_lo = (&pw_lo * &w2_lo).div_floor(&unit);
-        pw_hi = (&pw_hi * &w2_hi).div_ceil(&unit);
+        pw.advance();
         // the first omitted term bounds the error of the partial sum
-        let next = pw_hi.div_ceil(&BigInt::from(2 * k + 3));
-        if next <= stop {
-            return (from_fix(lo - &next, s), from_fix(hi + next, s));
+        let next = pw.hi.div_ceil(&BigInt::from(2 * k + 3));
+        if next <= pw.stop {
+            return pw.enclosure(lo - &next, hi + next);
         }
         k += 1;
     }
