@@ -456,6 +456,26 @@ fn says(inside: bool, region: &str) -> String {
     format!("{} the {region}", if inside { "in" } else { "not in" })
 }
 
+/// The pair's loops and the path `right` disagree at `p`: the loops say
+/// `left_says`, the other path `right_says`.
+fn loops_disagree(
+    pair: &PairShadow<Rational>,
+    p: &Point3<Rational>,
+    right: Path,
+    left_says: String,
+    right_says: String,
+) -> Disagreement {
+    Disagreement::Point {
+        receiver: pair.receiver,
+        occluder: pair.occluder,
+        left: Path::Loops,
+        right,
+        point: Box::new(p.clone()),
+        left_says,
+        right_says,
+    }
+}
+
 /// Checks a point `p` of the pair's receiver plane whose membership in the
 /// pair's closed loops is `(in_penumbra, in_umbra)` (however the caller
 /// decided it) against the direct classification under `light` and against
@@ -468,15 +488,8 @@ pub fn against_loops(
     p: &Point3<Rational>,
     (in_penumbra, in_umbra): (bool, bool),
 ) -> Result<(), Disagreement> {
-    let point = |right, left_says: String, right_says: String| Disagreement::Point {
-        receiver: pair.receiver,
-        occluder: pair.occluder,
-        left: Path::Loops,
-        right,
-        point: Box::new(p.clone()),
-        left_says,
-        right_says,
-    };
+    let point =
+        |right, left_says, right_says| loops_disagree(pair, p, right, left_says, right_says);
     let from_loops = class_of(in_penumbra, in_umbra);
     let direct = classify_direct(poly, p, &light.q1, &light.q2);
     if direct != from_loops {
@@ -519,14 +532,9 @@ pub fn loops_vs_hidden(
         contains(&pair.penumbra_chart, s),
         contains(&pair.umbra_chart, s),
     );
-    let point = |left_says: String| Disagreement::Point {
-        receiver: pair.receiver,
-        occluder: pair.occluder,
-        left: Path::Loops,
-        right: Path::ShadowFunction,
-        point: Box::new(p.clone()),
-        left_says,
-        right_says: format!("{hidden:?} hidden"),
+    let point = |left_says| {
+        let right_says = format!("{hidden:?} hidden");
+        loops_disagree(pair, p, Path::ShadowFunction, left_says, right_says)
     };
     if in_penumbra != (*hidden != Hidden::Nothing) {
         return Err(point(says(in_penumbra, "penumbra")));
