@@ -88,6 +88,20 @@ fn valid(v: f64) -> bool {
     v > 0.0 && v.is_finite()
 }
 
+/// The ratios `(a / c, b / c)` of an `a × b` rectangle parallel to the other
+/// surface at distance `c`, or else the factor itself: NaN for a
+/// non-positive or non-finite `a` or `b` or a negative or non-finite `c`,
+/// `at_contact` for `c = 0`.
+fn parallel_ratios(a: f64, b: f64, c: f64, at_contact: f64) -> Result<(f64, f64), f64> {
+    if !(valid(a) && valid(b) && c >= 0.0 && c.is_finite()) {
+        return Err(f64::NAN);
+    }
+    if c == 0.0 {
+        return Err(at_contact);
+    }
+    Ok((a / c, b / c))
+}
+
 /// Configuration factor between two directly opposed parallel `a × b`
 /// rectangles at distance `c` (Howell C-11).
 ///
@@ -102,14 +116,10 @@ fn valid(v: f64) -> bool {
 /// `c = 0` gives the limit 1. Non-positive or non-finite `a`, `b`, negative
 /// or non-finite `c` give NaN.
 pub fn parallel_rectangles(a: f64, b: f64, c: f64) -> f64 {
-    if !(valid(a) && valid(b) && c >= 0.0 && c.is_finite()) {
-        return f64::NAN;
-    }
-    if c == 0.0 {
-        return 1.0;
-    }
-    let x = a / c;
-    let y = b / c;
+    let (x, y) = match parallel_ratios(a, b, c, 1.0) {
+        Ok(ratios) => ratios,
+        Err(factor) => return factor,
+    };
     if x.min(y) > 1e100 {
         return 1.0;
     }
@@ -178,14 +188,10 @@ pub fn perpendicular_rectangles_common_edge(l: f64, w: f64, h: f64) -> f64 {
 /// `c = 0` gives the limit 1/4. By superposition (sums and differences of
 /// such corner rectangles) it gives the factor to any parallel rectangle.
 pub fn differential_to_parallel_rectangle(a: f64, b: f64, c: f64) -> f64 {
-    if !(valid(a) && valid(b) && c >= 0.0 && c.is_finite()) {
-        return f64::NAN;
-    }
-    if c == 0.0 {
-        return 0.25;
-    }
-    let x = a / c;
-    let y = b / c;
+    let (x, y) = match parallel_ratios(a, b, c, 0.25) {
+        Ok(ratios) => ratios,
+        Err(factor) => return factor,
+    };
     let px = 1f64.hypot(x);
     let py = 1f64.hypot(y);
     // A/√(1+A²) computed as 1/√(1+1/A²) when A is huge, to avoid inf/inf.
