@@ -725,6 +725,15 @@ fn fmt_us(v: f64) -> String {
     }
 }
 
+/// The items joined by commas, or "none" for no items (the report's lists).
+fn list_or_none(items: &[String]) -> String {
+    if items.is_empty() {
+        "none".to_string()
+    } else {
+        items.join(", ")
+    }
+}
+
 fn fmt_ratio(v: f64) -> String {
     if v >= 100.0 {
         format!("{v:.0}x")
@@ -1179,11 +1188,7 @@ fn report_markdown(
          are recognised without them: the same coordinate of two central projections from the same point whose \
          sources share that coordinate and their height over the plane (box vertices), the known coordinate of a \
          meet with an axis-parallel line, and points told apart by one coordinate before the other is compared.\n",
-        if high.is_empty() {
-            "none".to_string()
-        } else {
-            high.join(", ")
-        }
+        list_or_none(&high)
     );
     // Tables.
     for (g, title, what) in [
@@ -1310,11 +1315,7 @@ fn report_markdown(
     let _ = writeln!(
         o,
         "\nf64 had the right topology on every pair of: {}.\n",
-        if clean.is_empty() {
-            "none".to_string()
-        } else {
-            clean.join(", ")
-        }
+        list_or_none(&clean)
     );
     let nondeg: Vec<String> = ms
         .iter()
@@ -1326,11 +1327,7 @@ fn report_markdown(
     let _ = writeln!(
         o,
         "Non-degenerate workloads (random scenes, sphere hulls, boxes) where f64 was wrong: {}.\n",
-        if nondeg.is_empty() {
-            "none".to_string()
-        } else {
-            nondeg.join(", ")
-        }
+        list_or_none(&nondeg)
     );
     let _ = writeln!(o, "### Classroom examples\n");
     let _ = writeln!(
