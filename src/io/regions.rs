@@ -11,7 +11,7 @@
 
 use crate::io::number::{nearest_f64, to_exact_string};
 use crate::io::xml::escape;
-use crate::kernel::{Point3, Rational};
+use crate::kernel::{Point3, Rational, Scalar, Sign};
 use crate::model::scene::Scene;
 use crate::regions::algebra::{Iv, Quad};
 use crate::regions::curves::Curve;
@@ -254,13 +254,10 @@ enum ConicKind {
 fn conic_kind(c: &Curve) -> ConicKind {
     let [a, b, cc, ..] = &c.c;
     let d = b * b - Rational::from_integer(4.into()) * a * cc;
-    use num_traits::{Signed, Zero};
-    if d.is_zero() {
-        ConicKind::Parabola
-    } else if d.is_negative() {
-        ConicKind::Ellipse
-    } else {
-        ConicKind::Hyperbola
+    match d.sign() {
+        Sign::Zero => ConicKind::Parabola,
+        Sign::Negative => ConicKind::Ellipse,
+        Sign::Positive => ConicKind::Hyperbola,
     }
 }
 
