@@ -41,6 +41,14 @@ impl SplitMix64 {
     }
 }
 
+/// Uniform draws in `0..m` as `i64` (as [`SplitMix64::below`]) from the
+/// stream of `seed`: the small lattice coordinates of randomised tests.
+#[cfg(test)]
+pub(crate) fn small_ints(seed: u64) -> impl FnMut(u64) -> i64 {
+    let mut rng = SplitMix64(seed);
+    move |m| rng.below(m) as i64
+}
+
 #[cfg(test)]
 mod tests {
     use super::SplitMix64;

@@ -904,8 +904,7 @@ mod tests {
         // points onto lattice planes: every certified equality of two
         // coordinates must be an exact equality, and the ties of vertices
         // that share a coordinate and a height must be decided.
-        let mut rng = crate::rng::SplitMix64(0x9e3779b97f4a7c15);
-        let mut next = move |m: u64| rng.below(m) as i64;
+        let mut next = crate::rng::small_ints(0x9e3779b97f4a7c15);
         let (mut tied, mut decided_ties) = (0, 0);
         for _ in 0..300 {
             let normal = [[0, 0, 1], [0, 1, 1], [1, 2, 3]][next(3) as usize];

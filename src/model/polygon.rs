@@ -287,8 +287,7 @@ mod tests {
     /// positive area that the definition accepts.
     #[test]
     fn agrees_with_the_definition_on_small_loops() {
-        let mut rng = crate::rng::SplitMix64(0x1234_5678_9abc_def1);
-        let mut next = move |m: u64| rng.below(m) as i64;
+        let mut next = crate::rng::small_ints(0x1234_5678_9abc_def1);
         let (mut accepted, mut convex) = (0, 0);
         for _ in 0..20_000 {
             let n = 3 + next(4) as usize;
