@@ -37,6 +37,7 @@ use crate::kernel::constructions::Chart;
 use crate::kernel::{Filtered, Point2, Point3, Rational, Scalar};
 use crate::light::direct_light::{dvec, line_light, site_plane, unit_normal, visible_f64, Site};
 use crate::light::illuminance::LineLight;
+use crate::light::mesh::segment_distance2;
 use crate::light::radiosity::{self, RadiosityError, Solution};
 use crate::model::scene::{Scene, Surface};
 use crate::progress::{Progress, Silent};
@@ -307,18 +308,6 @@ struct Shader<'a> {
     solution: Option<Solution>,
 }
 
-/// Squared distance from `c` to the segment `[a, b]`.
-fn segment_distance2(c: DVec3, a: DVec3, b: DVec3) -> f64 {
-    let d = b - a;
-    let l2 = d.length_squared();
-    let t = if l2 > 0.0 {
-        ((c - a).dot(d) / l2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (a + d * t - c).length_squared()
-}
-
 /// Distance from `c` to the closed triangle `(a, b, q)` (degenerate ones
 /// included), in binary64.
 fn triangle_distance(c: DVec3, a: DVec3, b: DVec3, q: DVec3) -> f64 {
@@ -493,7 +482,7 @@ impl<'a> Shader<'a> {
         let sf = self.shadow_function(id, &point, pf);
         let per_occluder = sf.per_occluder[..self.scene.occluders.len()]
             .iter()
-            .map(hidden_class)
+            .map(Hidden::class)
             .collect();
         let face = &self.faces[id];
         let direct = self.light.illuminance(pf, face.normal, &visible_f64(&sf));
@@ -509,15 +498,6 @@ impl<'a> Shader<'a> {
             reflected,
             radiance,
         }
-    }
-}
-
-/// The class of one occluder's hidden interval.
-fn hidden_class<N: Scalar>(h: &Hidden<N>) -> PointClass {
-    match h {
-        Hidden::Nothing => PointClass::Lit,
-        h if h.is_all() => PointClass::Umbra,
-        _ => PointClass::Penumbra,
     }
 }
 
