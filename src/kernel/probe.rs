@@ -38,10 +38,10 @@ thread_local! {
     /// Keys of tagged projected coordinates (see [`Probe::project`]): a
     /// generation, advanced by each outermost [`certified`] call, and one
     /// key per projection with tagged coordinates: the bits of `n`, `o`,
-    /// `q`, `n . x` and `x`. The tag of coordinate `i` is `generation << 22
+    /// `n . q`, `n . x`, `q` and `x`. The tag of coordinate `i` is `generation << 22
     /// | (index + 1) << 2 | i` (the generation's low 30 bits, see [`Probe`]),
     /// so a tag of an earlier generation is never mistaken for a current one.
-    static TAGS: RefCell<(u64, Vec<[u64; 11]>)> = const { RefCell::new((0, Vec::new())) };
+    static TAGS: RefCell<(u64, Vec<[u64; KEY]>)> = const { RefCell::new((0, Vec::new())) };
 }
 
 fn undecided() {
@@ -184,8 +184,8 @@ impl Probe {
         if ta == tb {
             return true;
         }
-        // the same coordinate of two projections whose keys agree on
-        // everything but the other coordinates of `x`
+        // the same coordinate of two projections whose keys agree on the
+        // plane, `n . q`, `n . x`, and that coordinate of `q` and of `x`
         let i = (ta & 3) as usize;
         if i != (tb & 3) as usize || i > 2 {
             return false;
@@ -199,7 +199,7 @@ impl Probe {
                     .flatten()
             };
             matches!((key(ta), key(tb)),
-                (Some(a), Some(b)) if a[..8] == b[..8] && a[8 + i] == b[8 + i])
+                (Some(a), Some(b)) if a[..6] == b[..6] && a[6 + i] == b[6 + i] && a[9 + i] == b[9 + i])
         })
     }
 
@@ -483,10 +483,12 @@ impl Scalar for Probe {
     /// Central projection by the plain formula. A coordinate `i` whose
     /// value is fixed by binary64 inputs gets a tag: with `t = (o - n . q) /
     /// (n . x - n . q)`, coordinate `i` is `q_i + t (x_i - q_i)`, so it is
-    /// fixed by `n`, `o`, `q`, `x_i` and `n . x`; when these are binary64
-    /// points (`n . x` computed exactly), the tag names their bits. Images of
-    /// box vertices that share a coordinate and a height tie like this, and
-    /// equal tags decide the tie.
+    /// fixed by `o`, `n . q`, `n . x`, `q_i` and `x_i`; when these are
+    /// binary64 points (`n . q` and `n . x` computed exactly), the tag names
+    /// their bits (and the normal's). Images of box vertices that share a
+    /// coordinate and a height tie like this, also when seen from the two
+    /// ends of a light parallel to a receiver axis (the same `q_i` and
+    /// `n . q`), and equal keys decide the tie.
     fn project(
         plane: &super::constructions::Plane<Self>,
         q: &Point3<Self>,
@@ -499,9 +501,14 @@ impl Scalar for Probe {
         let wanted = [0, 1, 2].map(|i| p.coord(i).rt != 0.0 && x.coord(i).rt == 0.0);
         if wanted.contains(&true) && fixed.iter().all(|v| v.rt == 0.0) {
             let nx = Probe::dot3([&n.x, &n.y, &n.z], [&x.x, &x.y, &x.z]);
-            if nx.rt == 0.0 {
-                let mut key = [0u64; 11];
-                let values = fixed.iter().chain([&nx, &x.x, &x.y, &x.z]);
+            let nq = Probe::dot3([&n.x, &n.y, &n.z], [&q.x, &q.y, &q.z]);
+            if nx.rt == 0.0 && nq.rt == 0.0 {
+                let mut key = [0u64; KEY];
+                let values = fixed[..4]
+                    .iter()
+                    .chain([&nq, &nx])
+                    .chain(&fixed[4..])
+                    .chain([&x.x, &x.y, &x.z]);
                 for (k, v) in key.iter_mut().zip(values) {
                     *k = (v.c + 0.0).to_bits();
                 }
@@ -621,7 +628,11 @@ const INDEX: u64 = (1 << 20) - 1;
 const GENERATION: u64 = (1 << 30) - 1;
 
 /// A new tag for a projection key, coordinate bits zero (see `TAGS`).
-fn tag_of(key: [u64; 11]) -> u64 {
+/// The words of a projection's key: the normal, the offset, `n . q`, `n . x`,
+/// `q` and `x` (see [`Probe::project`]).
+const KEY: usize = 12;
+
+fn tag_of(key: [u64; KEY]) -> u64 {
     TAGS.with(|t| {
         let mut t = t.borrow_mut();
         if t.1.len() >= INDEX as usize {
@@ -905,7 +916,7 @@ mod tests {
         // coordinates must be an exact equality, and the ties of vertices
         // that share a coordinate and a height must be decided.
         let mut next = crate::rng::small_ints(0x9e3779b97f4a7c15);
-        let (mut tied, mut decided_ties) = (0, 0);
+        let (mut tied, mut decided_ties, mut across_ties) = (0, 0, 0);
         for _ in 0..300 {
             let normal = [[0, 0, 1], [0, 1, 1], [1, 2, 3]][next(3) as usize];
             let plane = Plane {
@@ -913,20 +924,35 @@ mod tests {
                 offset: r(next(3) - 1, 1),
             };
             let q = Point3::new(r(next(9) - 4, 2), r(next(9) - 4, 2), r(20 + next(5), 1));
-            let pts: Vec<Point3<Rational>> = (0..6)
+            // the light's other end, one coordinate moved (or none): a tube
+            // parallel to an axis
+            let mut q2 = q.clone();
+            match next(3) {
+                0 => q2.x = r(next(9) - 4, 2),
+                1 => q2.y = r(next(9) - 4, 2),
+                _ => {}
+            }
+            let xs: Vec<Point3<Rational>> = (0..6)
                 .map(|_| Point3::new(r(next(3), 1), r(next(3), 1), r(5 + next(2), 1)))
                 .collect();
+            // every vertex seen from both ends
+            let pts: Vec<(usize, &Point3<Rational>)> = xs
+                .iter()
+                .map(|x| (0, x))
+                .chain(xs.iter().map(|x| (1, x)))
+                .collect();
+            let lights = [&q, &q2];
             let exact: Vec<Option<Point3<Rational>>> = pts
                 .iter()
-                .map(|x| central_projection(&plane, &q, x))
+                .map(|&(l, x)| central_projection(&plane, lights[l], x))
                 .collect();
             // one outer pass, as in the pipeline: tags live as long as it
             let _ = certified(|| {
                 let pp = plane.map(Probe::from_rational);
-                let pq = q.map(Probe::from_rational);
+                let pq = lights.map(|q| q.map(Probe::from_rational));
                 let probe: Vec<Option<Point3<Probe>>> = pts
                     .iter()
-                    .map(|x| central_projection(&pp, &pq, &x.map(Probe::from_rational)))
+                    .map(|&(l, x)| central_projection(&pp, &pq[l], &x.map(Probe::from_rational)))
                     .collect();
                 for i in 0..pts.len() {
                     for j in 0..pts.len() {
@@ -944,15 +970,21 @@ mod tests {
                             if want == Ordering::Equal && i != j {
                                 tied += 1;
                                 decided_ties += sure as usize;
+                                // (inexact on both sides: decided by the keys)
+                                let inexact = a.coord(k).rt != 0.0 && b.coord(k).rt != 0.0;
+                                if pts[i].0 != pts[j].0 && q != q2 && inexact {
+                                    across_ties += sure as usize;
+                                }
                             }
                         }
                     }
                 }
             });
         }
+        // (ties of different vertices seen from different ends included)
         assert!(
-            tied > 0 && decided_ties * 2 > tied,
-            "{decided_ties} of {tied} ties decided"
+            tied > 0 && decided_ties * 2 > tied && across_ties > 20,
+            "{decided_ties} of {tied} ties decided, {across_ties} across the ends"
         );
     }
 
