@@ -38,7 +38,7 @@ thread_local! {
     /// Keys of tagged projected coordinates (see [`Probe::project`]): a
     /// generation, advanced by each outermost [`certified`] call, and one
     /// key per projection with tagged coordinates: the bits of `n`, `o`,
-    /// `n . q`, `n . x`, `q` and `x`. The tag of coordinate `i` is `generation << 22
+    /// `q`, `x`, `n . q` and `n . x`. The tag of coordinate `i` is `generation << 22
     /// | (index + 1) << 2 | i` (the generation's low 30 bits, see [`Probe`]),
     /// so a tag of an earlier generation is never mistaken for a current one.
     static TAGS: RefCell<(u64, Vec<[u64; KEY]>)> = const { RefCell::new((0, Vec::new())) };
@@ -184,8 +184,8 @@ impl Probe {
         if ta == tb {
             return true;
         }
-        // the same coordinate of two projections whose keys agree on the
-        // plane, `n . q`, `n . x`, and that coordinate of `q` and of `x`
+        // the same coordinate of two projections whose keys agree on what
+        // fixes it (see `Probe::project`)
         let i = (ta & 3) as usize;
         if i != (tb & 3) as usize || i > 2 {
             return false;
@@ -198,8 +198,18 @@ impl Probe {
                     .then(|| t.1.get(index - 1))
                     .flatten()
             };
-            matches!((key(ta), key(tb)),
-                (Some(a), Some(b)) if a[..6] == b[..6] && a[6 + i] == b[6 + i] && a[9 + i] == b[9 + i])
+            let same = |a: &[u64; KEY], b: &[u64; KEY]| {
+                // the plane, q_i and x_i; then either n . q and n . x (known
+                // exactly), or q_j and x_j wherever n_j is not zero
+                let dots = a[10] != INEXACT && a[11] != INEXACT && a[10..] == b[10..];
+                a[..4] == b[..4]
+                    && a[4 + i] == b[4 + i]
+                    && a[7 + i] == b[7 + i]
+                    && (dots
+                        || (0..3)
+                            .all(|j| a[j] == 0 || (a[4 + j] == b[4 + j] && a[7 + j] == b[7 + j])))
+            };
+            matches!((key(ta), key(tb)), (Some(a), Some(b)) if same(a, b))
         })
     }
 
@@ -483,12 +493,14 @@ impl Scalar for Probe {
     /// Central projection by the plain formula. A coordinate `i` whose
     /// value is fixed by binary64 inputs gets a tag: with `t = (o - n . q) /
     /// (n . x - n . q)`, coordinate `i` is `q_i + t (x_i - q_i)`, so it is
-    /// fixed by `o`, `n . q`, `n . x`, `q_i` and `x_i`; when these are
-    /// binary64 points (`n . q` and `n . x` computed exactly), the tag names
-    /// their bits (and the normal's). Images of box vertices that share a
-    /// coordinate and a height tie like this, also when seen from the two
-    /// ends of a light parallel to a receiver axis (the same `q_i` and
-    /// `n . q`), and equal keys decide the tie.
+    /// fixed by `n`, `o`, `q_i`, `x_i` and either `n . q` and `n . x` or the
+    /// coordinates `q_j`, `x_j` for which `n_j` is not zero; when `n`, `o`,
+    /// `q` and `x` are binary64 points, the tag names their bits (and those
+    /// of the two dot products when binary64 gives them exactly), and two
+    /// tags whose keys agree on those words decide a tie. Images of box vertices that share a
+    /// coordinate and a height tie like this on a receiver of axis-aligned
+    /// normal, also when seen from the two ends of a light parallel to an
+    /// axis (the same `q_i` and `q_j`).
     fn project(
         plane: &super::constructions::Plane<Self>,
         q: &Point3<Self>,
@@ -500,18 +512,22 @@ impl Scalar for Probe {
         // the coordinates worth a tag: inexact, from a binary64 x_i
         let wanted = [0, 1, 2].map(|i| p.coord(i).rt != 0.0 && x.coord(i).rt == 0.0);
         if wanted.contains(&true) && fixed.iter().all(|v| v.rt == 0.0) {
-            let nx = Probe::dot3([&n.x, &n.y, &n.z], [&x.x, &x.y, &x.z]);
-            let nq = Probe::dot3([&n.x, &n.y, &n.z], [&q.x, &q.y, &q.z]);
-            if nx.rt == 0.0 && nq.rt == 0.0 {
+            if [&x.x, &x.y, &x.z].iter().all(|v| v.rt == 0.0) {
                 let mut key = [0u64; KEY];
-                let values = fixed[..4]
-                    .iter()
-                    .chain([&nq, &nx])
-                    .chain(&fixed[4..])
-                    .chain([&x.x, &x.y, &x.z]);
-                for (k, v) in key.iter_mut().zip(values) {
+                for (k, v) in key.iter_mut().zip(fixed.iter().chain([&x.x, &x.y, &x.z])) {
                     *k = (v.c + 0.0).to_bits();
                 }
+                // n . q and n . x where binary64 gives them exactly
+                let dot = |v: &Point3<Probe>| {
+                    let d = Probe::dot3([&n.x, &n.y, &n.z], [&v.x, &v.y, &v.z]);
+                    if d.rt == 0.0 {
+                        (d.c + 0.0).to_bits()
+                    } else {
+                        INEXACT
+                    }
+                };
+                key[10] = dot(q);
+                key[11] = dot(x);
                 let base = tag_of(key);
                 for (i, coord) in [&mut p.x, &mut p.y, &mut p.z].into_iter().enumerate() {
                     if wanted[i] {
@@ -628,9 +644,12 @@ const INDEX: u64 = (1 << 20) - 1;
 const GENERATION: u64 = (1 << 30) - 1;
 
 /// A new tag for a projection key, coordinate bits zero (see `TAGS`).
-/// The words of a projection's key: the normal, the offset, `n . q`, `n . x`,
-/// `q` and `x` (see [`Probe::project`]).
+/// The words of a projection's key: the normal, the offset, `q`, `x`,
+/// `n . q` and `n . x` (see [`Probe::project`]).
 const KEY: usize = 12;
+
+/// A key's word for a dot product that binary64 does not give exactly.
+const INEXACT: u64 = u64::MAX;
 
 fn tag_of(key: [u64; KEY]) -> u64 {
     TAGS.with(|t| {
@@ -916,9 +935,16 @@ mod tests {
         // coordinates must be an exact equality, and the ties of vertices
         // that share a coordinate and a height must be decided.
         let mut next = crate::rng::small_ints(0x9e3779b97f4a7c15);
-        let (mut tied, mut decided_ties, mut across_ties) = (0, 0, 0);
+        let (mut tied, mut decided_ties, mut across_ties, mut masked_ties) = (0, 0, 0, 0);
         for _ in 0..300 {
-            let normal = [[0, 0, 1], [0, 1, 1], [1, 2, 3]][next(3) as usize];
+            // (a large normal makes n . x inexact in binary64: the words of
+            // q and x decide the ties then)
+            let big = next(4) == 0;
+            let normal = if big {
+                [0, 0, 14400]
+            } else {
+                [[0, 0, 1], [0, 1, 1], [1, 2, 3]][next(3) as usize]
+            };
             let plane = Plane {
                 normal: Point3::new(r(normal[0], 1), r(normal[1], 1), r(normal[2], 1)),
                 offset: r(next(3) - 1, 1),
@@ -933,7 +959,10 @@ mod tests {
                 _ => {}
             }
             let xs: Vec<Point3<Rational>> = (0..6)
-                .map(|_| Point3::new(r(next(3), 1), r(next(3), 1), r(5 + next(2), 1)))
+                .map(|_| {
+                    let z = Rational::from_float(5.1 + next(2) as f64).unwrap();
+                    Point3::new(r(next(3), 1), r(next(3), 1), z)
+                })
                 .collect();
             // every vertex seen from both ends
             let pts: Vec<(usize, &Point3<Rational>)> = xs
@@ -975,6 +1004,9 @@ mod tests {
                                 if pts[i].0 != pts[j].0 && q != q2 && inexact {
                                     across_ties += sure as usize;
                                 }
+                                if big && inexact && pts[i].1 != pts[j].1 {
+                                    masked_ties += sure as usize;
+                                }
                             }
                         }
                     }
@@ -983,8 +1015,9 @@ mod tests {
         }
         // (ties of different vertices seen from different ends included)
         assert!(
-            tied > 0 && decided_ties * 2 > tied && across_ties > 20,
-            "{decided_ties} of {tied} ties decided, {across_ties} across the ends"
+            tied > 0 && decided_ties * 2 > tied && across_ties > 20 && masked_ties > 20,
+            "{decided_ties} of {tied} ties decided, {across_ties} across the ends, \
+             {masked_ties} with n . x inexact"
         );
     }
 

@@ -166,7 +166,8 @@ fn line_meets<N: Scalar>(poly: &ConvexPolyhedron<N>, q1: &Point3<N>, q2: &Point3
         }
     }
     // a vertex off the plane through the line and c (none: c is on the line)
-    let Some(u) = (0..v.len()).find(|&u| orient3d(q1, q2, &v[c], &v[u]) != Sign::Zero) else {
+    let Some(u) = (0..v.len()).find(|&u| u != c && orient3d(q1, q2, &v[c], &v[u]) != Sign::Zero)
+    else {
         return true;
     };
     let c_side = orient3d(q1, q2, &v[c], &v[u]);
