@@ -588,6 +588,10 @@ impl Scalar for Probe {
             count_interval();
             return s;
         }
+        if let Some(s) = orient2d_by_ties(a, b, c) {
+            count_interval();
+            return s;
+        }
         undecided();
         let g = |q: &Point2<Probe>| Point2::new(q.x.guess(), q.y.guess());
         f64::orient2d(&g(a), &g(b), &g(c))
@@ -644,6 +648,41 @@ const INDEX: u64 = (1 << 20) - 1;
 const GENERATION: u64 = (1 << 30) - 1;
 
 /// A new tag for a projection key, coordinate bits zero (see `TAGS`).
+/// The sign of `orient2d(a, b, c)` when two of the points have a coordinate
+/// known to be exactly equal (the same binary64 value, or tied projections,
+/// see [`Probe::project`]): with that difference zero the determinant
+/// `(bx - ax)(cy - ay) - (by - ay)(cx - ax)` is one product of two
+/// differences, whose signs are asked of the enclosures and ties (`None`
+/// if one of them is not certain). Collinear images of box vertices (three
+/// on one line of equal coordinate) are decided this way.
+fn orient2d_by_ties(a: &Point2<Probe>, b: &Point2<Probe>, c: &Point2<Probe>) -> Option<Sign> {
+    let same = |u: &Probe, v: &Probe| (u.rt == 0.0 && v.rt == 0.0 && u.c == v.c) || u.tied(v);
+    // the sign of u - v, when certain
+    let diff = |u: &Probe, v: &Probe| -> Option<Sign> {
+        if same(u, v) {
+            return Some(Sign::Zero);
+        }
+        (*u - *v).certain_sign()
+    };
+    let product = |s: Option<Sign>, t: Option<Sign>| Some(s?.times(t?));
+    let (ax, ay, bx, by, cx, cy) = (&a.x, &a.y, &b.x, &b.y, &c.x, &c.y);
+    if same(ay, by) || same(ax, cx) {
+        // the second product is zero
+        product(diff(bx, ax), diff(cy, ay))
+    } else if same(ay, cy) || same(ax, bx) {
+        // the first product is zero
+        product(diff(by, ay), diff(cx, ax)).map(Sign::flip)
+    } else if same(by, cy) {
+        // cy - ay = by - ay: the determinant is (by - ay)(bx - cx)
+        product(diff(by, ay), diff(bx, cx))
+    } else if same(bx, cx) {
+        // cx - ax = bx - ax: the determinant is (bx - ax)(cy - by)
+        product(diff(bx, ax), diff(cy, by))
+    } else {
+        None
+    }
+}
+
 /// The words of a projection's key: the normal, the offset, `q`, `x`,
 /// `n . q` and `n . x` (see [`Probe::project`]).
 const KEY: usize = 12;
@@ -936,6 +975,7 @@ mod tests {
         // that share a coordinate and a height must be decided.
         let mut next = crate::rng::small_ints(0x9e3779b97f4a7c15);
         let (mut tied, mut decided_ties, mut across_ties, mut masked_ties) = (0, 0, 0, 0);
+        let (mut collinear, mut decided_collinear) = (0, 0);
         for _ in 0..300 {
             // (a large normal makes n . x inexact in binary64: the words of
             // q and x decide the ties then)
@@ -1011,8 +1051,40 @@ mod tests {
                         }
                     }
                 }
+                // orientations of the images' (x, y): certified answers are
+                // exact, and collinear images on a tied line are decided
+                let xy = |p: &Point3<Probe>| Point2::new(p.x, p.y);
+                let exy = |p: &Point3<Rational>| Point2::new(p.x.clone(), p.y.clone());
+                for i in 0..pts.len() {
+                    for j in 0..i {
+                        for k in 0..j {
+                            let (Some(a), Some(b), Some(c)) = (&probe[i], &probe[j], &probe[k])
+                            else {
+                                continue;
+                            };
+                            let (Some(ea), Some(eb), Some(ec)) = (&exact[i], &exact[j], &exact[k])
+                            else {
+                                continue;
+                            };
+                            let (got, sure) = certified(|| Probe::orient2d(&xy(a), &xy(b), &xy(c)));
+                            let want = Rational::orient2d(&exy(ea), &exy(eb), &exy(ec));
+                            if sure {
+                                assert_eq!(got, want, "{:?} {:?} {:?}", pts[i], pts[j], pts[k]);
+                            }
+                            let inexact = [a, b, c].iter().any(|p| p.x.rt != 0.0 || p.y.rt != 0.0);
+                            if want == Sign::Zero && inexact {
+                                collinear += 1;
+                                decided_collinear += sure as usize;
+                            }
+                        }
+                    }
+                }
             });
         }
+        assert!(
+            decided_collinear * 2 > collinear && collinear > 50,
+            "{decided_collinear} of {collinear} collinear images decided"
+        );
         // (ties of different vertices seen from different ends included)
         assert!(
             tied > 0 && decided_ties * 2 > tied && across_ties > 20 && masked_ties > 20,
