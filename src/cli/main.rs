@@ -47,10 +47,15 @@ enum Command {
         /// Scene file (penumbra-scene/1). Without it, the embedded default
         /// scene is used: a box resting on a floor and a box floating above it.
         scene: Option<String>,
-        /// Also draw each receiver with its loops into this SVG file.
+        /// Also draw each receiver with its loops into this SVG file (then
+        /// every pair is held until the end; without it the pairs are
+        /// written a chunk at a time and memory does not grow with them).
         #[arg(long, value_name = "FILE")]
         svg: Option<String>,
-        /// Write the JSON to this file instead of standard output.
+        /// Write the JSON to this file instead of standard output. The file
+        /// appears whole or not at all; standard output is written as the
+        /// pairs come, so an internal error (exit code 3) part way leaves a
+        /// truncated document there.
         #[arg(short, long, value_name = "FILE")]
         output: Option<String>,
         /// Construction of the loops from the projected contours C1', C2'.
