@@ -7,7 +7,11 @@
 //! 3. pairs: the scene in the kernel's numbers and every pair's loops
 //!    (`convert`, `scene_shadows`, as the command runs them);
 //! 4. output: the `penumbra-shadows/1` document with its exact values, as
-//!    text (`shadows_json`, pretty-printed).
+//!    text (`shadows_text`).
+//!
+//! (The command interleaves phases 3 and 4, a chunk of pairs at a time,
+//! `scene_shadows_each`; here all pairs are held so that the two phases are
+//! timed apart. The work is the same, the memory is not.)
 //!
 //! The workload is the hull-count series: `n` occluders of 22 vertices with
 //! dyadic coordinates binary64 cannot hold (`testing::families::hulls_scene`)
