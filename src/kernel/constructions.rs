@@ -190,11 +190,44 @@ impl<N: Scalar> Chart<N> {
             }
             drop
         });
+        Some(Self::dropping(plane, drop))
+    }
+
+    /// A chart of `plane` for orientations alone: [`Chart::new`]'s when a
+    /// largest coordinate of the normal is known without exact work, and
+    /// otherwise the chart that drops the first coordinate known to be
+    /// non-zero (`None` if the normal is zero).
+    ///
+    /// Orientations of points of the plane are the same in every chart that
+    /// drops a non-zero coordinate: the chart's orientation of `a, b, c` is
+    /// the sign of that coordinate of `(b - a) x (c - a)`, a multiple of the
+    /// normal, times the coordinate's sign (the swap of the axes). So this
+    /// chart answers as `Chart::new`'s, and a tie of magnitudes (the exact
+    /// tie of a normal such as `(1, 1, 1)`, which the fast kernels cannot
+    /// decide) is never asked.
+    pub fn for_orientations(plane: Plane<N>) -> Option<Self> {
+        let n = &plane.normal;
+        let mags = [0, 1, 2].map(|i| n.coord(i).clone() * n.coord(i).clone());
+        let known_largest = (0..3).find(|&i| {
+            (0..3)
+                .filter(|&j| j != i)
+                .all(|j| mags[i].apart(&mags[j]) && mags[i].cmp_to(&mags[j]) == Ordering::Greater)
+        });
+        let zero = N::zero();
+        match known_largest.or_else(|| (0..3).find(|&i| n.coord(i).apart(&zero))) {
+            Some(drop) => Some(Self::dropping(plane, drop)),
+            None => Self::new(plane),
+        }
+    }
+
+    /// The chart dropping coordinate `drop` (non-zero in the normal), its
+    /// axes ordered so that orientations agree with the normal's.
+    fn dropping(plane: Plane<N>, drop: usize) -> Self {
         let (mut u, mut v) = ((drop + 1) % 3, (drop + 2) % 3);
-        if n.coord(drop).sign() == Sign::Negative {
+        if plane.normal.coord(drop).sign() == Sign::Negative {
             std::mem::swap(&mut u, &mut v);
         }
-        Some(Chart { plane, drop, u, v })
+        Chart { plane, drop, u, v }
     }
 
     /// The plane of the chart.
@@ -246,5 +279,81 @@ mod plane_equality_tests {
             offset: plane.offset.clone(),
         };
         assert_ne!(plane, same_offset);
+    }
+}
+
+#[cfg(test)]
+mod chart_tests {
+    use super::{Chart, Plane};
+    use crate::kernel::predicates::orient2d;
+    use crate::kernel::{certified, orient3d, Filtered, Point3, Probe, Rational, Scalar};
+
+    fn r(n: i64) -> Rational {
+        Rational::from_integer(n.into())
+    }
+
+    /// `Chart::for_orientations` answers every orientation as `Chart::new`
+    /// does: on the filtered kernel, where an exact tie of magnitudes (as in
+    /// the normals (1, 1, 1) and (-1, -2, 2)) makes it drop another
+    /// coordinate, the orientations in its chart are the exact chart's; and
+    /// its probe twin decides those normals without an undecided decision.
+    #[test]
+    fn orientation_charts_agree_with_the_chart() {
+        let mut next = crate::rng::small_ints(0xc4a7);
+        let (mut compared, mut other_axis) = (0, 0);
+        for _ in 0..200 {
+            // a plane through three lattice points, often with a tied normal
+            let base = Point3::new(r(next(5)), r(next(5)), r(next(5)));
+            let dirs = [
+                [(1, -1, 0), (0, 1, -1)],
+                [(2, -1, 0), (2, 0, 1)],
+                [(1, 0, 0), (0, 1, 0)],
+                [(1, 1, 0), (0, 0, 1)],
+                [(next(3) - 1, 1, next(3)), (1, next(3), -1)],
+            ][next(5) as usize];
+            let d = |(x, y, z): (i64, i64, i64)| Point3::new(r(x), r(y), r(z));
+            let (b, c) = (base.add(&d(dirs[0])), base.add(&d(dirs[1])));
+            let plane = Plane::through(&base, &b, &c);
+            let fast_plane = plane.map(Filtered::from_rational);
+            let (Some(chart), Some(quick)) = (
+                Chart::new(plane.clone()),
+                Chart::for_orientations(fast_plane.clone()),
+            ) else {
+                assert!(plane.normal.is_zero());
+                continue;
+            };
+            other_axis += usize::from(chart.drop != quick.drop);
+            let pts: Vec<Point3<Rational>> = (0..5)
+                .map(|_| {
+                    let (s, t) = (r(next(7) - 3), r(next(7) - 3));
+                    base.add(&b.sub(&base).scale(&s))
+                        .add(&c.sub(&base).scale(&t))
+                })
+                .collect();
+            let fast: Vec<Point3<Filtered>> =
+                pts.iter().map(|p| p.map(Filtered::from_rational)).collect();
+            for i in 0..pts.len() {
+                for j in 0..pts.len() {
+                    for k in 0..pts.len() {
+                        let (p, q, s) = (&pts[i], &pts[j], &pts[k]);
+                        let e = |x: &Point3<Rational>| chart.to_chart(x);
+                        let want = orient2d(&e(p), &e(q), &e(s));
+                        let f = |x: usize| quick.to_chart(&fast[x]);
+                        assert_eq!(orient2d(&f(i), &f(j), &f(k)), want);
+                        // and both are the 3D orientation against the normal
+                        let above = p.add(&plane.normal);
+                        assert_eq!(want, orient3d(p, q, s, &above));
+                        compared += 1;
+                    }
+                }
+            }
+            // the probe twin: no undecided decision, ties included
+            let (_, sure) = certified(|| Chart::for_orientations(plane.map(Probe::from_rational)));
+            assert!(sure, "{:?}", plane.normal);
+        }
+        assert!(
+            compared > 5000 && other_axis > 10,
+            "{compared} compared, {other_axis} other axes"
+        );
     }
 }

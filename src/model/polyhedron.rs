@@ -870,7 +870,8 @@ fn build_unchecked<N: Scalar>(
                 vertex: off,
             });
         }
-        let chart = Chart::new(plane.clone()).ok_or(E::DegenerateFace { face: fi })?;
+        // (only orientations are asked of the chart: see `for_orientations`)
+        let chart = Chart::for_orientations(plane.clone()).ok_or(E::DegenerateFace { face: fi })?;
         let pts: Vec<_> = f.iter().map(|&i| chart.to_chart(&v[i])).collect();
         let n = f.len();
         // linear time when the face is convex; the scan names the first
