@@ -133,13 +133,20 @@ pub fn write_streamed<E: From<String>>(
 mod tests {
     use super::*;
 
-    #[test]
-    fn paths_are_checked_and_failures_leave_nothing() {
-        let dir = std::env::temp_dir().join(format!("penumbra-files-{}", std::process::id()));
+    /// An empty directory of its own for a test, and the path of `a.json`
+    /// in it.
+    fn fresh_dir(name: &str) -> (PathBuf, String) {
+        let dir = std::env::temp_dir().join(format!("penumbra-{name}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
-        let a = dir.join("a.json");
-        let a = a.to_str().unwrap();
+        let a = dir.join("a.json").to_str().unwrap().to_string();
+        (dir, a)
+    }
+
+    #[test]
+    fn paths_are_checked_and_failures_leave_nothing() {
+        let (dir, a) = fresh_dir("files");
+        let a = a.as_str();
         let missing = dir.join("no/such/dir/b.svg");
         let missing = missing.to_str().unwrap();
         assert!(check_output_paths(&[a, "-"]).is_ok());
@@ -164,11 +171,8 @@ mod tests {
     /// leaves the old file (and no temporary) behind.
     #[test]
     fn streamed_writes_are_all_or_nothing() {
-        let dir = std::env::temp_dir().join(format!("penumbra-stream-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        let a = dir.join("a.json");
-        let a = a.to_str().unwrap();
+        let (dir, a) = fresh_dir("stream");
+        let a = a.as_str();
         write_streamed(a, |w| w.write_all(b"old").map_err(|e| e.to_string())).unwrap();
         let failed = write_streamed(a, |w| {
             w.write_all(b"partial").map_err(|e| e.to_string())?;

@@ -680,12 +680,7 @@ pub fn scene_shadows<N: Scalar>(
     scene: &Scene<N>,
     options: impl Into<PairOptions>,
 ) -> Result<Vec<PairShadow<N>>, ShadowError> {
-    let mut all = Vec::new();
-    scene_shadows_each(scene, options, usize::MAX, |chunk| {
-        all.extend(chunk);
-        Ok::<(), ShadowError>(())
-    })?;
-    Ok(all)
+    crate::shadow::two_pass::collected(|sink| scene_shadows_each(scene, options, usize::MAX, sink))
 }
 
 /// The pairs of [`scene_shadows`], in the same order, handed to `sink` in

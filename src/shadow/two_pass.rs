@@ -57,10 +57,19 @@ pub fn scene_pairs<N: Scalar>(
     options: impl Into<PairOptions>,
     parallel: bool,
 ) -> Result<Vec<PairShadow<N>>, ShadowError> {
+    collected(|sink| scene_pairs_each(scene, options, parallel, usize::MAX, sink))
+}
+
+/// The chunks that `each` hands its sink, in order, as one list.
+pub(crate) fn collected<N>(
+    each: impl FnOnce(
+        &mut dyn FnMut(Vec<PairShadow<N>>) -> Result<(), ShadowError>,
+    ) -> Result<(), ShadowError>,
+) -> Result<Vec<PairShadow<N>>, ShadowError> {
     let mut all = Vec::new();
-    scene_pairs_each(scene, options, parallel, usize::MAX, |chunk| {
+    each(&mut |chunk| {
         all.extend(chunk);
-        Ok::<(), ShadowError>(())
+        Ok(())
     })?;
     Ok(all)
 }

@@ -231,16 +231,28 @@ fn edge_plane<N: Scalar>(
     b: usize,
 ) -> Option<Plane<N>> {
     let v = poly.vertices();
+    let side = edge_inside(poly, q, a, b)?;
+    Some(oriented(Plane::through(q, &v[a], &v[b]), side))
+}
+
+/// The side of the edge's face for the plane through `q` and the edge `ab`:
+/// `orient3d(q, a, b, c)` for the first vertex `c` of that face off the
+/// plane (the sign of `c` for `Plane::through(q, a, b)`); `None` if the
+/// edge has no face or its face lies in that plane.
+fn edge_inside<N: Scalar>(
+    poly: &ConvexPolyhedron<N>,
+    q: &Point3<N>,
+    a: usize,
+    b: usize,
+) -> Option<Sign> {
+    let v = poly.vertices();
     let f = poly.face_of_edge(a, b)?;
-    // a vertex c of the edge's face off the plane, and its side:
-    // orient3d(q, a, b, c) is the sign of c for `Plane::through(q, a, b)`
-    let side = poly.faces()[f]
+    poly.faces()[f]
         .vertices
         .iter()
         .filter(|&&c| c != a && c != b)
         .map(|&c| orient3d(q, &v[a], &v[b], &v[c]))
-        .find(|&s| s != Sign::Zero)?;
-    Some(oriented(Plane::through(q, &v[a], &v[b]), side))
+        .find(|&s| s != Sign::Zero)
 }
 
 /// The side of `x` for the plane [`edge_plane`] builds through `q` and the
@@ -259,13 +271,7 @@ fn edge_plane_side<N: Scalar>(
     x: &Point3<N>,
 ) -> Option<Sign> {
     let v = poly.vertices();
-    let f = poly.face_of_edge(a, b)?;
-    let inside = poly.faces()[f]
-        .vertices
-        .iter()
-        .filter(|&&c| c != a && c != b)
-        .map(|&c| orient3d(q, &v[a], &v[b], &v[c]))
-        .find(|&s| s != Sign::Zero)?;
+    let inside = edge_inside(poly, q, a, b)?;
     Some(match orient3d(q, &v[a], &v[b], x) {
         Sign::Zero => Sign::Zero,
         s if s == inside => Sign::Negative,
