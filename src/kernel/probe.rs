@@ -511,28 +511,30 @@ impl Scalar for Probe {
         let fixed = [n.x, n.y, n.z, plane.offset, q.x, q.y, q.z];
         // the coordinates worth a tag: inexact, from a binary64 x_i
         let wanted = [0, 1, 2].map(|i| p.coord(i).rt != 0.0 && x.coord(i).rt == 0.0);
-        if wanted.contains(&true) && fixed.iter().all(|v| v.rt == 0.0) {
-            if [&x.x, &x.y, &x.z].iter().all(|v| v.rt == 0.0) {
-                let mut key = [0u64; KEY];
-                for (k, v) in key.iter_mut().zip(fixed.iter().chain([&x.x, &x.y, &x.z])) {
-                    *k = (v.c + 0.0).to_bits();
+        let points = |vs: &[&Probe]| vs.iter().all(|v| v.rt == 0.0);
+        if wanted.contains(&true)
+            && fixed.iter().all(|v| v.rt == 0.0)
+            && points(&[&x.x, &x.y, &x.z])
+        {
+            let mut key = [0u64; KEY];
+            for (k, v) in key.iter_mut().zip(fixed.iter().chain([&x.x, &x.y, &x.z])) {
+                *k = (v.c + 0.0).to_bits();
+            }
+            // n . q and n . x where binary64 gives them exactly
+            let dot = |v: &Point3<Probe>| {
+                let d = Probe::dot3([&n.x, &n.y, &n.z], [&v.x, &v.y, &v.z]);
+                if d.rt == 0.0 {
+                    (d.c + 0.0).to_bits()
+                } else {
+                    INEXACT
                 }
-                // n . q and n . x where binary64 gives them exactly
-                let dot = |v: &Point3<Probe>| {
-                    let d = Probe::dot3([&n.x, &n.y, &n.z], [&v.x, &v.y, &v.z]);
-                    if d.rt == 0.0 {
-                        (d.c + 0.0).to_bits()
-                    } else {
-                        INEXACT
-                    }
-                };
-                key[10] = dot(q);
-                key[11] = dot(x);
-                let base = tag_of(key);
-                for (i, coord) in [&mut p.x, &mut p.y, &mut p.z].into_iter().enumerate() {
-                    if wanted[i] {
-                        *coord = coord.tagged(base | i as u64);
-                    }
+            };
+            key[10] = dot(q);
+            key[11] = dot(x);
+            let base = tag_of(key);
+            for (i, coord) in [&mut p.x, &mut p.y, &mut p.z].into_iter().enumerate() {
+                if wanted[i] {
+                    *coord = coord.tagged(base | i as u64);
                 }
             }
         }
