@@ -1,10 +1,16 @@
 //! The invariant checks that the targets run on decoded inputs; each panics
-//! with a message on the first violation. The agreement of the independent
-//! paths comes from `penumbra::testing::verify`.
+//! with a message on the first violation.
+//!
+//! The structured targets run the shadow pipeline and the per-point checks on
+//! the filtered kernel ([`Filtered`]: certified intervals with an exact
+//! fallback, so every decision is the exact one), which is what users run;
+//! the checks are generic over the kernel and compare values exactly. The
+//! exact (rational) kernel is run as a cross-check of the filtered one on a
+//! deterministic sample of the inputs ([`exact_cross_check`]).
 
 use crate::inputs::*;
 use penumbra::io::scene::{parse_scene, SceneDesc};
-use penumbra::kernel::{Point2, Point3, Rational, Scalar, Sign};
+use penumbra::kernel::{Filtered, Point2, Point3, Rational, Scalar, Sign};
 use penumbra::model::{contains, is_canonical_convex, region_contains};
 use penumbra::shadow::{
     classify_direct, hidden_interval, lift_canonical, silhouette, Hidden, PointClass,
@@ -12,49 +18,126 @@ use penumbra::shadow::{
 };
 use penumbra::testing::verify;
 use penumbra::{
-    scene_shadows, Case, Construction, ConvexPolyhedron, PairShadow, Scene, SceneProblem,
+    scene_shadows, Case, Construction, ConvexPolyhedron, PairOptions, PairShadow, Scene,
+    SceneProblem,
 };
 use std::cmp::Ordering;
+use std::fmt;
+use std::hash::{Hash, Hasher};
+use std::sync::OnceLock;
 
-/// All checks on one small scene: validation, both constructions, loops, and
-/// the per-point oracle at the loops' vertices, edge midpoints and points
-/// just off the edges.
+/// How often the exact kernel cross-checks the filtered one: on one input in
+/// `PENUMBRA_FUZZ_EXACT` (0: never; 1: every input). Defaults to 1 in 32
+/// under cargo-fuzz (`cfg(fuzzing)`) and to every input elsewhere (the
+/// replays of fuzz/tests).
+pub fn exact_every() -> u64 {
+    static EVERY: OnceLock<u64> = OnceLock::new();
+    *EVERY.get_or_init(|| {
+        std::env::var("PENUMBRA_FUZZ_EXACT")
+            .ok()
+            .and_then(|v| v.trim().parse().ok())
+            .unwrap_or(if cfg!(fuzzing) { 32 } else { 1 })
+    })
+}
+
+/// Whether `input` is one of the inputs the exact kernel cross-checks (see
+/// [`exact_every`]): a fixed hash of its `Debug` text, so a replay of an
+/// input makes the same choice.
+pub fn exact_cross_check<T: fmt::Debug + ?Sized>(input: &T) -> bool {
+    match exact_every() {
+        0 => false,
+        1 => true,
+        every => {
+            let mut h = std::collections::hash_map::DefaultHasher::new();
+            format!("{input:?}").hash(&mut h);
+            h.finish() % every == 0
+        }
+    }
+}
+
+/// A rational point in another kernel.
+pub fn to_kernel<N: Scalar>(p: &Point3<Rational>) -> Point3<N> {
+    Point3::new(
+        N::from_rational(&p.x),
+        N::from_rational(&p.y),
+        N::from_rational(&p.z),
+    )
+}
+
+/// `n / d` in kernel `N`.
+fn qn<N: Scalar>(n: i64, d: i64) -> N {
+    N::from_rational(&q(n, d))
+}
+
+fn le<N: Scalar>(a: &N, b: &N) -> bool {
+    a.cmp_to(b) != Ordering::Greater
+}
+
+fn lt<N: Scalar>(a: &N, b: &N) -> bool {
+    a.cmp_to(b) == Ordering::Less
+}
+
+/// All checks on one small scene: validation, the three constructions on the
+/// filtered kernel, loops, the exact kernel on sampled inputs, and the
+/// loops against the shadow function at the loops' vertices, edge midpoints
+/// and the C1'/C2' vertices.
 pub fn check_small_scene(input: &SmallScene) {
     let desc = input.desc();
-    let Some(scene) = check_validation(&desc) else {
+    let Some((scene, fscene)) = check_validation_both(&desc) else {
         return;
     };
-    let pairs = check_scene(&scene);
+    let pairs = check_scene(&fscene);
+    if exact_cross_check(input) {
+        check_exact(&scene, &pairs);
+    }
     for pair in &pairs {
-        for s in loop_samples(&scene, pair) {
-            check_point(&scene, pair, &s, false);
+        for s in loop_samples(&fscene, pair) {
+            check_point(&fscene, pair, &s, false);
         }
     }
 }
 
 /// All checks of the `classification` target: validation and the pair
-/// invariants of the default construction ([`check_hull`]), then every floor point
-/// against every pair on a receiver that holds it, with the segment oracle.
+/// invariants of the default construction ([`check_hull`]) on the filtered
+/// kernel, then every floor point against every pair on a receiver that
+/// holds it, with the segment oracle, on the filtered kernel; on sampled
+/// inputs ([`exact_cross_check`]) the hidden interval of every point also on
+/// the exact kernel.
 pub fn check_classification(input: &Classify) {
     let desc = input.scene.desc();
-    let Some(scene) = check_validation(&desc) else {
+    let Some((scene, fscene)) = check_validation_both(&desc) else {
         return;
     };
-    let pairs = check_hull(&scene);
+    let pairs = check_hull(&fscene);
+    let exact = exact_cross_check(input);
     let (q1, q2) = (&scene.light.q1, &scene.light.q2);
     let verts = scene.occluders[0].polyhedron.vertices().to_vec();
     for fp in &input.points {
         let Some(p) = fp.resolve(&verts, q1, q2) else {
             continue;
         };
+        let pf: Point3<Filtered> = to_kernel(&p);
         for pair in &pairs {
-            let rec = &scene.receivers[pair.receiver];
-            if rec.chart.plane().side(&p) != Sign::Zero {
+            let rec = &fscene.receivers[pair.receiver];
+            if rec.chart.plane().side(&pf) != Sign::Zero {
                 continue;
             }
-            let s = rec.chart.to_chart(&p);
-            assert_eq!(rec.chart.lift(&s), p, "chart lift of a plane point");
-            check_point(&scene, pair, &s, true);
+            let s = rec.chart.to_chart(&pf);
+            assert_eq!(rec.chart.lift(&s), pf, "chart lift of a plane point");
+            check_point(&fscene, pair, &s, true);
+            if exact {
+                let poly = &scene.occluders[pair.occluder].polyhedron;
+                let e = hidden_interval(poly, &p, q1, q2);
+                let fpoly = &fscene.occluders[pair.occluder].polyhedron;
+                let f = match hidden_interval(fpoly, &pf, &fscene.light.q1, &fscene.light.q2) {
+                    Hidden::Nothing => Hidden::Nothing,
+                    Hidden::Interval(a, b) => Hidden::Interval(
+                        a.to_rational().expect("finite t0"),
+                        b.to_rational().expect("finite t1"),
+                    ),
+                };
+                assert_eq!(f, e, "{p:?}: filtered vs exact hidden interval");
+            }
         }
     }
 }
@@ -70,12 +153,15 @@ pub fn check_classification(input: &Classify) {
 /// * Every corner point's form factors sum to at most 1, and the coupling is
 ///   reciprocal, `A_i K_ij = A_j K_ji` up to rounding, between points whose
 ///   rows were not scaled down.
-/// * The solve returns a typed error or finite, non-negative radiosities
-///   (when every direct irradiance is finite).
+/// * The solve (`radiosity::solve`'s steps, on the mesh and coupling
+///   checked above) gives finite, non-negative radiosities when every
+///   direct irradiance is finite.
 pub fn check_light(input: &SmallScene) {
     use penumbra::kernel::Filtered;
     use penumbra::light::direct_light::{direct_illuminance, line_light, unit_normal, Site};
-    use penumbra::light::radiosity::{coupling, solve, Discretisation, Options};
+    use penumbra::light::radiosity::{
+        coupling, direct_at_points, solve_with, Discretisation, Options,
+    };
     use penumbra::progress::Silent;
 
     let desc = input.desc();
@@ -175,14 +261,15 @@ pub fn check_light(input: &SmallScene) {
             );
         }
     }
-    if let Ok(sol) = solve(&scene, &options, &Silent) {
-        if sol.direct.iter().all(|e| e.is_finite()) {
-            for (i, m) in sol.radiosity.iter().enumerate() {
-                assert!(
-                    m.is_finite() && *m >= 0.0,
-                    "radiosity {m} at corner point {i}"
-                );
-            }
+    // What `solve` does, on the mesh and coupling above.
+    let direct = direct_at_points(&scene, &d);
+    if direct.iter().all(|e| e.is_finite()) {
+        let sol = solve_with(d, &c, direct, light.power(), &options);
+        for (i, m) in sol.radiosity.iter().enumerate() {
+            assert!(
+                m.is_finite() && *m >= 0.0,
+                "radiosity {m} at corner point {i}"
+            );
         }
     }
 }
@@ -241,27 +328,27 @@ pub fn check_scene_json(text: &str) {
         return;
     }
     let from_json = Scene::from_json(text);
-    let validated = check_validation(&desc);
+    let validated = check_validation_both(&desc);
     assert_eq!(
         from_json.is_ok(),
         validated.is_some(),
         "Scene::from_json and Scene::from_desc disagree"
     );
-    let Some(scene) = validated else {
+    let Some((scene, fscene)) = validated else {
         return;
     };
-    let pairs = check_scene(&scene);
+    let pairs = check_scene(&fscene);
+    if exact_cross_check(text) {
+        check_exact(&scene, &pairs);
+    }
     for pair in &pairs {
-        for s in loop_samples(&scene, pair) {
-            check_point(&scene, pair, &s, false);
+        for s in loop_samples(&fscene, pair) {
+            check_point(&fscene, pair, &s, false);
         }
     }
 }
 
-pub(crate) fn inside_or_on(
-    poly: &ConvexPolyhedron<Rational>,
-    p: &Point3<Rational>,
-) -> (bool, bool) {
+pub(crate) fn inside_or_on<N: Scalar>(poly: &ConvexPolyhedron<N>, p: &Point3<N>) -> (bool, bool) {
     let sides: Vec<Sign> = (0..poly.faces().len())
         .map(|f| poly.face_side(f, p))
         .collect();
@@ -271,24 +358,22 @@ pub(crate) fn inside_or_on(
 }
 
 /// Whether the closed segment `a b` (a != b) meets the closed polyhedron.
-pub fn segment_meets(
-    poly: &ConvexPolyhedron<Rational>,
-    a: &Point3<Rational>,
-    b: &Point3<Rational>,
-) -> bool {
+pub fn segment_meets<N: Scalar>(poly: &ConvexPolyhedron<N>, a: &Point3<N>, b: &Point3<N>) -> bool {
     if a == b {
         return inside_or_on(poly, a).0;
     }
     match poly.line_interval(a, b) {
         None => false,
-        Some((lo, hi)) => lo.is_none_or(|l| l <= q(1, 1)) && hi.is_none_or(|h| h >= q(0, 1)),
+        Some((lo, hi)) => {
+            lo.is_none_or(|l| le(&l, &N::one())) && hi.is_none_or(|h| le(&N::zero(), &h))
+        }
     }
 }
 
 /// Independent checks of an accepted polyhedron: planar faces, every vertex
 /// inside or on every face plane, each face with a vertex strictly inside,
 /// and the edge-to-face map matching the loops.
-pub fn check_polyhedron(poly: &ConvexPolyhedron<Rational>) {
+pub fn check_polyhedron<N: Scalar>(poly: &ConvexPolyhedron<N>) {
     let nv = poly.vertices().len();
     for (f, face) in poly.faces().iter().enumerate() {
         assert!(face.vertices.len() >= 3, "face {f} has < 3 vertices");
@@ -339,12 +424,91 @@ pub fn check_polyhedron(poly: &ConvexPolyhedron<Rational>) {
 }
 
 /// Validates a description and checks the problems reported against an
-/// independent account: polyhedron errors as [`ConvexPolyhedron::new`]
-/// reports them, light endpoints inside or on an occluder by face sides, the
-/// light segment through an occluder by [`segment_meets`]. Returns the scene
-/// when valid.
+/// independent account ([`expected_problems`]). Returns the scene when
+/// valid.
 pub fn check_validation(desc: &SceneDesc) -> Option<Scene<Rational>> {
-    let result = Scene::from_desc(desc);
+    check_validation_both(desc).map(|(scene, _)| scene)
+}
+
+/// [`check_validation`], returning the valid scene also on the filtered
+/// kernel. An accepted scene is checked on the filtered kernel: its
+/// occluders are the described vertices, planar, convex and closed
+/// ([`check_polyhedron`]), no light endpoint is inside or on an occluder or
+/// on a receiver, and the light segment meets no occluder; on sampled inputs
+/// ([`exact_cross_check`]) the whole exact account is also empty. A rejected
+/// scene's problems are the exact account's.
+pub fn check_validation_both(desc: &SceneDesc) -> Option<(Scene<Rational>, Scene<Filtered>)> {
+    match Scene::from_desc(desc) {
+        Ok(scene) => {
+            let fscene: Scene<Filtered> = scene.convert();
+            check_accepted(desc, &fscene);
+            if exact_cross_check(desc) {
+                let expected = expected_problems(desc);
+                assert!(expected.is_empty(), "scene accepted despite {expected:?}");
+            }
+            Some((scene, fscene))
+        }
+        Err(problems) => {
+            for p in &problems {
+                let _ = (p.to_string(), p.path());
+            }
+            assert!(!problems.is_empty(), "Err with no problem");
+            assert_eq!(
+                problems,
+                expected_problems(desc),
+                "validation problems differ from the independent account"
+            );
+            None
+        }
+    }
+}
+
+/// The checks of an accepted scene (see [`check_validation_both`]).
+fn check_accepted(desc: &SceneDesc, scene: &Scene<Filtered>) {
+    let (q1, q2) = (&scene.light.q1, &scene.light.q2);
+    assert_eq!(
+        scene.occluders.len(),
+        desc.occluders.len(),
+        "occluder count"
+    );
+    assert_eq!(
+        scene.receivers.len(),
+        desc.receivers.len(),
+        "receiver count"
+    );
+    for (index, (o, d)) in scene.occluders.iter().zip(&desc.occluders).enumerate() {
+        let poly = &o.polyhedron;
+        let given: Vec<Point3<Filtered>> = d.vertices.iter().map(|v| to_kernel(&pt(v))).collect();
+        assert_eq!(poly.vertices(), &given[..], "occluder {index}: vertices");
+        check_polyhedron(poly);
+        for q in [q1, q2] {
+            let (on_or_in, _) = inside_or_on(poly, q);
+            assert!(
+                !on_or_in,
+                "accepted: light endpoint {q:?} in or on occluder {index}"
+            );
+        }
+        assert!(
+            !segment_meets(poly, q1, q2),
+            "accepted: the light meets occluder {index}"
+        );
+    }
+    for (index, rec) in scene.receivers.iter().enumerate() {
+        for q in [q1, q2] {
+            let on = rec.chart.plane().side(q) == Sign::Zero
+                && contains(&rec.polygon, &rec.chart.to_chart(q));
+            assert!(!on, "accepted: light endpoint {q:?} on receiver {index}");
+        }
+    }
+}
+
+/// The problems a description should have, by an independent account on the
+/// exact kernel: polyhedron errors as [`ConvexPolyhedron::new`] reports them
+/// (with [`check_polyhedron`] on the accepted ones), light endpoints inside
+/// or on an occluder by face sides, the light segment through an occluder by
+/// [`segment_meets`], receiver errors as `validate_receiver` reports them and
+/// light endpoints on a receiver polygon.
+pub fn expected_problems(desc: &SceneDesc) -> Vec<SceneProblem> {
     let (q1, q2) = (pt(&desc.light.q1), pt(&desc.light.q2));
     let mut expected = Vec::new();
     for (index, o) in desc.occluders.iter().enumerate() {
@@ -409,28 +573,12 @@ pub fn check_validation(desc: &SceneDesc) -> Option<Scene<Rational>> {
             }
         }
     }
-    match result {
-        Ok(scene) => {
-            assert!(expected.is_empty(), "scene accepted despite {expected:?}");
-            Some(scene)
-        }
-        Err(problems) => {
-            for p in &problems {
-                let _ = (p.to_string(), p.path());
-            }
-            assert_eq!(
-                problems, expected,
-                "validation problems differ from the independent account"
-            );
-            assert!(!problems.is_empty(), "Err with no problem");
-            None
-        }
-    }
+    expected
 }
 
 /// The default construction on a validated scene: no error, the per-pair
 /// invariants of [`check_pair`]. Returns the pairs.
-pub fn check_hull(scene: &Scene<Rational>) -> Vec<PairShadow<Rational>> {
+pub fn check_hull<N: Scalar>(scene: &Scene<N>) -> Vec<PairShadow<N>> {
     let hull = scene_shadows(scene, Construction::HullIntersection)
         .unwrap_or_else(|e| panic!("hull construction failed on a validated scene: {e}"));
     assert_eq!(hull.len(), scene.receivers.len() * scene.occluders.len());
@@ -440,27 +588,107 @@ pub fn check_hull(scene: &Scene<Rational>) -> Vec<PairShadow<Rational>> {
     hull
 }
 
-/// The filtered kernel (its interval-only first pass, and the second pass
-/// where the first was not certain) gives exactly the exact kernel's pairs,
-/// with and without the unclipped detail (`verify::filtered_against`).
-pub fn check_filtered(scene: &Scene<Rational>, exact: &[PairShadow<Rational>]) {
-    verify::filtered_against(scene, Construction::HullIntersection, Ok(exact))
+/// The first field in which two runs' pairs differ, compared exactly (the
+/// loops and chart loops, and with `detail` the unclipped construction:
+/// C1' and C2' with their vertex sources, the unclipped loops).
+fn pairs_differ<N: Scalar>(
+    a: &[PairShadow<N>],
+    b: &[PairShadow<N>],
+    detail: bool,
+) -> Option<String> {
+    fn differ<T: PartialEq + fmt::Debug>(name: &str, x: &T, y: &T) -> Result<(), String> {
+        if x == y {
+            Ok(())
+        } else {
+            Err(format!("{name} differs:\n  {x:?}\n  {y:?}"))
+        }
+    }
+    if a.len() != b.len() {
+        return Some(format!("{} pairs vs {}", a.len(), b.len()));
+    }
+    let each = |x: &PairShadow<N>, y: &PairShadow<N>| -> Result<(), String> {
+        differ(
+            "pair order",
+            &(x.receiver, x.occluder),
+            &(y.receiver, y.occluder),
+        )?;
+        differ("case", &x.case, &y.case)?;
+        differ("reason", &x.reason, &y.reason)?;
+        differ("penumbra chart", &x.penumbra_chart, &y.penumbra_chart)?;
+        differ("umbra chart", &x.umbra_chart, &y.umbra_chart)?;
+        differ("penumbra", &x.penumbra, &y.penumbra)?;
+        differ("umbra", &x.umbra, &y.umbra)?;
+        if detail {
+            differ("detail", &x.detail.is_some(), &y.detail.is_some())?;
+            if let (Some(dx), Some(dy)) = (&x.detail, &y.detail) {
+                differ("C1'", &dx.c1.points, &dy.c1.points)?;
+                differ("C2'", &dx.c2.points, &dy.c2.points)?;
+                differ("unclipped penumbra", &dx.penumbra, &dy.penumbra)?;
+                differ("unclipped umbra", &dx.umbra, &dy.umbra)?;
+            }
+        }
+        Ok(())
+    };
+    a.iter().zip(b).find_map(|(x, y)| {
+        each(x, y)
+            .err()
+            .map(|e| format!("receiver {}, occluder {}: {e}", x.receiver, x.occluder))
+    })
+}
+
+/// The exact kernel's hull and intersection construction gives exactly the
+/// filtered kernel's pairs `filtered`, field by field, with the unclipped
+/// detail and the C1'/C2' provenance (`verify::same_pairs`).
+pub fn check_exact(scene: &Scene<Rational>, filtered: &[PairShadow<Filtered>]) {
+    let c = Construction::HullIntersection;
+    let exact = scene_shadows(scene, c)
+        .unwrap_or_else(|e| panic!("exact hull construction failed on a validated scene: {e}"));
+    let path = verify::Path::Filtered {
+        construction: c,
+        loops_only: false,
+    };
+    verify::same_pairs(verify::Path::Exact(c), path, filtered, &exact)
         .unwrap_or_else(|d| panic!("filtered kernel: {d}"));
 }
 
-/// The three constructions on a validated scene: no error, identical pairs
-/// (`verify::constructions`: hull vs strings including the unclipped detail;
-/// volumes on the loops), the filtered kernel, and the per-pair invariants of
-/// [`check_pair`]. Returns the pairs.
-pub fn check_scene(scene: &Scene<Rational>) -> Vec<PairShadow<Rational>> {
+/// The three constructions on a validated scene, all in the scene's kernel:
+/// no error, the per-pair invariants of [`check_pair`] on the hull
+/// construction, the same pairs from the hull construction asked for the
+/// loops alone ([`PairOptions::loops`]), from the strings construction
+/// (including the unclipped detail) and from volume tracing (the loops).
+/// Returns the hull construction's pairs.
+pub fn check_scene<N: Scalar>(scene: &Scene<N>) -> Vec<PairShadow<N>> {
     let hull = check_hull(scene);
-    check_filtered(scene, &hull);
-    verify::constructions_against(scene, &hull).unwrap_or_else(|d| panic!("{d}"));
+    let run = |o: PairOptions, what: &str| {
+        scene_shadows(scene, o)
+            .unwrap_or_else(|e| panic!("{what} failed on a validated scene: {e}"))
+    };
+    let loops = run(
+        PairOptions::loops(Construction::HullIntersection),
+        "hull construction (loops only)",
+    );
+    if let Some(d) = pairs_differ(&hull, &loops, false) {
+        panic!("hull construction vs the same with the loops only: {d}");
+    }
+    if let Some(p) = loops.iter().find(|p| p.detail.is_some()) {
+        panic!(
+            "loops only, but a detail for {}, {}",
+            p.receiver, p.occluder
+        );
+    }
+    let strings = run(Construction::Strings.into(), "strings construction");
+    if let Some(d) = pairs_differ(&hull, &strings, true) {
+        panic!("hull construction vs strings: {d}");
+    }
+    let volumes = run(Construction::Volumes.into(), "volume tracing");
+    if let Some(d) = pairs_differ(&hull, &volumes, false) {
+        panic!("hull construction vs volumes: {d}");
+    }
     hull
 }
 
 /// Invariants of one pair.
-pub fn check_pair(scene: &Scene<Rational>, h: &PairShadow<Rational>) {
+pub fn check_pair<N: Scalar>(scene: &Scene<N>, h: &PairShadow<N>) {
     let at = format!(
         "receiver {}, occluder {}, case {:?}",
         h.receiver, h.occluder, h.case
@@ -511,7 +739,7 @@ pub fn check_pair(scene: &Scene<Rational>, h: &PairShadow<Rational>) {
             );
         }
     }
-    let lit = |q: &Point3<Rational>| plane.side(q) == Sign::Positive;
+    let lit = |q: &Point3<N>| plane.side(q) == Sign::Positive;
     let empty = h.penumbra.is_empty() && h.umbra.is_empty();
     match h.case {
         Case::FacingAway => {
@@ -587,7 +815,7 @@ pub fn check_pair(scene: &Scene<Rational>, h: &PairShadow<Rational>) {
 }
 
 /// A strictly convex counter-clockwise cycle (any start vertex).
-pub(crate) fn is_canonical_convex_cycle(c: &[Point2<Rational>]) -> bool {
+pub(crate) fn is_canonical_convex_cycle<N: Scalar>(c: &[Point2<N>]) -> bool {
     let n = c.len();
     (0..n).all(|i| {
         penumbra::kernel::orient2d(&c[i], &c[(i + 1) % n], &c[(i + 2) % n]) == Sign::Positive
@@ -597,13 +825,14 @@ pub(crate) fn is_canonical_convex_cycle(c: &[Point2<Rational>]) -> bool {
 /// Sample points of a pair's chart, within the receiver polygon and without
 /// repeats: loop vertices, edge midpoints and the vertices of C1' and C2'
 /// (none for unsupported and facing-away pairs).
-pub fn loop_samples(scene: &Scene<Rational>, pair: &PairShadow<Rational>) -> Vec<Point2<Rational>> {
-    let mut samples: Vec<Point2<Rational>> = Vec::new();
+pub fn loop_samples<N: Scalar>(scene: &Scene<N>, pair: &PairShadow<N>) -> Vec<Point2<N>> {
+    let mut samples: Vec<Point2<N>> = Vec::new();
     if matches!(pair.case, Case::Unsupported | Case::FacingAway) {
         return samples;
     }
     let rec = &scene.receivers[pair.receiver];
-    let mut add = |p: Point2<Rational>| {
+    let half: N = qn(1, 2);
+    let mut add = |p: Point2<N>| {
         if !samples.contains(&p) && contains(&rec.polygon, &p) {
             samples.push(p);
         }
@@ -614,7 +843,7 @@ pub fn loop_samples(scene: &Scene<Rational>, pair: &PairShadow<Rational>) -> Vec
             let a = &region[i];
             add(a.clone());
             if n >= 2 {
-                add(a.add(&region[(i + 1) % n]).scale(&q(1, 2)));
+                add(a.add(&region[(i + 1) % n]).scale(&half));
             }
         }
     }
@@ -631,12 +860,7 @@ pub fn loop_samples(scene: &Scene<Rational>, pair: &PairShadow<Rational>) -> Vec
 /// light; for pairs neither unsupported nor facing away and points of the
 /// receiver polygon, it agrees with the loops (closed penumbra iff something
 /// is hidden, closed umbra iff everything is).
-pub fn check_point(
-    scene: &Scene<Rational>,
-    pair: &PairShadow<Rational>,
-    s: &Point2<Rational>,
-    oracle: bool,
-) {
+pub fn check_point<N: Scalar>(scene: &Scene<N>, pair: &PairShadow<N>, s: &Point2<N>, oracle: bool) {
     let rec = &scene.receivers[pair.receiver];
     let poly = &scene.occluders[pair.occluder].polyhedron;
     let (q1, q2) = (&scene.light.q1, &scene.light.q2);
@@ -647,10 +871,10 @@ pub fn check_point(
     }
     let p = rec.chart.lift(s);
     let hidden = hidden_interval(poly, &p, q1, q2);
-    let (zero, one) = (q(0, 1), q(1, 1));
+    let (zero, one) = (N::zero(), N::one());
     if let Hidden::Interval(t0, t1) = &hidden {
         assert!(
-            &zero <= t0 && t0 <= t1 && t1 <= &one,
+            le(&zero, t0) && le(t0, t1) && le(t1, &one),
             "hidden interval {hidden:?} of {p:?} not within 0 <= t0 <= t1 <= 1"
         );
     }
@@ -658,41 +882,41 @@ pub fn check_point(
         if let Err(SilhouetteError::NotOneLoop { reason }) = silhouette(poly, &p) {
             panic!("silhouette from {p:?} is not one loop: {reason}");
         }
-        let at = |t: &Rational| q1.add(&q2.sub(q1).scale(t));
-        let meets = |t: &Rational| segment_meets(poly, &p, &at(t));
+        let at = |t: &N| q1.add(&q2.sub(q1).scale(t));
+        let meets = |t: &N| segment_meets(poly, &p, &at(t));
         match &hidden {
             Hidden::Nothing => {
-                for t in [q(0, 1), q(1, 3), q(1, 2), q(2, 3), q(1, 1)] {
+                for t in [qn(0, 1), qn(1, 3), qn(1, 2), qn(2, 3), qn(1, 1)] {
                     assert!(
                         !meets(&t),
-                        "{p:?} sees all the light but [p, Q({t})] meets the occluder"
+                        "{p:?} sees all the light but [p, Q({t:?})] meets the occluder"
                     );
                 }
             }
             Hidden::Interval(t0, t1) => {
-                let mid = (t0.clone() + t1.clone()) * q(1, 2);
+                let mid = (t0.clone() + t1.clone()) * qn(1, 2);
                 for t in [t0, t1, &mid] {
                     assert!(
                         meets(t),
-                        "{p:?}: hidden {hidden:?} but [p, Q({t})] misses the occluder"
+                        "{p:?}: hidden {hidden:?} but [p, Q({t:?})] misses the occluder"
                     );
                 }
-                let d = q(1, 4096);
+                let d: N = qn(1, 4096);
                 let outside = [
                     zero.clone(),
                     one.clone(),
                     t0.clone() - d.clone(),
                     t1.clone() + d,
-                    t0.clone() * q(1, 2),
-                    (t1.clone() + one.clone()) * q(1, 2),
+                    t0.clone() * qn(1, 2),
+                    (t1.clone() + one.clone()) * qn(1, 2),
                 ];
                 for t in outside
                     .iter()
-                    .filter(|t| (&zero <= *t && *t < t0) || (t1 < *t && *t <= &one))
+                    .filter(|t| (le(&zero, t) && lt(*t, t0)) || (lt(t1, t) && le(*t, &one)))
                 {
                     assert!(
                         !meets(t),
-                        "{p:?}: hidden {hidden:?} but [p, Q({t})] meets the occluder"
+                        "{p:?}: hidden {hidden:?} but [p, Q({t:?})] meets the occluder"
                     );
                 }
             }
@@ -722,7 +946,17 @@ pub fn check_point(
         );
     }
     if compare {
-        verify::loops_vs_hidden(pair, s, &p, &hidden)
-            .unwrap_or_else(|d| panic!("case {:?}: {d}", pair.case));
+        let (in_penumbra, in_umbra) = (
+            contains(&pair.penumbra_chart, s),
+            contains(&pair.umbra_chart, s),
+        );
+        assert!(
+            in_penumbra == (hidden != Hidden::Nothing) && in_umbra == hidden.is_all(),
+            "case {:?}, receiver {}, occluder {}, at {p:?}: the loops say in penumbra \
+             {in_penumbra}, in umbra {in_umbra}; the shadow function {hidden:?} hidden",
+            pair.case,
+            pair.receiver,
+            pair.occluder
+        );
     }
 }

@@ -10,7 +10,7 @@
 //! crate, or C/C++ through its FFI), and run it with `cargo fuzz run`.
 
 use crate::inputs::SmallScene;
-use crate::targets::{decode, with_input};
+use crate::targets::{decode, with_input_here};
 use penumbra::io::scene::ShadowsDoc;
 use penumbra::kernel::Rational;
 use penumbra::oracle::{check, Tolerances};
@@ -52,6 +52,6 @@ pub fn check_differential(imp: &impl Implementation, input: &SmallScene) {
 /// The differential target on raw bytes.
 pub fn fuzz_differential(imp: &impl Implementation, data: &[u8]) {
     if let Some(input) = decode::<SmallScene>(data) {
-        with_input(&input, || check_differential(imp, &input));
+        with_input_here(&input, || check_differential(imp, &input));
     }
 }

@@ -17,7 +17,26 @@ thread_local! {
 /// Runs `f` with a copy of `input` registered as the current input: if `f`
 /// panics, the panic hook prints the input's `Debug` (Rust constructor
 /// syntax) before the libFuzzer hook aborts. Formatting happens only on panic.
-pub fn with_input<T: fmt::Debug + Clone + 'static>(input: &T, f: impl FnOnce()) {
+///
+/// `f` runs on the one thread of a private rayon pool, so the crate's
+/// parallel loops run inline there: a target uses one core (campaigns run
+/// one process per core, `-fork=N`), and the few pairs of a small scene
+/// are not worth handing to other threads.
+pub fn with_input<T: fmt::Debug + Clone + Send + Sync + 'static>(
+    input: &T,
+    f: impl FnOnce() + Send,
+) {
+    static POOL: std::sync::OnceLock<rayon::ThreadPool> = std::sync::OnceLock::new();
+    let pool = POOL.get_or_init(|| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .expect("a one-thread rayon pool")
+    });
+    pool.install(|| with_input_here(input, f));
+}
+
+pub(crate) fn with_input_here<T: fmt::Debug + Clone + 'static>(input: &T, f: impl FnOnce()) {
     static HOOK: std::sync::Once = std::sync::Once::new();
     HOOK.call_once(|| {
         let previous = std::panic::take_hook();
