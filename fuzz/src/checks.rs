@@ -50,7 +50,7 @@ pub fn exact_cross_check<T: fmt::Debug + ?Sized>(input: &T) -> bool {
         every => {
             let mut h = std::collections::hash_map::DefaultHasher::new();
             format!("{input:?}").hash(&mut h);
-            h.finish() % every == 0
+            h.finish().is_multiple_of(every)
         }
     }
 }
