@@ -113,15 +113,45 @@ impl Fraction {
         Rational::new_raw(n, d)
     }
 
-    /// The binary64 value nearest to this one (ties to even), without
-    /// reducing: the quotient is rounded from the value, whatever its terms.
-    pub(crate) fn nearest_f64(&self) -> f64 {
+    /// The same value in lowest terms (one gcd of the odd parts; none for a
+    /// dyadic value), still a fraction: for long sums whose unreduced terms
+    /// would otherwise multiply every denominator met.
+    pub(crate) fn reduced(&self) -> Fraction {
+        if self.den.is_one() || self.num.is_zero() {
+            return self.clone();
+        }
+        let g = BigInt::from(gcd(self.num.magnitude(), self.den.magnitude()));
+        if g.is_one() {
+            return self.clone();
+        }
+        Fraction {
+            num: &self.num / &g,
+            exp: self.exp,
+            den: &self.den / &g,
+        }
+    }
+
+    /// The bit length of the numerator plus that of the denominator (the
+    /// power of two apart): the size that multiplications pay for.
+    pub(crate) fn bits(&self) -> u64 {
+        self.num.bits() + self.den.bits()
+    }
+
+    /// The value as a rational that is not necessarily in lowest terms
+    /// (no gcd), for the conversions that accept any terms.
+    fn raw_rational(&self) -> Rational {
         let (n, d) = if self.exp >= 0 {
             (&self.num << self.exp as u64, self.den.clone())
         } else {
             (self.num.clone(), &self.den << self.exp.unsigned_abs())
         };
-        crate::io::number::nearest_f64(&Rational::new_raw(n, d))
+        Rational::new_raw(n, d)
+    }
+
+    /// The binary64 value nearest to this one (ties to even), without
+    /// reducing: the quotient is rounded from the value, whatever its terms.
+    pub(crate) fn nearest_f64(&self) -> f64 {
+        crate::io::number::nearest_f64(&self.raw_rational())
     }
 
     pub(crate) fn signum(&self) -> Ordering {
@@ -325,6 +355,38 @@ mod tests {
             }
         }
         assert!(values.len() > 60);
+    }
+
+    #[test]
+    fn reduced_keeps_the_value_in_lowest_terms() {
+        // products of non-dyadic values, unreduced: `reduced` must give the
+        // same value with the reduced rational's own numerator and
+        // denominator (and keep the power of two apart)
+        let mut rng = crate::rng::SplitMix64(23);
+        let mut n = 0;
+        for _ in 0..200 {
+            let a = q(
+                (rng.next_u64() % 2001) as i64 - 1000,
+                (rng.next_u64() % 999) as i64 + 1,
+            );
+            let b = q(
+                (rng.next_u64() % 77) as i64 - 38,
+                (rng.next_u64() % 45) as i64 + 1,
+            );
+            let f = Fraction::from_rational(&a)
+                .mul(&Fraction::from_rational(&b))
+                .div(&Fraction::from_rational(&(q(6, 1) + b.abs())));
+            let r = f.reduced();
+            let want = f.to_rational();
+            let got = r.to_rational();
+            assert_eq!((got.numer(), got.denom()), (want.numer(), want.denom()));
+            assert_eq!(r.cmp(&f), Ordering::Equal);
+            // lowest terms already: the odd parts have no common factor
+            assert!(gcd(r.num.magnitude(), r.den.magnitude()).is_one() || r.num.is_zero());
+            assert!(r.bits() <= f.bits());
+            n += 1;
+        }
+        assert_eq!(n, 200);
     }
 
     #[test]

@@ -203,10 +203,25 @@ pub(crate) static HALF: std::sync::LazyLock<Fraction> =
     std::sync::LazyLock::new(|| Fraction::from_rational(&Rational::new(1.into(), 2.into())));
 
 /// The sum of unreduced fractions, added pairwise (a balanced tree), so the
-/// sizes grow with the depth log n, not with n.
+/// sizes grow with the depth log n, not with n. A partial sum longer than
+/// [`REDUCE_BITS`] is reduced: unreduced, the denominator near the root
+/// would be the product of every term's (a slab decomposition's thousands
+/// of areas made it megabits long, and its final gcd quadratic in that),
+/// while in lowest terms it stays the size of the value itself.
 pub(crate) fn sum_fr(terms: Vec<Fraction>) -> Fraction {
-    crate::kernel::pairwise(terms, |a, b| a.add(&b)).unwrap_or_else(Fraction::zero)
+    crate::kernel::pairwise(terms, |a, b| {
+        let s = a.add(&b);
+        if s.bits() > REDUCE_BITS {
+            s.reduced()
+        } else {
+            s
+        }
+    })
+    .unwrap_or_else(Fraction::zero)
 }
+
+/// The size beyond which [`sum_fr`] reduces a partial sum.
+const REDUCE_BITS: u64 = 4096;
 
 /// Twice the signed chart area of a cycle, on unreduced fractions (one
 /// reduction at the end).
@@ -220,6 +235,35 @@ pub(crate) fn twice_area_fr(pts: &[&P2]) -> Rational {
         })
         .collect();
     sum_fr(terms).to_rational()
+}
+
+/// `a * b` in lowest terms for `a` and `b` in lowest terms, by the cross
+/// gcds (`gcd(numer a, denom b)` and `gcd(numer b, denom a)`): the result
+/// needs no further reduction. `num-rational`'s product reduces the product
+/// once more, with its binary gcd, which on the megabit areas of a badly
+/// self-intersecting candidate took most of a check; here a gcd of a long
+/// number with a short one is one division.
+pub(crate) fn mul_lowest(a: &Rational, b: &Rational) -> Rational {
+    use num_bigint::BigInt;
+    if a.is_zero() || b.is_zero() {
+        return rat(0);
+    }
+    let g = |x: &BigInt, y: &BigInt| BigInt::from(crate::kernel::gcd(x.magnitude(), y.magnitude()));
+    let (g1, g2) = (g(a.numer(), b.denom()), g(b.numer(), a.denom()));
+    let n = (a.numer() / &g1) * (b.numer() / &g2);
+    let d = (a.denom() / &g2) * (b.denom() / &g1);
+    Rational::new_raw(n, d)
+}
+
+/// `a^2` for `a` in lowest terms (no gcd: the square of a fraction in lowest
+/// terms is in lowest terms).
+pub(crate) fn square_lowest(a: &Rational) -> Rational {
+    Rational::new_raw(a.numer() * a.numer(), a.denom() * a.denom())
+}
+
+/// `a / b` (`b` not zero) in lowest terms, as [`mul_lowest`].
+pub(crate) fn div_lowest(a: &Rational, b: &Rational) -> Rational {
+    mul_lowest(a, &b.recip())
 }
 
 /// Squared Euclidean distance between two points in space.
@@ -440,6 +484,59 @@ mod tests {
         assert!(segments_meet(&p(0, 0), &p(4, 0), &p(1, 0), &p(2, 0)));
         assert!(!segments_meet(&p(0, 0), &p(1, 0), &p(2, 0), &p(3, 0)));
         assert!(!segments_meet(&p(0, 0), &p(1, 1), &p(0, 1), &p(-1, 5)));
+    }
+
+    #[test]
+    fn lowest_terms_products_agree_with_the_library() {
+        // numerators and denominators compared, not only values: the
+        // results are built with `new_raw` and must already be reduced
+        let mut seed = 0x5eed_u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        let big = |k: u64| num_bigint::BigInt::from(3u32).pow(40 + (k % 60) as u32);
+        let mut values = vec![rat(0), rat(1), rat(-7), Rational::new(6.into(), 35.into())];
+        for _ in 0..30 {
+            let (a, b) = (next(), next());
+            let n = num_bigint::BigInt::from((a % 2001) as i64 - 1000) * big(a >> 3);
+            let d = num_bigint::BigInt::from((b % 997) + 1) * big(b >> 5);
+            values.push(Rational::new(n, d));
+        }
+        let same = |a: Rational, b: Rational| {
+            assert_eq!((a.numer(), a.denom()), (b.numer(), b.denom()));
+        };
+        for x in &values {
+            same(square_lowest(x), x * x);
+            for y in &values {
+                same(mul_lowest(x, y), x * y);
+                if !y.is_zero() {
+                    same(div_lowest(x, y), x / y);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn long_sums_agree_with_rational_sums() {
+        // thousands of terms with distinct denominators: the partial sums
+        // pass the reduction threshold and are reduced on the way
+        let mut want = rat(0);
+        let mut terms = Vec::new();
+        for k in 1..3000i64 {
+            let t = Rational::new((k * k - 1500 * k).into(), (2 * k + 1).into())
+                * Rational::new(
+                    1.into(),
+                    num_bigint::BigInt::from(2u32).pow((k % 70) as u32),
+                );
+            want += &t;
+            terms.push(Fraction::from_rational(&t));
+        }
+        let got = sum_fr(terms).to_rational();
+        assert_eq!((got.numer(), got.denom()), (want.numer(), want.denom()));
+        assert!(want.denom().bits() > REDUCE_BITS);
     }
 
     #[test]

@@ -23,10 +23,10 @@
 //!   result is an interval `[lower, upper]` containing the true value.
 
 use super::approx::{Approx, Cycle, MetricF};
-use super::geom::{in_candidate, mid, on_segment, segments_meet, Metric, P2};
+use super::geom::{fr2, in_candidate, mid, on_segment, segments_meet, Fr2, Metric, P2};
 use super::slabs::{decompose, Piece};
 use crate::kernel::constructions::line_intersection;
-use crate::kernel::{orient2d, Rational, Sign};
+use crate::kernel::{orient2d, Fraction, Rational, Sign};
 use num_traits::Zero;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -290,13 +290,21 @@ fn segment_pieces(c: &[P2], e0: &P2, e1: &P2) -> Vec<Piece> {
         .collect()
 }
 
-/// E -> C, both non-empty.
+/// Whether [`exact_to_candidate`] needs the trapezoids of E minus C (it
+/// takes them already computed, when the areas' decomposition made them).
+pub(crate) fn needs_pieces(c: &[P2], candidate_convex: bool, e: &[P2]) -> bool {
+    !candidate_convex && c.len() > 2 && e.len() > 2
+}
+
+/// E -> C, both non-empty. `pieces`: the trapezoids of E minus C when the
+/// caller has them ([`needs_pieces`]); else they are computed here.
 pub(crate) fn exact_to_candidate(
     m: &Metric,
     c: &[P2],
     candidate_convex: bool,
     e: &[P2],
     budget: usize,
+    pieces: Option<Vec<Piece>>,
 ) -> Directed {
     let g = Dist::new(m);
     let cycle = Cycle::new(c.to_vec());
@@ -308,10 +316,10 @@ pub(crate) fn exact_to_candidate(
     if candidate_convex || e.len() == 1 || c.len() <= 2 {
         return exact_value(lower, HausdorffMethod::Vertices);
     }
-    let pieces = if e.len() == 2 {
-        segment_pieces(c, &e[0], &e[1])
-    } else {
-        decompose(c, e, true).1
+    let pieces = match pieces {
+        Some(p) => p,
+        None if e.len() == 2 => segment_pieces(c, &e[0], &e[1]),
+        None => decompose(c, e, false, true).1,
     };
     // The search runs on certified binary64 bounds: the exact distance is
     // evaluated only at the end, at the corner that gave the best lower
@@ -367,7 +375,8 @@ pub(crate) fn exact_to_candidate(
     // that a bound met exactly is reported exact.
     const REFINE: usize = 64;
     let mut next = upper;
-    let mut refined: Option<Rational> = None;
+    let mut refined: Option<Fraction> = None;
+    let lower_fr = Fraction::from_rational(&lower);
     let mut rest: Option<Rational> = None;
     let mut done = 0;
     while let Some(top) = next {
@@ -381,11 +390,16 @@ pub(crate) fn exact_to_candidate(
         }
         done += 1;
         let u = exact_upper(&g, &cycle, &top.piece);
-        if u > lower && refined.as_ref().is_none_or(|r| &u > r) {
+        if u.cmp(&lower_fr) == Ordering::Greater
+            && refined
+                .as_ref()
+                .is_none_or(|r| u.cmp(r) == Ordering::Greater)
+        {
             refined = Some(u);
         }
         next = heap.pop();
     }
+    let refined = refined.map(|u| u.to_rational());
     match [refined, rest].into_iter().flatten().max() {
         Some(u) if u > lower => Directed {
             lower,
@@ -398,28 +412,32 @@ pub(crate) fn exact_to_candidate(
 }
 
 /// The exact counterpart of a piece's upper bound (`min over its hint
-/// edges, or all edges, of max over corners of d(corner, s)`).
-fn exact_upper(g: &Dist<'_>, c: &Cycle, piece: &Piece) -> Rational {
+/// edges, or all edges, of max over corners of d(corner, s)`), on unreduced
+/// fractions (compared without reducing; the caller reduces the one kept).
+fn exact_upper(g: &Dist<'_>, c: &Cycle, piece: &Piece) -> Fraction {
     let n = c.len();
-    let all: Vec<usize> = (0..n).collect();
+    let all: Vec<usize>;
     let edges: &[usize] = if piece.hints.is_empty() {
+        all = (0..n).collect();
         &all
     } else {
         &piece.hints
     };
+    let corners: Vec<Fr2> = piece.corners.iter().map(fr2).collect();
+    let max = |a: Fraction, b: Fraction| if b.cmp(&a) == Ordering::Greater { b } else { a };
+    let min = |a: Fraction, b: Fraction| if b.cmp(&a) == Ordering::Less { b } else { a };
     edges
         .iter()
         .map(|&i| {
-            let (a, b) = (&c.pts[i], &c.pts[c.next(i)]);
-            piece
-                .corners
+            let (a, b) = (&c.fr[i], &c.fr[c.next(i)]);
+            corners
                 .iter()
-                .map(|p| g.m.seg_dist2(p, a, b))
-                .max()
-                .unwrap_or_else(Rational::zero)
+                .map(|p| g.m.seg_dist2_fr(p, a, b))
+                .reduce(max)
+                .unwrap_or_else(Fraction::zero)
         })
-        .min()
-        .unwrap_or_else(Rational::zero)
+        .reduce(min)
+        .unwrap_or_else(Fraction::zero)
 }
 
 #[cfg(test)]
@@ -462,7 +480,7 @@ mod tests {
             p(3, 8),
             p(0, 8),
         ];
-        let d = exact_to_candidate(&m, &c, false, &e, 1000);
+        let d = exact_to_candidate(&m, &c, false, &e, 1000, None);
         assert_eq!(d.lower, rat(1));
         assert!(d.upper >= rat(1));
         assert!(&d.upper - rat(1) <= Rational::new(1.into(), 100_000.into()));
@@ -485,12 +503,56 @@ mod tests {
             p(2, 8),
             p(0, 8),
         ];
-        let d = exact_to_candidate(&m, &c, false, &e, 2000);
+        let d = exact_to_candidate(&m, &c, false, &e, 2000, None);
         // distance from (4, 8) to the line through (4, 2) and (6, 8):
         // |(2, 6) x (0, 6)| / |(2, 6)| = 12 / sqrt 40, squared 144 / 40
         let want = Rational::new(144.into(), 40.into());
         assert!(d.lower <= want && want <= d.upper, "{d:?}");
         assert_eq!(d.lower, want);
+    }
+
+    /// Self-intersecting loops: integer points around the square
+    /// [0,8]^2, in a shuffled order.
+    fn tangled_loops(count: usize) -> Vec<Vec<P2>> {
+        let mut seed = 0x7a9e_u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        (0..count)
+            .map(|k| {
+                let n = 4 + k % 9;
+                let mut pts: Vec<P2> = (0..n)
+                    .map(|_| p((next() % 13) as i64 - 2, (next() % 13) as i64 - 2))
+                    .collect();
+                pts.dedup();
+                pts
+            })
+            .filter(|c| c.len() >= 3)
+            .collect()
+    }
+
+    #[test]
+    fn shared_pieces_give_the_same_distance() {
+        // the trapezoids handed over by the areas' decomposition are the
+        // ones computed here otherwise
+        let m = floor_metric();
+        let e = [p(0, 0), p(8, 0), p(8, 8), p(0, 8)];
+        for c in tangled_loops(60) {
+            let (areas, shared) = decompose(&c, &e, true, true);
+            let (none, alone) = decompose(&c, &e, false, true);
+            assert!(areas.is_some() && none.is_none());
+            assert_eq!(shared.len(), alone.len());
+            for (a, b) in shared.iter().zip(&alone) {
+                assert_eq!((&a.corners, &a.hints), (&b.corners, &b.hints));
+            }
+            let with = exact_to_candidate(&m, &c, false, &e, 300, Some(shared));
+            let without = exact_to_candidate(&m, &c, false, &e, 300, None);
+            assert_eq!((&with.lower, &with.upper), (&without.lower, &without.upper));
+            assert_eq!(with.method, without.method);
+        }
     }
 
     #[test]
@@ -499,7 +561,7 @@ mod tests {
         let e = [p(0, 0), p(8, 0)];
         // a square covering the first part of the segment
         let c = [p(-1, -1), p(3, -1), p(3, 1), p(-1, 1)];
-        let d = exact_to_candidate(&m, &c, false, &e, 1000);
+        let d = exact_to_candidate(&m, &c, false, &e, 1000, None);
         assert_eq!(d.lower, rat(25));
         assert_eq!(d.upper, rat(25));
     }

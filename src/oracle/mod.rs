@@ -1232,14 +1232,21 @@ fn compare_loop(
         found,
     );
     // A simple candidate (the usual case) has its areas from one clipping;
-    // any other, from the slab decomposition (the same values).
+    // any other, from the slab decomposition (the same values), which also
+    // gives the Hausdorff subdivision its pieces when it needs them.
+    let mut pieces = None;
     let areas = if a.simple && a.cycle.len() >= 3 && e_chart.len() >= 3 {
         slabs::simple_areas(
             &approx::Cycle::new(a.cycle.clone()),
             &approx::Cycle::new(e_chart.to_vec()),
         )
     } else {
-        slabs::decompose(&a.cycle, e_chart, false).0
+        let want = hausdorff::needs_pieces(&a.cycle, a.convex_region, e_chart);
+        let (areas, p) = slabs::decompose(&a.cycle, e_chart, true, want);
+        if want {
+            pieces = Some(p);
+        }
+        areas.expect("asked for")
     };
     let half = Rational::new(1.into(), 2.into());
     let exact_chart_area = if e_chart.len() >= 3 {
@@ -1247,15 +1254,19 @@ fn compare_loop(
     } else {
         Rational::zero()
     };
-    let plane_area =
-        |chart_area: &Rational| Measure::of_square(chart_area * chart_area * &metric.area_scale_sq);
+    let plane_area = |chart_area: &Rational| {
+        Measure::of_square(geom::mul_lowest(
+            &geom::square_lowest(chart_area),
+            &metric.area_scale_sq,
+        ))
+    };
     let sym_diff_rel = if exact_chart_area.is_zero() {
         areas.sym_diff.is_zero().then(|| Ratio {
             exact: Rational::zero(),
             value: 0.0,
         })
     } else {
-        let q = &areas.sym_diff / &exact_chart_area;
+        let q = geom::div_lowest(&areas.sym_diff, &exact_chart_area);
         Some(Ratio {
             value: approx(&q),
             exact: q,
@@ -1322,6 +1333,7 @@ fn compare_loop(
                 a.convex_region,
                 e_chart,
                 tol.hausdorff_budget,
+                pieces,
             );
             let distance = Interval::new(
                 (&ce.lower).max(&ec.lower).clone(),

@@ -116,9 +116,14 @@ fn cycle_edges<'a>(
 
 /// Decomposes the plane by the candidate cycle and the exact region (a
 /// canonical convex region: a polygon contributes its edges, a segment or a
-/// point has no area). With `pieces`, also returns the trapezoids of
-/// {w_E != 0, w_C == 0} with positive area.
-pub(crate) fn decompose(candidate: &[P2], exact: &[P2], pieces: bool) -> (Areas, Vec<Piece>) {
+/// point has no area). With `areas`, returns the three areas; with
+/// `pieces`, the trapezoids of {w_E != 0, w_C == 0} with positive area.
+pub(crate) fn decompose(
+    candidate: &[P2],
+    exact: &[P2],
+    areas: bool,
+    pieces: bool,
+) -> (Option<Areas>, Vec<Piece>) {
     let (ca, ea) = (approx_all(candidate), approx_all(exact));
     let mut edges = cycle_edges(candidate, &ca, true, 2);
     edges.extend(cycle_edges(exact, &ea, false, 3));
@@ -192,14 +197,16 @@ pub(crate) fn decompose(candidate: &[P2], exact: &[P2], pieces: bool) -> (Areas,
                 continue;
             }
             let (in_c, in_e) = (wc != 0, we != 0);
-            if in_c {
-                heights[0].push(h.clone());
-            }
-            if in_c && in_e {
-                heights[1].push(h.clone());
-            }
-            if in_c != in_e {
-                heights[2].push(h.clone());
+            if areas {
+                if in_c {
+                    heights[0].push(h.clone());
+                }
+                if in_c && in_e {
+                    heights[1].push(h.clone());
+                }
+                if in_c != in_e {
+                    heights[2].push(h.clone());
+                }
             }
             if pieces && in_e && !in_c {
                 let hints = [lo.2, hi.2]
@@ -220,18 +227,22 @@ pub(crate) fn decompose(candidate: &[P2], exact: &[P2], pieces: bool) -> (Areas,
         }
         // The slab's part of each area: its width times half the sum of the
         // trapezoids' heights, kept as terms summed once at the end.
-        for (acc, hs) in terms.iter_mut().zip(heights) {
-            if !hs.is_empty() {
-                acc.push(width.mul(&sum_fr(hs)).mul(&HALF));
+        if areas {
+            for (acc, hs) in terms.iter_mut().zip(heights) {
+                if !hs.is_empty() {
+                    acc.push(width.mul(&sum_fr(hs)).mul(&HALF));
+                }
             }
         }
     }
-    let [candidate, intersection, sym_diff] = terms.map(|t| sum_fr(t).to_rational());
-    let areas = Areas {
-        candidate,
-        intersection,
-        sym_diff,
-    };
+    let areas = areas.then(|| {
+        let [candidate, intersection, sym_diff] = terms.map(|t| sum_fr(t).to_rational());
+        Areas {
+            candidate,
+            intersection,
+            sym_diff,
+        }
+    });
     (areas, out)
 }
 
@@ -380,7 +391,8 @@ mod tests {
     fn shifted_square() {
         let e = [p(0, 0), p(8, 0), p(8, 8), p(0, 8)];
         let c = [p(1, 0), p(9, 0), p(9, 8), p(1, 8)];
-        let (a, pieces) = decompose(&c, &e, true);
+        let (a, pieces) = decompose(&c, &e, true, true);
+        let a = a.unwrap();
         assert_eq!(a.candidate, rat(64));
         assert_eq!(a.intersection, rat(56));
         assert_eq!(a.sym_diff, rat(16));
@@ -392,13 +404,13 @@ mod tests {
         let e = [p(0, 0), p(4, 0), p(4, 4), p(0, 4)];
         // vertices 2 and 3 swapped: two triangles meeting at (2, 2)
         let c = [p(0, 0), p(4, 0), p(0, 4), p(4, 4)];
-        let (a, _) = decompose(&c, &e, false);
+        let a = decompose(&c, &e, true, false).0.unwrap();
         assert_eq!(a.candidate, rat(8));
         assert_eq!(a.intersection, rat(8));
         assert_eq!(a.sym_diff, rat(8));
         let mut cw = e.to_vec();
         cw.reverse();
-        let (a, _) = decompose(&cw, &e, false);
+        let a = decompose(&cw, &e, true, false).0.unwrap();
         assert_eq!((a.candidate, a.sym_diff), (rat(16), rat(0)));
     }
 
@@ -412,7 +424,7 @@ mod tests {
             vec![p(-5, -5), p(30, -5), p(30, 30), p(-5, 30)],
         ];
         for c in cands {
-            let (a, _) = decompose(&c, &e, false);
+            let a = decompose(&c, &e, true, false).0.unwrap();
             let inter = twice_area(&clip_by_convex(&c, &e)).abs_sub_zero() / rat(2);
             let ca = twice_area(&c).abs_sub_zero() / rat(2);
             let ea = twice_area(&e) / rat(2);
@@ -487,7 +499,7 @@ mod tests {
                 continue;
             }
             tried += 1;
-            let want = decompose(&c, &e, false).0;
+            let want = decompose(&c, &e, true, false).0.unwrap();
             let got = simple_areas(&Cycle::new(c.clone()), &Cycle::new(e.to_vec()));
             assert_eq!(got.candidate, want.candidate, "{c:?}");
             assert_eq!(got.intersection, want.intersection, "{c:?}");
