@@ -333,6 +333,46 @@ impl Cycle {
     }
 }
 
+impl Cycle {
+    /// What [`Cycle::edge_bounds`] gives, summarised without allocating:
+    /// the smallest lower bound over the measured edges, and the smallest
+    /// upper bound with the first edge (by index) attaining it (`None` when
+    /// every upper bound is infinite). The same edges are measured, so the
+    /// figures are the same bit for bit.
+    pub(crate) fn nearest_bounds(
+        &self,
+        mf: &MetricF,
+        pa: &Approx,
+        first: &[usize],
+    ) -> (f64, f64, Option<usize>) {
+        let n = self.len();
+        let (mut lo_min, mut best_hi, mut best) = (f64::INFINITY, f64::INFINITY, None);
+        let mut take = |i: usize, (lo, hi): (f64, f64), best_hi: &mut f64| {
+            lo_min = lo_min.min(lo);
+            let earlier = best.is_some_and(|b| i < b);
+            if hi < *best_hi || (hi == *best_hi && earlier) {
+                *best_hi = hi;
+                best = Some(i);
+            }
+        };
+        for (k, &i) in first.iter().enumerate() {
+            if first[..k].contains(&i) || self.boxes[i].dist2_lower(pa) > best_hi {
+                continue;
+            }
+            let b = mf.seg_dist2(pa, &self.apx[i], &self.apx[self.next(i)]);
+            take(i, b, &mut best_hi);
+        }
+        for i in 0..n {
+            if self.boxes[i].dist2_lower(pa) > best_hi || first.contains(&i) {
+                continue;
+            }
+            let b = mf.seg_dist2(pa, &self.apx[i], &self.apx[self.next(i)]);
+            take(i, b, &mut best_hi);
+        }
+        (lo_min, best_hi, best)
+    }
+}
+
 /// The receiver plane's metric ([`Metric`]) on enclosures.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct MetricF {
@@ -496,5 +536,38 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn nearest_bounds_summarise_edge_bounds() {
+        // the allocation-free summary against the per-edge bounds it
+        // replaces, with hints first (some repeated, some far away)
+        let mf = MetricF::of(&tilted_metric());
+        let mut checked = 0;
+        for seed in 1..80 {
+            let pts = points(seed, 40);
+            let cycle = Cycle::new(pts[..30].to_vec());
+            for (k, q) in pts.iter().enumerate() {
+                let qa = Approx::of(q);
+                let hints: Vec<usize> =
+                    [k % 30, (k * 7) % 30, k % 30, (k * 13 + 5) % 30][..k % 5].to_vec();
+                let bounds = cycle.edge_bounds(&mf, &qa, Some(&hints));
+                let mut want = (f64::INFINITY, f64::INFINITY, None);
+                for (i, &(lo, hi)) in bounds.iter().enumerate() {
+                    want.0 = want.0.min(lo);
+                    if hi < want.1 {
+                        want.1 = hi;
+                        want.2 = Some(i);
+                    }
+                }
+                let got = cycle.nearest_bounds(&mf, &qa, &hints);
+                assert_eq!(
+                    (got.0.to_bits(), got.1.to_bits(), got.2),
+                    (want.0.to_bits(), want.1.to_bits(), want.2)
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked > 3000);
     }
 }

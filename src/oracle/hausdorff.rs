@@ -130,10 +130,12 @@ pub(crate) fn candidate_to_exact(m: &Metric, c: &[P2], e: &[P2]) -> Directed {
     exact_value(v, HausdorffMethod::Vertices)
 }
 
-/// A piece in the queue, by its upper bound.
+/// A piece in the queue, by its upper bound; `evaluated` when the bound is
+/// [`evaluate`]'s (else the cheaper [`quick_upper`]).
 struct Item {
     ub: f64,
     piece: Piece,
+    evaluated: bool,
 }
 
 impl PartialEq for Item {
@@ -170,15 +172,8 @@ fn d2_candidate_bounds(
     }
     // An edge left out by its box is farther than the nearest upper bound,
     // so the smallest lower bound is among the measured edges.
-    let mut best = ((f64::INFINITY, f64::INFINITY), None);
-    for (i, &(lo, hi)) in c.edge_bounds(&g.mf, pa, Some(hints)).iter().enumerate() {
-        best.0 .0 = best.0 .0.min(lo);
-        if hi < best.0 .1 {
-            best.0 .1 = hi;
-            best.1 = Some(i);
-        }
-    }
-    best
+    let (lo, hi, edge) = c.nearest_bounds(&g.mf, pa, hints);
+    ((lo, hi), edge)
 }
 
 /// Certified binary64 bounds of a piece: `lower` is a lower bound of the
@@ -225,6 +220,36 @@ fn evaluate(g: &Dist<'_>, c: &Cycle, piece: &mut Piece) -> (f64, usize, f64) {
         corner,
         if ub.is_finite() { ub } else { f64::INFINITY },
     )
+}
+
+/// A certified upper bound of the distance to C over a piece, in time
+/// independent of C's size when the piece has hint edges: `min over its
+/// hints s of max over its corners of d(corner, s)` on enclosures. A piece
+/// with no hint takes the edge nearest to its first corner.
+fn quick_upper(g: &Dist<'_>, c: &Cycle, piece: &Piece) -> f64 {
+    let corners: Vec<Approx> = piece.corners.iter().map(Approx::of).collect();
+    let nearest: [usize; 1];
+    let edges: &[usize] = if piece.hints.is_empty() {
+        match c.nearest_bounds(&g.mf, &corners[0], &[]).2 {
+            Some(i) => {
+                nearest = [i];
+                &nearest
+            }
+            None => return f64::INFINITY,
+        }
+    } else {
+        &piece.hints
+    };
+    edges
+        .iter()
+        .map(|&i| {
+            let (a, b) = (&c.apx[i], &c.apx[c.next(i)]);
+            corners
+                .iter()
+                .map(|p| g.mf.seg_dist2(p, a, b).1)
+                .fold(0.0f64, f64::max)
+        })
+        .fold(f64::INFINITY, f64::min)
 }
 
 fn split(piece: &Piece) -> Vec<Piece> {
@@ -290,6 +315,12 @@ fn segment_pieces(c: &[P2], e0: &P2, e1: &P2) -> Vec<Piece> {
         .collect()
 }
 
+/// The most starting pieces evaluated up front (and, beyond it, the most
+/// evaluated lazily) for a split budget.
+fn eager_limit(budget: usize) -> usize {
+    4 * budget.max(1024)
+}
+
 /// Whether [`exact_to_candidate`] needs the trapezoids of E minus C (it
 /// takes them already computed, when the areas' decomposition made them).
 pub(crate) fn needs_pieces(c: &[P2], candidate_convex: bool, e: &[P2]) -> bool {
@@ -305,6 +336,28 @@ pub(crate) fn exact_to_candidate(
     e: &[P2],
     budget: usize,
     pieces: Option<Vec<Piece>>,
+) -> Directed {
+    exact_to_candidate_with(
+        m,
+        c,
+        candidate_convex,
+        e,
+        budget,
+        pieces,
+        eager_limit(budget),
+    )
+}
+
+/// [`exact_to_candidate`] with the number of starting pieces evaluated up
+/// front given (`eager`; beyond it they are evaluated lazily).
+fn exact_to_candidate_with(
+    m: &Metric,
+    c: &[P2],
+    candidate_convex: bool,
+    e: &[P2],
+    budget: usize,
+    pieces: Option<Vec<Piece>>,
+    eager: usize,
 ) -> Directed {
     let g = Dist::new(m);
     let cycle = Cycle::new(c.to_vec());
@@ -325,6 +378,14 @@ pub(crate) fn exact_to_candidate(
     // evaluated only at the end, at the corner that gave the best lower
     // bound, so the work per split does not grow with the size of the
     // exact numbers.
+    //
+    // The work is bounded whatever the candidate: each evaluation measures
+    // a few corners against C (box-pruned), the splits are at most
+    // `budget`, and when there are more than `eager_limit(budget)` starting
+    // pieces (a tangled candidate) they start with the cheap
+    // [`quick_upper`] and are evaluated only when they reach the top of
+    // the queue, at most that many times; a queue left with unevaluated
+    // pieces reports their certified bounds (a wider interval).
     let lower_exact = lower;
     let mut heap = BinaryHeap::new();
     let mut best: (f64, Option<P2>) = (0.0, None);
@@ -333,12 +394,26 @@ pub(crate) fn exact_to_candidate(
         if lo > best.0 {
             *best = (lo, Some(piece.corners[k].clone()));
         }
-        heap.push(Item { ub, piece });
+        heap.push(Item {
+            ub,
+            piece,
+            evaluated: true,
+        });
     };
+    let lazy = pieces.len() > eager;
     for piece in pieces {
-        push(piece, &mut best, &mut heap);
+        if lazy {
+            let ub = quick_upper(&g, &cycle, &piece);
+            heap.push(Item {
+                ub,
+                piece,
+                evaluated: false,
+            });
+        } else {
+            push(piece, &mut best, &mut heap);
+        }
     }
-    let mut splits = 0;
+    let (mut splits, mut evaluations) = (0, 0);
     let (upper, exhausted) = loop {
         let Some(top) = heap.pop() else {
             break (None, false);
@@ -348,7 +423,22 @@ pub(crate) fn exact_to_candidate(
             break (Some(top), false);
         }
         let close = (top.ub - lower_f) * 1e6 <= top.ub;
-        if close || splits >= budget {
+        if !close && !top.evaluated && evaluations < eager {
+            evaluations += 1;
+            let mut piece = top.piece;
+            let (lo, k, ub) = evaluate(&g, &cycle, &mut piece);
+            if lo > best.0 {
+                best = (lo, Some(piece.corners[k].clone()));
+            }
+            // both bounds are certified: the smaller one is kept
+            heap.push(Item {
+                ub: ub.min(top.ub),
+                piece,
+                evaluated: true,
+            });
+            continue;
+        }
+        if close || splits >= budget || !top.evaluated {
             break (Some(top), !close);
         }
         splits += 1;
@@ -553,6 +643,46 @@ mod tests {
             assert_eq!((&with.lower, &with.upper), (&without.lower, &without.upper));
             assert_eq!(with.method, without.method);
         }
+    }
+
+    #[test]
+    fn bounded_work_intervals_contain_the_distance() {
+        // Lazy starting pieces (a tiny eager limit) and tiny budgets: the
+        // certified interval may widen, but must contain the value found
+        // with a large budget, and every interval must bound the largest
+        // distance to C over a grid of points of E (a lower estimate).
+        let m = floor_metric();
+        let g = Dist::new(&m);
+        let e = [p(0, 0), p(8, 0), p(8, 8), p(0, 8)];
+        let grid: Vec<P2> = (0..=16)
+            .flat_map(|i| (0..=16).map(move |j| P2::new(rat(i) / rat(2), rat(j) / rat(2))))
+            .collect();
+        let (mut lazy_runs, mut widened) = (0, 0);
+        for c in tangled_loops(24) {
+            let cycle = Cycle::new(c.clone());
+            let floor = grid
+                .iter()
+                .map(|q| d2_candidate(&g, &cycle, q).0)
+                .max()
+                .unwrap();
+            let reference = exact_to_candidate(&m, &c, false, &e, 1500, None);
+            assert!(reference.lower <= reference.upper);
+            assert!(floor <= reference.upper, "{c:?}");
+            for (budget, eager) in [(0, 0), (3, 1), (20, 2), (200, 5), (2000, 1000)] {
+                let pieces = decompose(&c, &e, false, true).1;
+                let lazy = pieces.len() > eager;
+                let d = exact_to_candidate_with(&m, &c, false, &e, budget, Some(pieces), eager);
+                assert!(d.lower <= d.upper, "{c:?}");
+                assert!(floor <= d.upper, "{c:?} {budget} {eager}");
+                assert!(d.lower <= reference.upper && reference.lower <= d.upper);
+                if reference.lower == reference.upper {
+                    assert!(d.lower <= reference.lower && reference.upper <= d.upper);
+                }
+                lazy_runs += usize::from(lazy);
+                widened += usize::from(d.upper > reference.upper);
+            }
+        }
+        assert!(lazy_runs > 30 && widened > 3, "{lazy_runs} {widened}");
     }
 
     #[test]
