@@ -22,8 +22,9 @@
 use super::approx::{approx_all, orient2d_f, segments_meet_f, Approx, Cycle, EdgeBox};
 use super::geom::{fr2, line_meet_fr, sum_fr, twice_area_fr, HALF, P2};
 use crate::kernel::Fraction;
-use crate::kernel::{Rational, Sign};
+use crate::kernel::{Interval, Rational, Sign};
 use num_traits::Signed;
+use std::cmp::Ordering;
 
 /// Chart areas of the regions.
 #[derive(Debug, Clone)]
@@ -65,6 +66,13 @@ impl Edge<'_> {
             Some([ay, ax, slope]) => ay.add(&slope.mul(&x.sub(ax))),
             None => Fraction::zero(),
         }
+    }
+    /// An enclosure of the height of the edge's line at any `x` in the
+    /// interval `x` (the whole line when the enclosures cannot bound it).
+    fn y_at_f(&self, x: Interval) -> Interval {
+        let (a, b) = (self.ia, self.ib);
+        let slope = b.y.sub(a.y).div(b.x.sub(a.x));
+        a.y.add(slope.mul(x.sub(a.x)))
     }
     /// The abscissae of the left and right ends.
     fn x_range(&self) -> (&Rational, &Rational) {
@@ -150,6 +158,7 @@ pub(crate) fn decompose(
     // Heights, widths and areas on unreduced fractions (no gcd per
     // operation); each area reduced once at the end.
     let xf: Vec<Fraction> = xs.iter().map(Fraction::from_rational).collect();
+    let xi: Vec<Interval> = xs.iter().map(Interval::of_rational).collect();
     let mut terms: [Vec<Fraction>; 3] = Default::default();
     let mut out = Vec::new();
     // The slabs each edge spans: from the slab starting at its left end to
@@ -169,18 +178,30 @@ pub(crate) fn decompose(
     for (k, span) in spanning.iter().enumerate() {
         let (x0, x1) = (&xs[k], &xs[k + 1]);
         let (f0, f1) = (&xf[k], &xf[k + 1]);
-        let mut active: Vec<(Fraction, Fraction, &Edge<'_>)> = span
+        let (i0, i1) = (xi[k], xi[k + 1]);
+        let mut keyed: Vec<(Interval, Fraction, (Fraction, Fraction, &Edge<'_>))> = span
             .iter()
             .map(|&i| &edges[i])
-            .map(|e| (e.y_at(f0), e.y_at(f1), e))
+            .map(|e| {
+                let (y0, y1) = (e.y_at(f0), e.y_at(f1));
+                (e.y_at_f(i0).add(e.y_at_f(i1)), y0.add(&y1), (y0, y1, e))
+            })
             .collect();
         // No two edges cross inside the slab, so the order by the height at
         // the middle is the order everywhere in it (ties: the same line).
-        active.sort_by(|p, q| {
-            p.0.add(&p.1)
-                .cmp(&q.0.add(&q.1))
-                .then_with(|| p.0.cmp(&q.0))
+        // The enclosures of the doubled middle heights decide most
+        // comparisons; the exact values the rest (the same order).
+        keyed.sort_by(|p, q| {
+            if p.0.hi < q.0.lo {
+                Ordering::Less
+            } else if q.0.hi < p.0.lo {
+                Ordering::Greater
+            } else {
+                p.1.cmp(&q.1).then_with(|| p.2 .0.cmp(&q.2 .0))
+            }
         });
+        let active: Vec<(Fraction, Fraction, &Edge<'_>)> =
+            keyed.into_iter().map(|(_, _, a)| a).collect();
         let width = f1.sub(f0);
         let mut heights: [Vec<Fraction>; 3] = Default::default();
         let (mut wc, mut we) = (0i64, 0i64);
