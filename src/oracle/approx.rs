@@ -24,8 +24,8 @@
 //! So every answer is the exact one, bit for bit, whatever the filters
 //! decide; the filters only choose which exact computations are needed.
 
-use super::geom::{dist2_3, fr2, Fr2, Metric, P2, P3};
-use crate::kernel::{Interval, Rational, Sign};
+use super::geom::{fr2, Fr2, Metric, P2, P3};
+use crate::kernel::{Fraction, Interval, Rational, Sign};
 use std::cmp::Ordering;
 
 /// Enclosures of a chart point's coordinates.
@@ -453,11 +453,21 @@ pub(crate) fn nearest_point3(p: &P3, pa: &Approx3, to: &[P3], ta: &[Approx3]) ->
         })
         .collect();
     let best_hi = bounds.iter().map(|b| b.hi).fold(f64::INFINITY, f64::min);
+    // the few points left measured on unreduced fractions, the nearest one
+    // reduced (the same value as `dist2_3`)
+    let fr3 = |q: &P3| [&q.x, &q.y, &q.z].map(Fraction::from_rational);
+    let pf = fr3(p);
     to.iter()
         .zip(&bounds)
         .filter(|(_, b)| b.lo <= best_hi)
-        .map(|(q, _)| dist2_3(p, q))
-        .min()
+        .map(|(q, _)| {
+            let d = pf.iter().zip(fr3(q)).map(|(a, b)| a.sub(&b));
+            d.map(|c| c.mul(&c))
+                .reduce(|a, b| a.add(&b))
+                .unwrap_or_else(Fraction::zero)
+        })
+        .reduce(|a, b| if b.cmp(&a) == Ordering::Less { b } else { a })
+        .map(|d| d.to_rational())
 }
 
 #[cfg(test)]
@@ -569,5 +579,33 @@ mod tests {
             }
         }
         assert!(checked > 3000);
+    }
+
+    #[test]
+    fn nearest_point3_is_the_exact_minimum() {
+        use crate::oracle::geom::dist2_3;
+        let mut checked = 0;
+        for seed in 1..40 {
+            let a = points(seed, 24);
+            let b = points(seed + 100, 24);
+            let pts: Vec<P3> = a
+                .iter()
+                .zip(&b)
+                .map(|(u, v)| P3::new(u.x.clone(), u.y.clone(), v.x.clone() + &v.y))
+                .collect();
+            let (from, to) = pts.split_at(8);
+            let ta = approx3_all(to);
+            for (p, pa) in from.iter().zip(approx3_all(from)) {
+                let want = to.iter().map(|q| dist2_3(p, q)).min().unwrap();
+                let got = nearest_point3(p, &pa, to, &ta).unwrap();
+                assert_eq!((got.numer(), got.denom()), (want.numer(), want.denom()));
+                checked += 1;
+            }
+            assert_eq!(
+                nearest_point3(&pts[0], &approx3_all(&pts[..1])[0], &[], &[]),
+                None
+            );
+        }
+        assert!(checked > 300);
     }
 }

@@ -266,7 +266,9 @@ pub(crate) fn div_lowest(a: &Rational, b: &Rational) -> Rational {
     mul_lowest(a, &b.recip())
 }
 
-/// Squared Euclidean distance between two points in space.
+/// Squared Euclidean distance between two points in space (the reference
+/// of the oracle's filtered nearest-point distances).
+#[cfg(test)]
 pub(crate) fn dist2_3(a: &P3, b: &P3) -> Rational {
     let d = a.sub(b);
     d.dot(&d)
