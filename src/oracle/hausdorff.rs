@@ -225,22 +225,19 @@ fn evaluate(g: &Dist<'_>, c: &Cycle, piece: &mut Piece) -> (f64, usize, f64) {
 /// A certified upper bound of the distance to C over a piece, in time
 /// independent of C's size when the piece has hint edges: `min over its
 /// hints s of max over its corners of d(corner, s)` on enclosures. A piece
-/// with no hint takes the edge nearest to its first corner.
-fn quick_upper(g: &Dist<'_>, c: &Cycle, piece: &Piece) -> f64 {
+/// with no hint gets the edge nearest to its first corner as its hint (so
+/// that its exact bound, if it is refined, is measured against one edge,
+/// not all).
+fn quick_upper(g: &Dist<'_>, c: &Cycle, piece: &mut Piece) -> f64 {
     let corners: Vec<Approx> = piece.corners.iter().map(Approx::of).collect();
-    let nearest: [usize; 1];
-    let edges: &[usize] = if piece.hints.is_empty() {
+    if piece.hints.is_empty() {
         match c.nearest_bounds(&g.mf, &corners[0], &[]).2 {
-            Some(i) => {
-                nearest = [i];
-                &nearest
-            }
+            Some(i) => piece.hints.push(i),
             None => return f64::INFINITY,
         }
-    } else {
-        &piece.hints
-    };
-    edges
+    }
+    piece
+        .hints
         .iter()
         .map(|&i| {
             let (a, b) = (&c.apx[i], &c.apx[c.next(i)]);
@@ -401,9 +398,9 @@ fn exact_to_candidate_with(
         });
     };
     let lazy = pieces.len() > eager;
-    for piece in pieces {
+    for mut piece in pieces {
         if lazy {
-            let ub = quick_upper(&g, &cycle, &piece);
+            let ub = quick_upper(&g, &cycle, &mut piece);
             heap.push(Item {
                 ub,
                 piece,
