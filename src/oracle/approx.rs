@@ -24,8 +24,8 @@
 //! So every answer is the exact one, bit for bit, whatever the filters
 //! decide; the filters only choose which exact computations are needed.
 
-use super::geom::{dist2_3, fr2, Fr2, Metric, P2, P3};
-use crate::kernel::{Interval, Rational, Sign};
+use super::geom::{fr2, Fr2, Metric, P2, P3};
+use crate::kernel::{Fraction, Interval, Rational, Sign};
 use std::cmp::Ordering;
 
 /// Enclosures of a chart point's coordinates.
@@ -333,6 +333,46 @@ impl Cycle {
     }
 }
 
+impl Cycle {
+    /// What [`Cycle::edge_bounds`] gives, summarised without allocating:
+    /// the smallest lower bound over the measured edges, and the smallest
+    /// upper bound with the first edge (by index) attaining it (`None` when
+    /// every upper bound is infinite). The same edges are measured, so the
+    /// figures are the same bit for bit.
+    pub(crate) fn nearest_bounds(
+        &self,
+        mf: &MetricF,
+        pa: &Approx,
+        first: &[usize],
+    ) -> (f64, f64, Option<usize>) {
+        let n = self.len();
+        let (mut lo_min, mut best_hi, mut best) = (f64::INFINITY, f64::INFINITY, None);
+        let mut take = |i: usize, (lo, hi): (f64, f64), best_hi: &mut f64| {
+            lo_min = lo_min.min(lo);
+            let earlier = best.is_some_and(|b| i < b);
+            if hi < *best_hi || (hi == *best_hi && earlier) {
+                *best_hi = hi;
+                best = Some(i);
+            }
+        };
+        for (k, &i) in first.iter().enumerate() {
+            if first[..k].contains(&i) || self.boxes[i].dist2_lower(pa) > best_hi {
+                continue;
+            }
+            let b = mf.seg_dist2(pa, &self.apx[i], &self.apx[self.next(i)]);
+            take(i, b, &mut best_hi);
+        }
+        for i in 0..n {
+            if self.boxes[i].dist2_lower(pa) > best_hi || first.contains(&i) {
+                continue;
+            }
+            let b = mf.seg_dist2(pa, &self.apx[i], &self.apx[self.next(i)]);
+            take(i, b, &mut best_hi);
+        }
+        (lo_min, best_hi, best)
+    }
+}
+
 /// The receiver plane's metric ([`Metric`]) on enclosures.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct MetricF {
@@ -413,11 +453,21 @@ pub(crate) fn nearest_point3(p: &P3, pa: &Approx3, to: &[P3], ta: &[Approx3]) ->
         })
         .collect();
     let best_hi = bounds.iter().map(|b| b.hi).fold(f64::INFINITY, f64::min);
+    // the few points left measured on unreduced fractions, the nearest one
+    // reduced (the same value as `dist2_3`)
+    let fr3 = |q: &P3| [&q.x, &q.y, &q.z].map(Fraction::from_rational);
+    let pf = fr3(p);
     to.iter()
         .zip(&bounds)
         .filter(|(_, b)| b.lo <= best_hi)
-        .map(|(q, _)| dist2_3(p, q))
-        .min()
+        .map(|(q, _)| {
+            let d = pf.iter().zip(fr3(q)).map(|(a, b)| a.sub(&b));
+            d.map(|c| c.mul(&c))
+                .reduce(|a, b| a.add(&b))
+                .unwrap_or_else(Fraction::zero)
+        })
+        .reduce(|a, b| if b.cmp(&a) == Ordering::Less { b } else { a })
+        .map(|d| d.to_rational())
 }
 
 #[cfg(test)]
@@ -496,5 +546,66 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn nearest_bounds_summarise_edge_bounds() {
+        // the allocation-free summary against the per-edge bounds it
+        // replaces, with hints first (some repeated, some far away)
+        let mf = MetricF::of(&tilted_metric());
+        let mut checked = 0;
+        for seed in 1..80 {
+            let pts = points(seed, 40);
+            let cycle = Cycle::new(pts[..30].to_vec());
+            for (k, q) in pts.iter().enumerate() {
+                let qa = Approx::of(q);
+                let hints: Vec<usize> =
+                    [k % 30, (k * 7) % 30, k % 30, (k * 13 + 5) % 30][..k % 5].to_vec();
+                let bounds = cycle.edge_bounds(&mf, &qa, Some(&hints));
+                let mut want = (f64::INFINITY, f64::INFINITY, None);
+                for (i, &(lo, hi)) in bounds.iter().enumerate() {
+                    want.0 = want.0.min(lo);
+                    if hi < want.1 {
+                        want.1 = hi;
+                        want.2 = Some(i);
+                    }
+                }
+                let got = cycle.nearest_bounds(&mf, &qa, &hints);
+                assert_eq!(
+                    (got.0.to_bits(), got.1.to_bits(), got.2),
+                    (want.0.to_bits(), want.1.to_bits(), want.2)
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked > 3000);
+    }
+
+    #[test]
+    fn nearest_point3_is_the_exact_minimum() {
+        use crate::oracle::geom::dist2_3;
+        let mut checked = 0;
+        for seed in 1..40 {
+            let a = points(seed, 24);
+            let b = points(seed + 100, 24);
+            let pts: Vec<P3> = a
+                .iter()
+                .zip(&b)
+                .map(|(u, v)| P3::new(u.x.clone(), u.y.clone(), v.x.clone() + &v.y))
+                .collect();
+            let (from, to) = pts.split_at(8);
+            let ta = approx3_all(to);
+            for (p, pa) in from.iter().zip(approx3_all(from)) {
+                let want = to.iter().map(|q| dist2_3(p, q)).min().unwrap();
+                let got = nearest_point3(p, &pa, to, &ta).unwrap();
+                assert_eq!((got.numer(), got.denom()), (want.numer(), want.denom()));
+                checked += 1;
+            }
+            assert_eq!(
+                nearest_point3(&pts[0], &approx3_all(&pts[..1])[0], &[], &[]),
+                None
+            );
+        }
+        assert!(checked > 300);
     }
 }

@@ -23,10 +23,10 @@
 //!   result is an interval `[lower, upper]` containing the true value.
 
 use super::approx::{Approx, Cycle, MetricF};
-use super::geom::{in_candidate, mid, on_segment, segments_meet, Metric, P2};
+use super::geom::{fr2, in_candidate, mid, on_segment, segments_meet, Fr2, Metric, P2};
 use super::slabs::{decompose, Piece};
 use crate::kernel::constructions::line_intersection;
-use crate::kernel::{orient2d, Rational, Sign};
+use crate::kernel::{orient2d, Fraction, Rational, Sign};
 use num_traits::Zero;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -130,10 +130,12 @@ pub(crate) fn candidate_to_exact(m: &Metric, c: &[P2], e: &[P2]) -> Directed {
     exact_value(v, HausdorffMethod::Vertices)
 }
 
-/// A piece in the queue, by its upper bound.
+/// A piece in the queue, by its upper bound; `evaluated` when the bound is
+/// [`evaluate`]'s (else the cheaper [`quick_upper`]).
 struct Item {
     ub: f64,
     piece: Piece,
+    evaluated: bool,
 }
 
 impl PartialEq for Item {
@@ -170,15 +172,8 @@ fn d2_candidate_bounds(
     }
     // An edge left out by its box is farther than the nearest upper bound,
     // so the smallest lower bound is among the measured edges.
-    let mut best = ((f64::INFINITY, f64::INFINITY), None);
-    for (i, &(lo, hi)) in c.edge_bounds(&g.mf, pa, Some(hints)).iter().enumerate() {
-        best.0 .0 = best.0 .0.min(lo);
-        if hi < best.0 .1 {
-            best.0 .1 = hi;
-            best.1 = Some(i);
-        }
-    }
-    best
+    let (lo, hi, edge) = c.nearest_bounds(&g.mf, pa, hints);
+    ((lo, hi), edge)
 }
 
 /// Certified binary64 bounds of a piece: `lower` is a lower bound of the
@@ -225,6 +220,33 @@ fn evaluate(g: &Dist<'_>, c: &Cycle, piece: &mut Piece) -> (f64, usize, f64) {
         corner,
         if ub.is_finite() { ub } else { f64::INFINITY },
     )
+}
+
+/// A certified upper bound of the distance to C over a piece, in time
+/// independent of C's size when the piece has hint edges: `min over its
+/// hints s of max over its corners of d(corner, s)` on enclosures. A piece
+/// with no hint gets the edge nearest to its first corner as its hint (so
+/// that its exact bound, if it is refined, is measured against one edge,
+/// not all).
+fn quick_upper(g: &Dist<'_>, c: &Cycle, piece: &mut Piece) -> f64 {
+    let corners: Vec<Approx> = piece.corners.iter().map(Approx::of).collect();
+    if piece.hints.is_empty() {
+        match c.nearest_bounds(&g.mf, &corners[0], &[]).2 {
+            Some(i) => piece.hints.push(i),
+            None => return f64::INFINITY,
+        }
+    }
+    piece
+        .hints
+        .iter()
+        .map(|&i| {
+            let (a, b) = (&c.apx[i], &c.apx[c.next(i)]);
+            corners
+                .iter()
+                .map(|p| g.mf.seg_dist2(p, a, b).1)
+                .fold(0.0f64, f64::max)
+        })
+        .fold(f64::INFINITY, f64::min)
 }
 
 fn split(piece: &Piece) -> Vec<Piece> {
@@ -290,13 +312,49 @@ fn segment_pieces(c: &[P2], e0: &P2, e1: &P2) -> Vec<Piece> {
         .collect()
 }
 
-/// E -> C, both non-empty.
+/// The most starting pieces evaluated up front (and, beyond it, the most
+/// evaluated lazily) for a split budget.
+fn eager_limit(budget: usize) -> usize {
+    4 * budget.max(1024)
+}
+
+/// Whether [`exact_to_candidate`] needs the trapezoids of E minus C (it
+/// takes them already computed, when the areas' decomposition made them).
+pub(crate) fn needs_pieces(c: &[P2], candidate_convex: bool, e: &[P2]) -> bool {
+    !candidate_convex && c.len() > 2 && e.len() > 2
+}
+
+/// E -> C, both non-empty. `pieces`: the trapezoids of E minus C when the
+/// caller has them ([`needs_pieces`]); else they are computed here.
 pub(crate) fn exact_to_candidate(
     m: &Metric,
     c: &[P2],
     candidate_convex: bool,
     e: &[P2],
     budget: usize,
+    pieces: Option<Vec<Piece>>,
+) -> Directed {
+    exact_to_candidate_with(
+        m,
+        c,
+        candidate_convex,
+        e,
+        budget,
+        pieces,
+        eager_limit(budget),
+    )
+}
+
+/// [`exact_to_candidate`] with the number of starting pieces evaluated up
+/// front given (`eager`; beyond it they are evaluated lazily).
+fn exact_to_candidate_with(
+    m: &Metric,
+    c: &[P2],
+    candidate_convex: bool,
+    e: &[P2],
+    budget: usize,
+    pieces: Option<Vec<Piece>>,
+    eager: usize,
 ) -> Directed {
     let g = Dist::new(m);
     let cycle = Cycle::new(c.to_vec());
@@ -308,15 +366,23 @@ pub(crate) fn exact_to_candidate(
     if candidate_convex || e.len() == 1 || c.len() <= 2 {
         return exact_value(lower, HausdorffMethod::Vertices);
     }
-    let pieces = if e.len() == 2 {
-        segment_pieces(c, &e[0], &e[1])
-    } else {
-        decompose(c, e, true).1
+    let pieces = match pieces {
+        Some(p) => p,
+        None if e.len() == 2 => segment_pieces(c, &e[0], &e[1]),
+        None => decompose(c, e, false, true).1,
     };
     // The search runs on certified binary64 bounds: the exact distance is
     // evaluated only at the end, at the corner that gave the best lower
     // bound, so the work per split does not grow with the size of the
     // exact numbers.
+    //
+    // The work is bounded whatever the candidate: each evaluation measures
+    // a few corners against C (box-pruned), the splits are at most
+    // `budget`, and when there are more than `eager_limit(budget)` starting
+    // pieces (a tangled candidate) they start with the cheap
+    // [`quick_upper`] and are evaluated only when they reach the top of
+    // the queue, at most that many times; a queue left with unevaluated
+    // pieces reports their certified bounds (a wider interval).
     let lower_exact = lower;
     let mut heap = BinaryHeap::new();
     let mut best: (f64, Option<P2>) = (0.0, None);
@@ -325,12 +391,26 @@ pub(crate) fn exact_to_candidate(
         if lo > best.0 {
             *best = (lo, Some(piece.corners[k].clone()));
         }
-        heap.push(Item { ub, piece });
+        heap.push(Item {
+            ub,
+            piece,
+            evaluated: true,
+        });
     };
-    for piece in pieces {
-        push(piece, &mut best, &mut heap);
+    let lazy = pieces.len() > eager;
+    for mut piece in pieces {
+        if lazy {
+            let ub = quick_upper(&g, &cycle, &mut piece);
+            heap.push(Item {
+                ub,
+                piece,
+                evaluated: false,
+            });
+        } else {
+            push(piece, &mut best, &mut heap);
+        }
     }
-    let mut splits = 0;
+    let (mut splits, mut evaluations) = (0, 0);
     let (upper, exhausted) = loop {
         let Some(top) = heap.pop() else {
             break (None, false);
@@ -340,7 +420,22 @@ pub(crate) fn exact_to_candidate(
             break (Some(top), false);
         }
         let close = (top.ub - lower_f) * 1e6 <= top.ub;
-        if close || splits >= budget {
+        if !close && !top.evaluated && evaluations < eager {
+            evaluations += 1;
+            let mut piece = top.piece;
+            let (lo, k, ub) = evaluate(&g, &cycle, &mut piece);
+            if lo > best.0 {
+                best = (lo, Some(piece.corners[k].clone()));
+            }
+            // both bounds are certified: the smaller one is kept
+            heap.push(Item {
+                ub: ub.min(top.ub),
+                piece,
+                evaluated: true,
+            });
+            continue;
+        }
+        if close || splits >= budget || !top.evaluated {
             break (Some(top), !close);
         }
         splits += 1;
@@ -367,7 +462,8 @@ pub(crate) fn exact_to_candidate(
     // that a bound met exactly is reported exact.
     const REFINE: usize = 64;
     let mut next = upper;
-    let mut refined: Option<Rational> = None;
+    let mut refined: Option<Fraction> = None;
+    let lower_fr = Fraction::from_rational(&lower);
     let mut rest: Option<Rational> = None;
     let mut done = 0;
     while let Some(top) = next {
@@ -381,11 +477,16 @@ pub(crate) fn exact_to_candidate(
         }
         done += 1;
         let u = exact_upper(&g, &cycle, &top.piece);
-        if u > lower && refined.as_ref().is_none_or(|r| &u > r) {
+        if u.cmp(&lower_fr) == Ordering::Greater
+            && refined
+                .as_ref()
+                .is_none_or(|r| u.cmp(r) == Ordering::Greater)
+        {
             refined = Some(u);
         }
         next = heap.pop();
     }
+    let refined = refined.map(|u| u.to_rational());
     match [refined, rest].into_iter().flatten().max() {
         Some(u) if u > lower => Directed {
             lower,
@@ -398,28 +499,32 @@ pub(crate) fn exact_to_candidate(
 }
 
 /// The exact counterpart of a piece's upper bound (`min over its hint
-/// edges, or all edges, of max over corners of d(corner, s)`).
-fn exact_upper(g: &Dist<'_>, c: &Cycle, piece: &Piece) -> Rational {
+/// edges, or all edges, of max over corners of d(corner, s)`), on unreduced
+/// fractions (compared without reducing; the caller reduces the one kept).
+fn exact_upper(g: &Dist<'_>, c: &Cycle, piece: &Piece) -> Fraction {
     let n = c.len();
-    let all: Vec<usize> = (0..n).collect();
+    let all: Vec<usize>;
     let edges: &[usize] = if piece.hints.is_empty() {
+        all = (0..n).collect();
         &all
     } else {
         &piece.hints
     };
+    let corners: Vec<Fr2> = piece.corners.iter().map(fr2).collect();
+    let max = |a: Fraction, b: Fraction| if b.cmp(&a) == Ordering::Greater { b } else { a };
+    let min = |a: Fraction, b: Fraction| if b.cmp(&a) == Ordering::Less { b } else { a };
     edges
         .iter()
         .map(|&i| {
-            let (a, b) = (&c.pts[i], &c.pts[c.next(i)]);
-            piece
-                .corners
+            let (a, b) = (&c.fr[i], &c.fr[c.next(i)]);
+            corners
                 .iter()
-                .map(|p| g.m.seg_dist2(p, a, b))
-                .max()
-                .unwrap_or_else(Rational::zero)
+                .map(|p| g.m.seg_dist2_fr(p, a, b))
+                .reduce(max)
+                .unwrap_or_else(Fraction::zero)
         })
-        .min()
-        .unwrap_or_else(Rational::zero)
+        .reduce(min)
+        .unwrap_or_else(Fraction::zero)
 }
 
 #[cfg(test)]
@@ -462,7 +567,7 @@ mod tests {
             p(3, 8),
             p(0, 8),
         ];
-        let d = exact_to_candidate(&m, &c, false, &e, 1000);
+        let d = exact_to_candidate(&m, &c, false, &e, 1000, None);
         assert_eq!(d.lower, rat(1));
         assert!(d.upper >= rat(1));
         assert!(&d.upper - rat(1) <= Rational::new(1.into(), 100_000.into()));
@@ -485,12 +590,96 @@ mod tests {
             p(2, 8),
             p(0, 8),
         ];
-        let d = exact_to_candidate(&m, &c, false, &e, 2000);
+        let d = exact_to_candidate(&m, &c, false, &e, 2000, None);
         // distance from (4, 8) to the line through (4, 2) and (6, 8):
         // |(2, 6) x (0, 6)| / |(2, 6)| = 12 / sqrt 40, squared 144 / 40
         let want = Rational::new(144.into(), 40.into());
         assert!(d.lower <= want && want <= d.upper, "{d:?}");
         assert_eq!(d.lower, want);
+    }
+
+    /// Self-intersecting loops: integer points around the square
+    /// [0,8]^2, in a shuffled order.
+    fn tangled_loops(count: usize) -> Vec<Vec<P2>> {
+        let mut seed = 0x7a9e_u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        (0..count)
+            .map(|k| {
+                let n = 4 + k % 9;
+                let mut pts: Vec<P2> = (0..n)
+                    .map(|_| p((next() % 13) as i64 - 2, (next() % 13) as i64 - 2))
+                    .collect();
+                pts.dedup();
+                pts
+            })
+            .filter(|c| c.len() >= 3)
+            .collect()
+    }
+
+    #[test]
+    fn shared_pieces_give_the_same_distance() {
+        // the trapezoids handed over by the areas' decomposition are the
+        // ones computed here otherwise
+        let m = floor_metric();
+        let e = [p(0, 0), p(8, 0), p(8, 8), p(0, 8)];
+        for c in tangled_loops(60) {
+            let (areas, shared) = decompose(&c, &e, true, true);
+            let (none, alone) = decompose(&c, &e, false, true);
+            assert!(areas.is_some() && none.is_none());
+            assert_eq!(shared.len(), alone.len());
+            for (a, b) in shared.iter().zip(&alone) {
+                assert_eq!((&a.corners, &a.hints), (&b.corners, &b.hints));
+            }
+            let with = exact_to_candidate(&m, &c, false, &e, 300, Some(shared));
+            let without = exact_to_candidate(&m, &c, false, &e, 300, None);
+            assert_eq!((&with.lower, &with.upper), (&without.lower, &without.upper));
+            assert_eq!(with.method, without.method);
+        }
+    }
+
+    #[test]
+    fn bounded_work_intervals_contain_the_distance() {
+        // Lazy starting pieces (a tiny eager limit) and tiny budgets: the
+        // certified interval may widen, but must contain the value found
+        // with a large budget, and every interval must bound the largest
+        // distance to C over a grid of points of E (a lower estimate).
+        let m = floor_metric();
+        let g = Dist::new(&m);
+        let e = [p(0, 0), p(8, 0), p(8, 8), p(0, 8)];
+        let grid: Vec<P2> = (0..=16)
+            .flat_map(|i| (0..=16).map(move |j| P2::new(rat(i) / rat(2), rat(j) / rat(2))))
+            .collect();
+        let (mut lazy_runs, mut widened) = (0, 0);
+        for c in tangled_loops(24) {
+            let cycle = Cycle::new(c.clone());
+            let floor = grid
+                .iter()
+                .map(|q| d2_candidate(&g, &cycle, q).0)
+                .max()
+                .unwrap();
+            let reference = exact_to_candidate(&m, &c, false, &e, 1500, None);
+            assert!(reference.lower <= reference.upper);
+            assert!(floor <= reference.upper, "{c:?}");
+            for (budget, eager) in [(0, 0), (3, 1), (20, 2), (200, 5), (2000, 1000)] {
+                let pieces = decompose(&c, &e, false, true).1;
+                let lazy = pieces.len() > eager;
+                let d = exact_to_candidate_with(&m, &c, false, &e, budget, Some(pieces), eager);
+                assert!(d.lower <= d.upper, "{c:?}");
+                assert!(floor <= d.upper, "{c:?} {budget} {eager}");
+                assert!(d.lower <= reference.upper && reference.lower <= d.upper);
+                if reference.lower == reference.upper {
+                    assert!(d.lower <= reference.lower && reference.upper <= d.upper);
+                }
+                lazy_runs += usize::from(lazy);
+                widened += usize::from(d.upper > reference.upper);
+            }
+        }
+        assert!(lazy_runs > 30 && widened > 3, "{lazy_runs} {widened}");
     }
 
     #[test]
@@ -499,7 +688,7 @@ mod tests {
         let e = [p(0, 0), p(8, 0)];
         // a square covering the first part of the segment
         let c = [p(-1, -1), p(3, -1), p(3, 1), p(-1, 1)];
-        let d = exact_to_candidate(&m, &c, false, &e, 1000);
+        let d = exact_to_candidate(&m, &c, false, &e, 1000, None);
         assert_eq!(d.lower, rat(25));
         assert_eq!(d.upper, rat(25));
     }

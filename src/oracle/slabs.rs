@@ -22,8 +22,9 @@
 use super::approx::{approx_all, orient2d_f, segments_meet_f, Approx, Cycle, EdgeBox};
 use super::geom::{fr2, line_meet_fr, sum_fr, twice_area_fr, HALF, P2};
 use crate::kernel::Fraction;
-use crate::kernel::{Rational, Sign};
+use crate::kernel::{Interval, Rational, Sign};
 use num_traits::Signed;
+use std::cmp::Ordering;
 
 /// Chart areas of the regions.
 #[derive(Debug, Clone)]
@@ -65,6 +66,13 @@ impl Edge<'_> {
             Some([ay, ax, slope]) => ay.add(&slope.mul(&x.sub(ax))),
             None => Fraction::zero(),
         }
+    }
+    /// An enclosure of the height of the edge's line at any `x` in the
+    /// interval `x` (the whole line when the enclosures cannot bound it).
+    fn y_at_f(&self, x: Interval) -> Interval {
+        let (a, b) = (self.ia, self.ib);
+        let slope = b.y.sub(a.y).div(b.x.sub(a.x));
+        a.y.add(slope.mul(x.sub(a.x)))
     }
     /// The abscissae of the left and right ends.
     fn x_range(&self) -> (&Rational, &Rational) {
@@ -116,9 +124,14 @@ fn cycle_edges<'a>(
 
 /// Decomposes the plane by the candidate cycle and the exact region (a
 /// canonical convex region: a polygon contributes its edges, a segment or a
-/// point has no area). With `pieces`, also returns the trapezoids of
-/// {w_E != 0, w_C == 0} with positive area.
-pub(crate) fn decompose(candidate: &[P2], exact: &[P2], pieces: bool) -> (Areas, Vec<Piece>) {
+/// point has no area). With `areas`, returns the three areas; with
+/// `pieces`, the trapezoids of {w_E != 0, w_C == 0} with positive area.
+pub(crate) fn decompose(
+    candidate: &[P2],
+    exact: &[P2],
+    areas: bool,
+    pieces: bool,
+) -> (Option<Areas>, Vec<Piece>) {
     let (ca, ea) = (approx_all(candidate), approx_all(exact));
     let mut edges = cycle_edges(candidate, &ca, true, 2);
     edges.extend(cycle_edges(exact, &ea, false, 3));
@@ -145,6 +158,7 @@ pub(crate) fn decompose(candidate: &[P2], exact: &[P2], pieces: bool) -> (Areas,
     // Heights, widths and areas on unreduced fractions (no gcd per
     // operation); each area reduced once at the end.
     let xf: Vec<Fraction> = xs.iter().map(Fraction::from_rational).collect();
+    let xi: Vec<Interval> = xs.iter().map(Interval::of_rational).collect();
     let mut terms: [Vec<Fraction>; 3] = Default::default();
     let mut out = Vec::new();
     // The slabs each edge spans: from the slab starting at its left end to
@@ -164,18 +178,30 @@ pub(crate) fn decompose(candidate: &[P2], exact: &[P2], pieces: bool) -> (Areas,
     for (k, span) in spanning.iter().enumerate() {
         let (x0, x1) = (&xs[k], &xs[k + 1]);
         let (f0, f1) = (&xf[k], &xf[k + 1]);
-        let mut active: Vec<(Fraction, Fraction, &Edge<'_>)> = span
+        let (i0, i1) = (xi[k], xi[k + 1]);
+        let mut keyed: Vec<(Interval, Fraction, (Fraction, Fraction, &Edge<'_>))> = span
             .iter()
             .map(|&i| &edges[i])
-            .map(|e| (e.y_at(f0), e.y_at(f1), e))
+            .map(|e| {
+                let (y0, y1) = (e.y_at(f0), e.y_at(f1));
+                (e.y_at_f(i0).add(e.y_at_f(i1)), y0.add(&y1), (y0, y1, e))
+            })
             .collect();
         // No two edges cross inside the slab, so the order by the height at
         // the middle is the order everywhere in it (ties: the same line).
-        active.sort_by(|p, q| {
-            p.0.add(&p.1)
-                .cmp(&q.0.add(&q.1))
-                .then_with(|| p.0.cmp(&q.0))
+        // The enclosures of the doubled middle heights decide most
+        // comparisons; the exact values the rest (the same order).
+        keyed.sort_by(|p, q| {
+            if p.0.hi < q.0.lo {
+                Ordering::Less
+            } else if q.0.hi < p.0.lo {
+                Ordering::Greater
+            } else {
+                p.1.cmp(&q.1).then_with(|| p.2 .0.cmp(&q.2 .0))
+            }
         });
+        let active: Vec<(Fraction, Fraction, &Edge<'_>)> =
+            keyed.into_iter().map(|(_, _, a)| a).collect();
         let width = f1.sub(f0);
         let mut heights: [Vec<Fraction>; 3] = Default::default();
         let (mut wc, mut we) = (0i64, 0i64);
@@ -192,14 +218,16 @@ pub(crate) fn decompose(candidate: &[P2], exact: &[P2], pieces: bool) -> (Areas,
                 continue;
             }
             let (in_c, in_e) = (wc != 0, we != 0);
-            if in_c {
-                heights[0].push(h.clone());
-            }
-            if in_c && in_e {
-                heights[1].push(h.clone());
-            }
-            if in_c != in_e {
-                heights[2].push(h.clone());
+            if areas {
+                if in_c {
+                    heights[0].push(h.clone());
+                }
+                if in_c && in_e {
+                    heights[1].push(h.clone());
+                }
+                if in_c != in_e {
+                    heights[2].push(h.clone());
+                }
             }
             if pieces && in_e && !in_c {
                 let hints = [lo.2, hi.2]
@@ -220,18 +248,22 @@ pub(crate) fn decompose(candidate: &[P2], exact: &[P2], pieces: bool) -> (Areas,
         }
         // The slab's part of each area: its width times half the sum of the
         // trapezoids' heights, kept as terms summed once at the end.
-        for (acc, hs) in terms.iter_mut().zip(heights) {
-            if !hs.is_empty() {
-                acc.push(width.mul(&sum_fr(hs)).mul(&HALF));
+        if areas {
+            for (acc, hs) in terms.iter_mut().zip(heights) {
+                if !hs.is_empty() {
+                    acc.push(width.mul(&sum_fr(hs)).mul(&HALF));
+                }
             }
         }
     }
-    let [candidate, intersection, sym_diff] = terms.map(|t| sum_fr(t).to_rational());
-    let areas = Areas {
-        candidate,
-        intersection,
-        sym_diff,
-    };
+    let areas = areas.then(|| {
+        let [candidate, intersection, sym_diff] = terms.map(|t| sum_fr(t).to_rational());
+        Areas {
+            candidate,
+            intersection,
+            sym_diff,
+        }
+    });
     (areas, out)
 }
 
@@ -380,7 +412,8 @@ mod tests {
     fn shifted_square() {
         let e = [p(0, 0), p(8, 0), p(8, 8), p(0, 8)];
         let c = [p(1, 0), p(9, 0), p(9, 8), p(1, 8)];
-        let (a, pieces) = decompose(&c, &e, true);
+        let (a, pieces) = decompose(&c, &e, true, true);
+        let a = a.unwrap();
         assert_eq!(a.candidate, rat(64));
         assert_eq!(a.intersection, rat(56));
         assert_eq!(a.sym_diff, rat(16));
@@ -392,13 +425,13 @@ mod tests {
         let e = [p(0, 0), p(4, 0), p(4, 4), p(0, 4)];
         // vertices 2 and 3 swapped: two triangles meeting at (2, 2)
         let c = [p(0, 0), p(4, 0), p(0, 4), p(4, 4)];
-        let (a, _) = decompose(&c, &e, false);
+        let a = decompose(&c, &e, true, false).0.unwrap();
         assert_eq!(a.candidate, rat(8));
         assert_eq!(a.intersection, rat(8));
         assert_eq!(a.sym_diff, rat(8));
         let mut cw = e.to_vec();
         cw.reverse();
-        let (a, _) = decompose(&cw, &e, false);
+        let a = decompose(&cw, &e, true, false).0.unwrap();
         assert_eq!((a.candidate, a.sym_diff), (rat(16), rat(0)));
     }
 
@@ -412,7 +445,7 @@ mod tests {
             vec![p(-5, -5), p(30, -5), p(30, 30), p(-5, 30)],
         ];
         for c in cands {
-            let (a, _) = decompose(&c, &e, false);
+            let a = decompose(&c, &e, true, false).0.unwrap();
             let inter = twice_area(&clip_by_convex(&c, &e)).abs_sub_zero() / rat(2);
             let ca = twice_area(&c).abs_sub_zero() / rat(2);
             let ea = twice_area(&e) / rat(2);
@@ -487,7 +520,7 @@ mod tests {
                 continue;
             }
             tried += 1;
-            let want = decompose(&c, &e, false).0;
+            let want = decompose(&c, &e, true, false).0.unwrap();
             let got = simple_areas(&Cycle::new(c.clone()), &Cycle::new(e.to_vec()));
             assert_eq!(got.candidate, want.candidate, "{c:?}");
             assert_eq!(got.intersection, want.intersection, "{c:?}");
