@@ -82,3 +82,36 @@ fn f64_cone_planes_are_not_oriented_by_their_own_edge() {
     }
     assert_eq!(checked, 30);
 }
+
+/// Found by the `scene_json` fuzz target: a scene with a repeated receiver
+/// name and another problem. `Scene::from_json` reads past a repeated name
+/// so that `validate` reports every problem: the repeated name comes first,
+/// then the second receiver's own problem. Its five vertices are not in one
+/// plane: (-9, 30, 0), (9, 30, 0) and (9, -9, -1/2) span the plane
+/// z = (y - 30) / 78, on which (9, 9, -1/2) would need z = -21/78. (The
+/// fuzz check had expected the repeated name alone.)
+#[test]
+fn a_repeated_name_comes_first_and_the_other_problems_follow() {
+    use penumbra::io::scene::SceneErrorKind;
+    use penumbra::SceneProblem;
+    let text = r#"{"format":"penumbra-scene/1","light":{"q1":["1/3",4,8],"q2":["1/3","-5/2",8]},
+ "occluders":[{"name":"tet","vertices":[[0,0,1],[2,0,1],[0,2,1],[1,0,"3.5"]],"faces":[[0,2,1],[0,1,3],[1,2,3],[0,3,2]]}],
+ "receivers":[{"name":"ramp","vertices":[[-9,-9,0],[9,-9,"-1/2"],[9,9,"-1/2"],[-9,8,0]]},
+              {"name":"wall","vertices":[[-9,30,0],[9,30,0],[9,-9,"-1/2"],[9,9,"-1/2"],[-9,8,0]]},
+              {"name":"wall","vertices":[[-9,30,0],[9,30,0],[9,30,9],[-9,30,9]]}]}"#;
+    let problems = Scene::from_json(text).unwrap_err();
+    assert_eq!(problems.len(), 2, "{problems:?}");
+    assert!(
+        matches!(&problems[0], SceneProblem::Parse(e)
+            if e.path == "receivers[2].name"
+                && matches!(&e.kind, SceneErrorKind::DuplicateName { name, .. } if name == "wall")),
+        "{problems:?}"
+    );
+    assert!(
+        matches!(&problems[1], SceneProblem::Receiver { index: 1, name, .. } if name == "wall"),
+        "{problems:?}"
+    );
+    // the strict parser stops at the repeated name
+    let strict = penumbra::io::scene::parse_scene(text).unwrap_err();
+    assert_eq!(problems[0], SceneProblem::Parse(strict));
+}

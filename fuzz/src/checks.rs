@@ -9,7 +9,7 @@
 //! deterministic sample of the inputs ([`exact_cross_check`]).
 
 use crate::inputs::*;
-use penumbra::io::scene::{parse_scene, SceneDesc};
+use penumbra::io::scene::{parse_scene, SceneDesc, SceneErrorKind};
 use penumbra::kernel::{Filtered, Point2, Point3, Rational, Scalar, Sign};
 use penumbra::model::{contains, is_canonical_convex, region_contains};
 use penumbra::shadow::{
@@ -305,6 +305,17 @@ pub fn check_scene_json(text: &str) {
         Err(e) => {
             let _ = e.to_string();
             match Scene::from_json(text) {
+                // A repeated name is the one parse error `from_json` reads
+                // past (so that `validate` reports every problem): the
+                // scene's other problems follow it. Any other parse error
+                // is the only problem.
+                Err(problems) if matches!(e.kind, SceneErrorKind::DuplicateName { .. }) => {
+                    assert_eq!(
+                        problems.first(),
+                        Some(&SceneProblem::Parse(e)),
+                        "from_json vs parse_scene (a repeated name first)"
+                    )
+                }
                 Err(problems) => {
                     assert_eq!(
                         problems,
