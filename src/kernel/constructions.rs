@@ -171,17 +171,8 @@ impl<N: Scalar> Chart<N> {
         // to be larger than both others without exact work, it is that one,
         // and the ties between the others (exact zeros of an axis-aligned
         // normal, costly on the filtered kernels) are never asked.
-        let mags = [
-            n.x.clone() * n.x.clone(),
-            n.y.clone() * n.y.clone(),
-            n.z.clone() * n.z.clone(),
-        ];
-        let known_largest = (0..3).find(|&i| {
-            (0..3)
-                .filter(|&j| j != i)
-                .all(|j| mags[i].apart(&mags[j]) && mags[i].cmp_to(&mags[j]) == Ordering::Greater)
-        });
-        let drop = known_largest.unwrap_or_else(|| {
+        let mags = squares(n);
+        let drop = known_largest(&mags).unwrap_or_else(|| {
             let mut drop = 0;
             for i in 1..3 {
                 if mags[i].cmp_to(&mags[drop]) == Ordering::Greater {
@@ -207,14 +198,8 @@ impl<N: Scalar> Chart<N> {
     /// decide) is never asked.
     pub fn for_orientations(plane: Plane<N>) -> Option<Self> {
         let n = &plane.normal;
-        let mags = [0, 1, 2].map(|i| n.coord(i).clone() * n.coord(i).clone());
-        let known_largest = (0..3).find(|&i| {
-            (0..3)
-                .filter(|&j| j != i)
-                .all(|j| mags[i].apart(&mags[j]) && mags[i].cmp_to(&mags[j]) == Ordering::Greater)
-        });
         let zero = N::zero();
-        match known_largest.or_else(|| (0..3).find(|&i| n.coord(i).apart(&zero))) {
+        match known_largest(&squares(n)).or_else(|| (0..3).find(|&i| n.coord(i).apart(&zero))) {
             Some(drop) => Some(Self::dropping(plane, drop)),
             None => Self::new(plane),
         }
@@ -252,6 +237,22 @@ impl<N: Scalar> Chart<N> {
         let [x, y, z] = c;
         Point3::new(x, y, z)
     }
+}
+
+/// The squares of a normal's coordinates (the order of their magnitudes,
+/// without asking signs).
+fn squares<N: Scalar>(n: &Point3<N>) -> [N; 3] {
+    [0, 1, 2].map(|i| n.coord(i).clone() * n.coord(i).clone())
+}
+
+/// The coordinate whose square is known to be larger than both others
+/// without exact work, if there is one.
+fn known_largest<N: Scalar>(mags: &[N; 3]) -> Option<usize> {
+    (0..3).find(|&i| {
+        (0..3)
+            .filter(|&j| j != i)
+            .all(|j| mags[i].apart(&mags[j]) && mags[i].cmp_to(&mags[j]) == Ordering::Greater)
+    })
 }
 
 #[cfg(test)]

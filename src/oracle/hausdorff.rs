@@ -205,16 +205,7 @@ fn evaluate(g: &Dist<'_>, c: &Cycle, piece: &mut Piece) -> (f64, usize, f64) {
     } else {
         &piece.hints
     };
-    let ub = edges
-        .iter()
-        .map(|&i| {
-            let (a, b) = (&c.apx[i], &c.apx[c.next(i)]);
-            corners
-                .iter()
-                .map(|p| g.mf.seg_dist2(p, a, b).1)
-                .fold(0.0f64, f64::max)
-        })
-        .fold(f64::INFINITY, f64::min);
+    let ub = min_max_dist2(g, c, edges, &corners);
     (
         lower,
         corner,
@@ -236,8 +227,15 @@ fn quick_upper(g: &Dist<'_>, c: &Cycle, piece: &mut Piece) -> f64 {
             None => return f64::INFINITY,
         }
     }
-    piece
-        .hints
+    min_max_dist2(g, c, &piece.hints, &corners)
+}
+
+/// `min over the edges s of max over the corners of d(corner, s)^2`, on
+/// enclosures (the upper ends): a certified upper bound of the squared
+/// distance to C over a piece whose corners these are (infinite with no
+/// edge).
+fn min_max_dist2(g: &Dist<'_>, c: &Cycle, edges: &[usize], corners: &[Approx]) -> f64 {
+    edges
         .iter()
         .map(|&i| {
             let (a, b) = (&c.apx[i], &c.apx[c.next(i)]);
