@@ -13,7 +13,8 @@ use crate::io::number::{nearest_f64, to_exact_string};
 use crate::io::xml::escape;
 use crate::kernel::{Point3, Rational, Scalar, Sign};
 use crate::model::scene::Scene;
-use crate::regions::algebra::{Iv, Quad};
+use crate::regions::algebra::Iv;
+use crate::regions::algebraic::Real;
 use crate::regions::curves::Curve;
 use crate::regions::{Component, Location, Piece, ReceiverRegions};
 use crate::shadow::PointClass;
@@ -34,7 +35,7 @@ fn f64v(v: f64) -> Value {
         .unwrap_or(Value::Null)
 }
 
-fn quad_json(x: &Quad) -> Value {
+fn real_json(x: &Real) -> Value {
     match x.as_rational() {
         Some(r) => json!({ "rational": to_exact_string(r) }),
         None => {
@@ -62,7 +63,7 @@ pub fn class_name(c: PointClass) -> &'static str {
 
 /// Chart-coordinate enclosures of the point of a branch at a sheared
 /// abscissa.
-fn end_box(r: &ReceiverRegions, piece: &Piece, x: &Quad) -> (Iv, Iv) {
+fn end_box(r: &ReceiverRegions, piece: &Piece, x: &Real) -> (Iv, Iv) {
     let xi = x.interval();
     let y = r.curves[piece.branch.curve].branch_interval(piece.branch.sign, xi);
     let k = Iv::of(&r.shear);
@@ -72,10 +73,10 @@ fn end_box(r: &ReceiverRegions, piece: &Piece, x: &Quad) -> (Iv, Iv) {
 fn arc_json(r: &ReceiverRegions, piece: &Piece) -> Value {
     let curve = &r.curves[piece.branch.curve];
     let chart = curve.sheared(&r.shear).normalized();
-    let end = |x: &Quad| {
+    let end = |x: &Real| {
         let (u, v) = end_box(r, piece, x);
         json!({
-            "sheared_x": quad_json(x),
+            "sheared_x": real_json(x),
             "f64": [f64v(u.mid()), f64v(v.mid())],
             "box": [[f64v(u.lo), f64v(u.hi)], [f64v(v.lo), f64v(v.hi)]],
         })
@@ -549,8 +550,8 @@ mod tests {
     fn piece(sign: i8, x0: Rational, x1: Rational) -> Piece {
         Piece {
             branch: Branch { curve: 0, sign },
-            x0: Quad::rational(x0),
-            x1: Quad::rational(x1),
+            x0: Real::rational(x0),
+            x1: Real::rational(x1),
             below: None,
             above: None,
         }

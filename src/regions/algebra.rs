@@ -262,7 +262,7 @@ pub fn rational_between(x: &Quad, y: &Quad) -> Rational {
 
 /// A rational with a small denominator strictly between `lo < hi`, found by
 /// the Stern-Brocot (continued fraction) descent, if one is found quickly.
-fn short_between(lo: &Rational, hi: &Rational) -> Option<Rational> {
+pub(crate) fn short_between(lo: &Rational, hi: &Rational) -> Option<Rational> {
     // Simplest rational in the open interval (lo, hi).
     let fl = lo.floor();
     if &(&fl + Rational::one()) < hi {

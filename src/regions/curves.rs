@@ -15,6 +15,7 @@
 //! rational interval arithmetic (see [`Curve::antiderivative_precise`]).
 
 use super::algebra::{quadratic_roots, Iv, Quad};
+use super::algebraic::{real_roots, Poly, Real};
 use super::precise::Ball;
 use crate::kernel::Rational;
 use num_bigint::BigInt;
@@ -199,6 +200,73 @@ impl Curve {
         quadratic_roots(&p2, &p1, &p0)
     }
 
+    /// The meets of two distinct conics (both with `C != 0`): per abscissa
+    /// (a root of the resultant in y, a quartic), the pairs of branches
+    /// (sign of `self`'s, sign of `other`'s) that meet there. `None` when
+    /// the resultant vanishes identically (a common component).
+    ///
+    /// With `g = a2 y^2 + a1 y + a0` and `h = b2 y^2 + b1 y + b0` (`a2`,
+    /// `b2` constants, `a1`, `b1` affine and `a0`, `b0` quadratic in x),
+    /// `a2 h - b2 g = S1 y + S0` with `S1 = a2 b1 - b2 a1`,
+    /// `S0 = a2 b0 - b2 a0`, and the resultant is
+    /// `S0^2 - S1 (a1 b0 - b1 a0)`. At a root x where `S1 != 0` the one
+    /// common point is `y = -S0 / S1` (real), on the branch of `g` of sign
+    /// `sign(2 a2 y + a1) = sign(a1 S1 - 2 a2 S0) sign(S1)` (both branches
+    /// when that is zero: a vertical tangent), and likewise for `h`. Where
+    /// `S1 = 0` also `S0 = 0`: the two quadratics in y are proportional,
+    /// so they share both roots, real when `disc(x) >= 0`; the branch of
+    /// sign s of `g` is the one of sign `s sign(a2) sign(b2)` of `h`.
+    pub fn meets_conic(&self, other: &Curve) -> Option<Vec<(Real, Vec<(i8, i8)>)>> {
+        let parts = |g: &Curve| {
+            let [a, b, c, d, e, f] = g.c.clone();
+            (
+                Poly::constant(c),
+                Poly::new(vec![e, b]),
+                Poly::new(vec![f, d, a]),
+            )
+        };
+        let (a2, a1, a0) = parts(self);
+        let (b2, b1, b0) = parts(other);
+        let s1 = a2.mul(&b1).sub(&b2.mul(&a1));
+        let s0 = a2.mul(&b0).sub(&b2.mul(&a0));
+        let w = a1.mul(&b0).sub(&b1.mul(&a0));
+        let res = s0.mul(&s0).sub(&s1.mul(&w));
+        if res.is_zero() {
+            return None;
+        }
+        let two = Poly::constant(r(2));
+        let tg = a1.mul(&s1).sub(&two.mul(&a2).mul(&s0));
+        let th = b1.mul(&s1).sub(&two.mul(&b2).mul(&s0));
+        let disc = Poly::new(self.disc().to_vec());
+        let sign_c = |g: &Curve| if g.c[2].is_positive() { 1i8 } else { -1 };
+        let flip = sign_c(self) * sign_c(other);
+        let signs = |s: i32| -> Vec<i8> {
+            match s {
+                0 => vec![-1, 1],
+                s => vec![s as i8],
+            }
+        };
+        let mut out = Vec::new();
+        for x in real_roots(&res) {
+            let ss1 = x.sign_of(&s1);
+            let pairs: Vec<(i8, i8)> = if ss1 != 0 {
+                let gs = signs(x.sign_of(&tg) * ss1);
+                let hs = signs(x.sign_of(&th) * ss1);
+                gs.iter()
+                    .flat_map(|&a| hs.iter().map(move |&b| (a, b)))
+                    .collect()
+            } else {
+                match x.sign_of(&disc) {
+                    -1 => continue, // complex common points only
+                    0 => vec![(-1, -1), (-1, 1), (1, -1), (1, 1)],
+                    _ => vec![(-1, -flip), (1, flip)],
+                }
+            };
+            out.push((x, pairs));
+        }
+        Some(out)
+    }
+
     /// The branches' values at a rational abscissa, increasing: (branch
     /// sign, value).
     pub fn values_at(&self, x: &Rational) -> Vec<(i8, Quad)> {
@@ -374,6 +442,58 @@ mod tests {
         assert_eq!(m.len(), 2);
         let iv = m[1].interval();
         assert!(iv.lo <= 0.894428 && iv.hi >= 0.894427);
+    }
+
+    /// The circle x^2 + y^2 = 4 and the hyperbola y^2 + x y = 2, by hand:
+    /// S1 = x, S0 = 2 - x^2, the resultant 2 (x^4 - 4 x^2 + 2) (Eisenstein
+    /// at 2: irreducible, so the abscissas are degree-four numbers
+    /// +-sqrt(2 +- sqrt 2) = +-1.847759, +-0.765367), the common point
+    /// y = (x^2 - 2) / x, and the branch signs sign(2y) for the circle and
+    /// sign(2y + x) for the hyperbola: (-1.85, y = -0.77): (-, -);
+    /// (-0.77, 1.85): (+, +); (0.77, -1.85): (-, -); (1.85, 0.77): (+, +).
+    /// Two circles of radius 1 centred 1 apart: S1 = 0, the meets at
+    /// x = 1/2 on both branches pairwise (the proportional case).
+    #[test]
+    fn conic_conic_meets() {
+        let circle = Curve {
+            c: [q(1, 1), q(0, 1), q(1, 1), q(0, 1), q(0, 1), q(-4, 1)],
+        };
+        let hyp = Curve {
+            c: [q(0, 1), q(1, 1), q(1, 1), q(0, 1), q(0, 1), q(-2, 1)],
+        };
+        let m = circle.meets_conic(&hyp).expect("no common component");
+        let want = [
+            (-1.8477590650225735, (-1, -1)),
+            (-0.7653668647301796, (1, 1)),
+            (0.7653668647301796, (-1, -1)),
+            (1.8477590650225735, (1, 1)),
+        ];
+        assert_eq!(m.len(), 4);
+        for ((x, pairs), (w, p)) in m.iter().zip(want) {
+            let iv = x.interval();
+            assert!(iv.lo <= w && w <= iv.hi, "{iv:?} vs {w}");
+            assert!(x.as_quad().is_none(), "degree four");
+            assert_eq!(pairs, &vec![p]);
+        }
+        // the other way round: the same abscissas, pairs swapped
+        let m2 = hyp.meets_conic(&circle).expect("meets");
+        assert_eq!(m2[1].1, vec![(1, 1)]);
+        let c1 = Curve {
+            c: [q(1, 1), q(0, 1), q(1, 1), q(0, 1), q(0, 1), q(-1, 1)],
+        };
+        let c2 = Curve {
+            c: [q(1, 1), q(0, 1), q(1, 1), q(-2, 1), q(0, 1), q(0, 1)],
+        };
+        let m = c1.meets_conic(&c2).expect("meets");
+        assert_eq!(m.len(), 1);
+        assert_eq!(m[0].0.as_rational(), Some(&q(1, 2)));
+        assert_eq!(m[0].1, vec![(-1, -1), (1, 1)]);
+        // a circle far from the first: no real meet (S1 = 0, disc < 0 at
+        // the resultant's root x = 5/2... and none elsewhere)
+        let c3 = Curve {
+            c: [q(1, 1), q(0, 1), q(1, 1), q(-10, 1), q(0, 1), q(24, 1)],
+        };
+        assert!(c1.meets_conic(&c3).expect("meets").is_empty());
     }
 
     /// (x + y - 1)(2x - y + 3) = 2x^2 + xy - y^2 + x + 4y - 3 splits back

@@ -34,6 +34,7 @@
 //! active and a conic appears is reported as unsupported.
 
 use super::algebra::{rational_between, Iv, Quad};
+use super::algebraic::{between, Real};
 use super::curves::{Branch, Curve};
 use super::precise::{self, Ball};
 use crate::kernel::{Filtered, Point2, Point3, Rational, Scalar, Sign};
@@ -182,7 +183,7 @@ struct Trap {
     bottom: usize,
     top: usize,
     /// x0, the events, x1.
-    xs: Vec<Quad>,
+    xs: Vec<Real>,
     subs: Vec<Sub>,
     /// Per interior event (`xs[k + 1]`): the pairs of items meeting there.
     explained: Vec<Vec<(Item, Item)>>,
@@ -202,9 +203,9 @@ pub struct Piece {
     /// The branch (its curve indexes `ReceiverRegions::curves`).
     pub branch: Branch,
     /// From this abscissa ...
-    pub x0: Quad,
+    pub x0: Real,
     /// ... to this one.
-    pub x1: Quad,
+    pub x1: Real,
     /// The component below (`None`: outside the receiver).
     pub below: Option<usize>,
     /// The component above.
@@ -313,15 +314,25 @@ pub fn class_rank(c: PointClass) -> u8 {
     }
 }
 
-/// Abscissas where two curves meet, with enclosures (shared).
-type Meets = std::rc::Rc<Vec<(Quad, Iv)>>;
+/// One abscissa where two curves meet (or a conic has a vertical
+/// tangent), its enclosure, and, when known, which branches meet there
+/// (pairs of branch signs; `None`: any of the two curves' branches).
+#[derive(Debug, Clone)]
+struct Meet {
+    x: Real,
+    iv: Iv,
+    pairs: Option<Vec<(i8, i8)>>,
+}
+
+/// Abscissas where two curves meet (shared).
+type Meets = std::rc::Rc<Vec<Meet>>;
 
 /// An occluder's edge: (occluder, vertex, vertex).
 type EdgeKey = (usize, usize, usize);
 
 /// An event of a trapezoid: its abscissa, an enclosure, and the pairs of
 /// items meeting there.
-type Event = (Quad, Iv, Vec<(Item, Item)>);
+type Event = (Real, Iv, Vec<(Item, Item)>);
 
 /// Per occluder, its clip polygon's edge inequalities (exact, binary64).
 type ClipLines = Vec<Option<Vec<([Rational; 3], [f64; 3])>>>;
@@ -424,30 +435,50 @@ impl<'a> Ctx<'a> {
         (n, dd)
     }
 
-    /// The abscissas where curve `i` meets the line `j` (or, for `i == j`,
-    /// where the conic `i` has a vertical tangent), with enclosures.
-    fn meets(&mut self, i: usize, j: usize) -> Meets {
+    /// The abscissas where curve `i` meets curve `j` (or, for `i == j`,
+    /// where the conic `i` has a vertical tangent), with enclosures; for
+    /// two conics also which branches meet (`Curve::meets_conic`).
+    fn meets(&mut self, i: usize, j: usize) -> R<Meets> {
         if let Some(m) = self.meets.get(&(i, j)) {
-            return m.clone();
+            return Ok(m.clone());
         }
         let (g, h) = (&self.curves[i], &self.curves[j]);
-        let xs = if i == j {
-            g.vertical_tangents()
-        } else if h.is_line() {
-            g.meets_line(h)
-        } else {
-            h.meets_line(g)
-        };
-        let m = std::rc::Rc::new(
+        let plain = |xs: Vec<Quad>| -> Vec<Meet> {
             xs.into_iter()
                 .map(|x| {
                     let iv = x.interval();
-                    (x, iv)
+                    Meet {
+                        x: Real::Q(x),
+                        iv,
+                        pairs: None,
+                    }
                 })
-                .collect(),
-        );
+                .collect()
+        };
+        let v = if i == j {
+            plain(g.vertical_tangents())
+        } else if h.is_line() {
+            plain(g.meets_line(h))
+        } else if g.is_line() {
+            plain(h.meets_line(g))
+        } else {
+            let m = g
+                .meets_conic(h)
+                .ok_or_else(|| Fail::Unsupported("two conics with a common component".into()))?;
+            m.into_iter()
+                .map(|(x, pairs)| {
+                    let iv = x.interval();
+                    Meet {
+                        x,
+                        iv,
+                        pairs: Some(pairs),
+                    }
+                })
+                .collect()
+        };
+        let m = std::rc::Rc::new(v);
         self.meets.insert((i, j), std::rc::Rc::clone(&m));
-        m
+        Ok(m)
     }
 
     /// `edge_ratio` of the edge `(a, b)` of occluder `oi`, remembered.
@@ -643,7 +674,7 @@ fn curve_items(curve: usize, line: bool) -> Vec<Item> {
 }
 
 /// A boundary piece before numbering: branch, x-range, cells below and above.
-type RawPiece = (Branch, Quad, Quad, Option<usize>, Option<usize>);
+type RawPiece = (Branch, Real, Real, Option<usize>, Option<usize>);
 
 /// The pieces of the receiver's boundary along the bottom line of `t`
 /// (`bottom`, cells above them) or its top line (cells below), one per
@@ -1014,8 +1045,8 @@ fn attempt(
                 let u = &slab.traps[ti + 1];
                 let (mut i, mut j) = (0, 0);
                 while i < t.subs.len() && j < u.subs.len() {
-                    let lo = max_q(&t.xs[i], &u.xs[j]);
-                    let hi = min_q(&t.xs[i + 1], &u.xs[j + 1]);
+                    let lo = max_r(&t.xs[i], &u.xs[j]);
+                    let hi = min_r(&t.xs[i + 1], &u.xs[j + 1]);
                     if lo.cmp_exact(&hi) == Ordering::Less {
                         let ca = *t.subs[i].cells.last().expect("cells");
                         let cb = u.subs[j].cells[0];
@@ -1168,6 +1199,20 @@ fn clip_line(
     }
 }
 
+fn max_r(a: &Real, b: &Real) -> Real {
+    if a.cmp_exact(b) == Ordering::Less {
+        b.clone()
+    } else {
+        a.clone()
+    }
+}
+fn min_r(a: &Real, b: &Real) -> Real {
+    if a.cmp_exact(b) == Ordering::Greater {
+        b.clone()
+    } else {
+        a.clone()
+    }
+}
 fn max_q(a: &Quad, b: &Quad) -> Quad {
     if a.cmp_exact(b) == Ordering::Less {
         b.clone()
@@ -1185,7 +1230,7 @@ fn min_q(a: &Quad, b: &Quad) -> Quad {
 
 /// The exact order of two numbers, decided by their enclosures when these
 /// are disjoint (then the exact order is theirs) and exactly otherwise.
-fn cmp_filtered(a: &Quad, ai: Iv, b: &Quad, bi: Iv) -> Ordering {
+fn cmp_filtered(a: &Real, ai: Iv, b: &Real, bi: Iv) -> Ordering {
     if ai.hi < bi.lo {
         Ordering::Less
     } else if ai.lo > bi.hi {
@@ -1268,13 +1313,6 @@ fn trapezoid(
             }
         }
         local = split;
-        if active.len() > 2 && local.iter().any(|c| !c.is_line()) {
-            return Err(Fail::Unsupported(format!(
-                "{} occluders' hidden intervals interact in one cell near x ~ {} (conic-conic meets are not implemented)",
-                active.len(),
-                crate::io::number::nearest_f64(&mid)
-            )));
-        }
     }
     let mut ids: Vec<usize> = Vec::new();
     for c in local {
@@ -1294,8 +1332,15 @@ fn trapezoid(
     let mut events: Vec<Event> = Vec::new();
     {
         let (x0i, x1i) = (Iv::of(x0), Iv::of(x1));
-        let mut push = |v: &[(Quad, Iv)], a: Item, b: Item| {
-            for (x, xi) in v {
+        let sign_of = |it: &Item| match it {
+            Item::B(b) => b.sign,
+            _ => 0,
+        };
+        // every meet of `v` strictly inside (x0, x1), for the pairs of
+        // items of the two curves that meet there
+        let mut push = |v: &[Meet], items_a: &[Item], items_b: &[Item]| {
+            for m in v {
+                let (x, xi) = (&m.x, &m.iv);
                 // strictly inside (x0, x1): the enclosures decide unless
                 // they overlap the ends, then the exact comparison
                 let after = if xi.lo > x0i.hi {
@@ -1313,35 +1358,42 @@ fn trapezoid(
                     } else {
                         x.cmp_rational(x1) == Ordering::Less
                     };
-                if before {
-                    events.push((x.clone(), *xi, vec![(a, b)]));
+                if !before {
+                    continue;
+                }
+                let mut pairs = Vec::new();
+                for a in items_a {
+                    for b in items_b {
+                        let known = match &m.pairs {
+                            None => true,
+                            Some(ps) => ps.contains(&(sign_of(a), sign_of(b))),
+                        };
+                        if known {
+                            pairs.push((*a, *b));
+                        }
+                    }
+                }
+                if !pairs.is_empty() {
+                    events.push((x.clone(), *xi, pairs));
                 }
             }
         };
         for (n, &i) in ids.iter().enumerate() {
             let g_line = ctx.curves[i].is_line();
             let items = curve_items(i, g_line);
-            let with_bottom = ctx.meets(i, bottom.curve);
-            let with_top = ctx.meets(i, top.curve);
-            for &it in &items {
-                push(&with_bottom, it, Item::Bottom);
-                push(&with_top, it, Item::Top);
-            }
+            let with_bottom = ctx.meets(i, bottom.curve)?;
+            let with_top = ctx.meets(i, top.curve)?;
+            push(&with_bottom, &items, &[Item::Bottom]);
+            push(&with_top, &items, &[Item::Top]);
             if !g_line {
-                push(&ctx.meets(i, i), items[0], items[1]);
+                let vt = ctx.meets(i, i)?;
+                push(&vt, &items[..1], &items[1..]);
             }
             for &j in &ids[n + 1..] {
                 let h_line = ctx.curves[j].is_line();
                 let hitems = curve_items(j, h_line);
-                if !h_line && !g_line {
-                    continue; // two conics: see the module docs
-                }
-                let meets = ctx.meets(i, j);
-                for &a in &items {
-                    for &b in &hitems {
-                        push(&meets, a, b);
-                    }
-                }
+                let meets = ctx.meets(i, j)?;
+                push(&meets, &items, &hitems);
             }
         }
     }
@@ -1355,9 +1407,9 @@ fn trapezoid(
             _ => merged.push((x, xi, p)),
         }
     }
-    let mut xs = vec![Quad::rational(x0.clone())];
+    let mut xs = vec![Real::rational(x0.clone())];
     xs.extend(merged.iter().map(|e| e.0.clone()));
-    xs.push(Quad::rational(x1.clone()));
+    xs.push(Real::rational(x1.clone()));
     let explained: Vec<Vec<(Item, Item)>> = merged.into_iter().map(|e| e.2).collect();
     let mut subs = Vec::new();
     // each branch's antiderivative at each abscissa of `xs` (and precision)
@@ -1365,7 +1417,7 @@ fn trapezoid(
     // sides
     let mut prims = Prims::default();
     for k in 0..xs.len() - 1 {
-        let xsamp = rational_between(&xs[k], &xs[k + 1]);
+        let xsamp = between(&xs[k], &xs[k + 1]);
         let (b, t) = (yb(&xsamp), yt(&xsamp));
         let mut brs: Vec<(Branch, Quad)> = Vec::new();
         for &i in &ids {
@@ -1446,7 +1498,7 @@ fn cell_area(
     curves: &[Curve],
     lower: &Branch,
     upper: &Branch,
-    xs: &[Quad],
+    xs: &[Real],
     k: usize,
     prims: &mut Prims,
 ) -> (Rational, Rational) {
@@ -1456,7 +1508,11 @@ fn cell_area(
     if lower.sign == 0 && upper.sign == 0 {
         let (m1, q1) = curves[lower.curve].slope_intercept();
         let (m2, q2) = curves[upper.curve].slope_intercept();
-        if let Some(v) = line_strip_area(&(m2 - m1), &(q2 - q1), x0, x1) {
+        let strip = match (x0.as_quad(), x1.as_quad()) {
+            (Some(a), Some(b)) => line_strip_area(&(m2 - m1), &(q2 - q1), a, b),
+            _ => None,
+        };
+        if let Some(v) = strip {
             if let Some(r) = v.as_rational() {
                 return (r.clone(), r.clone());
             }
@@ -1511,7 +1567,7 @@ impl Prims {
         &mut self,
         curves: &[Curve],
         br: &Branch,
-        xs: &[Quad],
+        xs: &[Real],
         i: usize,
         p: u32,
     ) -> Option<Ball> {
@@ -1521,7 +1577,7 @@ impl Prims {
         let x = self
             .abscissas
             .entry((i, p))
-            .or_insert_with(|| Ball::of_quad(&xs[i], p));
+            .or_insert_with(|| Ball::of_real(&xs[i], p));
         let v = curves[br.curve].antiderivative_precise(br.sign, x, p);
         self.values.insert((*br, i, p), v.clone());
         v
@@ -1539,8 +1595,8 @@ fn bounding_area(
     curves: &[Curve],
     lower: &Branch,
     upper: &Branch,
-    x0: &Quad,
-    x1: &Quad,
+    x0: &Real,
+    x1: &Real,
 ) -> Rational {
     let x = Iv {
         lo: x0.interval().lo,
@@ -1626,7 +1682,7 @@ fn across_event(curves: &[Curve], t: &Trap, k: usize) -> Result<Vec<(usize, usiz
 fn cluster(
     vals: &[(Item, Iv)],
     explained: &[(Item, Item)],
-    c: &Quad,
+    c: &Real,
 ) -> Result<HashMap<Item, usize>, String> {
     let mut order: Vec<usize> = (0..vals.len()).collect();
     order.sort_by(|&a, &b| {

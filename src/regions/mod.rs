@@ -6,6 +6,8 @@
 //!
 //! * `algebra`: exact numbers `a + b sqrt(d)` and binary64 enclosures (the
 //!   curve kernel's numbers; no geometry);
+//! * `algebraic`: real algebraic numbers of any degree (a square-free
+//!   polynomial and an isolating interval), for the conic-conic meets;
 //! * `curves`: lines and conics, branches, meets, antiderivatives;
 //! * `precise`: certified enclosures at any precision (rational interval
 //!   ends, `ln`, `atan`, `asin` by series with bounded tails), for areas;
@@ -13,6 +15,7 @@
 //!   components, point location).
 
 pub mod algebra;
+pub mod algebraic;
 pub mod curves;
 mod decompose;
 pub mod precise;

@@ -27,6 +27,7 @@
 //! lower bound at its lower end and the upper bound at its upper end.
 
 use super::algebra::Quad;
+use super::algebraic::Real;
 use crate::kernel::Rational;
 use num_bigint::BigInt;
 use num_integer::Integer;
@@ -332,6 +333,29 @@ impl Ball {
         Ball {
             lo: down(&lo, p + 8),
             hi: up(&hi, p + 8),
+        }
+    }
+
+    /// An enclosure of a real algebraic number with about `p + 8`
+    /// significant bits.
+    pub fn of_real(x: &Real, p: u32) -> Ball {
+        match x {
+            Real::Q(q) => Ball::of_quad(q, p),
+            Real::A(_) => {
+                if let Some(r) = x.as_rational() {
+                    return Ball::point(r.clone());
+                }
+                // the magnitude from a coarse enclosure, then the width
+                // 2^(mag - p - 8), at most 2^-(p + 8) for small numbers
+                let (lo, hi) = x.bounds(16);
+                let m = mag(&lo).max(mag(&hi)).max(0);
+                let bits = (p as i64 + 8 - m).max(1) as u32;
+                let (lo, hi) = x.bounds(bits);
+                Ball {
+                    lo: down(&lo, p + 8),
+                    hi: up(&hi, p + 8),
+                }
+            }
         }
     }
 
