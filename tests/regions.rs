@@ -436,3 +436,198 @@ fn two_blades_cast_four_umbra_components() {
         "{p_hat} vs {share} (sigma {sigma})"
     );
 }
+
+/// A rectangle of the chart `[x0, x1] x [y0, y1]` (integers over 64).
+type Window = (i64, i64, i64, i64);
+
+/// Locate agrees with the per-point definition on `n` random points of the
+/// window (in 64ths of a chart unit); returns (points inside the receiver,
+/// umbra points among them).
+fn check_locate_window(
+    scene: &Scene<Rational>,
+    r: &ReceiverRegions,
+    n: usize,
+    seed: u64,
+    w: Window,
+) -> (usize, usize) {
+    let rec = &scene.receivers[r.receiver];
+    let mut rng = Mix(seed);
+    let (mut checked, mut umbra) = (0, 0);
+    for _ in 0..n {
+        let c = Point2::new(rng.rat(w.0, w.1) * q(1, 64), rng.rat(w.2, w.3) * q(1, 64));
+        let loc = r.locate(&c);
+        if !contains(&rec.polygon, &c) {
+            assert_eq!(loc, Location::Off);
+            continue;
+        }
+        let want = reference_class(scene, r.receiver, &rec.chart.lift(&c));
+        match loc {
+            Location::Class(k) => assert_eq!(k, want, "at {c:?}"),
+            Location::Boundary(ks) => assert_eq!(closure_class(&ks), want, "at {c:?}"),
+            Location::Off => panic!("inside point located off: {c:?}"),
+        }
+        checked += 1;
+        umbra += usize::from(want == PointClass::Umbra);
+    }
+    (checked, umbra)
+}
+
+/// The ends where two boundary pieces on two different conics meet, each
+/// as (the abscissa, the two branches).
+fn conic_conic_corners(
+    r: &ReceiverRegions,
+) -> Vec<(
+    penumbra::regions::algebraic::Real,
+    penumbra::regions::curves::Branch,
+    penumbra::regions::curves::Branch,
+)> {
+    let mut out = Vec::new();
+    let conic = |p: &penumbra::regions::Piece| !r.curves[p.branch.curve].is_line();
+    for (i, a) in r.pieces.iter().enumerate() {
+        for b in &r.pieces[i + 1..] {
+            if !conic(a) || !conic(b) || a.branch.curve == b.branch.curve {
+                continue;
+            }
+            for xa in [&a.x0, &a.x1] {
+                for xb in [&b.x0, &b.x1] {
+                    if xa.cmp_exact(xb) == std::cmp::Ordering::Equal {
+                        out.push((xa.clone(), a.branch, b.branch));
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Points on and next to two conic arcs where they meet: at rational
+/// abscissas just left and right of the meet (its isolating bounds, and
+/// 2^-40 and 2^-52 beyond them), each arc's ordinate rounded below and
+/// above, and 2^-40 and 2^-52 beyond. Locate must agree with the per-point
+/// definition at all of them (a boundary point's class is the darkest
+/// adjacent one). Returns how many points were checked.
+fn check_corner_points(scene: &Scene<Rational>, r: &ReceiverRegions) -> usize {
+    let rec = &scene.receivers[r.receiver];
+    let mut n = 0;
+    for (x, b1, b2) in conic_conic_corners(r).iter().take(40) {
+        let (lo, hi) = x.bounds(70);
+        let (e40, e52) = (q(1, 1 << 40), q(1, 1 << 52));
+        for xr in [
+            &lo - &e40,
+            &lo - &e52,
+            lo.clone(),
+            hi.clone(),
+            &hi + &e52,
+            &hi + &e40,
+        ] {
+            for b in [b1, b2] {
+                let Some(y) = r.curves[b.curve].branch_at(b.sign, &xr) else {
+                    continue;
+                };
+                let (ylo, yhi) = y.bounds(70);
+                for yr in [
+                    &ylo - &e40,
+                    &ylo - &e52,
+                    ylo.clone(),
+                    yhi.clone(),
+                    &yhi + &e52,
+                    &yhi + &e40,
+                ] {
+                    let c = Point2::new(&xr - &r.shear * &yr, yr);
+                    if !contains(&rec.polygon, &c) {
+                        continue;
+                    }
+                    let want = reference_class(scene, r.receiver, &rec.chart.lift(&c));
+                    match r.locate(&c) {
+                        Location::Class(k) => assert_eq!(k, want, "at {c:?}"),
+                        Location::Boundary(ks) => assert_eq!(closure_class(&ks), want, "at {c:?}"),
+                        Location::Off => panic!("off at {c:?}"),
+                    }
+                    n += 1;
+                }
+            }
+        }
+    }
+    n
+}
+
+fn example_scene(name: &str) -> Scene<Rational> {
+    let path = format!("{}/examples/scenes/{name}.json", env!("CARGO_MANIFEST_DIR"));
+    scene_of(&std::fs::read_to_string(path).expect("example scene"))
+}
+
+/// examples/scenes/three-blades.json: three thin tilted triangles, each
+/// hiding about a third of the light from the middle of the floor, so the
+/// combined umbra is where b_0 >= a_1 and b_1 >= a_2 (conics) together
+/// with a_0 <= 0 and b_2 >= 1: its boundary has corners where two conics
+/// cross, at abscissas of degree three or four (not a + b sqrt d). Point
+/// location agrees with the per-point definition on random points around
+/// the shadows, on the boundary pieces, and on and next to both arcs at
+/// every conic-conic corner; the certified umbra area agrees with the
+/// Monte Carlo fraction of the per-point definition.
+#[test]
+fn three_blades_conic_conic_corners_agree_with_classify() {
+    let scene = example_scene("three-blades");
+    let regions = scene_regions(&scene, None).expect("regions");
+    let r = &regions[0];
+    let (meets, high) = r.conic_meets();
+    assert!(
+        meets > 0 && high > 0,
+        "conic meets {meets}, of degree > 2: {high}"
+    );
+    let corners = conic_conic_corners(r);
+    assert!(
+        corners.iter().any(|(x, _, _)| x.as_quad().is_none()),
+        "a corner of degree three or four"
+    );
+    for c in r.of_class(PointClass::Umbra) {
+        assert_eq!(reference_class(&scene, 0, &c.sample), PointClass::Umbra);
+    }
+    assert_tight_areas(r);
+    let checked = check_corner_points(&scene, r);
+    assert!(checked >= 100, "{checked} corner points");
+    check_boundary_points(&scene, r, 2);
+    // the shadows lie in [-1, 1] x [-3.5, 3.5]; the umbra inside it
+    let w: Window = (-64, 64, -224, 224);
+    let (n, hits) = check_locate_window(&scene, r, 1500, 9, w);
+    let umbra: f64 = r.of_class(PointClass::Umbra).map(|c| c.area.mid()).sum();
+    let share = umbra / (2.0 * 7.0);
+    let p_hat = hits as f64 / n as f64;
+    let sigma = (share * (1.0 - share) / n as f64).sqrt();
+    assert!(
+        (p_hat - share).abs() <= 4.0 * sigma + 1e-12,
+        "{p_hat} vs {share} (sigma {sigma})"
+    );
+}
+
+/// examples/scenes/desk.json (six boxes, three of them active together
+/// with genuine conics under the desk top's edge, which the first version
+/// reported as unsupported): the regions answer, the areas add up to each
+/// receiver's, and point location agrees with the per-point definition on
+/// random points of the desk's shadow and on and next to the boundary.
+#[test]
+fn desk_regions_agree_with_classify() {
+    let scene = example_scene("desk");
+    let regions = scene_regions(&scene, None).expect("regions");
+    for r in &regions {
+        let total: (f64, f64) = r
+            .components
+            .iter()
+            .fold((0.0, 0.0), |a, k| (a.0 + k.area.lo, a.1 + k.area.hi));
+        let area = f(&area2(&scene.receivers[r.receiver].polygon)) / 2.0;
+        let tol = 1e-14 * area;
+        assert!(
+            total.0 - tol <= area && area <= total.1 + tol,
+            "{total:?} vs {area}"
+        );
+        assert_tight_areas(r);
+    }
+    let floor = &regions[0];
+    assert!(floor.conic_meets().0 > 0, "the desk has conic-conic meets");
+    assert!(floor.of_class(PointClass::Umbra).count() >= 1);
+    // the desk's shadow: [-1.6, 1.6] x [-1, 1]
+    let (n, hits) = check_locate_window(&scene, floor, 1500, 4, (-102, 102, -64, 64));
+    assert!(n > 1000 && hits > 50, "{n} points, {hits} umbra");
+    check_boundary_points(&scene, floor, 2);
+    check_corner_points(&scene, floor);
+}

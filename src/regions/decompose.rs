@@ -248,6 +248,31 @@ pub struct ReceiverRegions {
     polygon: Vec<(Rational, Rational)>,
 }
 
+impl ReceiverRegions {
+    /// How many abscissas of the second level are meets of two conics:
+    /// (all of them, those of degree three or four).
+    pub fn conic_meets(&self) -> (usize, usize) {
+        let (mut all, mut high) = (0, 0);
+        for slab in &self.slabs {
+            for t in &slab.traps {
+                for (k, ex) in t.explained.iter().enumerate() {
+                    let conics = ex.iter().any(|(a, b)| match (a, b) {
+                        (Item::B(p), Item::B(q)) => {
+                            p.sign != 0 && q.sign != 0 && p.curve != q.curve
+                        }
+                        _ => false,
+                    });
+                    if conics {
+                        all += 1;
+                        high += usize::from(t.xs[k + 1].as_quad().is_none());
+                    }
+                }
+            }
+        }
+        (all, high)
+    }
+}
+
 /// Where a point lies.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Location {
