@@ -83,8 +83,31 @@ impl Poly {
         self.0.len().saturating_sub(1)
     }
 
+    /// For integer coefficients, `d^n P(m / d)` (`x = m / d`, `n` the
+    /// degree) by Horner's rule on integers, and `d^n`: no gcd is taken.
+    fn scaled_eval(&self, x: &Rational) -> Option<(BigInt, BigInt)> {
+        if !self.0.iter().all(|c| c.denom().is_one()) {
+            return None;
+        }
+        let (m, d) = (x.numer(), x.denom());
+        let mut it = self.0.iter().rev();
+        let mut acc = match it.next() {
+            None => return Some((BigInt::zero(), BigInt::one())),
+            Some(c) => c.numer().clone(),
+        };
+        let mut dpow = BigInt::one();
+        for c in it {
+            dpow *= d;
+            acc = acc * m + c.numer() * &dpow;
+        }
+        Some((acc, dpow))
+    }
+
     /// The value at a rational (Horner).
     pub fn eval(&self, x: &Rational) -> Rational {
+        if let Some((n, d)) = self.scaled_eval(x) {
+            return Rational::new(n, d);
+        }
         let mut v = Rational::zero();
         for c in self.0.iter().rev() {
             v = v * x + c;
@@ -94,6 +117,16 @@ impl Poly {
 
     /// The sign of the value at a rational.
     pub fn sign_at(&self, x: &Rational) -> i32 {
+        if let Some((n, _)) = self.scaled_eval(x) {
+            // d^n > 0
+            return if n.is_positive() {
+                1
+            } else if n.is_negative() {
+                -1
+            } else {
+                0
+            };
+        }
         sgn(&self.eval(x))
     }
 
@@ -613,6 +646,11 @@ impl Alg {
         }
         if let Some(e) = self.exact() {
             return q.sign_at(e);
+        }
+        // the common case first: Q's sign constant on the interval
+        let m = (&self.lo + &self.hi) / rat(2);
+        if let Some(s) = q.sign_on(&m, &((&self.hi - &self.lo) / rat(2))) {
+            return s;
         }
         let g = self.poly.gcd(q);
         if g.degree() >= 1 && g.sign_at(&self.lo) != g.sign_at(&self.hi) {
