@@ -5,8 +5,9 @@
 //! Arcs are written in the receiver's chart (u, v) with exact rational
 //! coefficients. An arc's ends are exact algebraic points named by their
 //! abscissa in the decomposition's sheared chart (`x = u + shear v`, the
-//! receiver's `shear`), rational or a root of a square-free quadratic with
-//! an isolating interval, on the arc's branch; each end also has a
+//! receiver's `shear`), rational or a root of a square-free polynomial of
+//! degree two to four (conic-conic meets) with an isolating interval, on
+//! the arc's branch; each end also has a
 //! certified binary64 box of its chart coordinates.
 
 use crate::io::number::{nearest_f64, to_exact_string};
@@ -208,11 +209,16 @@ pub fn regions_json(scene: &Scene<Rational>, regions: &[ReceiverRegions]) -> Val
                     Value::Array(r.of_class(c).map(|k| component_json(scene, r, k)).collect()),
                 );
             }
+            let meets = r.conic_meets();
             json!({
                 "name": scene.receivers[r.receiver].name,
                 "shear": s(&r.shear),
                 "curves": r.curves.len(),
                 "cells": r.cells.len(),
+                "conic_meets": {
+                    "events": meets.0,
+                    "degree_above_two": meets.1,
+                },
                 "classes": classes,
             })
         })
