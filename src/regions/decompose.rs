@@ -27,11 +27,11 @@
 //!    ones by enclosures, where only values known to coincide, from the
 //!    event that created the abscissa, may overlap).
 //!
-//! Two conics of one trapezoid are never intersected: with at most two
-//! occluders active in a trapezoid the only conics are `a_1 = b_2` and
-//! `a_2 = b_1`, which meet only where `a_1 = b_1` (docs/regions.md), never
-//! inside a trapezoid; a trapezoid where three or more occluders are
-//! active and a conic appears is reported as unsupported.
+//! Two conics of one trapezoid meet at roots of a quartic (their
+//! resultant in y), real algebraic numbers (`algebraic::Real`), each with
+//! the pairs of branches that meet there (`Curve::meets_conic`); with at
+//! most two occluders active they never meet inside a trapezoid
+//! (docs/regions.md, "Conic-conic meets").
 
 use super::algebra::{rational_between, Iv, Quad};
 use super::algebraic::{between, Real};
@@ -1361,6 +1361,23 @@ fn trapezoid(
             Item::B(b) => b.sign,
             _ => 0,
         };
+        // the trapezoid's curves (for the ordinates of conic-conic meets)
+        let here: HashMap<usize, Curve> = ids
+            .iter()
+            .chain([&bottom.curve, &top.curve])
+            .map(|&i| (i, ctx.curves[i].clone()))
+            .collect();
+        // A meet of two branches at x is a cut only when its point may be
+        // inside the trapezoid: not when the branch's enclosure there lies
+        // wholly below the bottom's or above the top's (enclosures that
+        // separate decide; otherwise the meet is kept, which is harmless).
+        let inside = |it: &Item, xi: Iv| -> bool {
+            let Item::B(b) = it else { return true };
+            let y = here[&b.curve].branch_interval(b.sign, xi);
+            let yb = here[&bottom.curve].branch_interval(0, xi);
+            let yt = here[&top.curve].branch_interval(0, xi);
+            !(y.hi < yb.lo || y.lo > yt.hi)
+        };
         // every meet of `v` strictly inside (x0, x1), for the pairs of
         // items of the two curves that meet there
         let mut push = |v: &[Meet], items_a: &[Item], items_b: &[Item]| {
@@ -1391,7 +1408,7 @@ fn trapezoid(
                     for b in items_b {
                         let known = match &m.pairs {
                             None => true,
-                            Some(ps) => ps.contains(&(sign_of(a), sign_of(b))),
+                            Some(ps) => ps.contains(&(sign_of(a), sign_of(b))) && inside(a, *xi),
                         };
                         if known {
                             pairs.push((*a, *b));
