@@ -26,6 +26,10 @@ fn r(n: i64) -> Rational {
     Rational::from_integer(BigInt::from(n))
 }
 
+/// A meet of two conics: its abscissa and the pairs of branch signs
+/// (first conic's, second's) that meet there.
+pub type ConicMeet = (Real, Vec<(i8, i8)>);
+
 /// A line or conic, `[A, B, C, D, E, F]` as in the module docs.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
 pub struct Curve {
@@ -216,7 +220,7 @@ impl Curve {
     /// `S1 = 0` also `S0 = 0`: the two quadratics in y are proportional,
     /// so they share both roots, real when `disc(x) >= 0`; the branch of
     /// sign s of `g` is the one of sign `s sign(a2) sign(b2)` of `h`.
-    pub fn meets_conic(&self, other: &Curve) -> Option<Vec<(Real, Vec<(i8, i8)>)>> {
+    pub fn meets_conic(&self, other: &Curve) -> Option<Vec<ConicMeet>> {
         let parts = |g: &Curve| {
             let [a, b, c, d, e, f] = g.c.clone();
             (
