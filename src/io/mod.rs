@@ -2,6 +2,7 @@
 //! and SVG pictures (docs/formats.md), and the XML escape they share.
 
 pub mod files;
+pub(crate) mod json;
 pub mod number;
 pub mod output;
 pub mod pretty;

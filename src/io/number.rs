@@ -284,10 +284,9 @@ pub fn parse_exact_str_within(s: &str, max_len: usize) -> Result<Rational, Numbe
 /// The meaning of a JSON number is the IEEE-754 binary64 value nearest to its
 /// decimal text, so `0.1` denotes exactly `3602879701896397/36028797018963968`.
 /// A number outside the binary64 range (such as `1e400`) is rejected; `-0`
-/// becomes `0`. Requires serde_json's `arbitrary_precision` feature, which
-/// keeps the literal text of numbers.
-pub fn from_json_number(n: &serde_json::Number) -> Result<Rational, NumberError> {
-    let text = n.as_str();
+/// becomes `0`. `text` is the number's literal JSON text, as the readers'
+/// JSON tree keeps it.
+pub fn from_json_number(text: &str) -> Result<Rational, NumberError> {
     let value: f64 = text
         .parse()
         .map_err(|_| NumberError::InvalidJsonNumber { text: quote(text) })?;
@@ -538,9 +537,11 @@ mod tests {
         }
     }
 
-    fn json_number(text: &str) -> serde_json::Number {
+    /// The literal text serde_json keeps of a JSON number (what the readers
+    /// pass on), checked to be one.
+    fn json_number(text: &str) -> String {
         match serde_json::from_str::<serde_json::Value>(text) {
-            Ok(serde_json::Value::Number(n)) => n,
+            Ok(serde_json::Value::Number(n)) => n.as_str().to_owned(),
             other => panic!("not a number: {other:?}"),
         }
     }

@@ -45,6 +45,8 @@ use std::fmt;
 
 use serde_json::{Map, Value};
 
+use super::json::{self, Json, Object};
+
 use super::number::{
     check_range, from_json_number, parse_exact_str, quote, to_exact_string, NumberError, Rational,
 };
@@ -445,54 +447,44 @@ fn duplicate_key(text: &str) -> Option<SceneError> {
 /// Parses JSON text for the readers: the size limit, a leading byte-order
 /// mark skipped, serde_json's syntax errors with line and column, and
 /// repeated keys refused.
-pub(super) fn read_json(text: &str) -> Result<Value, SceneError> {
+pub(super) fn read_json(text: &str) -> Result<Json<'_>, SceneError> {
     let root = Path::Root;
     if text.len() > MAX_DOCUMENT_BYTES {
         return Err(root.error(SceneErrorKind::DocumentTooLarge { size: text.len() }));
     }
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let value: Value = serde_json::from_str(text).map_err(|e| {
+    let parsed = json::parse(text).map_err(|e| {
         root.error(SceneErrorKind::Syntax {
             line: e.line(),
             column: e.column(),
             message: e.to_string(),
         })
     })?;
-    match duplicate_key(text) {
-        Some(e) => Err(e),
-        None => Ok(value),
+    if parsed.repeated_key {
+        if let Some(e) = duplicate_key(text) {
+            return Err(e);
+        }
     }
+    Ok(parsed.value)
 }
 
-/// The JSON type of a value, for error messages.
-fn type_name(v: &Value) -> &'static str {
-    match v {
-        Value::Null => "null",
-        Value::Bool(_) => "a boolean",
-        Value::Number(_) => "a number",
-        Value::String(_) => "a string",
-        Value::Array(_) => "an array",
-        Value::Object(_) => "an object",
-    }
-}
-
-pub(super) fn wrong_type(path: &Path<'_>, expected: &'static str, found: &Value) -> SceneError {
+pub(super) fn wrong_type(path: &Path<'_>, expected: &'static str, found: &Json<'_>) -> SceneError {
     path.error(SceneErrorKind::WrongType {
         expected,
-        found: type_name(found),
+        found: found.type_name(),
     })
 }
 
 /// Checks that `v` is an object with only `allowed` fields.
-pub(super) fn as_object<'v>(
-    v: &'v Value,
+pub(super) fn as_object<'v, 't>(
+    v: &'v Json<'t>,
     path: &Path<'_>,
     allowed: &'static [&'static str],
-) -> Result<&'v Map<String, Value>, SceneError> {
-    let Value::Object(map) = v else {
+) -> Result<&'v Object<'t>, SceneError> {
+    let Json::Object(map) = v else {
         return Err(wrong_type(path, "an object", v));
     };
-    if let Some(field) = map.keys().find(|k| !allowed.contains(&k.as_str())) {
+    if let Some(field) = map.keys().find(|k| !allowed.contains(k)) {
         return Err(path.error(SceneErrorKind::UnknownField {
             field: quote(field),
             allowed,
@@ -501,11 +493,11 @@ pub(super) fn as_object<'v>(
     Ok(map)
 }
 
-pub(super) fn required<'v>(
-    map: &'v Map<String, Value>,
+pub(super) fn required<'v, 't>(
+    map: &'v Object<'t>,
     path: &Path<'_>,
     field: &'static str,
-) -> Result<&'v Value, SceneError> {
+) -> Result<&'v Json<'t>, SceneError> {
     map.get(field)
         .ok_or_else(|| path.error(SceneErrorKind::MissingField { field }))
 }
@@ -513,10 +505,10 @@ pub(super) fn required<'v>(
 /// The required field `field` of `map` (the object at `path`), parsed
 /// by `parse` at the field's own path.
 fn parse_field<T>(
-    map: &Map<String, Value>,
+    map: &Object<'_>,
     path: &Path<'_>,
     field: &'static str,
-    parse: impl FnOnce(&Value, &Path<'_>) -> Result<T, SceneError>,
+    parse: impl FnOnce(&Json<'_>, &Path<'_>) -> Result<T, SceneError>,
 ) -> Result<T, SceneError> {
     parse(required(map, path, field)?, &path.field(field))
 }
@@ -524,27 +516,30 @@ fn parse_field<T>(
 /// The optional field `field` of `map` (the object at `path`): `None`
 /// when absent, else parsed by `parse` at the field's own path.
 fn parse_optional<T>(
-    map: &Map<String, Value>,
+    map: &Object<'_>,
     path: &Path<'_>,
     field: &'static str,
-    parse: impl FnOnce(&Value, &Path<'_>) -> Result<T, SceneError>,
+    parse: impl FnOnce(&Json<'_>, &Path<'_>) -> Result<T, SceneError>,
 ) -> Result<Option<T>, SceneError> {
     map.get(field)
         .map(|v| parse(v, &path.field(field)))
         .transpose()
 }
 
-pub(super) fn as_array<'v>(v: &'v Value, path: &Path<'_>) -> Result<&'v [Value], SceneError> {
+pub(super) fn as_array<'v, 't>(
+    v: &'v Json<'t>,
+    path: &Path<'_>,
+) -> Result<&'v [Json<'t>], SceneError> {
     match v {
-        Value::Array(items) => Ok(items),
+        Json::Array(items) => Ok(items),
         _ => Err(wrong_type(path, "an array", v)),
     }
 }
 
-fn parse_coordinate(v: &Value, path: &Path<'_>) -> Result<Rational, SceneError> {
+fn parse_coordinate(v: &Json<'_>, path: &Path<'_>) -> Result<Rational, SceneError> {
     let q = match v {
-        Value::Number(n) => from_json_number(n),
-        Value::String(s) => parse_exact_str(s),
+        Json::Number(n) => from_json_number(n),
+        Json::String(s) => parse_exact_str(s),
         _ => return Err(wrong_type(path, "a number or a string", v)),
     }
     .map_err(|e| path.error(SceneErrorKind::Coordinate(e)))?;
@@ -552,7 +547,7 @@ fn parse_coordinate(v: &Value, path: &Path<'_>) -> Result<Rational, SceneError> 
     Ok(q)
 }
 
-fn parse_point(v: &Value, path: &Path<'_>) -> Result<Point, SceneError> {
+fn parse_point(v: &Json<'_>, path: &Path<'_>) -> Result<Point, SceneError> {
     let items = as_array(v, path)?;
     let [x, y, z] = items else {
         return Err(path.error(SceneErrorKind::PointArity { len: items.len() }));
@@ -564,7 +559,7 @@ fn parse_point(v: &Value, path: &Path<'_>) -> Result<Point, SceneError> {
     ])
 }
 
-fn parse_points(v: &Value, path: &Path<'_>) -> Result<Vec<Point>, SceneError> {
+fn parse_points(v: &Json<'_>, path: &Path<'_>) -> Result<Vec<Point>, SceneError> {
     as_array(v, path)?
         .iter()
         .enumerate()
@@ -572,11 +567,11 @@ fn parse_points(v: &Value, path: &Path<'_>) -> Result<Vec<Point>, SceneError> {
         .collect()
 }
 
-fn parse_index(v: &Value, path: &Path<'_>) -> Result<usize, SceneError> {
-    let Value::Number(n) = v else {
+fn parse_index(v: &Json<'_>, path: &Path<'_>) -> Result<usize, SceneError> {
+    let Json::Number(n) = v else {
         return Err(wrong_type(path, "a non-negative integer", v));
     };
-    let text = n.as_str();
+    let text: &str = n;
     if text.starts_with('-') {
         return Err(path.error(SceneErrorKind::NegativeIndex { text: quote(text) }));
     }
@@ -597,7 +592,7 @@ fn parse_index(v: &Value, path: &Path<'_>) -> Result<usize, SceneError> {
     usize::try_from(value).map_err(|_| too_large())
 }
 
-fn parse_faces(v: &Value, path: &Path<'_>) -> Result<Vec<Vec<usize>>, SceneError> {
+fn parse_faces(v: &Json<'_>, path: &Path<'_>) -> Result<Vec<Vec<usize>>, SceneError> {
     as_array(v, path)?
         .iter()
         .enumerate()
@@ -612,10 +607,10 @@ fn parse_faces(v: &Value, path: &Path<'_>) -> Result<Vec<Vec<usize>>, SceneError
         .collect()
 }
 
-fn parse_name(v: &Value, path: &Path<'_>) -> Result<String, SceneError> {
+fn parse_name(v: &Json<'_>, path: &Path<'_>) -> Result<String, SceneError> {
     match v {
-        Value::String(s) if s.is_empty() => Err(path.error(SceneErrorKind::EmptyName)),
-        Value::String(s) => Ok(s.clone()),
+        Json::String(s) if s.is_empty() => Err(path.error(SceneErrorKind::EmptyName)),
+        Json::String(s) => Ok(s.to_string()),
         _ => Err(wrong_type(path, "a string", v)),
     }
 }
@@ -641,10 +636,10 @@ impl Named for ReceiverDesc {
 /// surface fields, noting each name already used in `duplicates`: the
 /// objects and their surfaces, in order.
 fn parse_named_list<T: Named>(
-    map: &Map<String, Value>,
+    map: &Object<'_>,
     root: &Path<'_>,
     field: &'static str,
-    parse_item: impl Fn(&Value, &Path<'_>) -> Result<(T, SurfaceDesc), SceneError>,
+    parse_item: impl Fn(&Json<'_>, &Path<'_>) -> Result<(T, SurfaceDesc), SceneError>,
     duplicates: &mut Vec<SceneError>,
 ) -> Result<(Vec<T>, Vec<SurfaceDesc>), SceneError> {
     let v = required(map, root, field)?;
@@ -729,7 +724,7 @@ const FOV: Range = Range {
 };
 
 fn parse_ranged(
-    v: &Value,
+    v: &Json<'_>,
     path: &Path<'_>,
     field: &'static str,
     range: &Range,
@@ -759,14 +754,14 @@ fn parse_ranged(
 }
 
 fn parse_per_face(
-    v: &Value,
+    v: &Json<'_>,
     path: &Path<'_>,
     field: &'static str,
     range: &Range,
     faces: Option<usize>,
 ) -> Result<PerFace, SceneError> {
     match (v, faces) {
-        (Value::Array(items), Some(n)) => {
+        (Json::Array(items), Some(n)) => {
             if items.len() != n {
                 return Err(path.error(SceneErrorKind::PerFaceArity {
                     faces: n,
@@ -780,13 +775,13 @@ fn parse_per_face(
                 .collect::<Result<_, _>>()?;
             Ok(PerFace::Each(values))
         }
-        (Value::Array(_), None) => Err(wrong_type(path, "a number or a string", v)),
+        (Json::Array(_), None) => Err(wrong_type(path, "a number or a string", v)),
         _ => Ok(PerFace::All(parse_ranged(v, path, field, range)?)),
     }
 }
 
 fn parse_surface(
-    map: &Map<String, Value>,
+    map: &Object<'_>,
     path: &Path<'_>,
     faces: Option<usize>,
 ) -> Result<SurfaceDesc, SceneError> {
@@ -802,24 +797,24 @@ fn parse_surface(
     })
 }
 
-fn parse_pixels(v: &Value, path: &Path<'_>, field: &'static str) -> Result<u32, SceneError> {
+fn parse_pixels(v: &Json<'_>, path: &Path<'_>, field: &'static str) -> Result<u32, SceneError> {
     let bad = || {
         path.error(SceneErrorKind::OutOfRange {
             field,
-            value: quote(&v.to_string()),
+            value: quote(&v.to_value().to_string()),
             allowed: "an integer number of pixels in 1..=8192",
         })
     };
-    let Value::Number(n) = v else {
+    let Json::Number(n) = v else {
         return Err(wrong_type(path, "an integer", v));
     };
-    match n.as_str().parse::<u32>() {
+    match n.parse::<u32>() {
         Ok(px) if (1..=8192).contains(&px) => Ok(px),
         _ => Err(bad()),
     }
 }
 
-fn parse_camera(v: &Value, path: &Path<'_>) -> Result<CameraDesc, SceneError> {
+fn parse_camera(v: &Json<'_>, path: &Path<'_>) -> Result<CameraDesc, SceneError> {
     let map = as_object(v, path, CAMERA_FIELDS)?;
     let eye = parse_field(map, path, "eye", parse_point)?;
     let target = parse_field(map, path, "target", parse_point)?;
@@ -840,7 +835,7 @@ fn parse_camera(v: &Value, path: &Path<'_>) -> Result<CameraDesc, SceneError> {
 /// A parsed light with its optional photometric fields.
 type LightParts = (LightDesc, Option<Rational>, Option<String>);
 
-fn parse_light(v: &Value, path: &Path<'_>) -> Result<LightParts, SceneError> {
+fn parse_light(v: &Json<'_>, path: &Path<'_>) -> Result<LightParts, SceneError> {
     let map = as_object(v, path, LIGHT_FIELDS)?;
     let q1 = parse_field(map, path, "q1", parse_point)?;
     let q2 = parse_field(map, path, "q2", parse_point)?;
@@ -849,8 +844,8 @@ fn parse_light(v: &Value, path: &Path<'_>) -> Result<LightParts, SceneError> {
     })?;
     let distribution = match map.get("distribution") {
         None => None,
-        Some(Value::String(s)) if DISTRIBUTIONS.contains(&s.as_str()) => Some(s.clone()),
-        Some(Value::String(s)) => {
+        Some(Json::String(s)) if DISTRIBUTIONS.contains(&&**s) => Some(s.to_string()),
+        Some(Json::String(s)) => {
             return Err(path
                 .field("distribution")
                 .error(SceneErrorKind::UnknownDistribution { found: quote(s) }))
@@ -860,7 +855,10 @@ fn parse_light(v: &Value, path: &Path<'_>) -> Result<LightParts, SceneError> {
     Ok((LightDesc { q1, q2 }, intensity, distribution))
 }
 
-fn parse_occluder(v: &Value, path: &Path<'_>) -> Result<(OccluderDesc, SurfaceDesc), SceneError> {
+fn parse_occluder(
+    v: &Json<'_>,
+    path: &Path<'_>,
+) -> Result<(OccluderDesc, SurfaceDesc), SceneError> {
     let map = as_object(v, path, OCCLUDER_FIELDS)?;
     let name = parse_field(map, path, "name", parse_name)?;
     if let Some(points) = map.get("hull") {
@@ -898,7 +896,10 @@ fn parse_occluder(v: &Value, path: &Path<'_>) -> Result<(OccluderDesc, SurfaceDe
     ))
 }
 
-fn parse_receiver(v: &Value, path: &Path<'_>) -> Result<(ReceiverDesc, SurfaceDesc), SceneError> {
+fn parse_receiver(
+    v: &Json<'_>,
+    path: &Path<'_>,
+) -> Result<(ReceiverDesc, SurfaceDesc), SceneError> {
     let map = as_object(v, path, RECEIVER_FIELDS)?;
     let name = parse_field(map, path, "name", parse_name)?;
     let vertices = parse_field(map, path, "vertices", parse_points)?;
@@ -906,7 +907,7 @@ fn parse_receiver(v: &Value, path: &Path<'_>) -> Result<(ReceiverDesc, SurfaceDe
         None => None,
         Some(v) => {
             let p = path.field("plane_through");
-            let faces = parse_faces(&Value::Array(vec![v.clone()]), &p)?;
+            let faces = parse_faces(&Json::Array(vec![v.clone()]), &p)?;
             match faces[0].as_slice() {
                 &[i, j, k] => Some([i, j, k]),
                 _ => return Err(p.error(SceneErrorKind::PlaneThroughNotThree)),
@@ -948,8 +949,8 @@ pub fn parse_scene_all(text: &str) -> Result<(SceneDesc, Vec<SceneError>), Scene
     let mut duplicates = Vec::new();
     let root = Path::Root;
     let value = read_json(text)?;
-    if let Value::Object(m) = &value {
-        let shadows_format = m.get("format").and_then(Value::as_str) == Some(SHADOWS_FORMAT);
+    if let Json::Object(m) = &value {
+        let shadows_format = m.get("format").and_then(Json::as_str) == Some(SHADOWS_FORMAT);
         let unlabelled_shadows =
             !m.contains_key("format") && m.contains_key("pairs") && !m.contains_key("light");
         if shadows_format || unlabelled_shadows {
@@ -964,8 +965,8 @@ pub fn parse_scene_all(text: &str) -> Result<(SceneDesc, Vec<SceneError>), Scene
     if let Some(format) = map.get("format") {
         let path = root.field("format");
         match format {
-            Value::String(s) if s == FORMAT => {}
-            Value::String(s) => {
+            Json::String(s) if s == FORMAT => {}
+            Json::String(s) => {
                 return Err(path.error(SceneErrorKind::UnsupportedFormat {
                     found: quote(s),
                     expected: FORMAT,
@@ -1014,7 +1015,7 @@ pub fn parse_point_list(text: &str) -> Result<Vec<Point>, SceneError> {
     let root = Path::Root;
     let value = read_json(text)?;
     match &value {
-        Value::Array(_) => parse_points(&value, &root),
+        Json::Array(_) => parse_points(&value, &root),
         _ => {
             let map = as_object(&value, &root, &["points"])?;
             parse_field(map, &root, "points", parse_points)

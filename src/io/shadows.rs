@@ -4,7 +4,7 @@
 //! numbers and even non-finite tokens. The reader walks the JSON with the
 //! scene reader's helpers, so its errors name JSON paths the same way.
 
-use serde_json::{Map, Value};
+use super::json::{self, Json, Object};
 
 use super::number::{
     check_range, from_json_number, parse_exact_str_within, quote, NumberError, Rational,
@@ -38,11 +38,12 @@ pub fn document_kind(text: &str) -> Option<DocumentKind> {
     if text.len() > MAX_DOCUMENT_BYTES {
         return None;
     }
-    let value: Value = serde_json::from_str(&without_non_finite_tokens(text)).ok()?;
-    let map = value.as_object()?;
+    let cleaned = without_non_finite_tokens(text);
+    let parsed = json::parse(&cleaned).ok()?;
+    let map = parsed.value.as_object()?;
     match map.get("format") {
-        Some(Value::String(f)) if f == SCENE_FORMAT => Some(DocumentKind::Scene),
-        Some(Value::String(f)) if f == SHADOWS_FORMAT => Some(DocumentKind::Shadows),
+        Some(Json::String(f)) if f == SCENE_FORMAT => Some(DocumentKind::Scene),
+        Some(Json::String(f)) if f == SHADOWS_FORMAT => Some(DocumentKind::Shadows),
         Some(_) => None,
         None if map.contains_key("pairs") => Some(DocumentKind::Shadows),
         None if map.contains_key("light") => Some(DocumentKind::Scene),
@@ -185,17 +186,17 @@ pub fn without_non_finite_tokens(text: &str) -> std::borrow::Cow<'_, str> {
 /// broken number (a failing candidate), `Err` a value that is not a number
 /// at all (unusable input).
 fn candidate_number(
-    v: &Value,
+    v: &Json<'_>,
     path: &Path<'_>,
     limits: &ShadowLimits,
 ) -> Result<Result<Rational, String>, SceneError> {
     let q = match v {
-        Value::Null => return Ok(Err("null (not a finite number)".into())),
-        Value::String(s) if matches!(s.as_str(), "NaN" | "Infinity" | "-Infinity") => {
+        Json::Null => return Ok(Err("null (not a finite number)".into())),
+        Json::String(s) if matches!(&**s, "NaN" | "Infinity" | "-Infinity") => {
             return Ok(Err(format!("{s} (not a finite number)")))
         }
-        Value::String(s) => parse_exact_str_within(s, limits.max_number_len),
-        Value::Number(n) => from_json_number(n),
+        Json::String(s) => parse_exact_str_within(s, limits.max_number_len),
+        Json::Number(n) => from_json_number(n),
         _ => return Err(wrong_type(path, "a number or a string", v)),
     };
     let q = match q {
@@ -211,11 +212,11 @@ fn candidate_number(
 }
 
 fn parse_region(
-    v: &Value,
+    v: &Json<'_>,
     path: &Path<'_>,
     limits: &ShadowLimits,
 ) -> Result<RegionDoc, SceneError> {
-    let Value::Object(map) = v else {
+    let Json::Object(map) = v else {
         return Err(wrong_type(path, "an object", v));
     };
     let vpath = path.field("vertices");
@@ -268,12 +269,12 @@ fn parse_region(
 }
 
 fn string_field(
-    map: &Map<String, Value>,
+    map: &Object<'_>,
     path: &Path<'_>,
     field: &'static str,
 ) -> Result<String, SceneError> {
     match required(map, path, field)? {
-        Value::String(s) => Ok(s.clone()),
+        Json::String(s) => Ok(s.to_string()),
         other => Err(wrong_type(&path.field(field), "a string", other)),
     }
 }
@@ -294,8 +295,9 @@ pub fn parse_shadows_with(text: &str, limits: &ShadowLimits) -> Result<ShadowsDo
         return Err(root.error(SceneErrorKind::DocumentTooLarge { size: text.len() }));
     }
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let value = read_json(&without_non_finite_tokens(text))?;
-    let Value::Object(map) = &value else {
+    let cleaned = without_non_finite_tokens(text);
+    let value = read_json(&cleaned)?;
+    let Json::Object(map) = &value else {
         return Err(wrong_type(&root, "an object", &value));
     };
     let scene_error = || {
@@ -313,9 +315,9 @@ pub fn parse_shadows_with(text: &str, limits: &ShadowLimits) -> Result<ShadowsDo
         Some(format) => {
             let path = root.field("format");
             match format {
-                Value::String(s) if s == SHADOWS_FORMAT => {}
-                Value::String(s) if s == SCENE_FORMAT => return Err(scene_error()),
-                Value::String(s) => {
+                Json::String(s) if s == SHADOWS_FORMAT => {}
+                Json::String(s) if s == SCENE_FORMAT => return Err(scene_error()),
+                Json::String(s) => {
                     return Err(path.error(SceneErrorKind::UnsupportedFormat {
                         found: quote(s),
                         expected: SHADOWS_FORMAT,
@@ -330,11 +332,11 @@ pub fn parse_shadows_with(text: &str, limits: &ShadowLimits) -> Result<ShadowsDo
     let mut pairs = Vec::with_capacity(items.len());
     for (i, item) in items.iter().enumerate() {
         let path = pairs_path.index(i);
-        let Value::Object(m) = item else {
+        let Json::Object(m) = item else {
             return Err(wrong_type(&path, "an object", item));
         };
         let reason = match m.get("reason") {
-            Some(Value::String(s)) => Some(s.clone()),
+            Some(Json::String(s)) => Some(s.to_string()),
             _ => None,
         };
         pairs.push(PairDoc {
