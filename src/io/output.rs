@@ -1,10 +1,13 @@
 //! The shadow format `penumbra-shadows/1` (docs/formats.md).
 
 use super::number::{nearest_f64, reduced_string};
-use crate::kernel::{next_down, next_up, Fraction, Point3, Rational, Scalar};
+use crate::kernel::{gcd, next_down, next_up, Fraction, Point3, Rational, Scalar};
 use crate::model::scene::Scene;
 use crate::shadow::pipeline::{Case, PairShadow};
+use num_bigint::BigInt;
+use num_integer::Integer;
 use num_traits::Signed;
+use num_traits::{One, Zero};
 use rayon::prelude::*;
 use serde_json::{json, Map, Value};
 
@@ -22,6 +25,59 @@ pub fn area_squared<N: Scalar>(pts: &[Point3<N>]) -> N {
         s = s.add(&pts[i].cross(&pts[(i + 1) % pts.len()]));
     }
     s.dot(&s) / N::from_rational(&Rational::from_integer(4.into()))
+}
+
+/// [`area_squared`] of exact vertices, over one common denominator: the
+/// same value, reduced, without the term-by-term fractions.
+///
+/// With `D` the least common multiple of every coordinate's denominator and
+/// `X_i = D v_i` (integer points), `sum v_i x v_(i+1) = S / D^2` for the
+/// integer vector `S = sum X_i x X_(i+1)`, so the value is
+/// `|S|^2 / (4 D^4)`. The only primes that can divide that denominator are
+/// 2 and those of `D`, so the fraction is in lowest terms as soon as the
+/// numerator is odd and prime to `D` (one remainder and one gcd of numbers
+/// of `D`'s size); otherwise one gcd of the two reduces it. Term by term
+/// (as `area_squared` does on rationals, or on the filtered kernel's
+/// unreduced fractions) every sum multiplies denominators, and the output's
+/// areas were a fifth of a shadow run.
+pub fn area_squared_exact(pts: &[Point3<Rational>]) -> Rational {
+    if pts.len() < 3 {
+        return <Rational as Zero>::zero();
+    }
+    let coords = || pts.iter().flat_map(|p| [&p.x, &p.y, &p.z]);
+    let mut d = BigInt::one();
+    for q in coords() {
+        let den = q.denom();
+        if den.is_one() || (&d % den).is_zero() {
+            continue;
+        }
+        let g = BigInt::from(gcd(d.magnitude(), den.magnitude()));
+        d = &d / &g * den;
+    }
+    let integer = |q: &Rational| q.numer() * (&d / q.denom());
+    let xs: Vec<[BigInt; 3]> = pts
+        .iter()
+        .map(|p| [integer(&p.x), integer(&p.y), integer(&p.z)])
+        .collect();
+    let mut sum = [BigInt::zero(), BigInt::zero(), BigInt::zero()];
+    for i in 0..xs.len() {
+        let (a, b) = (&xs[i], &xs[(i + 1) % xs.len()]);
+        sum[0] += &a[1] * &b[2] - &a[2] * &b[1];
+        sum[1] += &a[2] * &b[0] - &a[0] * &b[2];
+        sum[2] += &a[0] * &b[1] - &a[1] * &b[0];
+    }
+    let num: BigInt = sum.iter().map(|c| c * c).sum();
+    if num.is_zero() {
+        return <Rational as Zero>::zero();
+    }
+    let d2 = &d * &d;
+    let den = (&d2 * &d2) << 2u32;
+    let reduced = num.is_odd() && gcd((&num % &d).magnitude(), d.magnitude()).is_one();
+    if reduced {
+        return Rational::new_raw(num, den);
+    }
+    let g = BigInt::from(gcd(num.magnitude(), den.magnitude()));
+    Rational::new_raw(num / &g, den / &g)
 }
 
 /// The binary64 value nearest to the square root of a non-negative rational
@@ -84,16 +140,46 @@ fn f64_value(v: f64) -> Value {
 
 /// A region as the format's object.
 pub fn region_json<N: Scalar>(pts: &[Point3<N>]) -> Value {
-    let vertices: Vec<Value> = pts
-        .iter()
-        .map(|p| json!([exact_string(&p.x), exact_string(&p.y), exact_string(&p.z)]))
-        .collect();
+    // Exact kernels: each coordinate's rational once, for its string and
+    // for the area. (The f64 kernel's area is its own rounded arithmetic.)
+    let exact: Option<Vec<Point3<Rational>>> = if N::EXACT {
+        pts.iter()
+            .map(|p| {
+                Some(Point3::new(
+                    p.x.to_rational()?,
+                    p.y.to_rational()?,
+                    p.z.to_rational()?,
+                ))
+            })
+            .collect()
+    } else {
+        None
+    };
+    let vertices: Vec<Value> = match &exact {
+        Some(e) => e
+            .iter()
+            .map(|p| {
+                json!([
+                    reduced_string(&p.x),
+                    reduced_string(&p.y),
+                    reduced_string(&p.z)
+                ])
+            })
+            .collect(),
+        None => pts
+            .iter()
+            .map(|p| json!([exact_string(&p.x), exact_string(&p.y), exact_string(&p.z)]))
+            .collect(),
+    };
     let vertices_f64: Vec<Value> = pts
         .iter()
         .map(|p| Value::Array(p.to_f64().iter().map(|&v| f64_value(v)).collect()))
         .collect();
-    let a2 = area_squared(pts);
-    let (a2s, area) = match a2.to_rational() {
+    let a2 = match &exact {
+        Some(e) => Some(area_squared_exact(e)),
+        None => area_squared(pts).to_rational(),
+    };
+    let (a2s, area) = match a2 {
         Some(q) => (reduced_string(&q), sqrt_nearest(&q)),
         None => ("NaN".to_string(), f64::NAN),
     };
@@ -203,6 +289,77 @@ pub fn shadows_json<N: Scalar>(scene: &Scene<N>, pairs: &[PairShadow<N>], kernel
 mod tests {
     use super::*;
     use num_bigint::BigInt;
+
+    /// The common-denominator area equals the term-by-term one on rationals
+    /// (an independent construction: `area_squared` reduces after every
+    /// operation) on random vertex lists: dyadic, decimal and odd
+    /// denominators, shared and distinct, planar or not, degenerate ones,
+    /// and integers; both reduced branches are reached.
+    #[test]
+    fn common_denominator_area_is_the_term_by_term_area() {
+        let mut rng = crate::rng::SplitMix64(0x5eed_a7ea);
+        let dens = [1i64, 2, 4, 3, 5, 7, 9, 10, 1024, 999_983, 6, 12];
+        let mut odd_prime = 0;
+        let mut gcd_needed = 0;
+        for case in 0..600 {
+            let n = (rng.next_u64() % 9) as usize;
+            let shared = rng.next_u64() % 3 == 0;
+            let d0 = dens[(rng.next_u64() % dens.len() as u64) as usize];
+            let mut coord = |axis: usize| {
+                let num = (rng.next_u64() % 2001) as i64 - 1000;
+                let den = if shared || (case % 5 == 0 && axis == 2) {
+                    d0
+                } else {
+                    dens[(rng.next_u64() % dens.len() as u64) as usize]
+                };
+                Rational::new(BigInt::from(num), BigInt::from(den))
+            };
+            let mut pts: Vec<Point3<Rational>> = (0..n)
+                .map(|_| Point3::new(coord(0), coord(1), coord(2)))
+                .collect();
+            if case % 7 == 0 {
+                // planar: a receiver-like polygon on z = const
+                for p in &mut pts {
+                    p.z = Rational::new(BigInt::from(3), BigInt::from(7));
+                }
+            }
+            if case % 11 == 0 && n > 1 {
+                // a repeated vertex and a collinear list
+                pts[1] = pts[0].clone();
+            }
+            let fast = area_squared_exact(&pts);
+            let slow: Rational = area_squared(&pts);
+            assert_eq!(fast, slow, "case {case}: {pts:?}");
+            // the result is in lowest terms with a positive denominator
+            assert!(fast.denom() > &BigInt::from(0));
+            assert_eq!(
+                gcd(fast.numer().magnitude(), fast.denom().magnitude()),
+                if fast.numer() == &BigInt::from(0) {
+                    fast.denom().magnitude().clone()
+                } else {
+                    num_bigint::BigUint::from(1u32)
+                }
+            );
+            if !fast.is_zero() {
+                // 4 D^4 (D by num-integer's lcm): the denominator before any
+                // reduction; both outcomes must occur
+                let d = pts
+                    .iter()
+                    .flat_map(|p| [&p.x, &p.y, &p.z])
+                    .fold(BigInt::from(1), |d, q| d.lcm(q.denom()));
+                let d2 = &d * &d;
+                if fast.denom() == &((&d2 * &d2) << 2u32) {
+                    odd_prime += 1;
+                } else {
+                    gcd_needed += 1;
+                }
+            }
+        }
+        assert!(
+            odd_prime > 50 && gcd_needed > 50,
+            "{odd_prime} {gcd_needed}"
+        );
+    }
 
     /// `sqrt_nearest` against an independent reference: the integer square
     /// root of `q 2^400` (`sqrt(q)` to 200 bits below the point), rounded

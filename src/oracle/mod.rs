@@ -940,7 +940,7 @@ pub fn check(scene: &Scene<Rational>, candidate: &ShadowsDoc, tol: &Tolerances) 
 /// the size of the answer, so a candidate cannot make the check much dearer
 /// than computing the answer, while every exact value of the answer is read.
 pub fn candidate_limits(exact: &[PairShadow<Rational>]) -> ShadowLimits {
-    use crate::io::output::area_squared;
+    use crate::io::output::area_squared_exact;
     // Decimal digits of an integer of `bits` bits: at most
     // floor(bits log10 2) + 1 <= bits * 0.30103 + 1.
     let digits = |bits: u64| (bits.saturating_mul(30_103) / 100_000 + 1) as usize;
@@ -953,7 +953,7 @@ pub fn candidate_limits(exact: &[PairShadow<Rational>]) -> ShadowLimits {
                     longest = longest.max(len(c));
                 }
             }
-            longest = longest.max(len(&area_squared(region)));
+            longest = longest.max(len(&area_squared_exact(region)));
         }
     }
     ShadowLimits {

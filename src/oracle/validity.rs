@@ -7,7 +7,7 @@
 use super::approx::Cycle;
 use super::geom::{point3, twice_area, Metric, P2, P3};
 use super::{Defect, Findings, Note, Orientation, Region};
-use crate::io::output::area_squared;
+use crate::io::output::area_squared_exact;
 use crate::kernel::{orient2d, Rational, Sign};
 use crate::model::scene::Receiver;
 use num_traits::{Signed, Zero};
@@ -69,7 +69,7 @@ pub(crate) fn analyse(
         found.notes.push(Note::NotCanonicalStart { region });
     }
     if let Some(declared) = declared_area_sq {
-        let computed = area_squared(&raw);
+        let computed = area_squared_exact(&raw);
         if &computed != declared {
             found.notes.push(Note::AreaSqMismatch {
                 region,
