@@ -5,7 +5,6 @@ use crate::kernel::{gcd, next_down, next_up, Fraction, Point3, Rational, Scalar}
 use crate::model::scene::Scene;
 use crate::shadow::pipeline::{Case, PairShadow};
 use num_bigint::BigInt;
-use num_integer::Integer;
 use num_traits::Signed;
 use num_traits::{One, Zero};
 use rayon::prelude::*;
@@ -34,9 +33,9 @@ pub fn area_squared<N: Scalar>(pts: &[Point3<N>]) -> N {
 /// `X_i = D v_i` (integer points), `sum v_i x v_(i+1) = S / D^2` for the
 /// integer vector `S = sum X_i x X_(i+1)`, so the value is
 /// `|S|^2 / (4 D^4)`. The only primes that can divide that denominator are
-/// 2 and those of `D`, so the fraction is in lowest terms as soon as the
-/// numerator is odd and prime to `D` (one remainder and one gcd of numbers
-/// of `D`'s size); otherwise one gcd of the two reduces it. Term by term
+/// 2 and those of `D`, so the reduction needs gcds of numbers of `D`'s size
+/// only ([`lowest_terms`]), not of the whole numerator and denominator.
+/// Term by term
 /// (as `area_squared` does on rationals, or on the filtered kernel's
 /// unreduced fractions) every sum multiplies denominators, and the output's
 /// areas were a fifth of a shadow run.
@@ -44,15 +43,19 @@ pub fn area_squared_exact(pts: &[Point3<Rational>]) -> Rational {
     if pts.len() < 3 {
         return <Rational as Zero>::zero();
     }
-    let coords = || pts.iter().flat_map(|p| [&p.x, &p.y, &p.z]);
     let mut d = BigInt::one();
-    for q in coords() {
+    for q in pts.iter().flat_map(|p| [&p.x, &p.y, &p.z]) {
         let den = q.denom();
-        if den.is_one() || (&d % den).is_zero() {
+        if den.is_one() {
             continue;
         }
-        let g = BigInt::from(gcd(d.magnitude(), den.magnitude()));
-        d = &d / &g * den;
+        // lcm(d, den) = d (den / gcd(d, den)), with gcd(d, den) =
+        // gcd(den, d mod den) on numbers of den's size
+        let r = &d % den;
+        if r.is_zero() {
+            continue;
+        }
+        d *= den / BigInt::from(gcd(den.magnitude(), r.magnitude()));
     }
     let integer = |q: &Rational| q.numer() * (&d / q.denom());
     let xs: Vec<[BigInt; 3]> = pts
@@ -66,18 +69,51 @@ pub fn area_squared_exact(pts: &[Point3<Rational>]) -> Rational {
         sum[1] += &a[2] * &b[0] - &a[0] * &b[2];
         sum[2] += &a[0] * &b[1] - &a[1] * &b[0];
     }
-    let num: BigInt = sum.iter().map(|c| c * c).sum();
-    if num.is_zero() {
-        return <Rational as Zero>::zero();
-    }
     let d2 = &d * &d;
-    let den = (&d2 * &d2) << 2u32;
-    let reduced = num.is_odd() && gcd((&num % &d).magnitude(), d.magnitude()).is_one();
-    if reduced {
-        return Rational::new_raw(num, den);
+    let nonzero: Vec<&BigInt> = sum.iter().filter(|c| !c.is_zero()).collect();
+    match nonzero.as_slice() {
+        [] => <Rational as Zero>::zero(),
+        // an axis-aligned plane (floors, walls): the value is the square of
+        // `S_c / (2 D^2)`, and the square of a fraction in lowest terms is
+        // in lowest terms, so only the half-size fraction is reduced
+        [c] => {
+            let (n, d) = lowest_terms(c.abs(), &d2 << 1u32, &d);
+            Rational::new_raw(&n * &n, &d * &d)
+        }
+        _ => {
+            let num: BigInt = sum.iter().map(|c| c * c).sum();
+            let (n, d) = lowest_terms(num, (&d2 * &d2) << 2u32, &d);
+            Rational::new_raw(n, d)
+        }
     }
-    let g = BigInt::from(gcd(num.magnitude(), den.magnitude()));
-    Rational::new_raw(num / &g, den / &g)
+}
+
+/// `num / den` in lowest terms, for `num > 0` and a `den` whose odd primes
+/// all divide `d`: powers of two first; then every odd prime common to both
+/// divides `h = gcd(num, d_odd)`, and after dividing both by
+/// `c = gcd(h, den, num)`, a prime still common was common before, so it
+/// divides `c`: continue with `h = c` until `c` is 1. Each step removes a
+/// factor, and every gcd is of numbers of `d`'s size or less.
+fn lowest_terms(mut num: BigInt, mut den: BigInt, d: &BigInt) -> (BigInt, BigInt) {
+    let twos = num
+        .trailing_zeros()
+        .unwrap_or(0)
+        .min(den.trailing_zeros().unwrap_or(0));
+    num >>= twos;
+    den >>= twos;
+    let d_odd = d >> d.trailing_zeros().unwrap_or(0);
+    let mut h = BigInt::from(gcd((&num % &d_odd).magnitude(), d_odd.magnitude()));
+    while !h.is_one() {
+        let c = BigInt::from(gcd(h.magnitude(), (&den % &h).magnitude()));
+        let c = BigInt::from(gcd(c.magnitude(), (&num % &c).magnitude()));
+        if c.is_one() {
+            break;
+        }
+        num /= &c;
+        den /= &c;
+        h = c;
+    }
+    (num, den)
 }
 
 /// The binary64 value nearest to the square root of a non-negative rational
@@ -297,6 +333,7 @@ mod tests {
     /// and integers; both reduced branches are reached.
     #[test]
     fn common_denominator_area_is_the_term_by_term_area() {
+        use num_integer::Integer;
         let mut rng = crate::rng::SplitMix64(0x5eed_a7ea);
         let dens = [1i64, 2, 4, 3, 5, 7, 9, 10, 1024, 999_983, 6, 12];
         let mut odd_prime = 0;
