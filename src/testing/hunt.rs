@@ -632,7 +632,8 @@ impl Pass {
     }
 }
 
-/// The passes of a round; the rounds go on until one keeps nothing.
+/// The passes of the first round, in order: the scene's structure first
+/// (what is removed makes every later run cheaper), then its numbers.
 const PASSES: [Pass; 9] = [
     Pass::RemoveOccluder,
     Pass::RemoveReceiver,
@@ -645,9 +646,59 @@ const PASSES: [Pass; 9] = [
     Pass::Light,
 ];
 
+/// The passes of every later round: the numbers before the removals of
+/// points and receiver vertices. A round after the first exists because
+/// the one before kept something, most often a number (a shorter light
+/// lets the receivers shrink and round further); when the numbers come
+/// first, those steps are taken before the removals are tried again, so
+/// the removals' misses (one run per point that stays) are made once on
+/// the scene the next round starts with and the confirming round meets
+/// them in the cache of verdicts. The first round keeps the structure
+/// first: tried there, the numbers before the removals gave a larger
+/// minimal scene in more runs (docs/hunt.md, section 6).
+const LATER_PASSES: [Pass; 9] = [
+    Pass::RemoveOccluder,
+    Pass::RemoveReceiver,
+    Pass::HullOfBox,
+    Pass::Rescale,
+    Pass::RoundGroups,
+    Pass::HalveReceivers,
+    Pass::Light,
+    Pass::DropHullPoint,
+    Pass::DropReceiverVertex,
+];
+
+/// The passes of round `round` (from 0).
+fn round_passes(round: usize) -> &'static [Pass; 9] {
+    if round == 0 {
+        &PASSES
+    } else {
+        &LATER_PASSES
+    }
+}
+
 /// The pass run once after the rounds: one candidate per coordinate and
 /// value tried, so repeating it would cost a run per coordinate a round.
 const FINAL_PASS: Pass = Pass::RoundPoints;
+
+/// Every pass in the order of [`ShrinkStats::passes`].
+const STAT_ORDER: [Pass; 10] = [
+    Pass::RemoveOccluder,
+    Pass::RemoveReceiver,
+    Pass::HullOfBox,
+    Pass::DropHullPoint,
+    Pass::DropReceiverVertex,
+    Pass::Rescale,
+    Pass::RoundGroups,
+    Pass::HalveReceivers,
+    Pass::Light,
+    Pass::RoundPoints,
+];
+
+/// The index of `pass` in [`ShrinkStats::passes`].
+fn stat_index(pass: Pass) -> usize {
+    STAT_ORDER.iter().position(|p| *p == pass).unwrap_or(0)
+}
 
 /// The fractional bits tried when rounding, short dyadics first.
 const DYADIC_BITS: [u32; 12] = [0, 1, 2, 3, 4, 6, 8, 12, 16, 24, 32, 48];
@@ -947,6 +998,23 @@ fn gallops(pass: Pass) -> bool {
     )
 }
 
+/// The kept steps in a row at one place of a galloping pass after which
+/// it takes twice as many items at once. The points of a generated hull
+/// that can go are mostly alone between points that must stay, so a pair
+/// tried after one kept point is mostly a miss that costs a run and finds
+/// nothing (on the hunts of docs/hunt.md, section 7, eight pairs in ten);
+/// after two kept points in a row a run of droppable points is likely,
+/// and the chunks double from there. The other galloping passes double
+/// after one kept step: two occluders or receivers, or a receiver halved
+/// twice, are as likely to go as one.
+fn gallop_after(pass: Pass) -> usize {
+    if pass == Pass::DropHullPoint {
+        2
+    } else {
+        1
+    }
+}
+
 /// A verdict as the shrinker keeps it: the failure when the scene fails
 /// with the kind kept, `None` otherwise.
 type Kept = Option<Box<Failure>>;
@@ -962,7 +1030,9 @@ type Kept = Option<Box<Failure>>;
 struct Cursor {
     current: SceneDesc,
     size: SceneSize,
-    /// Index into [`PASSES`]; `PASSES.len()` is the final pass.
+    /// The round (from 0): which order of passes ([`round_passes`]).
+    round: usize,
+    /// Index into the round's passes; their number is the final pass.
     pass: usize,
     /// Position in the pass's candidates.
     at: usize,
@@ -973,6 +1043,11 @@ struct Cursor {
     changed: bool,
     /// The last verdict was a kept step (what a look-ahead assumes next).
     last_kept: bool,
+    /// Kept steps in a row at this place of a galloping pass.
+    streak: usize,
+    /// Verdicts on the candidates that followed a kept step in a galloping
+    /// pass: how many were kept, how many not (the look-ahead's guess).
+    after_kept: (usize, usize),
     done: bool,
     /// The failure kept needs a pair ([`FailureKind::needs_pair`]):
     /// candidates without one are misses known in advance, never run.
@@ -980,10 +1055,11 @@ struct Cursor {
     /// Candidates passed over as such misses.
     foregone: usize,
     /// The candidates of (pass, chunk) for the current scene.
-    list: Option<(usize, usize, Arc<Vec<SceneDesc>>)>,
+    list: Option<(Pass, usize, Arc<Vec<SceneDesc>>)>,
 }
 
-/// A candidate to judge: where the cursor was and the scene.
+/// A candidate to judge: where the cursor was (the pass's index in
+/// [`ShrinkStats::passes`]) and the scene.
 struct Proposal {
     pass: usize,
     desc: SceneDesc,
@@ -998,42 +1074,61 @@ impl Cursor {
             foregone: 0,
             size: SceneSize::of(desc),
             current: desc.clone(),
+            round: 0,
             pass: 0,
             at: 0,
             chunk: 1,
             changed: false,
             last_kept: false,
+            streak: 0,
+            after_kept: (0, 0),
             done: false,
             list: None,
         }
     }
 
     fn pass_of(&self) -> Pass {
-        PASSES.get(self.pass).copied().unwrap_or(FINAL_PASS)
+        round_passes(self.round)
+            .get(self.pass)
+            .copied()
+            .unwrap_or(FINAL_PASS)
     }
 
     fn candidates(&mut self) -> Arc<Vec<SceneDesc>> {
+        // keyed by the pass itself, not its index: the index of a pass
+        // differs between the first round and the later ones
+        let pass = self.pass_of();
         match &self.list {
-            Some((p, c, l)) if *p == self.pass && *c == self.chunk => l.clone(),
+            Some((p, c, l)) if *p == pass && *c == self.chunk => l.clone(),
             _ => {
-                let l = Arc::new(candidates(self.pass_of(), &self.current, self.chunk));
-                self.list = Some((self.pass, self.chunk, l.clone()));
+                let l = Arc::new(candidates(pass, &self.current, self.chunk));
+                self.list = Some((pass, self.chunk, l.clone()));
                 l
             }
         }
     }
 
-    /// What a look-ahead assumes of the candidate at the cursor: kept after
-    /// a kept step in a galloping pass, where runs of kept steps are
-    /// common, and for a box turned into the hull of its corners (the same
-    /// solid); otherwise a miss, the common verdict.
+    /// What a look-ahead assumes of the candidate at the cursor: for a box
+    /// turned into the hull of its corners (the same solid), kept; after a
+    /// kept step in a galloping pass, kept when more of the candidates
+    /// after a kept step were kept than not so far (runs of droppable
+    /// items, as the receivers of a generated scene or the points of a
+    /// box's hull) and otherwise a miss (droppable points alone between
+    /// needed ones, as on a generated hull); elsewhere a miss, the common
+    /// verdict. A guess only chooses which run is made ahead: the sequence
+    /// followed is the one of the verdicts.
     fn likely_kept(&self) -> bool {
         let pass = self.pass_of();
-        (self.last_kept && gallops(pass)) || pass == Pass::HullOfBox
+        let (kept, missed) = self.after_kept;
+        (self.last_kept && gallops(pass) && kept > missed) || pass == Pass::HullOfBox
     }
 
     /// The candidate at the cursor was not kept (or not usable).
     fn miss(&mut self) {
+        if self.last_kept && gallops(self.pass_of()) {
+            self.after_kept.1 += 1;
+        }
+        self.streak = 0;
         if self.chunk > 1 {
             self.chunk = 1;
         } else {
@@ -1049,12 +1144,17 @@ impl Cursor {
             self.miss();
             return;
         }
+        let pass = self.pass_of();
+        if self.last_kept && gallops(pass) {
+            self.after_kept.0 += 1;
+        }
         self.current = desc.clone();
         self.size = SceneSize::of(desc);
         self.list = None;
         self.changed = true;
         self.last_kept = true;
-        if gallops(self.pass_of()) {
+        self.streak += 1;
+        if gallops(pass) && (self.chunk > 1 || self.streak >= gallop_after(pass)) {
             self.chunk = self.chunk.saturating_mul(2);
         }
     }
@@ -1065,13 +1165,16 @@ impl Cursor {
         self.at = 0;
         self.chunk = 1;
         self.last_kept = false;
-        if self.pass + 1 < PASSES.len() {
+        self.streak = 0;
+        let n = round_passes(self.round).len();
+        if self.pass + 1 < n {
             self.pass += 1;
-        } else if self.pass + 1 == PASSES.len() && self.changed {
+        } else if self.pass + 1 == n && self.changed {
             self.pass = 0;
+            self.round += 1;
             self.changed = false;
-        } else if self.pass + 1 == PASSES.len() {
-            self.pass = PASSES.len();
+        } else if self.pass + 1 == n {
+            self.pass = n;
         } else {
             self.done = true;
         }
@@ -1109,7 +1212,7 @@ impl Cursor {
             }
             let key = c.to_json().to_string();
             if let Some(known) = cache.get(&key) {
-                on_known(self.pass, &key, known.as_deref());
+                on_known(stat_index(self.pass_of()), &key, known.as_deref());
                 let kept = known.is_some();
                 self.advance(&c.clone(), kept);
                 continue;
@@ -1121,7 +1224,7 @@ impl Cursor {
             match scene {
                 Some(scene) => {
                     return Some(Proposal {
-                        pass: self.pass,
+                        pass: stat_index(self.pass_of()),
                         desc: c.clone(),
                         scene,
                         key,
@@ -1169,11 +1272,7 @@ pub fn shrink(
     let start = Instant::now();
     let jobs = config.jobs.max(1);
     let mut stats = ShrinkStats {
-        passes: PASSES
-            .iter()
-            .chain([&FINAL_PASS])
-            .map(|p| (p.name(), 0, 0))
-            .collect(),
+        passes: STAT_ORDER.iter().map(|p| (p.name(), 0, 0)).collect(),
         ..ShrinkStats::default()
     };
     let mut cursor = Cursor::new(scene, kind);
@@ -1638,6 +1737,174 @@ mod tests {
                 Some(m1) => assert_eq!(&m, m1, "jobs {jobs}"),
             }
         }
+    }
+
+    /// The runs a shrinking made in `pass`.
+    fn pass_runs(stats: &ShrinkStats, pass: Pass) -> usize {
+        stats.passes[stat_index(pass)].1
+    }
+
+    /// A convex 16-gon of small integer corners at height `z`.
+    fn sixteen_gon(z: i64) -> Vec<[i64; 3]> {
+        let q = [(10, 0), (9, 4), (7, 7), (4, 9)];
+        let mut v: Vec<[i64; 3]> = Vec::new();
+        for (sx, sy, swap) in [(1, 1, false), (-1, 1, true), (-1, -1, false), (1, -1, true)] {
+            for &(a, b) in &q {
+                let (x, y) = if swap { (b, a) } else { (a, b) };
+                v.push([sx * x, sy * y, z]);
+            }
+        }
+        v
+    }
+
+    fn point_json(p: &[i64; 3]) -> String {
+        format!("[{}, {}, {}]", p[0], p[1], p[2])
+    }
+
+    fn same_point(p: &[Rational; 3], q: &[i64; 3]) -> bool {
+        (0..3).all(|a| p[a] == Rational::from_integer(BigInt::from(q[a])))
+    }
+
+    /// Thirty-two hull points (two 16-gons) of which every other one must
+    /// stay: a droppable point is always alone between two needed ones,
+    /// so a pair is never droppable. A hull point goes after a kept single
+    /// without a pair tried first (the pair would be a miss): the first
+    /// round makes one run per point (16 kept, 16 missed), the confirming
+    /// round one per needed point except the last, whose removal from the
+    /// final scene the first round already judged: 32 + 15 = 47 runs with
+    /// one job (doubling after one kept point makes 61). The minimal
+    /// scene is the needed points, whatever the jobs.
+    #[test]
+    fn lone_droppable_hull_points_cost_one_run_each() {
+        let mut points = sixteen_gon(5);
+        points.extend(sixteen_gon(7));
+        let needed: Vec<[i64; 3]> = points.iter().skip(1).step_by(2).copied().collect();
+        let text = format!(
+            r#"{{"light": {{"q1": [0, 0, 30], "q2": [1, 0, 30]}},
+                "occluders": [{{"name": "gons", "hull": [{}]}}],
+                "receivers": [{{"name": "floor", "vertices": [[-16, -16, 0], [16, -16, 0], [16, 16, 0], [-16, 16, 0]]}}]}}"#,
+            points.iter().map(point_json).collect::<Vec<_>>().join(", ")
+        );
+        let first = crate::io::scene::parse_scene(&text).expect("a scene");
+        let (light, receivers) = (first.light.clone(), first.receivers.clone());
+        let judge = |d: &SceneDesc, _s: &Scene<Rational>| {
+            let holds = d.light == light
+                && d.receivers == receivers
+                && d.occluders.len() == 1
+                && needed
+                    .iter()
+                    .all(|q| d.occluders[0].vertices.iter().any(|p| same_point(p, q)));
+            if holds {
+                Verdict::Fail(Box::new(Failure::new(FailureKind::Crash, "planted")))
+            } else {
+                Verdict::Pass
+            }
+        };
+        let Verdict::Fail(failure) = judge(&first, &Scene::from_desc(&first).unwrap()) else {
+            panic!("the first scene fails");
+        };
+        let mut minimal = None;
+        for jobs in [1, 2, 3] {
+            let config = HuntConfig {
+                jobs,
+                ..HuntConfig::default()
+            };
+            let silent = &crate::progress::Silent;
+            let (m, _, stats) = shrink(
+                &first,
+                &failure,
+                &FailureKind::Crash,
+                &judge,
+                &config,
+                silent,
+            );
+            assert_eq!(m.occluders[0].vertices.len(), needed.len());
+            if jobs == 1 {
+                assert_eq!(
+                    pass_runs(&stats, Pass::DropHullPoint),
+                    47,
+                    "{:?}",
+                    stats.passes
+                );
+                assert_eq!(stats.steps, 16);
+            }
+            match &minimal {
+                None => minimal = Some(m),
+                Some(m1) => assert_eq!(&m, m1, "jobs {jobs}"),
+            }
+        }
+    }
+
+    /// A judge that fails while the eight corners of a box stay, the
+    /// light is at least 1/2 long and the floor (a square of half-side w,
+    /// its four corners) at least twice as wide as the light is long. The
+    /// first round cannot halve the floor (w = 16 and a light of length 8)
+    /// and then shortens the light to 1; the second round halves the floor
+    /// to w = 2. As the later rounds take the numbers first, the second
+    /// round's removals are tried on the scene the third round starts with,
+    /// which meets them in the cache: the eight corners are tried in two
+    /// rounds, 16 runs, not three (24 runs with the first round's order).
+    #[test]
+    fn later_rounds_take_the_numbers_before_the_removals() {
+        let corners: Vec<[i64; 3]> = (0..8)
+            .map(|i| [2 * (i & 1) - 1, (i & 2) - 1, 5 + (i >> 2)])
+            .collect();
+        let text = format!(
+            r#"{{"light": {{"q1": [0, 0, 30], "q2": [8, 0, 30]}},
+                "occluders": [{{"name": "box", "hull": [{}]}}],
+                "receivers": [{{"name": "floor", "vertices": [[-16, -16, 0], [16, -16, 0], [16, 16, 0], [-16, 16, 0]]}}]}}"#,
+            corners
+                .iter()
+                .map(point_json)
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        let first = crate::io::scene::parse_scene(&text).expect("a scene");
+        let q = |n: i64, d: i64| Rational::new(BigInt::from(n), BigInt::from(d));
+        let judge = |d: &SceneDesc, _s: &Scene<Rational>| {
+            let len2 = SceneSize::of(d).light_length_sq;
+            let holds = d.occluders.len() == 1
+                && d.occluders[0].vertices.len() == 8
+                && corners
+                    .iter()
+                    .all(|c| d.occluders[0].vertices.iter().any(|p| same_point(p, c)))
+                && d.receivers.len() == 1
+                && d.receivers[0].vertices.len() == 4
+                && len2 >= q(1, 4)
+                && d.receivers[0].vertices.iter().all(|v| {
+                    let w = if v[0] < q(0, 1) { -&v[0] } else { v[0].clone() };
+                    &w * &w >= &len2 * q(4, 1)
+                });
+            if holds {
+                Verdict::Fail(Box::new(Failure::new(FailureKind::Crash, "planted")))
+            } else {
+                Verdict::Pass
+            }
+        };
+        let Verdict::Fail(failure) = judge(&first, &Scene::from_desc(&first).unwrap()) else {
+            panic!("the first scene fails");
+        };
+        let config = HuntConfig {
+            jobs: 1,
+            ..HuntConfig::default()
+        };
+        let silent = &crate::progress::Silent;
+        let (m, _, stats) = shrink(
+            &first,
+            &failure,
+            &FailureKind::Crash,
+            &judge,
+            &config,
+            silent,
+        );
+        assert_eq!(SceneSize::of(&m).light_length_sq, q(1, 1));
+        assert_eq!(m.receivers[0].vertices[1][0], q(2, 1), "{m:?}");
+        assert_eq!(
+            pass_runs(&stats, Pass::DropHullPoint),
+            16,
+            "{:?}",
+            stats.passes
+        );
     }
 
     /// A judge that fails exactly when some occluder vertex has x > 1 and
