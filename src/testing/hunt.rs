@@ -15,10 +15,11 @@
 //! rounded to integers and short dyadics before long ones, smaller
 //! receivers, a shorter or axis-aligned light), keeps the first that is a
 //! valid scene on which the judge still reports the same [`FailureKind`],
-//! and goes on, round after round, until a round keeps nothing; then each
-//! point is rounded once on its own. The removals and the halving gallop:
-//! after a kept step they take twice as many items at once, after a miss
-//! one again. A simplification is only tried when it makes the scene
+//! and goes on, round after round, until a round keeps nothing (the rounds
+//! after the first take the numbers before the removals of points); then
+//! each point is rounded once on its own. The removals and the halving
+//! gallop: after a kept step (two in a row for hull points) they take
+//! twice as many items at once, after a miss one again. A simplification is only tried when it makes the scene
 //! smaller in some measure of [`SceneSize`] and larger in none, so the
 //! minimal scene is at most as large as the first failing one in every
 //! measure, and the shrinking ends. Verdicts are cached by the scene's
@@ -1254,9 +1255,10 @@ type Checked = HashMap<String, Option<Arc<Scene<Rational>>>>;
 /// With `jobs` above 1, `jobs` runs are kept under way: the next candidate
 /// of that sequence and the ones after it, up to `jobs` candidates ahead,
 /// each proposed by a copy of the cursor that assumes the verdicts before
-/// it (a miss, except a kept step after a kept step in a galloping pass,
-/// where runs of kept steps are common, and a box turned into the hull of
-/// its corners, the same solid). Whenever a run ends, the real cursor walks the verdicts known
+/// it (a miss, except a box turned into the hull of its corners, the same
+/// solid, and, in a galloping pass, a step after a kept step when such
+/// steps were kept more often than not so far: [`Cursor::likely_kept`]).
+/// Whenever a run ends, the real cursor walks the verdicts known
 /// so far and a new run starts in its place; verdicts of candidates the
 /// cursor does not reach stay in the cache of verdicts (by the scene's
 /// JSON) in case it reaches them later. The minimal scene is therefore the
