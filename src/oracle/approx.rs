@@ -173,17 +173,7 @@ pub(crate) fn segments_meet_f(
     c: (&P2, &Approx),
     d: (&P2, &Approx),
 ) -> bool {
-    let o1 = orient2d_f(a, b, c);
-    let o2 = orient2d_f(a, b, d);
-    let o3 = orient2d_f(c, d, a);
-    let o4 = orient2d_f(c, d, b);
-    if o1.times(o2) == Sign::Negative && o3.times(o4) == Sign::Negative {
-        return true;
-    }
-    (o1 == Sign::Zero && on_segment_f(a, b, c))
-        || (o2 == Sign::Zero && on_segment_f(a, b, d))
-        || (o3 == Sign::Zero && on_segment_f(c, d, a))
-        || (o4 == Sign::Zero && on_segment_f(c, d, b))
+    super::geom::segments_meet_by(a, b, c, d, orient2d_f, on_segment_f)
 }
 
 impl Cycle {

@@ -180,21 +180,22 @@ pub(crate) fn line_meet_fr(a: &P2, b: &P2, c: &P2, d: &P2) -> Option<P2> {
         return None;
     }
     let t = cross(&cx.sub(&ax), &cy.sub(&ay), &wx, &wy).div(&den);
-    // an axis-parallel line fixes its coordinate (the same value)
-    let x = if c.x == d.x {
-        c.x.clone()
-    } else if a.x == b.x {
-        a.x.clone()
-    } else {
-        ax.add(&t.mul(&ux)).to_rational()
+    // an axis-parallel line fixes its coordinate (the same value): one
+    // coordinate of the two ends of each line, then of `a` and `b - a`
+    let along = |(c, d): (&Rational, &Rational),
+                 (a, b): (&Rational, &Rational),
+                 start: &Fraction,
+                 step: &Fraction| {
+        if c == d {
+            c.clone()
+        } else if a == b {
+            a.clone()
+        } else {
+            start.add(&t.mul(step)).to_rational()
+        }
     };
-    let y = if c.y == d.y {
-        c.y.clone()
-    } else if a.y == b.y {
-        a.y.clone()
-    } else {
-        ay.add(&t.mul(&uy)).to_rational()
-    };
+    let x = along((&c.x, &d.x), (&a.x, &b.x), &ax, &ux);
+    let y = along((&c.y, &d.y), (&a.y, &b.y), &ay, &uy);
     Some(P2::new(x, y))
 }
 
@@ -318,17 +319,33 @@ impl BBox {
 
 /// Whether the closed segments `a b` and `c d` have a common point.
 pub(crate) fn segments_meet(a: &P2, b: &P2, c: &P2, d: &P2) -> bool {
-    let o1 = orient2d(a, b, c);
-    let o2 = orient2d(a, b, d);
-    let o3 = orient2d(c, d, a);
-    let o4 = orient2d(c, d, b);
+    segments_meet_by(a, b, c, d, |p, q, r| orient2d(p, q, r), on_segment)
+}
+
+/// Whether the closed segments `a b` and `c d` have a common point, given
+/// the orientation of three points and whether a point lies on a segment
+/// (exact here, filtered in `approx::segments_meet_f`): they cross when
+/// each one's ends are strictly on both sides of the other's line, and
+/// otherwise meet only where an end on the other's line lies on it.
+pub(crate) fn segments_meet_by<T: Copy>(
+    a: T,
+    b: T,
+    c: T,
+    d: T,
+    orient: impl Fn(T, T, T) -> Sign,
+    on: impl Fn(T, T, T) -> bool,
+) -> bool {
+    let o1 = orient(a, b, c);
+    let o2 = orient(a, b, d);
+    let o3 = orient(c, d, a);
+    let o4 = orient(c, d, b);
     if o1.times(o2) == Sign::Negative && o3.times(o4) == Sign::Negative {
         return true;
     }
-    (o1 == Sign::Zero && on_segment(a, b, c))
-        || (o2 == Sign::Zero && on_segment(a, b, d))
-        || (o3 == Sign::Zero && on_segment(c, d, a))
-        || (o4 == Sign::Zero && on_segment(c, d, b))
+    (o1 == Sign::Zero && on(a, b, c))
+        || (o2 == Sign::Zero && on(a, b, d))
+        || (o3 == Sign::Zero && on(c, d, a))
+        || (o4 == Sign::Zero && on(c, d, b))
 }
 
 /// The winding number of the closed cycle `poly` around `p` (Sunday's

@@ -197,15 +197,7 @@ fn evaluate(g: &Dist<'_>, c: &Cycle, piece: &mut Piece) -> (f64, usize, f64) {
             corner = k;
         }
     }
-    let n = c.len();
-    let all: Vec<usize>;
-    let edges: &[usize] = if piece.hints.is_empty() {
-        all = (0..n).collect();
-        &all
-    } else {
-        &piece.hints
-    };
-    let ub = min_max_dist2(g, c, edges, &corners);
+    let ub = min_max_dist2(g, c, &bound_edges(piece, c.len()), &corners);
     (
         lower,
         corner,
@@ -496,18 +488,21 @@ fn exact_to_candidate_with(
     }
 }
 
+/// The edges of C a piece's upper bounds are taken over: its hint edges,
+/// or all `n` of them when it has none.
+fn bound_edges(piece: &Piece, n: usize) -> std::borrow::Cow<'_, [usize]> {
+    if piece.hints.is_empty() {
+        std::borrow::Cow::Owned((0..n).collect())
+    } else {
+        std::borrow::Cow::Borrowed(&piece.hints)
+    }
+}
+
 /// The exact counterpart of a piece's upper bound (`min over its hint
 /// edges, or all edges, of max over corners of d(corner, s)`), on unreduced
 /// fractions (compared without reducing; the caller reduces the one kept).
 fn exact_upper(g: &Dist<'_>, c: &Cycle, piece: &Piece) -> Fraction {
-    let n = c.len();
-    let all: Vec<usize>;
-    let edges: &[usize] = if piece.hints.is_empty() {
-        all = (0..n).collect();
-        &all
-    } else {
-        &piece.hints
-    };
+    let edges = bound_edges(piece, c.len());
     let corners: Vec<Fr2> = piece.corners.iter().map(fr2).collect();
     let max = |a: Fraction, b: Fraction| if b.cmp(&a) == Ordering::Greater { b } else { a };
     let min = |a: Fraction, b: Fraction| if b.cmp(&a) == Ordering::Less { b } else { a };
@@ -546,6 +541,21 @@ mod tests {
         Metric::of(&Chart::new(plane).unwrap())
     }
 
+    /// The square [0,8]^2, counter-clockwise from the origin.
+    fn square8() -> [P2; 4] {
+        [p(0, 0), p(8, 0), p(8, 8), p(0, 8)]
+    }
+
+    /// The square [0,8]^2 with a notch cut from its top edge: `notch` lists
+    /// the notch's corners from right to left, (x, 8) first and last.
+    fn notched_from_the_top(notch: &[P2]) -> Vec<P2> {
+        let [a, b, c, d] = square8();
+        let mut v = vec![a, b, c];
+        v.extend_from_slice(notch);
+        v.push(d);
+        v
+    }
+
     #[test]
     fn notch_is_found_by_subdivision() {
         // E: the square [0,8]^2; C: the square with a rectangular notch
@@ -554,17 +564,8 @@ mod tests {
         // also (4, y) for y in [5, 8]: a ridge, yet the bound is exact since
         // the corners on the ridge realise it.
         let m = floor_metric();
-        let e = [p(0, 0), p(8, 0), p(8, 8), p(0, 8)];
-        let c = [
-            p(0, 0),
-            p(8, 0),
-            p(8, 8),
-            p(5, 8),
-            p(5, 4),
-            p(3, 4),
-            p(3, 8),
-            p(0, 8),
-        ];
+        let e = square8();
+        let c = notched_from_the_top(&[p(5, 8), p(5, 4), p(3, 4), p(3, 8)]);
         let d = exact_to_candidate(&m, &c, false, &e, 1000, None);
         assert_eq!(d.lower, rat(1));
         assert!(d.upper >= rat(1));
@@ -578,16 +579,8 @@ mod tests {
         // point of E = [0,8]^2 from C is (4, 8), the top edge's point
         // equidistant from the notch's two sides.
         let m = floor_metric();
-        let e = [p(0, 0), p(8, 0), p(8, 8), p(0, 8)];
-        let c = [
-            p(0, 0),
-            p(8, 0),
-            p(8, 8),
-            p(6, 8),
-            p(4, 2),
-            p(2, 8),
-            p(0, 8),
-        ];
+        let e = square8();
+        let c = notched_from_the_top(&[p(6, 8), p(4, 2), p(2, 8)]);
         let d = exact_to_candidate(&m, &c, false, &e, 2000, None);
         // distance from (4, 8) to the line through (4, 2) and (6, 8):
         // |(2, 6) x (0, 6)| / |(2, 6)| = 12 / sqrt 40, squared 144 / 40
@@ -624,7 +617,7 @@ mod tests {
         // the trapezoids handed over by the areas' decomposition are the
         // ones computed here otherwise
         let m = floor_metric();
-        let e = [p(0, 0), p(8, 0), p(8, 8), p(0, 8)];
+        let e = square8();
         for c in tangled_loops(60) {
             let (areas, shared) = decompose(&c, &e, true, true);
             let (none, alone) = decompose(&c, &e, false, true);
@@ -648,7 +641,7 @@ mod tests {
         // distance to C over a grid of points of E (a lower estimate).
         let m = floor_metric();
         let g = Dist::new(&m);
-        let e = [p(0, 0), p(8, 0), p(8, 8), p(0, 8)];
+        let e = square8();
         let grid: Vec<P2> = (0..=16)
             .flat_map(|i| (0..=16).map(move |j| P2::new(rat(i) / rat(2), rat(j) / rat(2))))
             .collect();
