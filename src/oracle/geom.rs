@@ -319,7 +319,7 @@ impl BBox {
 
 /// Whether the closed segments `a b` and `c d` have a common point.
 pub(crate) fn segments_meet(a: &P2, b: &P2, c: &P2, d: &P2) -> bool {
-    segments_meet_by(a, b, c, d, |p, q, r| orient2d(p, q, r), on_segment)
+    segments_meet_by(a, b, c, d, orient2d, on_segment)
 }
 
 /// Whether the closed segments `a b` and `c d` have a common point, given
