@@ -202,8 +202,10 @@ pub struct Face<N> {
     /// the face plane.
     pub triple: [usize; 3],
     /// The face plane, or (for a validated exact polyhedron) the exact
-    /// vertices it is evaluated from on first demand.
-    plane: OnceLock<Plane<N>>,
+    /// vertices it is evaluated from on first demand. (Boxed: an exact
+    /// plane is four rationals, 256 bytes, and most faces of a large scene
+    /// never need theirs.)
+    plane: OnceLock<Box<Plane<N>>>,
     exact_from: Option<Arc<[Point3<Rational>]>>,
 }
 
@@ -212,7 +214,7 @@ impl<N: Scalar> Face<N> {
         Face {
             vertices,
             triple,
-            plane: OnceLock::from(plane),
+            plane: OnceLock::from(Box::new(plane)),
             exact_from: None,
         }
     }
@@ -235,7 +237,7 @@ impl<N: Scalar> Face<N> {
                 let q = x.to_rational().expect("a filtered value is finite");
                 N::from_rational(&q)
             };
-            Plane::through(&p(0), &p(1), &p(2)).map(exact)
+            Box::new(Plane::through(&p(0), &p(1), &p(2)).map(exact))
         })
     }
 }
