@@ -163,11 +163,7 @@ fn check_locate(
         }
         let p = rec.chart.lift(&c);
         let want = reference_class(scene, r.receiver, &p);
-        match loc {
-            Location::Class(k) => assert_eq!(k, want, "at {c:?}"),
-            Location::Boundary(ks) => assert_eq!(closure_class(&ks), want, "at {c:?}"),
-            Location::Off => panic!("inside point located off: {c:?}"),
-        }
+        assert_located(loc, &c, want);
         checked += 1;
         umbra += usize::from(want == PointClass::Umbra);
     }
@@ -227,11 +223,7 @@ fn one_occluder(light: ([&str; 3], [&str; 3]), penumbra_components: usize) {
         } else {
             PointClass::Lit
         };
-        match r.locate(&c) {
-            Location::Class(k) => assert_eq!(k, want, "{c:?}"),
-            Location::Boundary(ks) => assert_eq!(closure_class(&ks), want),
-            Location::Off => panic!("off"),
-        }
+        assert_located(r.locate(&c), &c, want);
     }
     check_locate(&scene, r, 300, 11);
 }
@@ -275,11 +267,7 @@ fn disjoint_penumbrae_are_the_two_pairs_loops() {
                 want = PointClass::Penumbra;
             }
         }
-        match r.locate(&c) {
-            Location::Class(k) => assert_eq!(k, want, "{c:?}"),
-            Location::Boundary(ks) => assert_eq!(closure_class(&ks), want),
-            Location::Off => panic!("off"),
-        }
+        assert_located(r.locate(&c), &c, want);
     }
 }
 
@@ -352,11 +340,7 @@ fn check_boundary_points(scene: &Scene<Rational>, r: &ReceiverRegions, per_piece
                     continue;
                 }
                 let want = reference_class(scene, r.receiver, &rec.chart.lift(&c));
-                match loc {
-                    Location::Class(k) => assert_eq!(k, want, "at {c:?}"),
-                    Location::Boundary(ks) => assert_eq!(closure_class(&ks), want, "at {c:?}"),
-                    Location::Off => panic!("off"),
-                }
+                assert_located(loc, &c, want);
             }
         }
     }
@@ -461,11 +445,7 @@ fn check_locate_window(
             continue;
         }
         let want = reference_class(scene, r.receiver, &rec.chart.lift(&c));
-        match loc {
-            Location::Class(k) => assert_eq!(k, want, "at {c:?}"),
-            Location::Boundary(ks) => assert_eq!(closure_class(&ks), want, "at {c:?}"),
-            Location::Off => panic!("inside point located off: {c:?}"),
-        }
+        assert_located(loc, &c, want);
         checked += 1;
         umbra += usize::from(want == PointClass::Umbra);
     }
@@ -538,11 +518,7 @@ fn check_corner_points(scene: &Scene<Rational>, r: &ReceiverRegions) -> usize {
                         continue;
                     }
                     let want = reference_class(scene, r.receiver, &rec.chart.lift(&c));
-                    match r.locate(&c) {
-                        Location::Class(k) => assert_eq!(k, want, "at {c:?}"),
-                        Location::Boundary(ks) => assert_eq!(closure_class(&ks), want, "at {c:?}"),
-                        Location::Off => panic!("off at {c:?}"),
-                    }
+                    assert_located(r.locate(&c), &c, want);
                     n += 1;
                 }
             }
@@ -630,4 +606,14 @@ fn desk_regions_agree_with_classify() {
     assert!(n > 1000 && hits > 50, "{n} points, {hits} umbra");
     check_boundary_points(&scene, floor, 2);
     check_corner_points(&scene, floor);
+}
+
+/// A located point inside the receiver has class `want`: the cell's own
+/// class, or on a boundary the darkest class around it.
+fn assert_located(loc: Location, c: &Point2<Rational>, want: PointClass) {
+    match loc {
+        Location::Class(k) => assert_eq!(k, want, "at {c:?}"),
+        Location::Boundary(ks) => assert_eq!(closure_class(&ks), want, "at {c:?}"),
+        Location::Off => panic!("inside point located off: {c:?}"),
+    }
 }

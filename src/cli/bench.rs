@@ -168,24 +168,6 @@ pub struct Errors {
     pub message: Option<String>,
 }
 
-fn chart_exact<N: Scalar>(pts: &[Point2<N>]) -> Option<Vec<Point2<Rational>>> {
-    pts.iter()
-        .map(|p| Some(Point2::new(p.x.to_rational()?, p.y.to_rational()?)))
-        .collect()
-}
-
-fn space_exact<N: Scalar>(pts: &[Point3<N>]) -> Option<Vec<Point3<Rational>>> {
-    pts.iter()
-        .map(|p| {
-            Some(Point3::new(
-                p.x.to_rational()?,
-                p.y.to_rational()?,
-                p.z.to_rational()?,
-            ))
-        })
-        .collect()
-}
-
 fn abs_q(v: Rational) -> Rational {
     if v.sign() == Sign::Negative {
         -v
@@ -289,7 +271,14 @@ fn compare_pair<N: Scalar>(got: &PairShadow<N>, exact: &PairShadow<Rational>, e:
         if gc.len() != ec.len() {
             topo = true;
         }
-        let (Some(c), Some(s)) = (chart_exact(gc), space_exact(gs)) else {
+        let (Some(c), Some(s)) = (
+            gc.iter()
+                .map(Point2::to_rational)
+                .collect::<Option<Vec<_>>>(),
+            gs.iter()
+                .map(Point3::to_rational)
+                .collect::<Option<Vec<_>>>(),
+        ) else {
             invalid = true;
             identical = false;
             continue;

@@ -179,15 +179,7 @@ pub fn region_json<N: Scalar>(pts: &[Point3<N>]) -> Value {
     // Exact kernels: each coordinate's rational once, for its string and
     // for the area. (The f64 kernel's area is its own rounded arithmetic.)
     let exact: Option<Vec<Point3<Rational>>> = if N::EXACT {
-        pts.iter()
-            .map(|p| {
-                Some(Point3::new(
-                    p.x.to_rational()?,
-                    p.y.to_rational()?,
-                    p.z.to_rational()?,
-                ))
-            })
-            .collect()
+        pts.iter().map(Point3::to_rational).collect()
     } else {
         None
     };

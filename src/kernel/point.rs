@@ -1,6 +1,6 @@
 //! Points and vectors in 2D and 3D over a [`Scalar`].
 
-use super::Scalar;
+use super::{Rational, Scalar};
 use std::cmp::Ordering;
 
 /// A point (or vector) in space.
@@ -143,6 +143,15 @@ impl<N: Scalar> Point3<N> {
         [self.x.to_f64(), self.y.to_f64(), self.z.to_f64()]
     }
 
+    /// The exact coordinates (`None` if one is not finite).
+    pub fn to_rational(&self) -> Option<Point3<Rational>> {
+        Some(Point3::new(
+            self.x.to_rational()?,
+            self.y.to_rational()?,
+            self.z.to_rational()?,
+        ))
+    }
+
     /// Converts the coordinates to another scalar through exact rationals.
     ///
     /// Returns `None` if a coordinate is not finite.
@@ -156,6 +165,11 @@ impl<N: Scalar> Point3<N> {
 }
 
 impl<N: Scalar> Point2<N> {
+    /// The exact coordinates (`None` if one is not finite).
+    pub fn to_rational(&self) -> Option<Point2<Rational>> {
+        Some(Point2::new(self.x.to_rational()?, self.y.to_rational()?))
+    }
+
     /// The point with `f` applied to every coordinate.
     pub fn map<M: Scalar>(&self, mut f: impl FnMut(&N) -> M) -> Point2<M> {
         let x = f(&self.x);
