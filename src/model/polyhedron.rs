@@ -201,12 +201,25 @@ pub struct Face<N> {
     /// turn: `orient3d(a, b, c, p)` is positive exactly when `p` is outside
     /// the face plane.
     pub triple: [usize; 3],
-    /// The face plane, or (for a validated exact polyhedron) the exact
-    /// vertices it is evaluated from on first demand. (Boxed: an exact
-    /// plane is four rationals, 256 bytes, and most faces of a large scene
-    /// never need theirs.)
+    /// The face plane, set when it was built or first asked for. (Boxed: an
+    /// exact plane is four rationals, 256 bytes, and most faces of a large
+    /// scene never need theirs.)
     plane: OnceLock<Box<Plane<N>>>,
-    exact_from: Option<Arc<[Point3<Rational>]>>,
+    /// What the plane is evaluated from on first demand.
+    plane_from: PlaneFrom<N>,
+}
+
+/// The vertices a face plane not built yet is evaluated from.
+#[derive(Debug, Clone)]
+enum PlaneFrom<N> {
+    /// None: the plane was built with the face.
+    Built,
+    /// The exact vertices of a validated exact polyhedron (the plane is the
+    /// filtered kernel's expression through the triple, reduced once).
+    Exact(Arc<[Point3<Rational>]>),
+    /// The polyhedron's own vertices (the plane through the triple in `N`,
+    /// the value an eager construction would have had).
+    Own(Arc<[Point3<N>]>),
 }
 
 impl<N: Scalar> Face<N> {
@@ -215,29 +228,44 @@ impl<N: Scalar> Face<N> {
             vertices,
             triple,
             plane: OnceLock::from(Box::new(plane)),
-            exact_from: None,
+            plane_from: PlaneFrom::Built,
+        }
+    }
+
+    /// The same loop and triple, its plane evaluated on first demand from
+    /// `from`.
+    fn lazy<M>(&self, plane_from: PlaneFrom<M>) -> Face<M> {
+        Face {
+            vertices: Arc::clone(&self.vertices),
+            triple: self.triple,
+            plane: OnceLock::new(),
+            plane_from,
         }
     }
 
     /// The face plane with outward normal: `plane().side(p)` is
     /// `orient3d` of the triple and `p`.
     ///
-    /// A validated exact polyhedron evaluates it on first demand (most runs
-    /// decide everything on the fast twin and never ask): the plane
-    /// through the triple, computed as the filtered kernel's expression and
-    /// reduced once, the value the eager construction had.
+    /// Converted polyhedra and validated exact ones evaluate it on first
+    /// demand (most runs never ask for most faces' planes). A validated
+    /// exact polyhedron computes the plane through the triple as the
+    /// filtered kernel's expression and reduces it once, the value the
+    /// eager construction had.
     pub fn plane(&self) -> &Plane<N> {
         self.plane.get_or_init(|| {
-            let v = self
-                .exact_from
-                .as_ref()
-                .expect("a face without a plane has its exact vertices");
-            let p = |i: usize| v[self.triple[i]].map(Filtered::from_rational);
-            let exact = |x: &Filtered| {
-                let q = x.to_rational().expect("a filtered value is finite");
-                N::from_rational(&q)
-            };
-            Box::new(Plane::through(&p(0), &p(1), &p(2)).map(exact))
+            let [a, b, c] = self.triple;
+            Box::new(match &self.plane_from {
+                PlaneFrom::Own(v) => Plane::through(&v[a], &v[b], &v[c]),
+                PlaneFrom::Exact(v) => {
+                    let p = |i: usize| v[i].map(Filtered::from_rational);
+                    let exact = |x: &Filtered| {
+                        let q = x.to_rational().expect("a filtered value is finite");
+                        N::from_rational(&q)
+                    };
+                    Plane::through(&p(a), &p(b), &p(c)).map(exact)
+                }
+                PlaneFrom::Built => unreachable!("a built face has its plane"),
+            })
         })
     }
 }
@@ -375,7 +403,8 @@ impl ConvexPolyhedron<Rational> {
 
     /// The same polyhedron over another scalar (for the exact scalar, a copy;
     /// for `f64`, every coordinate rounded to nearest). The topology and the
-    /// face triples are kept; planes are rebuilt in the new scalar.
+    /// face triples are kept; planes are rebuilt in the new scalar on first
+    /// demand.
     pub fn convert<M: Scalar>(&self) -> ConvexPolyhedron<M> {
         let vertices: Vec<Point3<M>> = self
             .vertices
@@ -393,28 +422,26 @@ impl ConvexPolyhedron<Rational> {
 }
 
 impl<N: Scalar> ConvexPolyhedron<N> {
-    /// The same polyhedron with `f` applied to every number (vertex
-    /// coordinates and face planes), nothing rebuilt or decided again.
+    /// The same polyhedron with `f` applied to every number, nothing
+    /// rebuilt or decided again: `f` maps the vertex coordinates and the
+    /// face planes already evaluated; a plane not evaluated yet is
+    /// evaluated on first demand through the mapped vertices. (For `f` a
+    /// conversion to another kernel's numbers, such as enclosures of the
+    /// same values, both are the plane of the mapped polyhedron.)
     pub fn map<M: Scalar>(&self, mut f: impl FnMut(&N) -> M) -> ConvexPolyhedron<M> {
-        let vertices = self.vertices.iter().map(|v| v.map(&mut f)).collect();
-        self.with_planes(vertices, |face| face.plane().map(&mut f))
-    }
-
-    /// The same topology and face triples on `vertices`, each face plane
-    /// given by `plane` (faces in order): what [`ConvexPolyhedron::map`],
-    /// `with_vertices` and the exact twin of validation share.
-    fn with_planes<M: Scalar>(
-        &self,
-        vertices: Vec<Point3<M>>,
-        mut plane: impl FnMut(&Face<N>) -> Plane<M>,
-    ) -> ConvexPolyhedron<M> {
+        let vertices: Arc<[Point3<M>]> = self.vertices.iter().map(|v| v.map(&mut f)).collect();
         let faces = self
             .faces
             .iter()
-            .map(|face| Face::with_plane(Arc::clone(&face.vertices), face.triple, plane(face)))
+            .map(|face| match face.plane.get() {
+                Some(plane) => {
+                    Face::with_plane(Arc::clone(&face.vertices), face.triple, plane.map(&mut f))
+                }
+                None => face.lazy(PlaneFrom::Own(Arc::clone(&vertices))),
+            })
             .collect();
         ConvexPolyhedron {
-            vertices: vertices.into(),
+            vertices,
             faces,
             edge_face: Arc::clone(&self.edge_face),
         }
@@ -427,23 +454,22 @@ impl<N: Scalar> ConvexPolyhedron<N> {
     }
 
     /// The same topology and face triples on new vertex positions (one per
-    /// vertex, in order), face planes rebuilt through them. The caller
+    /// vertex, in order), face planes rebuilt through them on first demand
+    /// ([`Face::plane`]). The caller
     /// guarantees that the positions keep the polyhedron valid (a conversion
     /// or a positive scaling of valid positions).
     fn with_vertices<M: Scalar>(&self, vertices: Vec<Point3<M>>) -> ConvexPolyhedron<M> {
-        let planes: Vec<Plane<M>> = self
+        let vertices: Arc<[Point3<M>]> = vertices.into();
+        let faces = self
             .faces
             .iter()
-            .map(|face| {
-                Plane::through(
-                    &vertices[face.triple[0]],
-                    &vertices[face.triple[1]],
-                    &vertices[face.triple[2]],
-                )
-            })
+            .map(|face| face.lazy(PlaneFrom::Own(Arc::clone(&vertices))))
             .collect();
-        let mut planes = planes.into_iter();
-        self.with_planes(vertices, |_| planes.next().expect("one plane a face"))
+        ConvexPolyhedron {
+            vertices,
+            faces,
+            edge_face: Arc::clone(&self.edge_face),
+        }
     }
 
     /// The vertices.
@@ -689,12 +715,7 @@ fn exact_twin<M: Scalar>(
     let faces = fast
         .faces
         .iter()
-        .map(|face| Face {
-            vertices: Arc::clone(&face.vertices),
-            triple: face.triple,
-            plane: OnceLock::new(),
-            exact_from: Some(Arc::clone(&vertices)),
-        })
+        .map(|face| face.lazy(PlaneFrom::Exact(Arc::clone(&vertices))))
         .collect();
     ConvexPolyhedron {
         vertices,
