@@ -404,11 +404,16 @@ pub fn pair_shadow<N: Scalar>(
 /// test against the penumbra volume, already decided, is not asked again.
 /// Every other path computes the whole view and runs [`pair_shadow`].
 /// Either way the result is [`pair_shadow`]'s, value for value.
+///
+/// `known`, when given, is the pair of silhouettes (seen from Q1 and Q2)
+/// that the certified first pass found: combinatorial, so the exact ones,
+/// and not decided again.
 pub(crate) fn pair_shadow_recomputed<N: Scalar>(
     scene: &Scene<N>,
     ri: usize,
     oi: usize,
     options: PairOptions,
+    known: Option<(Silhouette, Silhouette)>,
 ) -> Result<PairShadow<N>, ShadowError> {
     let rec = &scene.receivers[ri];
     let poly = &scene.occluders[oi].polyhedron;
@@ -427,7 +432,10 @@ pub(crate) fn pair_shadow_recomputed<N: Scalar>(
     {
         return whole();
     }
-    let (sil1, sil2) = silhouettes(oi, poly, light)?;
+    let (sil1, sil2) = match known {
+        Some(sils) => sils,
+        None => silhouettes(oi, poly, light)?,
+    };
     let view = OccluderView {
         sil1,
         sil2,

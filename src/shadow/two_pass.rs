@@ -16,6 +16,7 @@
 //! Other kernels run the single pass directly.
 
 use crate::kernel::{certified, Deferred, Scalar};
+use crate::shadow::silhouette::Silhouette;
 use crate::model::scene::Scene;
 use crate::shadow::pipeline::{
     occluder_view, pair_shadow, pair_shadow_recomputed, OccluderView, PairOptions, PairShadow,
@@ -166,7 +167,8 @@ fn block_pairs<N: Scalar, E: From<ShadowError>>(
                     count_pair(matches!(p, Some(Ok(_))));
                     if let Some(Ok(p)) = &p {
                         let shared = || shared.get_or_init(|| Arc::new(scene.geometry()));
-                        return Ok(deferred_pair(p, shared, ri, oi, options));
+                        let sils = (pv.sil1.clone(), pv.sil2.clone());
+                        return Ok(deferred_pair(p, shared, ri, oi, options, sils));
                     }
                 }
                 match own_views[oi].get_or_init(|| own_view(oi)) {
@@ -214,12 +216,15 @@ fn indexed<T: Send, E: Send>(
 /// enclosures, with exact values deferred to a recomputation of the pair
 /// (on the copy of the scene that `scene` gives). A pair without numbers
 /// (no loops: most rejected pairs) needs no recomputation, nor the copy.
+/// `sils` are the first pass's silhouettes of the occluder (certified,
+/// combinatorial: the exact ones), which the recomputation reuses.
 fn deferred_pair<'a, N: Scalar>(
     p: &PairShadow<N::Probe>,
     scene: impl FnOnce() -> &'a Arc<Scene<N>>,
     ri: usize,
     oi: usize,
     options: PairOptions,
+    sils: (Silhouette, Silhouette),
 ) -> PairShadow<N> {
     if p.has_no_numbers() {
         // (no number to map: the closure is never called)
@@ -228,7 +233,7 @@ fn deferred_pair<'a, N: Scalar>(
     let scene = Arc::clone(scene());
     let later = Arc::new(Deferred::new(move || {
         let s = &*scene;
-        let pair = pair_shadow_recomputed(s, ri, oi, options);
+        let pair = pair_shadow_recomputed(s, ri, oi, options, Some(sils.clone()));
         let mut values = Vec::new();
         if let Ok(pair) = pair {
             pair.map(|v| {
