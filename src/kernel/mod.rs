@@ -34,6 +34,7 @@ pub use interval::{filter_stats, reset_filter_stats};
 pub(crate) use interval::{next_down, next_up};
 pub use point::{Point2, Point3};
 pub use predicates::{orient2d, orient2d_homogeneous, Homogeneous2};
+pub(crate) use probe::ProbePlane;
 #[doc(hidden)]
 pub use probe::{certified, Deferred, Probe};
 pub use small::SmallPoint;

@@ -256,6 +256,40 @@ impl Probe {
     }
 }
 
+/// One plane's orientation test against many points, in probes: the
+/// normal `(b - a) x (c - a)` is computed once, so each point costs a
+/// difference and a dot product instead of a whole [`Probe::orient3d`]
+/// (for the O(V F) scans of validation).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ProbePlane {
+    a: [Probe; 3],
+    n: [Probe; 3],
+}
+
+impl ProbePlane {
+    /// The plane through `a`, `b`, `c` (in that order).
+    pub(crate) fn through(a: &Point3<Probe>, b: &Point3<Probe>, c: &Point3<Probe>) -> ProbePlane {
+        let (u, v) = (b.sub(a), c.sub(a));
+        ProbePlane {
+            a: [a.x, a.y, a.z],
+            n: [
+                u.y * v.z - u.z * v.y,
+                u.z * v.x - u.x * v.z,
+                u.x * v.y - u.y * v.x,
+            ],
+        }
+    }
+
+    /// `orient3d(a, b, c, p)` when the enclosures decide it (then it is the
+    /// exact sign), `None` otherwise. Counts nothing: an undecided point is
+    /// for [`Probe::orient3d`], which decides or reports it.
+    #[inline]
+    pub(crate) fn side(&self, p: &Point3<Probe>) -> Option<Sign> {
+        let w = [p.x - self.a[0], p.y - self.a[1], p.z - self.a[2]];
+        Probe::dot3([&self.n[0], &self.n[1], &self.n[2]], [&w[0], &w[1], &w[2]]).certain_sign()
+    }
+}
+
 impl PartialEq for Probe {
     fn eq(&self, o: &Probe) -> bool {
         if self.rt == 0.0 && o.rt == 0.0 {

@@ -25,7 +25,7 @@
 
 use crate::kernel::constructions::{Chart, Plane};
 use crate::kernel::{
-    certified, orient2d, orient3d, Filtered, Point3, Probe, Rational, Scalar, Sign,
+    certified, orient2d, orient3d, Filtered, Point3, Probe, ProbePlane, Rational, Scalar, Sign,
 };
 use crate::model::hull3d::filtered_points;
 use crate::model::polygon::is_convex_loop;
@@ -666,15 +666,24 @@ fn check_convex_by_filtered_scan(poly: &ConvexPolyhedron<Filtered>) -> Result<()
     Ok(())
 }
 
-/// The O(V F) convexity check on any scalar, skipping each face's own
+/// The O(V F) convexity check on probes, skipping each face's own
 /// vertices (on its plane, checked before: on probes, deciding those exact
 /// ties would need exact arithmetic). Names the first face, in face order,
 /// with a vertex strictly outside, and its first such vertex, as the other
-/// checks do.
-fn check_convex_off_faces<N: Scalar>(poly: &ConvexPolyhedron<N>) -> Result<(), PolyhedronError> {
+/// checks do. Each face's normal is computed once ([`ProbePlane`]); a
+/// vertex whose side it cannot decide is asked of [`Probe::orient3d`],
+/// which decides it or reports it undecided.
+fn check_convex_off_faces(poly: &ConvexPolyhedron<Probe>) -> Result<(), PolyhedronError> {
+    let v = &poly.vertices;
     for (fi, face) in poly.faces.iter().enumerate() {
-        for (vi, v) in poly.vertices.iter().enumerate() {
-            if !face.vertices.contains(&vi) && poly.face_side(fi, v) == Sign::Positive {
+        let [a, b, c] = face.triple;
+        let plane = ProbePlane::through(&v[a], &v[b], &v[c]);
+        for (vi, p) in v.iter().enumerate() {
+            if face.vertices.contains(&vi) {
+                continue;
+            }
+            let side = plane.side(p).unwrap_or_else(|| poly.face_side(fi, p));
+            if side == Sign::Positive {
                 return Err(PolyhedronError::NonConvex {
                     vertex: vi,
                     face: fi,

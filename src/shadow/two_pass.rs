@@ -16,12 +16,12 @@
 //! Other kernels run the single pass directly.
 
 use crate::kernel::{certified, Deferred, Scalar};
-use crate::shadow::silhouette::Silhouette;
 use crate::model::scene::Scene;
 use crate::shadow::pipeline::{
     occluder_view, pair_shadow, pair_shadow_recomputed, OccluderView, PairOptions, PairShadow,
     ShadowError,
 };
+use crate::shadow::silhouette::Silhouette;
 use std::cell::Cell;
 use std::sync::{Arc, OnceLock};
 
