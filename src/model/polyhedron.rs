@@ -30,7 +30,6 @@ use crate::kernel::{
 use crate::model::hull3d::filtered_points;
 use crate::model::polygon::is_convex_loop;
 use std::cmp::Ordering;
-use std::collections::HashMap;
 use std::sync::{Arc, OnceLock};
 
 /// Why a set of vertices and faces is not a valid convex polyhedron.
@@ -279,7 +278,20 @@ pub struct ConvexPolyhedron<N> {
     faces: Arc<[Face<N>]>,
     /// Directed edge `(a, b)` -> the face whose loop contains `a -> b`.
     /// (Shared by copies over other scalars: it is combinatorial.)
-    edge_face: Arc<HashMap<(usize, usize), usize>>,
+    edge_face: Arc<EdgeFaces>,
+}
+
+/// Directed edge `(a, b)` -> the face whose loop contains `a -> b`: the
+/// pairs sorted by edge, for binary search (deterministic time, whatever
+/// the indices; smaller than a hash map).
+#[derive(Debug)]
+struct EdgeFaces(Box<[((usize, usize), usize)]>);
+
+impl EdgeFaces {
+    fn get(&self, a: usize, b: usize) -> Option<usize> {
+        let i = self.0.binary_search_by_key(&(a, b), |e| e.0).ok()?;
+        Some(self.0[i].1)
+    }
 }
 
 /// The twin of a validated exact polyhedron over a fast scalar (see
@@ -484,7 +496,7 @@ impl<N: Scalar> ConvexPolyhedron<N> {
 
     /// The face whose loop traverses the directed edge `a -> b`.
     pub fn face_of_edge(&self, a: usize, b: usize) -> Option<usize> {
-        self.edge_face.get(&(a, b)).copied()
+        self.edge_face.get(a, b)
     }
 
     /// Side of `p` against face `f`'s plane: positive outside, zero on it.
@@ -793,51 +805,60 @@ fn build_unchecked<N: Scalar>(
     if let Some(v) = used.iter().position(|u| !u) {
         return Err(E::UnusedVertex { vertex: v });
     }
-    // Topology: edges.
-    let mut undirected: HashMap<(usize, usize), (usize, usize)> = HashMap::new(); // -> (count, first face)
-    let mut edge_face: HashMap<(usize, usize), usize> = HashMap::new();
+    // Topology: edges, as sorted lists (no hashing: the time is
+    // O(E log E) whatever the indices).
+    let mut directed: Vec<((usize, usize), usize)> = Vec::new(); // (edge, face), in face order
     for (fi, f) in faces.iter().enumerate() {
         for k in 0..f.len() {
-            let (a, b) = (f[k], f[(k + 1) % f.len()]);
-            let e = undirected.entry((a.min(b), a.max(b))).or_insert((0, fi));
-            e.0 += 1;
+            directed.push(((f[k], f[(k + 1) % f.len()]), fi));
         }
     }
-    let mut keys: Vec<_> = undirected.iter().collect();
-    keys.sort();
-    for (&(a, b), &(count, first_face)) in &keys {
-        if count > 2 {
+    // undirected edges: (count, first face) of each, in edge order
+    let mut undirected: Vec<((usize, usize), usize)> = directed
+        .iter()
+        .map(|&((a, b), fi)| ((a.min(b), a.max(b)), fi))
+        .collect();
+    undirected.sort_by_key(|e| e.0); // stable: faces in order within an edge
+    let mut ne = 0;
+    for run in undirected.chunk_by(|x, y| x.0 == y.0) {
+        ne += 1;
+        if run.len() > 2 {
+            let ((a, b), first_face) = run[0];
             return Err(E::NonManifoldEdge {
                 a,
                 b,
-                count,
+                count: run.len(),
                 first_face,
             });
         }
     }
-    for (fi, f) in faces.iter().enumerate() {
-        for k in 0..f.len() {
-            let (a, b) = (f[k], f[(k + 1) % f.len()]);
-            if let Some(&other) = edge_face.get(&(a, b)) {
-                return Err(E::InconsistentOrientation {
-                    a,
-                    b,
-                    face1: other,
-                    face2: fi,
-                });
-            }
-            edge_face.insert((a, b), fi);
-        }
+    drop(undirected);
+    // a directed edge twice: the first repeat in face order is named, with
+    // the face of its first occurrence
+    let mut order: Vec<usize> = (0..directed.len()).collect();
+    order.sort_by_key(|&i| directed[i].0); // stable: repeats in face order
+    if let Some((first, repeat)) = order
+        .chunk_by(|&x, &y| directed[x].0 == directed[y].0)
+        .filter(|run| run.len() > 1)
+        .map(|run| (run[0], run[1]))
+        .min_by_key(|&(_, repeat)| repeat)
+    {
+        let ((a, b), face1) = directed[first];
+        return Err(E::InconsistentOrientation {
+            a,
+            b,
+            face1,
+            face2: directed[repeat].1,
+        });
     }
-    for (fi, f) in faces.iter().enumerate() {
-        for k in 0..f.len() {
-            let (a, b) = (f[k], f[(k + 1) % f.len()]);
-            if !edge_face.contains_key(&(b, a)) {
-                return Err(E::OpenEdge { a, b, face: fi });
-            }
-        }
+    let edge_face = EdgeFaces(order.iter().map(|&i| directed[i]).collect());
+    if let Some(&((a, b), face)) = directed
+        .iter()
+        .find(|&&((a, b), _)| edge_face.get(b, a).is_none())
+    {
+        return Err(E::OpenEdge { a, b, face });
     }
-    let ne = undirected.len();
+    drop(directed);
     if nv + faces.len() != ne + 2 {
         return Err(E::EulerCharacteristic {
             vertices: nv,
