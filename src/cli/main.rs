@@ -422,15 +422,31 @@ fn write_out(path: Option<&str>, text: &str) -> Result<(), String> {
 /// Pairs computed and written per chunk by the streamed `shadow` output.
 const SHADOW_CHUNK: usize = 1024;
 
-/// What stops a streamed `shadow` run.
+/// What stops a streamed `shadow` or `classify` run.
 enum StreamError {
     Shadow(penumbra::ShadowError),
+    /// A point that could not be classified.
+    Classify(String),
     Output(String),
 }
 
 impl From<penumbra::ShadowError> for StreamError {
     fn from(e: penumbra::ShadowError) -> Self {
         StreamError::Shadow(e)
+    }
+}
+
+impl StreamError {
+    /// Reports the error on standard error: exit code 3 for a failed
+    /// computation, 2 for an output that could not be written.
+    fn exit(self) -> ExitCode {
+        let (message, code) = match self {
+            StreamError::Shadow(e) => (e.to_string(), 3),
+            StreamError::Classify(e) => (e, 3),
+            StreamError::Output(e) => (e, 2),
+        };
+        eprintln!("error: {message}");
+        ExitCode::from(code)
     }
 }
 
@@ -455,17 +471,7 @@ fn stream_shadow<N: Scalar>(scene: &Scene<N>, construction: Construction, out: &
         )?;
         doc.finish().and_then(|w| w.write_all(b"\n")).map_err(io)
     });
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(StreamError::Shadow(e)) => {
-            eprintln!("error: {e}");
-            ExitCode::from(3)
-        }
-        Err(StreamError::Output(e)) => {
-            eprintln!("error: {e}");
-            ExitCode::from(2)
-        }
-    }
+    result.map_or_else(StreamError::exit, |()| ExitCode::SUCCESS)
 }
 
 /// An output path as messages name it.
@@ -649,21 +655,34 @@ fn run_classify(
         let rname = ri.map(|r| scene.receivers[r].name.as_str());
         Ok(report::classified_point_json(p, rname, &row_names, &c.direct, &c.shadow))
     };
+    // The rows are computed and written a chunk at a time, so memory does
+    // not grow with the rows already written; the bytes are those of the
+    // whole document pretty-printed.
+    use penumbra::io::pretty::{to_pretty_at, ListWriter};
     use rayon::prelude::*;
-    let rows: Result<Vec<serde_json::Value>, String> = todo.par_iter().map(classify_one).collect();
-    let rows = match rows {
-        Ok(r) => r,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(3);
+    let result = penumbra::io::files::write_streamed(out.unwrap_or("-"), |w| {
+        let io =
+            |e: std::io::Error| StreamError::Output(format!("{}: {e}", shown(out.unwrap_or("-"))));
+        let fields = [("format", &serde_json::json!(report::CLASSIFY_FORMAT))];
+        let mut doc = ListWriter::begin(w, &fields, "points").map_err(io)?;
+        for chunk in todo.chunks(CLASSIFY_CHUNK) {
+            let rows: Result<Vec<String>, String> = chunk
+                .par_iter()
+                .map(|t| classify_one(t).map(|row| to_pretty_at(&row, 2)))
+                .collect();
+            doc.items(&rows.map_err(StreamError::Classify)?)
+                .map_err(io)?;
         }
-    };
+        doc.finish().and_then(|w| w.write_all(b"\n")).map_err(io)
+    });
     if progress {
         eprintln!("\rclassify: {total}/{total} points");
     }
-    let doc = serde_json::json!({ "format": report::CLASSIFY_FORMAT, "points": rows });
-    print_json(&doc, out)
+    result.map_or_else(StreamError::exit, |()| ExitCode::SUCCESS)
 }
+
+/// Points classified and written per chunk by `classify`.
+const CLASSIFY_CHUNK: usize = 4096;
 
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {

@@ -248,22 +248,13 @@ pub fn shadows_text<N: Scalar>(scene: &Scene<N>, pairs: &[PairShadow<N>], kernel
 /// [`ShadowsWriter::pairs`] for each chunk of pairs in order, then
 /// [`ShadowsWriter::finish`]. The bytes are those of [`shadows_text`] on
 /// all the pairs (without a final newline).
-pub struct ShadowsWriter<W: std::io::Write> {
-    out: W,
-    written: usize,
-}
+pub struct ShadowsWriter<W: std::io::Write>(super::pretty::ListWriter<W>);
 
 impl<W: std::io::Write> ShadowsWriter<W> {
     /// Writes the document's head (format and kernel).
-    pub fn begin(mut out: W, kernel: &str) -> std::io::Result<Self> {
-        use super::pretty::to_pretty_at;
-        write!(
-            out,
-            "{{\n  \"format\": {},\n  \"kernel\": {},\n  \"pairs\": ",
-            to_pretty_at(&json!(FORMAT), 0),
-            to_pretty_at(&json!(kernel), 0)
-        )?;
-        Ok(ShadowsWriter { out, written: 0 })
+    pub fn begin(out: W, kernel: &str) -> std::io::Result<Self> {
+        let fields = [("format", &json!(FORMAT)), ("kernel", &json!(kernel))];
+        super::pretty::ListWriter::begin(out, &fields, "pairs").map(ShadowsWriter)
     }
 
     /// Writes the next pairs (their texts built in parallel).
@@ -277,28 +268,12 @@ impl<W: std::io::Write> ShadowsWriter<W> {
             .par_iter()
             .map(|p| to_pretty_at(&pair_json(scene, p), 2))
             .collect();
-        for part in &parts {
-            let gap: &[u8] = if self.written == 0 {
-                b"[\n    "
-            } else {
-                b",\n    "
-            };
-            self.out.write_all(gap)?;
-            self.out.write_all(part.as_bytes())?;
-            self.written += 1;
-        }
-        Ok(())
+        self.0.items(&parts)
     }
 
     /// Writes the document's tail and hands back the output.
-    pub fn finish(mut self) -> std::io::Result<W> {
-        let tail: &[u8] = if self.written == 0 {
-            b"[]\n}"
-        } else {
-            b"\n  ]\n}"
-        };
-        self.out.write_all(tail)?;
-        Ok(self.out)
+    pub fn finish(self) -> std::io::Result<W> {
+        self.0.finish()
     }
 }
 

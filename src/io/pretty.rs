@@ -13,7 +13,7 @@ pub fn to_pretty(value: &Value) -> String {
 /// `value` as indented JSON text written at nesting depth `indent` (its
 /// inner lines indented as they are inside a document at that depth; the
 /// first line is not padded).
-pub(crate) fn to_pretty_at(value: &Value, indent: usize) -> String {
+pub fn to_pretty_at(value: &Value, indent: usize) -> String {
     let mut out = String::new();
     write(value, indent, &mut out);
     out
@@ -69,9 +69,95 @@ fn write(v: &Value, indent: usize, out: &mut String) {
     }
 }
 
+/// A document `{"field": value, ..., "key": [item, ...]}` written as its
+/// items come, for lists longer than is worth holding at once:
+/// [`ListWriter::begin`] with the fields before the list, [`ListWriter::items`]
+/// for each chunk of items in order, then [`ListWriter::finish`]. The bytes
+/// are those of [`to_pretty`] on the whole document (without a final
+/// newline) when the fields and the key are in the order `to_pretty` writes
+/// an object's keys (sorted) and every item is an object or an array holding
+/// one (a list of such items is never written on one line).
+pub struct ListWriter<W: std::io::Write> {
+    out: W,
+    written: usize,
+}
+
+impl<W: std::io::Write> ListWriter<W> {
+    /// Writes the document's head: the `fields` in order, then `key`.
+    pub fn begin(mut out: W, fields: &[(&str, &Value)], key: &str) -> std::io::Result<Self> {
+        out.write_all(b"{\n")?;
+        for (name, value) in fields {
+            let name = scalar(&Value::String((*name).to_owned()));
+            write!(out, "  {name}: {},\n", to_pretty_at(value, 1))?;
+        }
+        write!(out, "  {}: ", scalar(&Value::String(key.to_owned())))?;
+        Ok(ListWriter { out, written: 0 })
+    }
+
+    /// Writes the next items, each the text [`to_pretty_at`] gives at depth
+    /// 2.
+    pub fn items(&mut self, parts: &[String]) -> std::io::Result<()> {
+        for part in parts {
+            let gap: &[u8] = if self.written == 0 {
+                b"[\n    "
+            } else {
+                b",\n    "
+            };
+            self.out.write_all(gap)?;
+            self.out.write_all(part.as_bytes())?;
+            self.written += 1;
+        }
+        Ok(())
+    }
+
+    /// Writes the document's tail and hands back the output.
+    pub fn finish(mut self) -> std::io::Result<W> {
+        let tail: &[u8] = if self.written == 0 {
+            b"[]\n}"
+        } else {
+            b"\n  ]\n}"
+        };
+        self.out.write_all(tail)?;
+        Ok(self.out)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The streamed document is `to_pretty` of the whole one, with no
+    /// item, one, and several, each item written in its own chunk or all
+    /// in one.
+    #[test]
+    fn list_writer_writes_the_bytes_of_the_whole_document() {
+        let item = |i: usize| -> Value {
+            serde_json::json!({"p": [i, "1/3"], "q": {"r": [[i], []], "s": null}})
+        };
+        for n in [0usize, 1, 2, 5] {
+            let items: Vec<Value> = (0..n).map(item).collect();
+            let whole = to_pretty(&serde_json::json!({
+                "format": "f/1", "kernel": {"k": [1]}, "list": items,
+            }));
+            for chunk in [1usize, 3, 8] {
+                let fields = [
+                    ("format", &Value::from("f/1")),
+                    ("kernel", &serde_json::json!({"k": [1]})),
+                ];
+                let mut w = ListWriter::begin(Vec::new(), &fields, "list").unwrap();
+                for part in items.chunks(chunk) {
+                    let texts: Vec<String> = part.iter().map(|v| to_pretty_at(v, 2)).collect();
+                    w.items(&texts).unwrap();
+                }
+                let bytes = w.finish().unwrap();
+                assert_eq!(
+                    String::from_utf8(bytes).unwrap(),
+                    whole,
+                    "{n} items, chunks of {chunk}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn round_trips_and_keeps_points_on_one_line() {
