@@ -27,7 +27,6 @@
 
 use crate::kernel::{Point3, Scalar, Sign};
 use crate::model::polyhedron::ConvexPolyhedron;
-use std::collections::HashMap;
 
 /// Why no silhouette exists.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -99,7 +98,11 @@ pub fn silhouette<N: Scalar>(
             None => SilhouetteError::Inside,
         });
     }
-    let mut next: HashMap<usize, usize> = HashMap::new();
+    // next[a] = b for each silhouette edge a -> b (`NONE` elsewhere): a
+    // table over the vertices, not a hash map
+    const NONE: usize = usize::MAX;
+    let mut next = vec![NONE; poly.vertices().len()];
+    let (mut edges, mut start) = (0usize, NONE);
     for (fi, f) in poly.faces().iter().enumerate() {
         if faces[fi] != FaceClass::Front {
             continue;
@@ -112,29 +115,36 @@ pub fn silhouette<N: Scalar>(
                 .ok_or_else(|| SilhouetteError::NotOneLoop {
                     reason: format!("edge {b}-{a} has no face"),
                 })?;
-            if faces[across] != FaceClass::Front && next.insert(a, b).is_some() {
-                return Err(SilhouetteError::NotOneLoop {
-                    reason: format!("vertex {a} starts two silhouette edges"),
-                });
+            if faces[across] != FaceClass::Front {
+                if next[a] != NONE {
+                    return Err(SilhouetteError::NotOneLoop {
+                        reason: format!("vertex {a} starts two silhouette edges"),
+                    });
+                }
+                next[a] = b;
+                edges += 1;
+                start = start.min(a);
             }
         }
     }
-    let start = *next
-        .keys()
-        .min()
-        .ok_or_else(|| SilhouetteError::NotOneLoop {
+    if start == NONE {
+        return Err(SilhouetteError::NotOneLoop {
             reason: "no silhouette edge".into(),
-        })?;
+        });
+    }
     let mut loop_vertices = vec![start];
     let mut cur = start;
     loop {
-        let nx = *next.get(&cur).ok_or_else(|| SilhouetteError::NotOneLoop {
-            reason: format!("the loop stops at vertex {cur}"),
-        })?;
+        let nx = next[cur];
+        if nx == NONE {
+            return Err(SilhouetteError::NotOneLoop {
+                reason: format!("the loop stops at vertex {cur}"),
+            });
+        }
         if nx == start {
             break;
         }
-        if loop_vertices.len() >= next.len() {
+        if loop_vertices.len() >= edges {
             return Err(SilhouetteError::NotOneLoop {
                 reason: "the walk does not return to its start".into(),
             });
@@ -142,9 +152,9 @@ pub fn silhouette<N: Scalar>(
         loop_vertices.push(nx);
         cur = nx;
     }
-    if loop_vertices.len() != next.len() {
+    if loop_vertices.len() != edges {
         return Err(SilhouetteError::NotOneLoop {
-            reason: format!("{} silhouette edges form more than one loop", next.len()),
+            reason: format!("{edges} silhouette edges form more than one loop"),
         });
     }
     Ok(Silhouette {
