@@ -805,6 +805,50 @@ mod tests {
             .collect()
     }
 
+    /// `ProbePlane::side`, when it decides, is the exact orientation; it
+    /// decides the clear cases, and leaves the points on the plane, or
+    /// closer to it than the enclosures resolve, undecided (binary64
+    /// points and points binary64 cannot hold, such as thirds).
+    #[test]
+    fn probe_plane_sides_are_exact_orientations() {
+        use crate::kernel::orient3d;
+        let qs = rationals(0x2545f4914f6cdd1d, 3000);
+        let point = |k: usize| Point3::new(qs[k].clone(), qs[k + 1].clone(), qs[k + 2].clone());
+        let (mut decided, mut undecided, mut on_plane) = (0, 0, 0);
+        for t in 0..150 {
+            let [a, b, c] = [0, 3, 6].map(|o| point(18 * t + o));
+            let plane = ProbePlane::through(
+                &a.map(Probe::from_rational),
+                &b.map(Probe::from_rational),
+                &c.map(Probe::from_rational),
+            );
+            let lerp = |p: &Point3<Rational>, q: &Point3<Rational>, w: &Rational| {
+                p.add(&q.sub(p).scale(w))
+            };
+            // a free point, a point of the plane (exactly), and one just off it
+            let w = r(1, 3);
+            let on = lerp(&lerp(&a, &b, &w), &c, &r(2, 7));
+            let near = on.add(&Point3::new(r(0, 1), r(0, 1), r(1, 1 << 40)));
+            for p in [point(18 * t + 9), on, near] {
+                let exact = orient3d(&a, &b, &c, &p);
+                if exact == Sign::Zero {
+                    on_plane += 1;
+                }
+                match plane.side(&p.map(Probe::from_rational)) {
+                    Some(s) => {
+                        assert_eq!(s, exact, "{a:?} {b:?} {c:?} {p:?}");
+                        decided += 1;
+                    }
+                    None => undecided += 1,
+                }
+            }
+        }
+        assert!(
+            decided > 150 && undecided > 100 && on_plane >= 150,
+            "{decided} {undecided} {on_plane}"
+        );
+    }
+
     #[test]
     fn tags_widen_the_radius_only_and_do_not_survive_operations() {
         for (i, q) in rationals(0x5851f42d4c957f2d, 200).iter().enumerate() {

@@ -977,6 +977,78 @@ fn build_unchecked<N: Scalar>(
 mod tests {
     use super::*;
 
+    /// Planes evaluated on first demand are the planes through each face's
+    /// triple, constructed directly in the converted scalar (f64, filtered)
+    /// and exactly (validated rationals); `map` keeps a plane already
+    /// evaluated and evaluates the others through the mapped vertices; and
+    /// the edge -> face table names, for every directed edge of every face
+    /// loop, that face (found here by a search of the loops), and no face
+    /// for the pairs that are no edge.
+    #[test]
+    fn lazy_planes_and_the_edge_table_are_the_direct_constructions() {
+        let mut rng = crate::rng::SplitMix64(0x9e3779b97f4a7c15);
+        let mut next = |m: i64| rng.within(m);
+        let third = |x: i64| Rational::new(x.into(), 3.into());
+        let mut checked = 0;
+        for _ in 0..60 {
+            let pts: Vec<Point3<Rational>> = (0..10)
+                .map(|_| Point3::new(third(next(30)), third(next(30)), third(next(30))))
+                .collect();
+            let Ok((verts, loops)) =
+                crate::model::hull3d::hull_loops(&pts, crate::model::hull3d::HullFaces::Merged)
+            else {
+                continue;
+            };
+            let exact = ConvexPolyhedron::new(verts.clone(), loops.clone()).expect("a hull");
+            let through = |v: &[Point3<Rational>], t: [usize; 3]| {
+                Plane::through(&v[t[0]], &v[t[1]], &v[t[2]])
+            };
+            let f64s: ConvexPolyhedron<f64> = exact.convert();
+            let filtered: ConvexPolyhedron<Filtered> = exact.convert();
+            // one plane asked for before the copy, the others after it
+            let _ = filtered.faces()[0].plane();
+            let mapped = filtered.map(|x| x.to_probe());
+            for (fi, face) in exact.faces().iter().enumerate() {
+                let t = face.triple;
+                let direct = through(&verts, t);
+                assert_eq!(face.plane(), &direct);
+                let fv: Vec<Point3<f64>> = verts.iter().map(|p| p.map(|x| x.to_f64())).collect();
+                let fp = f64s.faces()[fi].plane();
+                let fd = Plane::through(&fv[t[0]], &fv[t[1]], &fv[t[2]]);
+                assert_eq!(
+                    (fp.normal.x, fp.normal.y, fp.normal.z, fp.offset),
+                    (fd.normal.x, fd.normal.y, fd.normal.z, fd.offset)
+                );
+                let q = filtered.faces()[fi]
+                    .plane()
+                    .map(|x| x.to_rational().expect("finite"));
+                assert_eq!(q, direct);
+                // the probe plane encloses the exact one, whichever way it came
+                let pp = mapped.faces()[fi].plane();
+                for (p, e) in [
+                    (&pp.normal.x, &direct.normal.x),
+                    (&pp.offset, &direct.offset),
+                ] {
+                    let (lo, hi) = p.interval();
+                    assert!(Rational::from_float(lo).is_none_or(|l| &l <= e));
+                    assert!(Rational::from_float(hi).is_none_or(|h| &h >= e));
+                }
+            }
+            let n = verts.len();
+            for a in 0..n {
+                for b in 0..n {
+                    let owner = loops
+                        .iter()
+                        .position(|l| (0..l.len()).any(|k| l[k] == a && l[(k + 1) % l.len()] == b));
+                    assert_eq!(exact.face_of_edge(a, b), owner, "edge {a}-{b}");
+                    assert_eq!(f64s.face_of_edge(a, b), owner);
+                }
+            }
+            checked += 1;
+        }
+        assert!(checked > 40, "{checked}");
+    }
+
     /// The hull-graph convexity check, the full scan and the filtered scan
     /// agree on polyhedra with one vertex of a triangulated hull moved
     /// (faces stay planar), and report the same (face, vertex), on exact
