@@ -88,7 +88,7 @@ impl<W: std::io::Write> ListWriter<W> {
         out.write_all(b"{\n")?;
         for (name, value) in fields {
             let name = scalar(&Value::String((*name).to_owned()));
-            write!(out, "  {name}: {},\n", to_pretty_at(value, 1))?;
+            writeln!(out, "  {name}: {},", to_pretty_at(value, 1))?;
         }
         write!(out, "  {}: ", scalar(&Value::String(key.to_owned())))?;
         Ok(ListWriter { out, written: 0 })
