@@ -952,6 +952,10 @@ fn attempt(
             x1: x1.clone(),
         });
     }
+    // Each line's x-range inside the receiver (and its owner's penumbra),
+    // per curve: two occluders may share a line (the faces of two table
+    // legs in one plane), and each one's range counts.
+    let mut ranges: Vec<(usize, Vec<(Rational, Rational)>)> = Vec::new();
     for (owner, l) in lines {
         if !l.is_line() || (l.c[3].is_zero() && l.c[4].is_zero()) {
             continue;
@@ -960,8 +964,8 @@ fn attempt(
             return Err(Fail::Retry);
         }
         let id = ctx.curve_id(l);
-        if segs.iter().any(|s| s.curve == id) {
-            continue;
+        if edge_ids.iter().any(|e| e.0 == id) {
+            continue; // a receiver edge, already whole
         }
         let (m, c) = ctx.curves[id].slope_intercept();
         let mut range = clip_line(&m, &c, &poly);
@@ -971,11 +975,20 @@ fn attempt(
                 (lo < hi).then_some((lo, hi))
             });
         }
-        if let Some((x0, x1)) = range {
+        if let Some(r) = range {
+            match ranges.iter_mut().find(|(i, _)| *i == id) {
+                Some((_, v)) => v.push(r),
+                None => ranges.push((id, vec![r])),
+            }
+        }
+    }
+    for (id, v) in ranges {
+        let (m, c) = ctx.curves[id].slope_intercept();
+        for (x0, x1) in merge_ranges(v) {
             segs.push(Seg {
                 curve: id,
-                m,
-                c,
+                m: m.clone(),
+                c: c.clone(),
                 x0,
                 x1,
             });
@@ -1182,6 +1195,24 @@ fn attempt(
         slabs,
         polygon: poly,
     })
+}
+
+/// The union of closed intervals as disjoint closed intervals, increasing
+/// (intervals that touch are joined).
+fn merge_ranges(mut v: Vec<(Rational, Rational)>) -> Vec<(Rational, Rational)> {
+    v.sort();
+    let mut out: Vec<(Rational, Rational)> = Vec::new();
+    for (a, b) in v {
+        match out.last_mut() {
+            Some(last) if a <= last.1 => {
+                if b > last.1 {
+                    last.1 = b;
+                }
+            }
+            _ => out.push((a, b)),
+        }
+    }
+    out
 }
 
 /// The x-range of the line `y = m x + c` inside a convex counter-clockwise
