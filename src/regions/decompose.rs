@@ -123,7 +123,29 @@ enum End {
 
 /// The curve where two ends are equal, if it is not empty or everything.
 fn meet_curve(a: &End, b: &End) -> Option<Curve> {
-    let c = match (a, b) {
+    let c = end_difference(a, b)?;
+    if c.is_zero() || c.is_constant() {
+        None
+    } else {
+        Some(c.normalized())
+    }
+}
+
+/// True when two ends are the same function of the point wherever they
+/// are defined (e.g. two edges of an occluder's face lying in the
+/// receiver's plane: every plane through the point and one of them is the
+/// receiver's plane).
+fn same_end(a: &End, b: &End) -> bool {
+    match (a, b) {
+        (End::Const(x), End::Const(y)) => x == y,
+        _ => end_difference(a, b).is_some_and(|c| c.is_zero()),
+    }
+}
+
+/// `N_a D_b - N_b D_a` (a constant `k` read as `k / 1`): zero where the
+/// two ends are equal; `None` for two constants.
+fn end_difference(a: &End, b: &End) -> Option<Curve> {
+    Some(match (a, b) {
         (End::Const(_), End::Const(_)) => return None,
         (End::Ratio(n, d), End::Const(k)) | (End::Const(k), End::Ratio(n, d)) => {
             n.scaled_sub(k, d).curve()
@@ -135,12 +157,7 @@ fn meet_curve(a: &End, b: &End) -> Option<Curve> {
                 c: std::array::from_fn(|i| &p.c[i] - &m.c[i]),
             }
         }
-    };
-    if c.is_zero() || c.is_constant() {
-        None
-    } else {
-        Some(c.normalized())
-    }
+    })
 }
 
 /// What one occluder hides on a trapezoid.
@@ -573,6 +590,18 @@ impl<'a> Ctx<'a> {
         class_at(&polys, &self.q1f, &self.q2f, &self.back, &self.lift(x, y))
     }
 
+    /// The end given by a bounding plane of occluder `oi` whose parameter
+    /// at the point is `t`: an edge's ratio, or a constant.
+    fn end_of(&self, oi: usize, t: &Filtered, src: &PlaneSource) -> End {
+        match src {
+            PlaneSource::SilhouetteEdge { a, b, .. } => {
+                let (n, d) = self.edge_ratio_of(oi, *a, *b);
+                End::Ratio(n, d)
+            }
+            _ => End::Const(t.to_rational().expect("finite")),
+        }
+    }
+
     /// The occluders' binding ends at a point, or `None` on a tie (the
     /// point is not generic; the caller tries another).
     fn bindings(&self, x: &Rational, y: &Rational) -> Option<Vec<Occ>> {
@@ -633,9 +662,18 @@ impl<'a> Ctx<'a> {
                         };
                         let better = match slot {
                             None => true,
-                            Some((cur, _)) => {
+                            Some((cur, cur_src)) => {
                                 let o = t.cmp_to(cur);
                                 if o == Ordering::Equal {
+                                    // a tie of two constraints that are
+                                    // one function (either binds on the
+                                    // whole face), or a non-generic point
+                                    if same_end(
+                                        &self.end_of(oi, &t, &bp.source),
+                                        &self.end_of(oi, cur, cur_src),
+                                    ) {
+                                        continue;
+                                    }
                                     return None;
                                 }
                                 (o == Ordering::Greater) == (s == Sign::Negative)
@@ -663,13 +701,7 @@ impl<'a> Ctx<'a> {
             }
             let end = |s: &Option<(Filtered, PlaneSource)>| -> Option<End> {
                 let (t, src) = s.as_ref()?;
-                Some(match src {
-                    PlaneSource::SilhouetteEdge { a, b, .. } => {
-                        let (n, d) = self.edge_ratio_of(oi, *a, *b);
-                        End::Ratio(n, d)
-                    }
-                    _ => End::Const(t.to_rational().expect("finite")),
-                })
+                Some(self.end_of(oi, t, src))
             };
             out.push(Occ::Active(end(&lo), end(&hi)));
         }
