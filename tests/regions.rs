@@ -617,3 +617,103 @@ fn assert_located(loc: Location, c: &Point2<Rational>, want: PointClass) {
         Location::Off => panic!("inside point located off: {c:?}"),
     }
 }
+
+/// examples/scenes/room.json, floor: the table's four legs stand on the
+/// floor, and legs 00 and 10 have their faces y = 1.45 in one plane (legs
+/// 01 and 11 likewise at y = 2.1 and 2.15). Each occluder's lines are
+/// clipped to its own penumbra, so the one line y = 1.45 has a piece under
+/// each leg; the first version kept only the first piece, and the
+/// trapezoids next to leg 10 straddled its footprint's edge (the leg hides
+/// the whole light on its footprint, only part of it just in front), which
+/// the adjacency check reported as `class changes across the vertical line
+/// x = 3.1502...` (2117/672 in the sheared chart). Point location agrees
+/// with the per-point definition on random points around the foot of each
+/// leg and on and next to the boundary.
+#[test]
+fn room_floor_lines_shared_by_two_legs_agree_with_classify() {
+    let scene = example_scene("room");
+    let floor = scene
+        .receivers
+        .iter()
+        .position(|r| r.name == "floor")
+        .expect("floor");
+    let regions = scene_regions(&scene, Some(floor)).expect("regions");
+    let r = &regions[0];
+    assert_tight_areas(r);
+    // the legs' feet: [1.85, 1.9] and [2.9, 2.95] in u, [1.45, 1.5] and
+    // [2.1, 2.15] in v; windows of +-0.1 around each (in 64ths)
+    let mut umbra = 0;
+    for (k, (u0, v0)) in [(118, 93), (186, 93), (118, 134), (186, 134)]
+        .into_iter()
+        .enumerate()
+    {
+        let (n, hits) = check_locate_window(
+            &scene,
+            r,
+            300,
+            20 + k as u64,
+            (u0 - 7, u0 + 7, v0 - 7, v0 + 7),
+        );
+        assert!(n == 300, "{n} points on the floor");
+        umbra += hits;
+    }
+    assert!(umbra > 100, "{umbra} umbra points around the feet");
+    // around the abscissa where the first version stopped: x = 2117/672
+    // (u = x - y / 7), y in [1.40, 1.5]
+    let shear = &r.shear;
+    assert_eq!(shear, &q(1, 7), "the chart the first version used");
+    for i in 0..=40 {
+        for dx in [-1i64, 0, 1] {
+            let x = q(2117, 672) + q(dx, 1 << 20);
+            let y = q(140, 100) + q(i, 400);
+            let c = Point2::new(&x - shear * &y, y);
+            let want = reference_class(&scene, floor, &scene.receivers[floor].chart.lift(&c));
+            assert_located(r.locate(&c), &c, want);
+        }
+    }
+    check_boundary_points(&scene, r, 2);
+}
+
+/// Occluders standing on (or touching) the receiver: every plane through
+/// a point of the receiver and an edge of the occluder's face in the
+/// receiver's plane is the receiver's plane, so those edges' constraints
+/// tie everywhere, and the first version, which took any tie for a
+/// non-generic sample point, reported `no generic sample point`
+/// (examples/scenes/room.json's right wall, where the sofa touches it, and
+/// examples/scenes/stack.json's floor). Such constraints are one function
+/// (N_e D_f - N_f D_e vanishes identically) and either binds. Point
+/// location agrees with the per-point definition on the wall, and each
+/// component's sample has the component's class.
+#[test]
+fn occluder_touching_the_receiver_has_generic_sample_points() {
+    let scene = example_scene("room");
+    let wall = scene
+        .receivers
+        .iter()
+        .position(|r| r.name == "right-wall")
+        .expect("right wall");
+    let regions = scene_regions(&scene, Some(wall)).expect("regions");
+    let r = &regions[0];
+    // the sofa touches the wall on y in [0.5, 1.7], z in [0, 0.9]: umbra
+    // there (the point is on the occluder), and the wall is lit far from it
+    assert!(r.of_class(PointClass::Umbra).count() >= 1);
+    assert!(r.of_class(PointClass::Lit).count() >= 1);
+    for c in &r.components {
+        assert_eq!(reference_class(&scene, wall, &c.sample), c.class);
+    }
+    assert_tight_areas(r);
+    let (n, hits) = check_locate(&scene, r, 1500, 31);
+    assert!(n > 1000 && hits > 100, "{n} points, {hits} umbra");
+    check_boundary_points(&scene, r, 3);
+    // stack.json: two boxes stand on the floor, two more on top of them
+    let scene = example_scene("stack");
+    let regions = scene_regions(&scene, None).expect("regions");
+    let r = &regions[0];
+    for c in &r.components {
+        assert_eq!(reference_class(&scene, 0, &c.sample), c.class);
+    }
+    assert!(r.of_class(PointClass::Umbra).count() >= 1);
+    let (n, hits) = check_locate(&scene, r, 1500, 32);
+    assert!(n > 1000 && hits > 30, "{n} points, {hits} umbra");
+    check_boundary_points(&scene, r, 1);
+}
