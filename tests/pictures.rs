@@ -19,7 +19,7 @@ use penumbra::kernel::{orient2d, Point2, Point3, Rational, Sign};
 use penumbra::light::direct_light::{dvec, line_light, Site};
 use penumbra::model::contains;
 use penumbra::progress::Silent;
-use penumbra::render::picture::{default_camera, render_scene, RenderOptions, Rendered};
+use penumbra::render::picture::{default_camera, render_scene, Overlay, RenderOptions, Rendered};
 use penumbra::render::Camera;
 use penumbra::shadow::{segment_meets, PointClass};
 use penumbra::{scene_shadows, Construction, Scene};
@@ -59,7 +59,7 @@ fn camera(w: u32, h: u32) -> Camera {
 fn render(scene: &Scene<Rational>, w: u32, h: u32) -> Rendered {
     let options = RenderOptions {
         camera: camera(w, h),
-        overlay: false,
+        overlay: Overlay::None,
         interreflection: None,
         exposure: None,
     };
@@ -251,7 +251,7 @@ fn renders_are_deterministic() {
     let scene = scene();
     let options = RenderOptions {
         camera: camera(120, 90),
-        overlay: true,
+        overlay: Overlay::Loops,
         interreflection: Some(1.0),
         exposure: None,
     };
@@ -417,4 +417,94 @@ fn cli_reports_bad_requests() {
         assert!(stderr.starts_with("error: "), "{stderr}");
     }
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `render --overlay --regions` draws the combined regions: on the
+/// two-blades scene (examples/scenes/two-blades.json, docs/regions.md), the
+/// boundary of every umbra component is drawn in the umbra colour and of
+/// every penumbra component in the penumbra colour, near the projection of
+/// a point of one of its pieces; two of the umbra components are umbra only
+/// jointly (no blade alone hides the whole light at their samples, by the
+/// per-point definition with that blade alone), and each has a piece the
+/// regions' overlay draws in the umbra colour where the per-pair loops'
+/// overlay has none.
+#[test]
+fn render_overlay_draws_the_combined_regions() {
+    use penumbra::kernel::Filtered;
+    use penumbra::render::picture::{PENUMBRA_COLOUR, UMBRA_COLOUR};
+    let scene = Scene::from_json(&std::fs::read_to_string(example("two-blades")).unwrap()).unwrap();
+    let camera = default_camera(&scene, Some(400), Some(300));
+    let draw = |overlay| {
+        let options = RenderOptions {
+            camera,
+            overlay,
+            interreflection: None,
+            exposure: None,
+        };
+        render_scene(&scene, &options, &Silent).unwrap().image
+    };
+    let (regions_img, loops_img) = (draw(Overlay::Regions), draw(Overlay::Loops));
+    let near = |img: &penumbra::render::Image, p: glam::DVec2, c: [u8; 3]| {
+        (-2..=2).any(|dx: i64| {
+            (-2..=2).any(|dy: i64| {
+                let (x, y) = (p.x.floor() as i64 + dx, p.y.floor() as i64 + dy);
+                x >= 0 && y >= 0 && img.get(x as u32, y as u32) == Some(c)
+            })
+        })
+    };
+    let regions = penumbra::regions::scene_regions(&scene, None).unwrap();
+    let r = &regions[0];
+    let chart = &scene.receivers[0].chart;
+    let k = penumbra::io::number::nearest_f64(&r.shear);
+    // the projections of the midpoints of a component's pieces
+    let marks = |ci: usize| -> Vec<glam::DVec2> {
+        r.components[ci]
+            .pieces
+            .iter()
+            .filter_map(|&pi| {
+                let (x, y) = r.piece_points(&r.pieces[pi], 2)[1];
+                let c = Point2::new(
+                    Rational::from_float(x - k * y).unwrap(),
+                    Rational::from_float(y).unwrap(),
+                );
+                camera.project(dvec(&chart.lift(&c)))
+            })
+            .collect()
+    };
+    let fast = scene.convert::<Filtered>();
+    let alone = |p: &Point3<Rational>, i: usize| {
+        penumbra::regions::class_at(
+            &[&fast.occluders[i].polyhedron],
+            &fast.light.q1,
+            &fast.light.q2,
+            &None,
+            p,
+        )
+    };
+    let mut joint = 0;
+    for (ci, comp) in r.components.iter().enumerate() {
+        let colour = match comp.class {
+            PointClass::Umbra => UMBRA_COLOUR,
+            PointClass::Penumbra => PENUMBRA_COLOUR,
+            PointClass::Lit => continue,
+        };
+        let m = marks(ci);
+        assert!(
+            m.iter().any(|&p| near(&regions_img, p, colour)),
+            "{:?} component {ci} not drawn",
+            comp.class
+        );
+        if comp.class == PointClass::Umbra
+            && (0..scene.occluders.len()).all(|i| alone(&comp.sample, i) != PointClass::Umbra)
+        {
+            joint += 1;
+            assert!(
+                m.iter()
+                    .any(|&p| near(&regions_img, p, UMBRA_COLOUR)
+                        && !near(&loops_img, p, UMBRA_COLOUR)),
+                "joint umbra component {ci}: drawn by the pairs' loops too"
+            );
+        }
+    }
+    assert_eq!(joint, 2, "two umbra components cast jointly");
 }

@@ -12,6 +12,7 @@ mod whole;
 use clap::{Parser, Subcommand, ValueEnum};
 use penumbra::io::{output, report, svg};
 use penumbra::kernel::{Rational, Scalar};
+use penumbra::render::picture::Overlay;
 use penumbra::{scene_shadows, Construction, PairOptions, Scene, SceneProblem};
 use std::process::ExitCode;
 
@@ -213,6 +214,11 @@ enum Command {
         /// receivers.
         #[arg(long)]
         overlay: bool,
+        /// With --overlay: draw the combined regions of all occluders
+        /// (`penumbra regions`: the umbra's boundary red, the penumbra's
+        /// yellow) instead of each pair's loops.
+        #[arg(long, requires = "overlay")]
+        regions: bool,
         /// Add interreflection from a radiosity solve with subfaces of size H.
         #[arg(long, value_name = "H", allow_negative_numbers = true)]
         interreflection: Option<f64>,
@@ -725,6 +731,7 @@ fn main() -> ExitCode {
             width,
             height,
             overlay,
+            regions,
             interreflection,
             exposure,
         } => commands::picture::run_render(&commands::picture::RenderArgs {
@@ -732,7 +739,11 @@ fn main() -> ExitCode {
             output: &output,
             width,
             height,
-            overlay,
+            overlay: match (overlay, regions) {
+                (false, _) => Overlay::None,
+                (true, false) => Overlay::Loops,
+                (true, true) => Overlay::Regions,
+            },
             interreflection,
             exposure,
         }),

@@ -465,15 +465,9 @@ pub fn regions_svg(scene: &Scene<Rational>, regions: &[ReceiverRegions]) -> Stri
             ((u - u0) * scale, top + (v1 - y) * scale)
         };
         let branch_pts = |p: &Piece, n: usize| -> Vec<(f64, f64)> {
-            let (a, b) = (p.x0.to_f64(), p.x1.to_f64());
-            (0..=n)
-                .map(|i| {
-                    let x = a + (b - a) * i as f64 / n as f64;
-                    let y = r.curves[p.branch.curve]
-                        .branch_interval(p.branch.sign, Iv::point(x))
-                        .mid();
-                    to_svg(x, y)
-                })
+            r.piece_points(p, n)
+                .into_iter()
+                .map(|(x, y)| to_svg(x, y))
                 .collect()
         };
         body.push_str(&format!(

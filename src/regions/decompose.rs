@@ -1958,6 +1958,23 @@ impl ReceiverRegions {
         }
     }
 
+    /// Binary64 points `(x, y)` of the sheared chart along a piece, at
+    /// `n + 1` equally spaced abscissas from its start to its end (the
+    /// midpoints of certified enclosures of the branch; for pictures).
+    pub fn piece_points(&self, p: &Piece, n: usize) -> Vec<(f64, f64)> {
+        let (a, b) = (p.x0.to_f64(), p.x1.to_f64());
+        let n = n.max(1);
+        (0..=n)
+            .map(|i| {
+                let x = a + (b - a) * i as f64 / n as f64;
+                let y = self.curves[p.branch.curve]
+                    .branch_interval(p.branch.sign, Iv::point(x))
+                    .mid();
+                (x, y)
+            })
+            .collect()
+    }
+
     /// The components of one class.
     pub fn of_class(&self, c: PointClass) -> impl Iterator<Item = &Component> {
         self.components.iter().filter(move |k| k.class == c)

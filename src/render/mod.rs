@@ -15,7 +15,9 @@
 //! * [`draw`]: clipped lines, hidden-line overlays of 3D loops and a
 //!   [`colour_bar`] with a built-in bitmap font;
 //! * [`map`]: the orthographic [`MapView`] of one receiver polygon, with
-//!   [`map_image`] (false-colour PNG) and [`map_svg`] (vector overlay).
+//!   [`map_image`] (false-colour PNG) and [`map_svg`] (vector overlay);
+//! * [`regions`]: the combined regions of all occluders drawn over a
+//!   rendered picture.
 //!
 //! Conventions shared by all modules: pixel `(x, y)` has `(0, 0)` at the top
 //! left and covers `[x, x + 1) × [y, y + 1)` in continuous pixel coordinates,
@@ -31,6 +33,7 @@ pub mod map;
 pub mod picture;
 pub mod png;
 pub mod raster;
+pub mod regions;
 
 pub use camera::Camera;
 pub use colour::{false_colour, shade, ToneMap};

@@ -114,6 +114,10 @@ pub enum PictureError {
     /// The exact loops could not be computed (never expected).
     #[error("shadow loops: {0}")]
     Shadow(#[from] ShadowError),
+    /// The combined regions could not be computed (a configuration the
+    /// regions do not handle, docs/regions.md).
+    #[error("regions: {0}")]
+    Regions(#[from] crate::regions::RegionsError),
 }
 
 impl PictureError {
@@ -127,9 +131,22 @@ impl PictureError {
             | PictureError::NoReceiver { .. } => true,
             PictureError::Render(e) => !matches!(e, RenderError::DegeneratePolygon(_)),
             PictureError::Radiosity(e) => !matches!(e, RadiosityError::Mesh { .. }),
-            PictureError::Shadow(_) => false,
+            PictureError::Shadow(_) | PictureError::Regions(_) => false,
         }
     }
+}
+
+/// What [`render_scene`] draws over the picture.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Overlay {
+    /// Nothing.
+    None,
+    /// Each pair's umbra (red) and penumbra (yellow) loop.
+    Loops,
+    /// The combined regions of all occluders on each receiver
+    /// ([`crate::regions`]): the umbra's boundary red, the penumbra's
+    /// yellow ([`super::regions`]).
+    Regions,
 }
 
 /// What [`render_scene`] is asked for.
@@ -137,8 +154,8 @@ impl PictureError {
 pub struct RenderOptions {
     /// The camera (its size is the image size).
     pub camera: Camera,
-    /// Draw each pair's umbra (red) and penumbra (yellow) loop.
-    pub overlay: bool,
+    /// What to draw over the picture.
+    pub overlay: Overlay,
     /// Add interreflection from a radiosity solve with this subface size.
     pub interreflection: Option<f64>,
     /// Tone-mapping exposure; `None` picks it from the radiances
@@ -608,7 +625,17 @@ pub fn render_scene(
         }
     }
     draw_tube(&mut image, &frame, &camera, shader.q1, shader.q2);
-    if options.overlay {
+    if options.overlay == Overlay::Regions {
+        let regions = crate::regions::scene_regions(scene, None)?;
+        super::regions::draw_regions(&mut image, &frame, &camera, scene, &regions, |c| {
+            if c == PointClass::Umbra {
+                UMBRA_COLOUR
+            } else {
+                PENUMBRA_COLOUR
+            }
+        });
+    }
+    if options.overlay == Overlay::Loops {
         let pairs = scene_shadows(scene, PairOptions::loops(Construction::HullIntersection))?;
         for pair in drawable(&pairs) {
             for (lp, colour) in [
@@ -746,7 +773,7 @@ mod tests {
             &scene,
             &RenderOptions {
                 camera,
-                overlay: true,
+                overlay: Overlay::Loops,
                 interreflection: None,
                 exposure: None,
             },
@@ -773,7 +800,7 @@ mod tests {
         camera.up = camera.target - camera.eye;
         let opts = RenderOptions {
             camera,
-            overlay: false,
+            overlay: Overlay::None,
             interreflection: None,
             exposure: None,
         };

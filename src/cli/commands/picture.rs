@@ -4,7 +4,7 @@
 use crate::load;
 use crate::progress::Stages;
 use penumbra::progress::{Progress, Silent};
-use penumbra::render::picture::{self, PictureError, RenderOptions};
+use penumbra::render::picture::{self, Overlay, PictureError, RenderOptions};
 use penumbra::render::PROGRESS_PIXELS;
 use std::path::Path;
 use std::process::ExitCode;
@@ -20,8 +20,9 @@ pub struct RenderArgs<'a> {
     pub width: Option<u32>,
     /// Image size overriding the scene's camera.
     pub height: Option<u32>,
-    /// Draw the exact umbra and penumbra loops over the receivers.
-    pub overlay: bool,
+    /// What to draw over the picture (the pairs' exact loops, or the
+    /// combined regions).
+    pub overlay: Overlay,
     /// Add interreflection from a radiosity solve with this subface size.
     pub interreflection: Option<f64>,
     /// Tone-mapping exposure (None: automatic).
