@@ -1434,6 +1434,9 @@ fn trapezoid(
         // inside the trapezoid: not when the branch's enclosure there lies
         // wholly below the bottom's or above the top's (enclosures that
         // separate decide; otherwise the meet is kept, which is harmless).
+        // Which branches of two conics meet is known (`Meet::pairs`); a
+        // meet with a line is the line's point there, on one of the conic's
+        // branches, so a pair is kept when both items may be inside.
         let inside = |it: &Item, xi: Iv| -> bool {
             let Item::B(b) = it else { return true };
             let y = here[&b.curve].branch_interval(b.sign, xi);
@@ -1470,7 +1473,10 @@ fn trapezoid(
                 for a in items_a {
                     for b in items_b {
                         let known = match &m.pairs {
-                            None => true,
+                            // a meet with a line (or a vertical tangent):
+                            // the point is on both items, so both must
+                            // reach into the trapezoid there
+                            None => inside(a, *xi) && inside(b, *xi),
                             Some(ps) => ps.contains(&(sign_of(a), sign_of(b))) && inside(a, *xi),
                         };
                         if known {
