@@ -577,8 +577,8 @@ fn three_blades_conic_conic_corners_agree_with_classify() {
 }
 
 /// examples/scenes/desk.json (six boxes, three of them active together
-/// with genuine conics under the desk top's edge, which the first version
-/// reported as unsupported): the regions answer, the areas add up to each
+/// under the desk top's edge, which the first version reported as
+/// unsupported): the regions answer, the areas add up to each
 /// receiver's, and point location agrees with the per-point definition on
 /// random points of the desk's shadow and on and next to the boundary.
 #[test]
@@ -599,7 +599,10 @@ fn desk_regions_agree_with_classify() {
         assert_tight_areas(r);
     }
     let floor = &regions[0];
-    assert!(floor.conic_meets().0 > 0, "the desk has conic-conic meets");
+    // (the first version found three conic-conic meets here, inside
+    // trapezoids that straddled the missing lines of the legs' shared
+    // faces; with those lines there are none, and the three blades test the
+    // meets)
     assert!(floor.of_class(PointClass::Umbra).count() >= 1);
     // the desk's shadow: [-1.6, 1.6] x [-1, 1]
     let (n, hits) = check_locate_window(&scene, floor, 1500, 4, (-102, 102, -64, 64));
