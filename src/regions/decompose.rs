@@ -123,7 +123,29 @@ enum End {
 
 /// The curve where two ends are equal, if it is not empty or everything.
 fn meet_curve(a: &End, b: &End) -> Option<Curve> {
-    let c = match (a, b) {
+    let c = end_difference(a, b)?;
+    if c.is_zero() || c.is_constant() {
+        None
+    } else {
+        Some(c.normalized())
+    }
+}
+
+/// True when two ends are the same function of the point wherever they
+/// are defined (e.g. two edges of an occluder's face lying in the
+/// receiver's plane: every plane through the point and one of them is the
+/// receiver's plane).
+fn same_end(a: &End, b: &End) -> bool {
+    match (a, b) {
+        (End::Const(x), End::Const(y)) => x == y,
+        _ => end_difference(a, b).is_some_and(|c| c.is_zero()),
+    }
+}
+
+/// `N_a D_b - N_b D_a` (a constant `k` read as `k / 1`): zero where the
+/// two ends are equal; `None` for two constants.
+fn end_difference(a: &End, b: &End) -> Option<Curve> {
+    Some(match (a, b) {
         (End::Const(_), End::Const(_)) => return None,
         (End::Ratio(n, d), End::Const(k)) | (End::Const(k), End::Ratio(n, d)) => {
             n.scaled_sub(k, d).curve()
@@ -135,12 +157,7 @@ fn meet_curve(a: &End, b: &End) -> Option<Curve> {
                 c: std::array::from_fn(|i| &p.c[i] - &m.c[i]),
             }
         }
-    };
-    if c.is_zero() || c.is_constant() {
-        None
-    } else {
-        Some(c.normalized())
-    }
+    })
 }
 
 /// What one occluder hides on a trapezoid.
@@ -573,6 +590,18 @@ impl<'a> Ctx<'a> {
         class_at(&polys, &self.q1f, &self.q2f, &self.back, &self.lift(x, y))
     }
 
+    /// The end given by a bounding plane of occluder `oi` whose parameter
+    /// at the point is `t`: an edge's ratio, or a constant.
+    fn end_of(&self, oi: usize, t: &Filtered, src: &PlaneSource) -> End {
+        match src {
+            PlaneSource::SilhouetteEdge { a, b, .. } => {
+                let (n, d) = self.edge_ratio_of(oi, *a, *b);
+                End::Ratio(n, d)
+            }
+            _ => End::Const(t.to_rational().expect("finite")),
+        }
+    }
+
     /// The occluders' binding ends at a point, or `None` on a tie (the
     /// point is not generic; the caller tries another).
     fn bindings(&self, x: &Rational, y: &Rational) -> Option<Vec<Occ>> {
@@ -633,9 +662,18 @@ impl<'a> Ctx<'a> {
                         };
                         let better = match slot {
                             None => true,
-                            Some((cur, _)) => {
+                            Some((cur, cur_src)) => {
                                 let o = t.cmp_to(cur);
                                 if o == Ordering::Equal {
+                                    // a tie of two constraints that are
+                                    // one function (either binds on the
+                                    // whole face), or a non-generic point
+                                    if same_end(
+                                        &self.end_of(oi, &t, &bp.source),
+                                        &self.end_of(oi, cur, cur_src),
+                                    ) {
+                                        continue;
+                                    }
                                     return None;
                                 }
                                 (o == Ordering::Greater) == (s == Sign::Negative)
@@ -663,13 +701,7 @@ impl<'a> Ctx<'a> {
             }
             let end = |s: &Option<(Filtered, PlaneSource)>| -> Option<End> {
                 let (t, src) = s.as_ref()?;
-                Some(match src {
-                    PlaneSource::SilhouetteEdge { a, b, .. } => {
-                        let (n, d) = self.edge_ratio_of(oi, *a, *b);
-                        End::Ratio(n, d)
-                    }
-                    _ => End::Const(t.to_rational().expect("finite")),
-                })
+                Some(self.end_of(oi, t, src))
             };
             out.push(Occ::Active(end(&lo), end(&hi)));
         }
@@ -952,6 +984,10 @@ fn attempt(
             x1: x1.clone(),
         });
     }
+    // Each line's x-range inside the receiver (and its owner's penumbra),
+    // per curve: two occluders may share a line (the faces of two table
+    // legs in one plane), and each one's range counts.
+    let mut ranges: Vec<(usize, Vec<(Rational, Rational)>)> = Vec::new();
     for (owner, l) in lines {
         if !l.is_line() || (l.c[3].is_zero() && l.c[4].is_zero()) {
             continue;
@@ -960,8 +996,8 @@ fn attempt(
             return Err(Fail::Retry);
         }
         let id = ctx.curve_id(l);
-        if segs.iter().any(|s| s.curve == id) {
-            continue;
+        if edge_ids.iter().any(|e| e.0 == id) {
+            continue; // a receiver edge, already whole
         }
         let (m, c) = ctx.curves[id].slope_intercept();
         let mut range = clip_line(&m, &c, &poly);
@@ -971,11 +1007,20 @@ fn attempt(
                 (lo < hi).then_some((lo, hi))
             });
         }
-        if let Some((x0, x1)) = range {
+        if let Some(r) = range {
+            match ranges.iter_mut().find(|(i, _)| *i == id) {
+                Some((_, v)) => v.push(r),
+                None => ranges.push((id, vec![r])),
+            }
+        }
+    }
+    for (id, v) in ranges {
+        let (m, c) = ctx.curves[id].slope_intercept();
+        for (x0, x1) in merge_ranges(v) {
             segs.push(Seg {
                 curve: id,
-                m,
-                c,
+                m: m.clone(),
+                c: c.clone(),
                 x0,
                 x1,
             });
@@ -1184,6 +1229,24 @@ fn attempt(
     })
 }
 
+/// The union of closed intervals as disjoint closed intervals, increasing
+/// (intervals that touch are joined).
+fn merge_ranges(mut v: Vec<(Rational, Rational)>) -> Vec<(Rational, Rational)> {
+    v.sort();
+    let mut out: Vec<(Rational, Rational)> = Vec::new();
+    for (a, b) in v {
+        match out.last_mut() {
+            Some(last) if a <= last.1 => {
+                if b > last.1 {
+                    last.1 = b;
+                }
+            }
+            _ => out.push((a, b)),
+        }
+    }
+    out
+}
+
 /// The x-range of the line `y = m x + c` inside a convex counter-clockwise
 /// polygon (closed), if it is a segment of positive length.
 fn clip_line(
@@ -1371,6 +1434,9 @@ fn trapezoid(
         // inside the trapezoid: not when the branch's enclosure there lies
         // wholly below the bottom's or above the top's (enclosures that
         // separate decide; otherwise the meet is kept, which is harmless).
+        // Which branches of two conics meet is known (`Meet::pairs`); a
+        // meet with a line is the line's point there, on one of the conic's
+        // branches, so a pair is kept when both items may be inside.
         let inside = |it: &Item, xi: Iv| -> bool {
             let Item::B(b) = it else { return true };
             let y = here[&b.curve].branch_interval(b.sign, xi);
@@ -1407,7 +1473,10 @@ fn trapezoid(
                 for a in items_a {
                     for b in items_b {
                         let known = match &m.pairs {
-                            None => true,
+                            // a meet with a line (or a vertical tangent):
+                            // the point is on both items, so both must
+                            // reach into the trapezoid there
+                            None => inside(a, *xi) && inside(b, *xi),
                             Some(ps) => ps.contains(&(sign_of(a), sign_of(b))) && inside(a, *xi),
                         };
                         if known {
@@ -1893,6 +1962,23 @@ impl ReceiverRegions {
             1 => Location::Class(classes[0]),
             _ => Location::Boundary(classes),
         }
+    }
+
+    /// Binary64 points `(x, y)` of the sheared chart along a piece, at
+    /// `n + 1` equally spaced abscissas from its start to its end (the
+    /// midpoints of certified enclosures of the branch; for pictures).
+    pub fn piece_points(&self, p: &Piece, n: usize) -> Vec<(f64, f64)> {
+        let (a, b) = (p.x0.to_f64(), p.x1.to_f64());
+        let n = n.max(1);
+        (0..=n)
+            .map(|i| {
+                let x = a + (b - a) * i as f64 / n as f64;
+                let y = self.curves[p.branch.curve]
+                    .branch_interval(p.branch.sign, Iv::point(x))
+                    .mid();
+                (x, y)
+            })
+            .collect()
     }
 
     /// The components of one class.
