@@ -527,6 +527,15 @@ fn check_corner_points(scene: &Scene<Rational>, r: &ReceiverRegions) -> usize {
     n
 }
 
+/// The index of the receiver named `name`.
+fn receiver_index(scene: &Scene<Rational>, name: &str) -> usize {
+    scene
+        .receivers
+        .iter()
+        .position(|r| r.name == name)
+        .unwrap_or_else(|| panic!("no receiver {name}"))
+}
+
 fn example_scene(name: &str) -> Scene<Rational> {
     let path = format!("{}/examples/scenes/{name}.json", env!("CARGO_MANIFEST_DIR"));
     scene_of(&std::fs::read_to_string(path).expect("example scene"))
@@ -635,11 +644,7 @@ fn assert_located(loc: Location, c: &Point2<Rational>, want: PointClass) {
 #[test]
 fn room_floor_lines_shared_by_two_legs_agree_with_classify() {
     let scene = example_scene("room");
-    let floor = scene
-        .receivers
-        .iter()
-        .position(|r| r.name == "floor")
-        .expect("floor");
+    let floor = receiver_index(&scene, "floor");
     let regions = scene_regions(&scene, Some(floor)).expect("regions");
     let r = &regions[0];
     assert_tight_areas(r);
@@ -690,11 +695,7 @@ fn room_floor_lines_shared_by_two_legs_agree_with_classify() {
 #[test]
 fn occluder_touching_the_receiver_has_generic_sample_points() {
     let scene = example_scene("room");
-    let wall = scene
-        .receivers
-        .iter()
-        .position(|r| r.name == "right-wall")
-        .expect("right wall");
+    let wall = receiver_index(&scene, "right-wall");
     let regions = scene_regions(&scene, Some(wall)).expect("regions");
     let r = &regions[0];
     // the sofa touches the wall on y in [0.5, 1.7], z in [0, 0.9]: umbra
