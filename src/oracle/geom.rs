@@ -275,10 +275,12 @@ pub(crate) fn dist2_3(a: &P3, b: &P3) -> Rational {
     d.dot(&d)
 }
 
+#[cfg(test)]
 fn between(a: &Rational, b: &Rational, c: &Rational) -> bool {
     (a <= c && c <= b) || (b <= c && c <= a)
 }
 
+#[cfg(test)]
 /// Whether `p` lies on the closed segment `a b`.
 pub(crate) fn on_segment(a: &P2, b: &P2, p: &P2) -> bool {
     between(&a.x, &b.x, &p.x) && between(&a.y, &b.y, &p.y) && orient2d(a, b, p) == Sign::Zero
@@ -317,6 +319,7 @@ impl BBox {
     }
 }
 
+#[cfg(test)]
 /// Whether the closed segments `a b` and `c d` have a common point.
 pub(crate) fn segments_meet(a: &P2, b: &P2, c: &P2, d: &P2) -> bool {
     segments_meet_by(a, b, c, d, orient2d, on_segment)
@@ -348,6 +351,7 @@ pub(crate) fn segments_meet_by<T: Copy>(
         || (o4 == Sign::Zero && on(c, d, b))
 }
 
+#[cfg(test)]
 /// The winding number of the closed cycle `poly` around `p` (Sunday's
 /// crossing rule, exact). Meaningless for `p` on the cycle.
 pub(crate) fn winding(poly: &[P2], p: &P2) -> i64 {
@@ -366,6 +370,7 @@ pub(crate) fn winding(poly: &[P2], p: &P2) -> i64 {
     w
 }
 
+#[cfg(test)]
 /// Whether `p` lies on the cycle's trace (its closed edges; a single vertex
 /// for a one-point cycle).
 pub(crate) fn on_trace(poly: &[P2], p: &P2) -> bool {
@@ -376,6 +381,7 @@ pub(crate) fn on_trace(poly: &[P2], p: &P2) -> bool {
     }
 }
 
+#[cfg(test)]
 /// Membership in the candidate region: the trace together with the points
 /// of nonzero winding number.
 pub(crate) fn in_candidate(poly: &[P2], p: &P2) -> bool {

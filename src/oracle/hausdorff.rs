@@ -22,11 +22,11 @@
 //!   relative 10^-6 of it (on squares), or the split budget is spent. The
 //!   result is an interval `[lower, upper]` containing the true value.
 
-use super::approx::{Approx, Cycle, MetricF};
-use super::geom::{fr2, in_candidate, mid, on_segment, segments_meet, Fr2, Metric, P2};
-use super::slabs::{decompose, Piece};
+use super::approx::{on_segment_f, orient2d_f, segments_meet_f, Approx, Cycle, EdgeBox, MetricF};
+use super::geom::{fr2, mid, Fr2, Metric, P2};
+use super::slabs::{decompose, region_pieces, Piece};
 use crate::kernel::constructions::line_intersection;
-use crate::kernel::{orient2d, Fraction, Rational, Sign};
+use crate::kernel::{Fraction, Rational, Sign};
 use num_traits::Zero;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -270,23 +270,31 @@ fn split(piece: &Piece) -> Vec<Piece> {
     }
 }
 
-/// The pieces of a segment E outside C: E cut at its crossings with C's edges.
-fn segment_pieces(c: &[P2], e0: &P2, e1: &P2) -> Vec<Piece> {
+/// The pieces of a segment E outside C: E cut at its crossings with C's
+/// edges (the predicates filtered, as everywhere).
+fn segment_pieces(c: &Cycle, e0: &P2, e1: &P2) -> Vec<Piece> {
     let n = c.len();
+    let (a0, a1) = (Approx::of(e0), Approx::of(e1));
+    let span = EdgeBox::of(&a0, &a1);
+    let (s0, s1) = ((e0, &a0), (e1, &a1));
     let mut pts = vec![e0.clone(), e1.clone()];
     for i in 0..n {
-        let (a, b) = (&c[i], &c[(i + 1) % n]);
-        if !segments_meet(e0, e1, a, b) {
+        let (j, bx) = (c.next(i), &c.boxes[i]);
+        if bx.apart(&span) {
             continue;
         }
-        if orient2d(e0, e1, a) == Sign::Zero && orient2d(e0, e1, b) == Sign::Zero {
+        let (a, b) = ((&c.pts[i], &c.apx[i]), (&c.pts[j], &c.apx[j]));
+        if !segments_meet_f(s0, s1, a, b) {
+            continue;
+        }
+        if orient2d_f(s0, s1, a) == Sign::Zero && orient2d_f(s0, s1, b) == Sign::Zero {
             pts.extend(
                 [a, b]
                     .into_iter()
-                    .filter(|q| on_segment(e0, e1, q))
-                    .cloned(),
+                    .filter(|q| on_segment_f(s0, s1, *q))
+                    .map(|q| q.0.clone()),
             );
-        } else if let Some(x) = line_intersection(e0, e1, a, b) {
+        } else if let Some(x) = line_intersection(e0, e1, a.0, b.0) {
             pts.push(x);
         }
     }
@@ -294,7 +302,10 @@ fn segment_pieces(c: &[P2], e0: &P2, e1: &P2) -> Vec<Piece> {
     pts.sort_by_cached_key(|p| dir.dot(&p.sub(e0)));
     pts.dedup();
     pts.windows(2)
-        .filter(|w| !in_candidate(c, &mid(&w[0], &w[1])))
+        .filter(|w| {
+            let m = mid(&w[0], &w[1]);
+            !c.in_candidate(&m, &Approx::of(&m))
+        })
         .map(|w| Piece {
             corners: w.to_vec(),
             hints: vec![],
@@ -358,8 +369,11 @@ fn exact_to_candidate_with(
     }
     let pieces = match pieces {
         Some(p) => p,
-        None if e.len() == 2 => segment_pieces(c, &e[0], &e[1]),
-        None => decompose(c, e, false, true).1,
+        None if e.len() == 2 => segment_pieces(&cycle, &e[0], &e[1]),
+        None => match decompose(c, e, false, true) {
+            Ok((_, p)) => p,
+            Err(_) => region_pieces(e),
+        },
     };
     // The search runs on certified binary64 bounds: the exact distance is
     // evaluated only at the end, at the corner that gave the best lower
@@ -619,8 +633,8 @@ mod tests {
         let m = floor_metric();
         let e = square8();
         for c in tangled_loops(60) {
-            let (areas, shared) = decompose(&c, &e, true, true);
-            let (none, alone) = decompose(&c, &e, false, true);
+            let (areas, shared) = decompose(&c, &e, true, true).unwrap();
+            let (none, alone) = decompose(&c, &e, false, true).unwrap();
             assert!(areas.is_some() && none.is_none());
             assert_eq!(shared.len(), alone.len());
             for (a, b) in shared.iter().zip(&alone) {
@@ -657,7 +671,7 @@ mod tests {
             assert!(reference.lower <= reference.upper);
             assert!(floor <= reference.upper, "{c:?}");
             for (budget, eager) in [(0, 0), (3, 1), (20, 2), (200, 5), (2000, 1000)] {
-                let pieces = decompose(&c, &e, false, true).1;
+                let pieces = decompose(&c, &e, false, true).unwrap().1;
                 let lazy = pieces.len() > eager;
                 let d = exact_to_candidate_with(&m, &c, false, &e, budget, Some(pieces), eager);
                 assert!(d.lower <= d.upper, "{c:?}");

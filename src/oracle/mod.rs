@@ -317,21 +317,39 @@ pub struct LoopReport {
     /// |shoelace area| of the projected loop (the winding-number integral;
     /// its sign is `orientation`).
     pub shoelace_area: Measure,
-    /// Area of the candidate region (points of nonzero winding number).
-    pub candidate_area: Measure,
+    /// Area of the candidate region (points of nonzero winding number);
+    /// `None` when not computed ([`LoopReport::areas_not_computed`]).
+    pub candidate_area: Option<Measure>,
     /// Area of the exact region.
     pub exact_area: Measure,
-    /// Area of their intersection.
-    pub intersection_area: Measure,
-    /// Area of their symmetric difference.
-    pub sym_diff: Measure,
+    /// Area of their intersection (`None`: not computed).
+    pub intersection_area: Option<Measure>,
+    /// Area of their symmetric difference (`None`: not computed).
+    pub sym_diff: Option<Measure>,
     /// `sym_diff / exact_area` (chart-independent, exact); `None` when the
-    /// exact area is zero and the symmetric difference is not (infinite).
+    /// exact area is zero and the symmetric difference is not (infinite),
+    /// or when the areas are not computed.
     pub sym_diff_rel: Option<Ratio>,
+    /// Set when the three areas above are not computed: the loop's edges
+    /// meet (each other or the exact loop's) more often than the slab
+    /// decomposition's work bound.
+    pub areas_not_computed: Option<AreasNotComputed>,
     /// `None` when exactly one of the regions is empty (infinite distance).
     pub hausdorff: Option<Hausdorff>,
     /// `None` when one of the loops has no vertex.
     pub vertex_deviation: Option<VertexDeviation>,
+}
+
+/// Why the areas of a loop were not computed: its edges meet `crossings`
+/// times (pairs of edges with a common point, consecutive edges at their
+/// common vertex not counted), more than the `limit` the slab
+/// decomposition takes on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct AreasNotComputed {
+    /// Meeting pairs of edges found.
+    pub crossings: usize,
+    /// The most the decomposition computes.
+    pub limit: usize,
 }
 
 /// A reason for a pair (or the document) to fail the check.
@@ -566,6 +584,16 @@ pub enum Note {
     },
     /// The candidate's pairs are not in scene order (receivers major).
     OrderDiffers,
+    /// The loop's areas are not computed: its edges meet more often than
+    /// the slab decomposition takes on ([`AreasNotComputed`]).
+    AreasNotComputed {
+        /// Which loop.
+        region: Region,
+        /// Meeting pairs of edges found.
+        crossings: usize,
+        /// The most the decomposition computes.
+        limit: usize,
+    },
 }
 
 impl Note {
@@ -580,6 +608,7 @@ impl Note {
             Note::AreaSqUnreadable { .. } => "area-sq-unreadable",
             Note::NotJudged { .. } => "not-judged",
             Note::OrderDiffers => "order-differs",
+            Note::AreasNotComputed { .. } => "areas-not-computed",
         }
     }
 }
@@ -793,6 +822,15 @@ impl fmt::Display for Note {
                 write!(f, "not judged: the exact pair is unsupported ({reason})")
             }
             Note::OrderDiffers => write!(f, "the candidate's pairs are not in scene order"),
+            Note::AreasNotComputed {
+                region,
+                crossings,
+                limit,
+            } => write!(
+                f,
+                "{}: sym-diff not computed beyond {limit} crossings (the edges meet {crossings} times)",
+                region.as_str()
+            ),
         }
     }
 }
@@ -1233,20 +1271,43 @@ fn compare_loop(
     );
     // A simple candidate (the usual case) has its areas from one clipping;
     // any other, from the slab decomposition (the same values), which also
-    // gives the Hausdorff subdivision its pieces when it needs them.
+    // gives the Hausdorff subdivision its pieces when it needs them. A
+    // decomposition beyond its crossing limit gives neither: the areas are
+    // not computed, and the subdivision starts from the exact region's own
+    // trapezoids.
     let mut pieces = None;
+    let mut not_computed = None;
     let areas = if a.simple && a.cycle.len() >= 3 && e_chart.len() >= 3 {
-        slabs::simple_areas(
+        Some(slabs::simple_areas(
             &approx::Cycle::new(a.cycle.clone()),
             &approx::Cycle::new(e_chart.to_vec()),
-        )
+        ))
     } else {
         let want = hausdorff::needs_pieces(&a.cycle, a.convex_region, e_chart);
-        let (areas, p) = slabs::decompose(&a.cycle, e_chart, true, want);
-        if want {
-            pieces = Some(p);
+        match slabs::decompose(&a.cycle, e_chart, true, want) {
+            Ok((areas, p)) => {
+                if want {
+                    pieces = Some(p);
+                }
+                Some(areas.expect("asked for"))
+            }
+            Err(t) => {
+                if want {
+                    pieces = Some(slabs::region_pieces(e_chart));
+                }
+                let why = AreasNotComputed {
+                    crossings: t.crossings,
+                    limit: t.limit,
+                };
+                found.notes.push(Note::AreasNotComputed {
+                    region,
+                    crossings: why.crossings,
+                    limit: why.limit,
+                });
+                not_computed = Some(why);
+                None
+            }
         }
-        areas.expect("asked for")
     };
     let half = Rational::new(1.into(), 2.into());
     let exact_chart_area = if e_chart.len() >= 3 {
@@ -1260,20 +1321,22 @@ fn compare_loop(
             &metric.area_scale_sq,
         ))
     };
-    let sym_diff_rel = if exact_chart_area.is_zero() {
-        areas.sym_diff.is_zero().then(|| Ratio {
-            exact: Rational::zero(),
-            value: 0.0,
-        })
-    } else {
-        let q = geom::div_lowest(&areas.sym_diff, &exact_chart_area);
-        Some(Ratio {
-            value: approx(&q),
-            exact: q,
-        })
-    };
-    let sym_diff = plane_area(&areas.sym_diff);
-    if !areas.sym_diff.is_zero() {
+    let sym_diff_rel = areas.as_ref().and_then(|areas| {
+        if exact_chart_area.is_zero() {
+            areas.sym_diff.is_zero().then(|| Ratio {
+                exact: Rational::zero(),
+                value: 0.0,
+            })
+        } else {
+            let q = geom::div_lowest(&areas.sym_diff, &exact_chart_area);
+            Some(Ratio {
+                value: approx(&q),
+                exact: q,
+            })
+        }
+    });
+    let sym_diff = areas.as_ref().map(|areas| plane_area(&areas.sym_diff));
+    if let Some(sym_diff) = sym_diff.as_ref().filter(|m| !m.is_zero()) {
         let abs_ok = sq(tolerance(tol.area_abs)).is_none_or(|t| sym_diff.squared <= t);
         let rel_ok = match (tolerance(tol.area_rel), &sym_diff_rel) {
             (None, _) => true,
@@ -1388,11 +1451,12 @@ fn compare_loop(
         orientation: a.orientation,
         off_plane: a.off_plane.map(|(d, i)| (Measure::of_square(d), i)),
         shoelace_area: plane_area(&(a.twice_area.abs() * &half)),
-        candidate_area: plane_area(&areas.candidate),
+        candidate_area: areas.as_ref().map(|a| plane_area(&a.candidate)),
         exact_area: plane_area(&exact_chart_area),
-        intersection_area: plane_area(&areas.intersection),
+        intersection_area: areas.as_ref().map(|a| plane_area(&a.intersection)),
         sym_diff,
         sym_diff_rel,
+        areas_not_computed: not_computed,
         hausdorff,
         vertex_deviation,
     };

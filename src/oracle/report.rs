@@ -50,6 +50,24 @@ fn directed(d: &DirectedDistance) -> Value {
     v
 }
 
+/// The areas of a loop; the ones not computed are `null`, and
+/// `not_computed` (present only then) says why.
+fn area_json(l: &LoopReport) -> Value {
+    let opt = |m: &Option<Measure>| m.as_ref().map_or(Value::Null, |m| measure(m, "area"));
+    let mut v = json!({
+        "shoelace": measure(&l.shoelace_area, "area"),
+        "candidate": opt(&l.candidate_area),
+        "exact": measure(&l.exact_area, "area"),
+        "intersection": opt(&l.intersection_area),
+        "sym_diff": opt(&l.sym_diff),
+        "sym_diff_rel": l.sym_diff_rel.as_ref().map(|r| json!({"exact": exact(&r.exact), "value": num(r.value)})),
+    });
+    if let Some(n) = &l.areas_not_computed {
+        v["not_computed"] = json!({"crossings": n.crossings, "limit": n.limit});
+    }
+    v
+}
+
 fn loop_json(l: &LoopReport) -> Value {
     json!({
         "candidate_vertices": l.candidate_vertices,
@@ -62,14 +80,7 @@ fn loop_json(l: &LoopReport) -> Value {
             v["vertex"] = json!(i);
             v
         }),
-        "area": {
-            "shoelace": measure(&l.shoelace_area, "area"),
-            "candidate": measure(&l.candidate_area, "area"),
-            "exact": measure(&l.exact_area, "area"),
-            "intersection": measure(&l.intersection_area, "area"),
-            "sym_diff": measure(&l.sym_diff, "area"),
-            "sym_diff_rel": l.sym_diff_rel.as_ref().map(|r| json!({"exact": exact(&r.exact), "value": num(r.value)})),
-        },
+        "area": area_json(l),
         "hausdorff": l.hausdorff.as_ref().map(|h| json!({
             "distance": interval(&h.distance),
             "candidate_to_exact": directed(&h.candidate_to_exact),
@@ -351,8 +362,10 @@ fn loop_line(l: &LoopReport) -> String {
         .off_plane
         .as_ref()
         .map_or("-".to_string(), |(m, _)| format!("{:.3e}", m.value));
-    format!(
-        "sym-diff {:.3e} (rel {rel}), Hausdorff {h}, vertex dev {v}, off-plane {off}",
-        l.sym_diff.value
-    )
+    let area = match (&l.sym_diff, &l.areas_not_computed) {
+        (Some(m), _) => format!("sym-diff {:.3e} (rel {rel})", m.value),
+        (None, Some(n)) => format!("sym-diff not computed ({} crossings)", n.crossings),
+        (None, None) => "sym-diff -".to_string(),
+    };
+    format!("{area}, Hausdorff {h}, vertex dev {v}, off-plane {off}")
 }

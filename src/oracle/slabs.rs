@@ -122,35 +122,82 @@ fn cycle_edges<'a>(
         .collect()
 }
 
+/// The most edge crossings a decomposition computes: beyond it, the
+/// areas are not computed (their exact values would be megabit rationals,
+/// and the slabs as many as the crossings) and the decomposition stops
+/// before any exact work ([`Tangled`]).
+pub(crate) const CROSSING_LIMIT: usize = 1000;
+
+/// A decomposition not done: the candidate's edges meet each other or the
+/// exact region's edges `crossings` times, more than the limit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Tangled {
+    pub crossings: usize,
+    pub limit: usize,
+}
+
 /// Decomposes the plane by the candidate cycle and the exact region (a
 /// canonical convex region: a polygon contributes its edges, a segment or a
 /// point has no area). With `areas`, returns the three areas; with
 /// `pieces`, the trapezoids of {w_E != 0, w_C == 0} with positive area.
+/// `Err` when the edges meet more than [`CROSSING_LIMIT`] times (pairs of
+/// edges with a common point, not counting two consecutive candidate
+/// edges at their common vertex).
 pub(crate) fn decompose(
     candidate: &[P2],
     exact: &[P2],
     areas: bool,
     pieces: bool,
-) -> (Option<Areas>, Vec<Piece>) {
+) -> Result<(Option<Areas>, Vec<Piece>), Tangled> {
+    decompose_within(candidate, exact, areas, pieces, CROSSING_LIMIT)
+}
+
+/// [`decompose`] with the crossing limit given.
+pub(crate) fn decompose_within(
+    candidate: &[P2],
+    exact: &[P2],
+    areas: bool,
+    pieces: bool,
+    limit: usize,
+) -> Result<(Option<Areas>, Vec<Piece>), Tangled> {
     let (ca, ea) = (approx_all(candidate), approx_all(exact));
     let mut edges = cycle_edges(candidate, &ca, true, 2);
     edges.extend(cycle_edges(exact, &ea, false, 3));
     edges.retain(|e| e.a.x != e.b.x);
-    let mut xs: Vec<Rational> = candidate.iter().chain(exact).map(|p| p.x.clone()).collect();
+    let n = candidate.len();
+    let consecutive = |e: &Edge<'_>, f: &Edge<'_>| {
+        e.candidate && f.candidate && ((e.index + 1) % n == f.index || (f.index + 1) % n == e.index)
+    };
+    // The meeting pairs first, on the filters alone; the exact meets only
+    // within the limit.
+    let mut meets: Vec<(usize, usize)> = Vec::new();
     for i in 0..edges.len() {
         for j in i + 1..edges.len() {
             let (e, f) = (&edges[i], &edges[j]);
             if !(e.candidate || f.candidate) {
                 continue; // edges of a convex polygon meet only at its vertices
             }
-            if e.bbox.apart(&f.bbox) {
-                continue; // certainly no common point
+            if e.bbox.apart(&f.bbox) || consecutive(e, f) {
+                // certainly no common point; or only the common vertex (or,
+                // folding back, no single one), already a slab boundary
+                continue;
             }
             if segments_meet_f((e.a, e.ia), (e.b, e.ib), (f.a, f.ia), (f.b, f.ib)) {
-                if let Some(x) = line_meet_fr(e.a, e.b, f.a, f.b) {
-                    xs.push(x.x);
-                }
+                meets.push((i, j));
             }
+        }
+    }
+    if meets.len() > limit {
+        return Err(Tangled {
+            crossings: meets.len(),
+            limit,
+        });
+    }
+    let mut xs: Vec<Rational> = candidate.iter().chain(exact).map(|p| p.x.clone()).collect();
+    for (i, j) in meets {
+        let (e, f) = (&edges[i], &edges[j]);
+        if let Some(x) = line_meet_fr(e.a, e.b, f.a, f.b) {
+            xs.push(x.x);
         }
     }
     xs.sort();
@@ -264,7 +311,18 @@ pub(crate) fn decompose(
             sym_diff,
         }
     });
-    (areas, out)
+    Ok((areas, out))
+}
+
+/// The trapezoids of the exact region alone (cut at its own vertices; no
+/// hint edges): the Hausdorff subdivision's starting pieces when the
+/// candidate's decomposition is beyond its limit. They cover the region,
+/// so they cover the part of it outside the candidate.
+pub(crate) fn region_pieces(exact: &[P2]) -> Vec<Piece> {
+    match decompose_within(&[], exact, false, true, usize::MAX) {
+        Ok((_, pieces)) => pieces,
+        Err(_) => unreachable!("no candidate edge, so no crossing"),
+    }
 }
 
 /// The areas for a *simple* candidate cycle `c` (of either orientation,
@@ -412,7 +470,7 @@ mod tests {
     fn shifted_square() {
         let e = [p(0, 0), p(8, 0), p(8, 8), p(0, 8)];
         let c = [p(1, 0), p(9, 0), p(9, 8), p(1, 8)];
-        let (a, pieces) = decompose(&c, &e, true, true);
+        let (a, pieces) = decompose(&c, &e, true, true).unwrap();
         let a = a.unwrap();
         assert_eq!(a.candidate, rat(64));
         assert_eq!(a.intersection, rat(56));
@@ -425,13 +483,13 @@ mod tests {
         let e = [p(0, 0), p(4, 0), p(4, 4), p(0, 4)];
         // vertices 2 and 3 swapped: two triangles meeting at (2, 2)
         let c = [p(0, 0), p(4, 0), p(0, 4), p(4, 4)];
-        let a = decompose(&c, &e, true, false).0.unwrap();
+        let a = decompose(&c, &e, true, false).unwrap().0.unwrap();
         assert_eq!(a.candidate, rat(8));
         assert_eq!(a.intersection, rat(8));
         assert_eq!(a.sym_diff, rat(8));
         let mut cw = e.to_vec();
         cw.reverse();
-        let a = decompose(&cw, &e, true, false).0.unwrap();
+        let a = decompose(&cw, &e, true, false).unwrap().0.unwrap();
         assert_eq!((a.candidate, a.sym_diff), (rat(16), rat(0)));
     }
 
@@ -445,7 +503,7 @@ mod tests {
             vec![p(-5, -5), p(30, -5), p(30, 30), p(-5, 30)],
         ];
         for c in cands {
-            let a = decompose(&c, &e, true, false).0.unwrap();
+            let a = decompose(&c, &e, true, false).unwrap().0.unwrap();
             let inter = twice_area(&clip_by_convex(&c, &e)).abs_sub_zero() / rat(2);
             let ca = twice_area(&c).abs_sub_zero() / rat(2);
             let ea = twice_area(&e) / rat(2);
@@ -520,7 +578,7 @@ mod tests {
                 continue;
             }
             tried += 1;
-            let want = decompose(&c, &e, true, false).0.unwrap();
+            let want = decompose(&c, &e, true, false).unwrap().0.unwrap();
             let got = simple_areas(&Cycle::new(c.clone()), &Cycle::new(e.to_vec()));
             assert_eq!(got.candidate, want.candidate, "{c:?}");
             assert_eq!(got.intersection, want.intersection, "{c:?}");
