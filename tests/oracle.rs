@@ -75,9 +75,9 @@ fn the_exact_candidate_passes_with_zero_error() {
             assert_eq!(p.samples.as_ref().unwrap().mismatched, 0);
             assert_eq!(p.samples.as_ref().unwrap().points, 500);
             for l in [p.penumbra.as_ref().unwrap(), p.umbra.as_ref().unwrap()] {
-                assert!(l.sym_diff.is_zero());
-                assert_eq!(l.candidate_area, l.exact_area);
-                assert_eq!(l.intersection_area, l.exact_area);
+                assert!(l.sym_diff.as_ref().unwrap().is_zero());
+                assert_eq!(l.candidate_area.as_ref(), Some(&l.exact_area));
+                assert_eq!(l.intersection_area.as_ref(), Some(&l.exact_area));
                 let h = l.hausdorff.as_ref().unwrap();
                 assert!(h.distance.is_exact() && h.distance.upper_sq == q("0"));
                 if let Some(v) = &l.vertex_deviation {
@@ -118,10 +118,13 @@ fn a_square_shifted_by_one_eighth() {
     let r = run(&s, &doc, &tol);
     let p = &r.pairs[0];
     let l = p.penumbra.as_ref().unwrap();
-    assert_eq!(l.sym_diff.squared, sqr(q("5/16")));
+    assert_eq!(l.sym_diff.as_ref().unwrap().squared, sqr(q("5/16")));
     assert_eq!(l.sym_diff_rel.as_ref().unwrap().exact, q("1/9"));
-    assert_eq!(l.candidate_area.squared, sqr(q("45/16")));
-    assert_eq!(l.intersection_area.squared, sqr(q("45/16") - q("5/32")));
+    assert_eq!(l.candidate_area.as_ref().unwrap().squared, sqr(q("45/16")));
+    assert_eq!(
+        l.intersection_area.as_ref().unwrap().squared,
+        sqr(q("45/16") - q("5/32"))
+    );
     let h = l.hausdorff.as_ref().unwrap();
     assert!(h.distance.is_exact());
     assert_eq!(h.distance.upper_sq, q("1/64"));
@@ -177,7 +180,10 @@ fn a_clockwise_loop() {
     assert_eq!(kinds(&r), ["clockwise"], "{}", r.summary());
     let l = r.pairs[0].penumbra.as_ref().unwrap();
     // the same set: nothing else differs
-    assert!(l.sym_diff.is_zero() && l.hausdorff.as_ref().unwrap().distance.upper_sq == q("0"));
+    assert!(
+        l.sym_diff.as_ref().unwrap().is_zero()
+            && l.hausdorff.as_ref().unwrap().distance.upper_sq == q("0")
+    );
     assert_eq!(l.shoelace_area.squared, sqr(q("45/16")));
     assert_eq!(l.orientation.as_str(), "cw");
 }
@@ -204,8 +210,8 @@ fn a_self_intersecting_loop() {
     assert!(p.has("self-intersecting", Some(Region::Penumbra)));
     let l = p.penumbra.as_ref().unwrap();
     assert!(!l.simple && !l.convex);
-    assert_eq!(l.candidate_area.squared, sqr(q("45/32")));
-    assert_eq!(l.sym_diff.squared, sqr(q("45/32")));
+    assert_eq!(l.candidate_area.as_ref().unwrap().squared, sqr(q("45/32")));
+    assert_eq!(l.sym_diff.as_ref().unwrap().squared, sqr(q("45/32")));
     assert!(l.shoelace_area.is_zero()); // the lobes cancel
     let h = l.hausdorff.as_ref().unwrap();
     assert_eq!(h.exact_to_candidate.bound.lower_sq, q("2025/6784"));
@@ -243,7 +249,7 @@ fn a_non_convex_loop() {
     )));
     let l = p.penumbra.as_ref().unwrap();
     assert!(l.simple && !l.convex);
-    assert_eq!(l.sym_diff.squared, sqr(q("9/32")));
+    assert_eq!(l.sym_diff.as_ref().unwrap().squared, sqr(q("9/32")));
     let h = l.hausdorff.as_ref().unwrap();
     assert!(h.distance.is_exact());
     assert_eq!(h.distance.upper_sq, q("81/1360"));
@@ -285,7 +291,7 @@ fn a_vertex_moved_by_1e_minus_9() {
     };
     let r = run(&s, &doc, &strict);
     let l = r.pairs[0].penumbra.as_ref().unwrap();
-    assert_eq!(l.sym_diff.squared, sqr(q("5/8") * &e));
+    assert_eq!(l.sym_diff.as_ref().unwrap().squared, sqr(q("5/8") * &e));
     assert_eq!(l.sym_diff_rel.as_ref().unwrap().exact, q("2/9") * &e);
     let h = l.hausdorff.as_ref().unwrap();
     assert!(h.distance.is_exact());
@@ -386,7 +392,14 @@ fn a_wrong_case() {
         let r = run(&s, &doc, &Tolerances::exact());
         assert_eq!(kinds(&r), ["wrong-case"]);
         assert!(!r.pairs[0].case_agrees());
-        assert!(r.pairs[0].penumbra.as_ref().unwrap().sym_diff.is_zero());
+        assert!(r.pairs[0]
+            .penumbra
+            .as_ref()
+            .unwrap()
+            .sym_diff
+            .as_ref()
+            .unwrap()
+            .is_zero());
     }
 }
 
@@ -407,7 +420,7 @@ fn a_loop_off_the_plane() {
     assert_eq!(kinds(&r), ["off-plane"]);
     let l = r.pairs[0].umbra.as_ref().unwrap();
     assert_eq!(l.off_plane.as_ref().unwrap().0.squared, q("1/1000000"));
-    assert!(l.sym_diff.is_zero());
+    assert!(l.sym_diff.as_ref().unwrap().is_zero());
     let loose = Tolerances {
         dist: 1e-2,
         ..Tolerances::default()
@@ -475,7 +488,7 @@ fn an_empty_candidate_loop() {
     let r = run(&s, &doc, &Tolerances::default());
     assert_eq!(kinds(&r), ["area", "emptiness"]);
     let l = r.pairs[0].umbra.as_ref().unwrap();
-    assert_eq!(l.sym_diff, l.exact_area);
+    assert_eq!(l.sym_diff.as_ref(), Some(&l.exact_area));
     assert!(l.hausdorff.is_none());
 }
 
@@ -577,6 +590,74 @@ fn a_loop_with_too_many_vertices_is_refused() {
     let r = run(&s, &doc, &Tolerances::default());
     assert_eq!(kinds(&r), ["too-many-vertices"]);
     assert!(r.pairs[0].penumbra.is_none());
+}
+
+/// `n` points on a circle around the centre of the pair's exact penumbra
+/// (radius `r`), in a scrambled order: a badly self-intersecting loop.
+fn scrambled_circle(doc: &Value, n: usize, r: f64) -> Value {
+    let exact = doc["pairs"][0]["penumbra"]["vertices"].as_array().unwrap();
+    let coord = |v: &Value, k: usize| penumbra::io::number::nearest_f64(&q(v[k].as_str().unwrap()));
+    let (cx, cy) = (
+        exact.iter().map(|v| coord(v, 0)).sum::<f64>() / exact.len() as f64,
+        exact.iter().map(|v| coord(v, 1)).sum::<f64>() / exact.len() as f64,
+    );
+    let mut order: Vec<usize> = (0..n).collect();
+    let mut seed = 0x2545_f491_u64;
+    for i in (1..n).rev() {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        order.swap(i, (seed % (i as u64 + 1)) as usize);
+    }
+    Value::Array(
+        order
+            .iter()
+            .map(|&k| {
+                let t = k as f64 * std::f64::consts::TAU / n as f64;
+                json!([cx + r * t.cos(), cy + r * t.sin(), 0])
+            })
+            .collect(),
+    )
+}
+
+#[test]
+fn a_badly_tangled_loop_gets_a_report_within_the_work_bounds() {
+    // 1000 scrambled points: hundreds of thousands of crossings. The loop
+    // is failed by its defect, its areas are not computed (the note says
+    // why, the JSON has nulls), and its Hausdorff distance is a certified
+    // interval from the bounded subdivision.
+    let s = scene(CUBE);
+    let mut doc = exact_doc(&s);
+    set_loop(&mut doc, 0, "penumbra", scrambled_circle(&doc, 1000, 1.5));
+    let r = run(&s, &doc, &Tolerances::default());
+    let p = &r.pairs[0];
+    assert!(p.has("self-intersecting", Some(Region::Penumbra)));
+    assert!(!p.has("area", Some(Region::Penumbra)));
+    let l = p.penumbra.as_ref().unwrap();
+    let why = l.areas_not_computed.expect("beyond the limit");
+    assert!(
+        why.crossings > why.limit && why.crossings > 10_000,
+        "{why:?}"
+    );
+    assert!(l.sym_diff.is_none() && l.candidate_area.is_none() && l.sym_diff_rel.is_none());
+    assert!(p.notes.iter().any(|n| n.kind() == "areas-not-computed"));
+    let h = l.hausdorff.as_ref().unwrap();
+    assert!(h.exact_to_candidate.bound.lower_sq <= h.exact_to_candidate.bound.upper_sq);
+    let json = r.to_json();
+    let area = &json["pairs"][0]["penumbra"]["area"];
+    assert!(area["sym_diff"].is_null() && area["candidate"].is_null());
+    assert_eq!(area["not_computed"]["crossings"], why.crossings);
+    assert!(r.summary().contains("sym-diff not computed"));
+    // the umbra, untouched, is still judged in full
+    let u = p.umbra.as_ref().unwrap();
+    assert!(u.areas_not_computed.is_none() && u.sym_diff.is_some());
+    // a smaller scramble stays within the limit: areas computed
+    let mut small = exact_doc(&s);
+    set_loop(&mut small, 0, "penumbra", scrambled_circle(&small, 30, 1.5));
+    let r = run(&s, &small, &Tolerances::default());
+    let l = r.pairs[0].penumbra.as_ref().unwrap();
+    assert!(l.areas_not_computed.is_none() && l.sym_diff.is_some());
+    assert!(r.pairs[0].has("self-intersecting", Some(Region::Penumbra)));
 }
 
 #[test]

@@ -1374,14 +1374,14 @@ fn report_markdown(
 
 /// The check section: `check` against the candidate's size.
 fn check_section(o: &mut String, checks: &[crate::check_series::CheckRun]) {
-    use crate::check_series::{exponent, table};
+    use crate::check_series::{exponent, table, Candidate};
     o.push_str(
         "## Check runs
 
 ",
     );
     o.push_str(
-        "`penumbra check` of one pair, from the texts to the verdict (the exact pairs on the filtered kernel, the          candidate's parsing, every measure, 1000 samples), after the scene is read and validated (its own column): a          tilted prism of n sides (a hull of binary64 points) over a floor, with the f64 kernel's loops as the          candidate, and the same loops with two vertices swapped (self-intersecting: the slab decomposition and the          Hausdorff branch and bound, default budget).
+        "`penumbra check` of one pair, from the texts to the verdict (the exact pairs on the filtered kernel, the          candidate's parsing, every measure, 1000 samples), after the scene is read and validated (its own column): a          tilted prism of n sides (a hull of binary64 points) over a floor, with the f64 kernel's loops as the          candidate, the same loops with two vertices swapped (self-intersecting: the slab decomposition and the          Hausdorff branch and bound, default budget), and the same loops shuffled (badly tangled: beyond the          decomposition's crossing limit the areas are not computed and the Hausdorff interval comes from the          bounded subdivision of the exact region).
 
 ",
     );
@@ -1389,11 +1389,12 @@ fn check_section(o: &mut String, checks: &[crate::check_series::CheckRun]) {
     if checks.len() >= 2 {
         o.push_str(&format!(
             "
-Scaling exponents of the check time against the exact loops' vertices: f64 loops {:.2},              self-intersecting {:.2}.
+Scaling exponents of the check time against the exact loops' vertices: f64 loops {:.2},              self-intersecting {:.2}, shuffled {:.2}.
 
 ",
-            exponent(checks, false),
-            exponent(checks, true)
+            exponent(checks, Candidate::Convex),
+            exponent(checks, Candidate::Crossed),
+            exponent(checks, Candidate::Shuffled)
         ));
     }
 }
@@ -1500,12 +1501,13 @@ fn summary(
     for r in checks {
         let _ = writeln!(
             o,
-            "check of a {}-sided prism's pair ({} + {} exact vertices): f64 loops {:.1} ms, self-intersecting {:.1} ms",
+            "check of a {}-sided prism's pair ({} + {} exact vertices): f64 loops {:.1} ms, self-intersecting {:.1} ms, shuffled {:.1} ms",
             r.sides,
             r.exact_vertices.0,
             r.exact_vertices.1,
             r.convex.0.as_secs_f64() * 1e3,
-            r.crossed.0.as_secs_f64() * 1e3
+            r.crossed.0.as_secs_f64() * 1e3,
+            r.shuffled.0.as_secs_f64() * 1e3
         );
     }
     for r in regions {
@@ -1636,9 +1638,9 @@ pub fn run(report: Option<&str>, quick: bool, seed: u64) -> ExitCode {
         }
     };
     for r in &checks {
-        if !r.convex.1 || r.crossed.1 {
+        if !r.convex.1 || r.crossed.1 || r.shuffled.1 {
             v.bugs.push(format!(
-                "check series, {} sides: the f64 loops should pass and the self-intersecting ones fail",
+                "check series, {} sides: the f64 loops should pass and the self-intersecting and shuffled ones fail",
                 r.sides
             ));
         }

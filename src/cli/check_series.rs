@@ -4,12 +4,16 @@
 //!
 //! The workload: one tilted prism of `n` sides (a hull occluder of binary64
 //! points) over a floor under a segment light, so the exact penumbra has
-//! about `n` vertices and the umbra about `n / 2`. Two candidates per size:
-//! the f64 kernel's loops as `penumbra shadow --kernel f64` writes them
-//! (simple and convex; within tolerance), and the same with two consecutive
-//! penumbra and umbra vertices swapped (self-intersecting; out of tolerance,
-//! and judged through the slab decomposition and the Hausdorff branch and
-//! bound). Each run is `oracle::check_text` on the texts after the scene is
+//! about `n` vertices and the umbra about `n / 2`. Three candidates per
+//! size: the f64 kernel's loops as `penumbra shadow --kernel f64` writes
+//! them (simple and convex; within tolerance), the same with two
+//! consecutive penumbra and umbra vertices swapped (self-intersecting; out
+//! of tolerance, and judged through the slab decomposition and the
+//! Hausdorff branch and bound), and the same with every loop's vertices
+//! shuffled (badly tangled: about a sixth of all edge pairs cross, so
+//! beyond a few dozen vertices the decomposition's crossing limit stops
+//! it and the Hausdorff interval comes from the bounded subdivision of the
+//! exact region). Each run is `oracle::check_text` on the texts after the scene is
 //! read and validated: the exact pairs, the candidate's parsing and every
 //! measure (samples included, at the default 1000 per receiver). Scene
 //! validation is timed apart.
@@ -31,6 +35,8 @@ pub struct CheckRun {
     pub convex: (Duration, bool),
     /// The check of the self-intersecting candidate, and whether it passed.
     pub crossed: (Duration, bool),
+    /// The check of the shuffled candidate, and whether it passed.
+    pub shuffled: (Duration, bool),
 }
 
 /// The scene text of a prism of `n` sides.
@@ -54,8 +60,12 @@ fn prism_text(n: usize) -> String {
     )
 }
 
-/// Swaps the vertices 1 and 2 of every loop with at least four vertices.
-fn crossed(doc: &serde_json::Value) -> serde_json::Value {
+/// The document with every loop's vertex list changed by `change` (and
+/// its declared areas, now stale, removed).
+fn altered(
+    doc: &serde_json::Value,
+    mut change: impl FnMut(&mut Vec<serde_json::Value>),
+) -> serde_json::Value {
     let mut doc = doc.clone();
     if let Some(pairs) = doc["pairs"].as_array_mut() {
         for p in pairs {
@@ -67,15 +77,44 @@ fn crossed(doc: &serde_json::Value) -> serde_json::Value {
                 }
                 for key in ["vertices", "vertices_f64"] {
                     if let Some(v) = r[key].as_array_mut() {
-                        if v.len() >= 4 {
-                            v.swap(1, 2);
-                        }
+                        change(v);
                     }
                 }
             }
         }
     }
     doc
+}
+
+/// Swaps the vertices 1 and 2 of every loop with at least four vertices.
+fn crossed(doc: &serde_json::Value) -> serde_json::Value {
+    altered(doc, |v| {
+        if v.len() >= 4 {
+            v.swap(1, 2);
+        }
+    })
+}
+
+/// Shuffles the vertices of every loop (Fisher-Yates on a fixed seed, the
+/// same permutation for both vertex lists of a loop).
+fn shuffled(doc: &serde_json::Value) -> serde_json::Value {
+    let mut seed = 0x9e37_79b9_u64;
+    let mut perm: Vec<usize> = Vec::new();
+    altered(doc, |v| {
+        if perm.len() != v.len() {
+            perm = (0..v.len()).collect();
+            for i in (1..v.len()).rev() {
+                seed ^= seed << 13;
+                seed ^= seed >> 7;
+                seed ^= seed << 17;
+                perm.swap(i, (seed % (i as u64 + 1)) as usize);
+            }
+        }
+        let old = v.clone();
+        for (slot, &k) in v.iter_mut().zip(&perm) {
+            *slot = old[k].clone();
+        }
+    })
 }
 
 /// The series over `sizes` prism sides. `show` is told what is run.
@@ -115,26 +154,49 @@ pub fn check_runs(sizes: &[usize], mut show: impl FnMut(&str)) -> Result<Vec<Che
         };
         let (ct, cp, exact_vertices) = timed(&doc, "convex candidate")?;
         let (xt, xp, _) = timed(&crossed(&doc), "self-intersecting candidate")?;
+        let (st, sp, _) = timed(&shuffled(&doc), "shuffled candidate")?;
         out.push(CheckRun {
             sides: n,
             exact_vertices,
             setup,
             convex: (ct, cp),
             crossed: (xt, xp),
+            shuffled: (st, sp),
         });
     }
     Ok(out)
 }
 
+/// Which candidate of the series.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Candidate {
+    /// The f64 kernel's loops.
+    Convex,
+    /// Two vertices swapped.
+    Crossed,
+    /// Every loop shuffled.
+    Shuffled,
+}
+
+impl CheckRun {
+    /// The time and verdict of one candidate.
+    pub fn of(&self, which: Candidate) -> (Duration, bool) {
+        match which {
+            Candidate::Convex => self.convex,
+            Candidate::Crossed => self.crossed,
+            Candidate::Shuffled => self.shuffled,
+        }
+    }
+}
+
 /// The least-squares slope of log(check time) against log(exact vertices).
-pub fn exponent(runs: &[CheckRun], crossed: bool) -> f64 {
+pub fn exponent(runs: &[CheckRun], which: Candidate) -> f64 {
     let pts: Vec<(f64, f64)> = runs
         .iter()
         .map(|r| {
-            let t = if crossed { r.crossed.0 } else { r.convex.0 };
             (
                 (r.exact_vertices.0 + r.exact_vertices.1) as f64,
-                t.as_secs_f64(),
+                r.of(which).0.as_secs_f64(),
             )
         })
         .collect();
@@ -144,14 +206,14 @@ pub fn exponent(runs: &[CheckRun], crossed: bool) -> f64 {
 /// The markdown table of the series.
 pub fn table(runs: &[CheckRun]) -> String {
     let mut s = String::from(
-        "| prism sides | exact vertices (penumbra, umbra) | scene setup (ms) | check, f64 loops (ms) | verdict | check, self-intersecting (ms) | verdict |\n\
-         |---:|---:|---:|---:|---|---:|---|\n",
+        "| prism sides | exact vertices (penumbra, umbra) | scene setup (ms) | check, f64 loops (ms) | verdict | check, self-intersecting (ms) | verdict | check, shuffled (ms) | verdict |\n\
+         |---:|---:|---:|---:|---|---:|---|---:|---|\n",
     );
     let ms = |d: Duration| format!("{:.1}", d.as_secs_f64() * 1e3);
     let verdict = |p: bool| if p { "pass" } else { "fail" };
     for r in runs {
         s.push_str(&format!(
-            "| {} | {}, {} | {} | {} | {} | {} | {} |\n",
+            "| {} | {}, {} | {} | {} | {} | {} | {} | {} | {} |\n",
             r.sides,
             r.exact_vertices.0,
             r.exact_vertices.1,
@@ -160,6 +222,8 @@ pub fn table(runs: &[CheckRun]) -> String {
             verdict(r.convex.1),
             ms(r.crossed.0),
             verdict(r.crossed.1),
+            ms(r.shuffled.0),
+            verdict(r.shuffled.1),
         ));
     }
     s

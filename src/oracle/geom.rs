@@ -6,7 +6,9 @@
 
 use crate::io::output::sqrt_nearest;
 use crate::kernel::constructions::Chart;
-use crate::kernel::{next_down, next_up, orient2d, Fraction, Point2, Point3, Rational, Sign};
+#[cfg(test)]
+use crate::kernel::orient2d;
+use crate::kernel::{next_down, next_up, Fraction, Point2, Point3, Rational, Sign};
 use num_traits::{Signed, Zero};
 
 /// A chart point of the exact kernel.

@@ -44,6 +44,10 @@ pub enum HausdorffMethod {
         splits: usize,
         /// True when the split budget ran out before the bounds met.
         budget_exhausted: bool,
+        /// True when the search started from the exact region's own
+        /// trapezoids, the candidate's slab decomposition being beyond its
+        /// limits (the interval is then usually wider).
+        region_pieces: bool,
     },
     /// One region is empty and the other a segment or a point: by
     /// convention the distance is 0+ (reported as 0): within every positive
@@ -313,6 +317,10 @@ fn segment_pieces(c: &Cycle, e0: &P2, e1: &P2) -> Vec<Piece> {
         .collect()
 }
 
+/// The work of a search from the exact region's own pieces, in splits
+/// times candidate edges.
+const REGION_WORK: usize = 500_000;
+
 /// The most starting pieces evaluated up front (and, beyond it, the most
 /// evaluated lazily) for a split budget.
 fn eager_limit(budget: usize) -> usize {
@@ -326,14 +334,16 @@ pub(crate) fn needs_pieces(c: &[P2], candidate_convex: bool, e: &[P2]) -> bool {
 }
 
 /// E -> C, both non-empty. `pieces`: the trapezoids of E minus C when the
-/// caller has them ([`needs_pieces`]); else they are computed here.
+/// caller has them ([`needs_pieces`]), with `true` when they are instead
+/// the exact region's own ([`region_pieces`]: the decomposition beyond its
+/// limits); else they are computed here.
 pub(crate) fn exact_to_candidate(
     m: &Metric,
     c: &[P2],
     candidate_convex: bool,
     e: &[P2],
     budget: usize,
-    pieces: Option<Vec<Piece>>,
+    pieces: Option<(Vec<Piece>, bool)>,
 ) -> Directed {
     exact_to_candidate_with(
         m,
@@ -354,7 +364,7 @@ fn exact_to_candidate_with(
     candidate_convex: bool,
     e: &[P2],
     budget: usize,
-    pieces: Option<Vec<Piece>>,
+    pieces: Option<(Vec<Piece>, bool)>,
     eager: usize,
 ) -> Directed {
     let g = Dist::new(m);
@@ -367,13 +377,22 @@ fn exact_to_candidate_with(
     if candidate_convex || e.len() == 1 || c.len() <= 2 {
         return exact_value(lower, HausdorffMethod::Vertices);
     }
-    let pieces = match pieces {
+    let (pieces, from_region) = match pieces {
         Some(p) => p,
-        None if e.len() == 2 => segment_pieces(&cycle, &e[0], &e[1]),
+        None if e.len() == 2 => (segment_pieces(&cycle, &e[0], &e[1]), false),
         None => match decompose(c, e, false, true) {
-            Ok((_, p)) => p,
-            Err(_) => region_pieces(e),
+            Ok((_, p)) => (p, false),
+            Err(_) => (region_pieces(e), true),
         },
+    };
+    // From the exact region's own pieces (a candidate beyond the
+    // decomposition's limits: a long, tangled loop), a split costs a few
+    // corners measured against every edge, so the splits are bounded by
+    // work too: at most `REGION_WORK / edges`.
+    let budget = if from_region {
+        budget.min(REGION_WORK / c.len().max(1))
+    } else {
+        budget
     };
     // The search runs on certified binary64 bounds: the exact distance is
     // evaluated only at the end, at the corner that gave the best lower
@@ -459,6 +478,7 @@ fn exact_to_candidate_with(
     let method = HausdorffMethod::Subdivision {
         splits,
         budget_exhausted: exhausted,
+        region_pieces: from_region,
     };
     // The upper bound: the largest piece bound. The pieces whose binary64
     // bound exceeds the exact lower bound (usually a few, within rounding
@@ -640,7 +660,7 @@ mod tests {
             for (a, b) in shared.iter().zip(&alone) {
                 assert_eq!((&a.corners, &a.hints), (&b.corners, &b.hints));
             }
-            let with = exact_to_candidate(&m, &c, false, &e, 300, Some(shared));
+            let with = exact_to_candidate(&m, &c, false, &e, 300, Some((shared, false)));
             let without = exact_to_candidate(&m, &c, false, &e, 300, None);
             assert_eq!((&with.lower, &with.upper), (&without.lower, &without.upper));
             assert_eq!(with.method, without.method);
@@ -673,7 +693,15 @@ mod tests {
             for (budget, eager) in [(0, 0), (3, 1), (20, 2), (200, 5), (2000, 1000)] {
                 let pieces = decompose(&c, &e, false, true).unwrap().1;
                 let lazy = pieces.len() > eager;
-                let d = exact_to_candidate_with(&m, &c, false, &e, budget, Some(pieces), eager);
+                let d = exact_to_candidate_with(
+                    &m,
+                    &c,
+                    false,
+                    &e,
+                    budget,
+                    Some((pieces, false)),
+                    eager,
+                );
                 assert!(d.lower <= d.upper, "{c:?}");
                 assert!(floor <= d.upper, "{c:?} {budget} {eager}");
                 assert!(d.lower <= reference.upper && reference.lower <= d.upper);
@@ -685,6 +713,35 @@ mod tests {
             }
         }
         assert!(lazy_runs > 30 && widened > 3, "{lazy_runs} {widened}");
+    }
+
+    #[test]
+    fn pieces_of_the_exact_region_alone_give_intervals_containing_the_distance() {
+        // What a candidate beyond the crossing limit gets: the subdivision
+        // from the exact region's own trapezoids. Its interval must contain
+        // the value found from the decomposition's pieces (when that one is
+        // exact), whatever the budget.
+        let m = floor_metric();
+        let e = square8();
+        let (mut exact_refs, mut checked) = (0, 0);
+        for c in tangled_loops(40) {
+            let reference = exact_to_candidate(&m, &c, false, &e, 3000, None);
+            for budget in [0, 10, 300, 3000] {
+                let d =
+                    exact_to_candidate(&m, &c, false, &e, budget, Some((region_pieces(&e), true)));
+                assert!(d.lower <= d.upper, "{c:?}");
+                assert!(
+                    d.lower <= reference.upper && reference.lower <= d.upper,
+                    "{c:?}"
+                );
+                if reference.lower == reference.upper {
+                    assert!(d.lower <= reference.lower && reference.lower <= d.upper);
+                }
+                checked += 1;
+            }
+            exact_refs += usize::from(reference.lower == reference.upper);
+        }
+        assert!(checked > 100 && exact_refs > 5, "{checked} {exact_refs}");
     }
 
     #[test]

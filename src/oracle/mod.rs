@@ -331,7 +331,7 @@ pub struct LoopReport {
     /// or when the areas are not computed.
     pub sym_diff_rel: Option<Ratio>,
     /// Set when the three areas above are not computed: the loop's edges
-    /// meet (each other or the exact loop's) more often than the slab
+    /// cross (each other or the exact loop's) more often than the slab
     /// decomposition's work bound.
     pub areas_not_computed: Option<AreasNotComputed>,
     /// `None` when exactly one of the regions is empty (infinite distance).
@@ -340,16 +340,21 @@ pub struct LoopReport {
     pub vertex_deviation: Option<VertexDeviation>,
 }
 
-/// Why the areas of a loop were not computed: its edges meet `crossings`
-/// times (pairs of edges with a common point, consecutive edges at their
-/// common vertex not counted), more than the `limit` the slab
-/// decomposition takes on.
+/// Why the areas of a loop were not computed: its edges cross (each other
+/// or the exact loop's) `crossings` times, more than the `limit` the slab
+/// decomposition takes on; or, within that, its slabs would hold
+/// `slab_edges` edge pieces, more than the decomposition computes. A
+/// crossing is a pair of edges each of whose ends lie strictly on both
+/// sides of the other's line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct AreasNotComputed {
-    /// Meeting pairs of edges found.
+    /// Crossing pairs of edges found.
     pub crossings: usize,
-    /// The most the decomposition computes.
+    /// The most crossings the decomposition computes.
     pub limit: usize,
+    /// With the crossings within the limit: the edge pieces (an edge in
+    /// one slab) the slabs would hold, beyond their limit.
+    pub slab_edges: Option<usize>,
 }
 
 /// A reason for a pair (or the document) to fail the check.
@@ -584,15 +589,13 @@ pub enum Note {
     },
     /// The candidate's pairs are not in scene order (receivers major).
     OrderDiffers,
-    /// The loop's areas are not computed: its edges meet more often than
+    /// The loop's areas are not computed: its edges cross more often than
     /// the slab decomposition takes on ([`AreasNotComputed`]).
     AreasNotComputed {
         /// Which loop.
         region: Region,
-        /// Meeting pairs of edges found.
-        crossings: usize,
-        /// The most the decomposition computes.
-        limit: usize,
+        /// Why.
+        why: AreasNotComputed,
     },
 }
 
@@ -822,15 +825,21 @@ impl fmt::Display for Note {
                 write!(f, "not judged: the exact pair is unsupported ({reason})")
             }
             Note::OrderDiffers => write!(f, "the candidate's pairs are not in scene order"),
-            Note::AreasNotComputed {
-                region,
-                crossings,
-                limit,
-            } => write!(
-                f,
-                "{}: sym-diff not computed beyond {limit} crossings (the edges meet {crossings} times)",
-                region.as_str()
-            ),
+            Note::AreasNotComputed { region, why } => match why.slab_edges {
+                None => write!(
+                    f,
+                    "{}: sym-diff not computed beyond {} crossings (the edges cross {} times)",
+                    region.as_str(),
+                    why.limit,
+                    why.crossings
+                ),
+                Some(k) => write!(
+                    f,
+                    "{}: sym-diff not computed beyond {} edge pieces in the slabs ({k} here)",
+                    region.as_str(),
+                    slabs::SLAB_EDGE_LIMIT
+                ),
+            },
         }
     }
 }
@@ -1287,23 +1296,20 @@ fn compare_loop(
         match slabs::decompose(&a.cycle, e_chart, true, want) {
             Ok((areas, p)) => {
                 if want {
-                    pieces = Some(p);
+                    pieces = Some((p, false));
                 }
                 Some(areas.expect("asked for"))
             }
             Err(t) => {
                 if want {
-                    pieces = Some(slabs::region_pieces(e_chart));
+                    pieces = Some((slabs::region_pieces(e_chart), true));
                 }
                 let why = AreasNotComputed {
                     crossings: t.crossings,
                     limit: t.limit,
+                    slab_edges: t.slab_edges,
                 };
-                found.notes.push(Note::AreasNotComputed {
-                    region,
-                    crossings: why.crossings,
-                    limit: why.limit,
-                });
+                found.notes.push(Note::AreasNotComputed { region, why });
                 not_computed = Some(why);
                 None
             }

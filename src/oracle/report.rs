@@ -43,7 +43,14 @@ fn directed(d: &DirectedDistance) -> Value {
         HausdorffMethod::Subdivision {
             splits,
             budget_exhausted,
-        } => json!({"kind": "subdivision", "splits": splits, "budget_exhausted": budget_exhausted}),
+            region_pieces,
+        } => {
+            let mut m = json!({"kind": "subdivision", "splits": splits, "budget_exhausted": budget_exhausted});
+            if region_pieces {
+                m["start"] = json!("exact-region");
+            }
+            m
+        }
         HausdorffMethod::EmptyRegion => json!({"kind": "empty-region"}),
     };
     v["method"] = method;
@@ -64,6 +71,9 @@ fn area_json(l: &LoopReport) -> Value {
     });
     if let Some(n) = &l.areas_not_computed {
         v["not_computed"] = json!({"crossings": n.crossings, "limit": n.limit});
+        if let Some(k) = n.slab_edges {
+            v["not_computed"]["slab_edges"] = json!(k);
+        }
     }
     v
 }
@@ -364,7 +374,10 @@ fn loop_line(l: &LoopReport) -> String {
         .map_or("-".to_string(), |(m, _)| format!("{:.3e}", m.value));
     let area = match (&l.sym_diff, &l.areas_not_computed) {
         (Some(m), _) => format!("sym-diff {:.3e} (rel {rel})", m.value),
-        (None, Some(n)) => format!("sym-diff not computed ({} crossings)", n.crossings),
+        (None, Some(n)) => match n.slab_edges {
+            None => format!("sym-diff not computed ({} crossings)", n.crossings),
+            Some(k) => format!("sym-diff not computed ({k} slab edge pieces)"),
+        },
         (None, None) => "sym-diff -".to_string(),
     };
     format!("{area}, Hausdorff {h}, vertex dev {v}, off-plane {off}")

@@ -19,7 +19,7 @@
 //! Predicates: `orient2d` (through the segment test); constructions: line
 //! intersections and points on edges at a given x, all exact.
 
-use super::approx::{approx_all, orient2d_f, segments_meet_f, Approx, Cycle, EdgeBox};
+use super::approx::{approx_all, orient2d_f, Approx, Cycle, EdgeBox};
 use super::geom::{fr2, line_meet_fr, sum_fr, twice_area_fr, HALF, P2};
 use crate::kernel::Fraction;
 use crate::kernel::{Interval, Rational, Sign};
@@ -128,37 +128,53 @@ fn cycle_edges<'a>(
 /// before any exact work ([`Tangled`]).
 pub(crate) const CROSSING_LIMIT: usize = 1000;
 
-/// A decomposition not done: the candidate's edges meet each other or the
-/// exact region's edges `crossings` times, more than the limit.
+/// The most edge pieces (an edge within one slab, each with two exact
+/// heights) a decomposition computes: a loop with few crossings can still
+/// have slabs spanned by hundreds of edges (a star-shaped loop's thin
+/// spikes), and as many trapezoids.
+pub(crate) const SLAB_EDGE_LIMIT: usize = 200_000;
+
+/// A decomposition not done: the candidate's edges cross each other or the
+/// exact region's edges `crossings` times, more than `limit`; or, within
+/// that, the slabs would hold `slab_edges` edge pieces, more than
+/// [`SLAB_EDGE_LIMIT`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Tangled {
     pub crossings: usize,
     pub limit: usize,
+    pub slab_edges: Option<usize>,
 }
 
 /// Decomposes the plane by the candidate cycle and the exact region (a
 /// canonical convex region: a polygon contributes its edges, a segment or a
 /// point has no area). With `areas`, returns the three areas; with
 /// `pieces`, the trapezoids of {w_E != 0, w_C == 0} with positive area.
-/// `Err` when the edges meet more than [`CROSSING_LIMIT`] times (pairs of
-/// edges with a common point, not counting two consecutive candidate
-/// edges at their common vertex).
+/// `Err` when the edges cross more than [`CROSSING_LIMIT`] times (pairs of
+/// edges crossing strictly, each one's ends on both sides of the other's
+/// line: the pairs that add slab boundaries), or the slabs would hold more
+/// than [`SLAB_EDGE_LIMIT`] edge pieces.
 pub(crate) fn decompose(
     candidate: &[P2],
     exact: &[P2],
     areas: bool,
     pieces: bool,
 ) -> Result<(Option<Areas>, Vec<Piece>), Tangled> {
-    decompose_within(candidate, exact, areas, pieces, CROSSING_LIMIT)
+    decompose_within(
+        candidate,
+        exact,
+        areas,
+        pieces,
+        (CROSSING_LIMIT, SLAB_EDGE_LIMIT),
+    )
 }
 
-/// [`decompose`] with the crossing limit given.
+/// [`decompose`] with the limits given: crossings, edge pieces.
 pub(crate) fn decompose_within(
     candidate: &[P2],
     exact: &[P2],
     areas: bool,
     pieces: bool,
-    limit: usize,
+    (limit, slab_edge_limit): (usize, usize),
 ) -> Result<(Option<Areas>, Vec<Piece>), Tangled> {
     let (ca, ea) = (approx_all(candidate), approx_all(exact));
     let mut edges = cycle_edges(candidate, &ca, true, 2);
@@ -168,9 +184,12 @@ pub(crate) fn decompose_within(
     let consecutive = |e: &Edge<'_>, f: &Edge<'_>| {
         e.candidate && f.candidate && ((e.index + 1) % n == f.index || (f.index + 1) % n == e.index)
     };
-    // The meeting pairs first, on the filters alone; the exact meets only
-    // within the limit.
-    let mut meets: Vec<(usize, usize)> = Vec::new();
+    // The crossings first, on the filters alone; the exact meets only
+    // within the limit. A pair of edges that meets without crossing
+    // strictly (an end of one on the other, a common vertex, collinear
+    // overlap) meets at an end of one of them or along a segment: no new
+    // slab boundary.
+    let mut crossings: Vec<(usize, usize)> = Vec::new();
     for i in 0..edges.len() {
         for j in i + 1..edges.len() {
             let (e, f) = (&edges[i], &edges[j]);
@@ -178,23 +197,26 @@ pub(crate) fn decompose_within(
                 continue; // edges of a convex polygon meet only at its vertices
             }
             if e.bbox.apart(&f.bbox) || consecutive(e, f) {
-                // certainly no common point; or only the common vertex (or,
-                // folding back, no single one), already a slab boundary
-                continue;
+                continue; // certainly no common point; or only a vertex
             }
-            if segments_meet_f((e.a, e.ia), (e.b, e.ib), (f.a, f.ia), (f.b, f.ib)) {
-                meets.push((i, j));
+            let (a, b, c, d) = ((e.a, e.ia), (e.b, e.ib), (f.a, f.ia), (f.b, f.ib));
+            if orient2d_f(a, b, c).times(orient2d_f(a, b, d)) == Sign::Negative
+                && orient2d_f(c, d, a).times(orient2d_f(c, d, b)) == Sign::Negative
+            {
+                crossings.push((i, j));
             }
         }
     }
-    if meets.len() > limit {
+    if crossings.len() > limit {
         return Err(Tangled {
-            crossings: meets.len(),
+            crossings: crossings.len(),
             limit,
+            slab_edges: None,
         });
     }
+    let crossing_count = crossings.len();
     let mut xs: Vec<Rational> = candidate.iter().chain(exact).map(|p| p.x.clone()).collect();
-    for (i, j) in meets {
+    for (i, j) in crossings {
         let (e, f) = (&edges[i], &edges[j]);
         if let Some(x) = line_meet_fr(e.a, e.b, f.a, f.b) {
             xs.push(x.x);
@@ -212,12 +234,26 @@ pub(crate) fn decompose_within(
     // the one ending at its right end (both ends are in `xs`). Each slab's
     // list keeps the order of `edges`.
     let slabs = xs.len().saturating_sub(1);
+    let ranges: Vec<(usize, usize)> = edges
+        .iter()
+        .map(|e| {
+            let (lo, hi) = e.x_range();
+            match (xs.binary_search(lo), xs.binary_search(hi)) {
+                (Ok(k0), Ok(k1)) => (k0, k1),
+                _ => unreachable!("every vertex abscissa is a slab boundary"),
+            }
+        })
+        .collect();
+    let slab_edges: usize = ranges.iter().map(|(k0, k1)| k1 - k0).sum();
+    if slab_edges > slab_edge_limit {
+        return Err(Tangled {
+            crossings: crossing_count,
+            limit,
+            slab_edges: Some(slab_edges),
+        });
+    }
     let mut spanning: Vec<Vec<usize>> = vec![Vec::new(); slabs];
-    for (i, e) in edges.iter().enumerate() {
-        let (lo, hi) = e.x_range();
-        let (Ok(k0), Ok(k1)) = (xs.binary_search(lo), xs.binary_search(hi)) else {
-            unreachable!("every vertex abscissa is a slab boundary")
-        };
+    for (i, &(k0, k1)) in ranges.iter().enumerate() {
         for list in &mut spanning[k0..k1] {
             list.push(i);
         }
@@ -319,7 +355,7 @@ pub(crate) fn decompose_within(
 /// candidate's decomposition is beyond its limit. They cover the region,
 /// so they cover the part of it outside the candidate.
 pub(crate) fn region_pieces(exact: &[P2]) -> Vec<Piece> {
-    match decompose_within(&[], exact, false, true, usize::MAX) {
+    match decompose_within(&[], exact, false, true, (usize::MAX, usize::MAX)) {
         Ok((_, pieces)) => pieces,
         Err(_) => unreachable!("no candidate edge, so no crossing"),
     }
@@ -585,6 +621,99 @@ mod tests {
             assert_eq!(got.sym_diff, want.sym_diff, "{c:?}");
         }
         assert!(tried >= 30, "only {tried} simple candidates");
+    }
+
+    /// Self-intersecting loops of integer points in [-2, 10]^2, in a
+    /// scrambled order.
+    fn scrambled(count: usize, seed: u64) -> Vec<Vec<P2>> {
+        let mut s = seed;
+        let mut next = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            s
+        };
+        (0..count)
+            .map(|k| {
+                let n = 5 + k % 11;
+                let mut v: Vec<P2> = (0..n)
+                    .map(|_| p((next() % 13) as i64 - 2, (next() % 13) as i64 - 2))
+                    .collect();
+                v.dedup();
+                v
+            })
+            .filter(|c| c.len() >= 3)
+            .collect()
+    }
+
+    #[test]
+    fn the_crossing_limit_counts_crossings_and_stops_before_exact_work() {
+        let e = [p(0, 0), p(10, 0), p(13, 6), p(4, 11), p(-2, 5)];
+        let mut beyond = 0;
+        for c in scrambled(40, 0x51ab) {
+            // the count, by brute force on the exact predicate: pairs of
+            // non-vertical edges crossing strictly, a candidate edge among
+            // them
+            let n = c.len();
+            let mut edges: Vec<(&P2, &P2, bool)> =
+                (0..n).map(|i| (&c[i], &c[(i + 1) % n], true)).collect();
+            edges.extend((0..e.len()).map(|i| (&e[i], &e[(i + 1) % e.len()], false)));
+            edges.retain(|(a, b, _)| a.x != b.x);
+            let strictly = |a, b, c, d| {
+                use crate::kernel::orient2d;
+                orient2d(a, b, c).times(orient2d(a, b, d)) == Sign::Negative
+                    && orient2d(c, d, a).times(orient2d(c, d, b)) == Sign::Negative
+            };
+            let mut want = 0;
+            for (k, (a, b, i)) in edges.iter().enumerate() {
+                for (c2, d, j) in &edges[k + 1..] {
+                    if (*i || *j) && strictly(*a, *b, *c2, *d) {
+                        want += 1;
+                    }
+                }
+            }
+            let full = decompose_within(&c, &e, true, true, (usize::MAX, usize::MAX));
+            let (areas, pieces) = full.clone().expect("no limit");
+            match decompose_within(&c, &e, true, true, (want, usize::MAX)) {
+                Ok((a, q)) => {
+                    let (a, b) = (a.unwrap(), areas.clone().unwrap());
+                    assert_eq!((a.candidate, a.sym_diff), (b.candidate, b.sym_diff));
+                    assert_eq!(q.len(), pieces.len());
+                }
+                Err(t) => panic!("{t:?} within its own count {want}: {c:?}"),
+            }
+            if want > 0 {
+                let t = decompose_within(&c, &e, true, true, (want - 1, usize::MAX)).unwrap_err();
+                let slab_edges = None;
+                assert_eq!(
+                    t,
+                    Tangled {
+                        crossings: want,
+                        limit: want - 1,
+                        slab_edges
+                    },
+                    "{c:?}"
+                );
+                // within the crossings, a zero edge-piece limit stops it
+                let w = decompose_within(&c, &e, true, true, (want, 0)).unwrap_err();
+                assert!(w.slab_edges.is_some_and(|k| k > 0), "{c:?}");
+                beyond += 1;
+            }
+        }
+        assert!(beyond > 30, "{beyond}");
+    }
+
+    #[test]
+    fn the_exact_regions_own_pieces_cover_it() {
+        let e = [p(0, 0), p(10, 0), p(13, 6), p(4, 11), p(-2, 5)];
+        let pieces = region_pieces(&e);
+        assert_eq!(pieces.len(), 4); // slabs at x = -2, 0, 4, 10, 13
+        let total: Rational = pieces
+            .iter()
+            .map(|q| twice_area_fr(&q.corners.iter().collect::<Vec<_>>()).abs() / rat(2))
+            .sum();
+        assert_eq!(total, twice_area_fr(&e.iter().collect::<Vec<_>>()) / rat(2));
+        assert!(pieces.iter().all(|q| q.hints.is_empty()));
     }
 
     trait AbsZ {
