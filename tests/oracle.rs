@@ -628,7 +628,8 @@ fn a_badly_tangled_loop_gets_a_report_within_the_work_bounds() {
     // interval from the bounded subdivision.
     let s = scene(CUBE);
     let mut doc = exact_doc(&s);
-    set_loop(&mut doc, 0, "penumbra", scrambled_circle(&doc, 1000, 1.5));
+    let tangled = scrambled_circle(&doc, 1000, 1.5);
+    set_loop(&mut doc, 0, "penumbra", tangled);
     let r = run(&s, &doc, &Tolerances::default());
     let p = &r.pairs[0];
     assert!(p.has("self-intersecting", Some(Region::Penumbra)));
@@ -653,7 +654,8 @@ fn a_badly_tangled_loop_gets_a_report_within_the_work_bounds() {
     assert!(u.areas_not_computed.is_none() && u.sym_diff.is_some());
     // a smaller scramble stays within the limit: areas computed
     let mut small = exact_doc(&s);
-    set_loop(&mut small, 0, "penumbra", scrambled_circle(&small, 30, 1.5));
+    let loop30 = scrambled_circle(&small, 30, 1.5);
+    set_loop(&mut small, 0, "penumbra", loop30);
     let r = run(&s, &small, &Tolerances::default());
     let l = r.pairs[0].penumbra.as_ref().unwrap();
     assert!(l.areas_not_computed.is_none() && l.sym_diff.is_some());
