@@ -21,6 +21,9 @@
 //!   most the best lower bound (the value is then exact), or within a
 //!   relative 10^-6 of it (on squares), or the split budget is spent. The
 //!   result is an interval `[lower, upper]` containing the true value.
+//!   For a candidate beyond the decomposition's limits the search starts
+//!   from the exact region's own trapezoids (they cover E minus C too),
+//!   with the splits also bounded by work (`REGION_WORK / edges`).
 
 use super::approx::{on_segment_f, orient2d_f, segments_meet_f, Approx, Cycle, EdgeBox, MetricF};
 use super::geom::{fr2, mid, Fr2, Metric, P2};

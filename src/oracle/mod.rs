@@ -14,7 +14,9 @@
 //!   convexity, the distance of its vertices from the receiver plane;
 //! * the areas of the candidate region, of its intersection with the exact
 //!   region and of their symmetric difference, by a slab decomposition that
-//!   is exact for any loop (non-convex, self-intersecting, clockwise);
+//!   is exact for any loop (non-convex, self-intersecting, clockwise), and
+//!   reported as not computed beyond its work bounds (a badly tangled
+//!   loop);
 //! * the Hausdorff distance between the two closed regions, exact or as a
 //!   certified interval ([`HausdorffMethod`]);
 //! * the worst vertex deviation (the Hausdorff distance of the vertex sets);

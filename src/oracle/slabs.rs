@@ -16,6 +16,13 @@
 //!
 //! The trapezoids of the exact region outside the candidate region are the
 //! starting pieces of the Hausdorff subdivision ([`super::hausdorff`]).
+//!
+//! The work is bounded: the crossings (pairs of edges crossing strictly,
+//! the only pairs that add slab boundaries) are counted on the filters
+//! before any exact work, and beyond [`CROSSING_LIMIT`] of them, or
+//! [`SLAB_EDGE_LIMIT`] edge pieces in the slabs, the decomposition is not
+//! done ([`Tangled`]): the caller reports the areas as not computed, and
+//! the subdivision starts from [`region_pieces`].
 //! Predicates: `orient2d` (through the segment test); constructions: line
 //! intersections and points on edges at a given x, all exact.
 
