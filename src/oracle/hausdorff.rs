@@ -21,12 +21,15 @@
 //!   most the best lower bound (the value is then exact), or within a
 //!   relative 10^-6 of it (on squares), or the split budget is spent. The
 //!   result is an interval `[lower, upper]` containing the true value.
+//!   For a candidate beyond the decomposition's limits the search starts
+//!   from the exact region's own trapezoids (they cover E minus C too),
+//!   with the splits also bounded by work (`REGION_WORK / edges`).
 
-use super::approx::{Approx, Cycle, MetricF};
-use super::geom::{fr2, in_candidate, mid, on_segment, segments_meet, Fr2, Metric, P2};
-use super::slabs::{decompose, Piece};
+use super::approx::{on_segment_f, orient2d_f, segments_meet_f, Approx, Cycle, EdgeBox, MetricF};
+use super::geom::{fr2, mid, Fr2, Metric, P2};
+use super::slabs::{decompose, region_pieces, Piece};
 use crate::kernel::constructions::line_intersection;
-use crate::kernel::{orient2d, Fraction, Rational, Sign};
+use crate::kernel::{Fraction, Rational, Sign};
 use num_traits::Zero;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -44,6 +47,10 @@ pub enum HausdorffMethod {
         splits: usize,
         /// True when the split budget ran out before the bounds met.
         budget_exhausted: bool,
+        /// True when the search started from the exact region's own
+        /// trapezoids, the candidate's slab decomposition being beyond its
+        /// limits (the interval is then usually wider).
+        region_pieces: bool,
     },
     /// One region is empty and the other a segment or a point: by
     /// convention the distance is 0+ (reported as 0): within every positive
@@ -270,23 +277,31 @@ fn split(piece: &Piece) -> Vec<Piece> {
     }
 }
 
-/// The pieces of a segment E outside C: E cut at its crossings with C's edges.
-fn segment_pieces(c: &[P2], e0: &P2, e1: &P2) -> Vec<Piece> {
+/// The pieces of a segment E outside C: E cut at its crossings with C's
+/// edges (the predicates filtered, as everywhere).
+fn segment_pieces(c: &Cycle, e0: &P2, e1: &P2) -> Vec<Piece> {
     let n = c.len();
+    let (a0, a1) = (Approx::of(e0), Approx::of(e1));
+    let span = EdgeBox::of(&a0, &a1);
+    let (s0, s1) = ((e0, &a0), (e1, &a1));
     let mut pts = vec![e0.clone(), e1.clone()];
     for i in 0..n {
-        let (a, b) = (&c[i], &c[(i + 1) % n]);
-        if !segments_meet(e0, e1, a, b) {
+        let (j, bx) = (c.next(i), &c.boxes[i]);
+        if bx.apart(&span) {
             continue;
         }
-        if orient2d(e0, e1, a) == Sign::Zero && orient2d(e0, e1, b) == Sign::Zero {
+        let (a, b) = ((&c.pts[i], &c.apx[i]), (&c.pts[j], &c.apx[j]));
+        if !segments_meet_f(s0, s1, a, b) {
+            continue;
+        }
+        if orient2d_f(s0, s1, a) == Sign::Zero && orient2d_f(s0, s1, b) == Sign::Zero {
             pts.extend(
                 [a, b]
                     .into_iter()
-                    .filter(|q| on_segment(e0, e1, q))
-                    .cloned(),
+                    .filter(|q| on_segment_f(s0, s1, *q))
+                    .map(|q| q.0.clone()),
             );
-        } else if let Some(x) = line_intersection(e0, e1, a, b) {
+        } else if let Some(x) = line_intersection(e0, e1, a.0, b.0) {
             pts.push(x);
         }
     }
@@ -294,13 +309,20 @@ fn segment_pieces(c: &[P2], e0: &P2, e1: &P2) -> Vec<Piece> {
     pts.sort_by_cached_key(|p| dir.dot(&p.sub(e0)));
     pts.dedup();
     pts.windows(2)
-        .filter(|w| !in_candidate(c, &mid(&w[0], &w[1])))
+        .filter(|w| {
+            let m = mid(&w[0], &w[1]);
+            !c.in_candidate(&m, &Approx::of(&m))
+        })
         .map(|w| Piece {
             corners: w.to_vec(),
             hints: vec![],
         })
         .collect()
 }
+
+/// The work of a search from the exact region's own pieces, in splits
+/// times candidate edges.
+const REGION_WORK: usize = 500_000;
 
 /// The most starting pieces evaluated up front (and, beyond it, the most
 /// evaluated lazily) for a split budget.
@@ -315,14 +337,16 @@ pub(crate) fn needs_pieces(c: &[P2], candidate_convex: bool, e: &[P2]) -> bool {
 }
 
 /// E -> C, both non-empty. `pieces`: the trapezoids of E minus C when the
-/// caller has them ([`needs_pieces`]); else they are computed here.
+/// caller has them ([`needs_pieces`]), with `true` when they are instead
+/// the exact region's own ([`region_pieces`]: the decomposition beyond its
+/// limits); else they are computed here.
 pub(crate) fn exact_to_candidate(
     m: &Metric,
     c: &[P2],
     candidate_convex: bool,
     e: &[P2],
     budget: usize,
-    pieces: Option<Vec<Piece>>,
+    pieces: Option<(Vec<Piece>, bool)>,
 ) -> Directed {
     exact_to_candidate_with(
         m,
@@ -343,7 +367,7 @@ fn exact_to_candidate_with(
     candidate_convex: bool,
     e: &[P2],
     budget: usize,
-    pieces: Option<Vec<Piece>>,
+    pieces: Option<(Vec<Piece>, bool)>,
     eager: usize,
 ) -> Directed {
     let g = Dist::new(m);
@@ -356,10 +380,22 @@ fn exact_to_candidate_with(
     if candidate_convex || e.len() == 1 || c.len() <= 2 {
         return exact_value(lower, HausdorffMethod::Vertices);
     }
-    let pieces = match pieces {
+    let (pieces, from_region) = match pieces {
         Some(p) => p,
-        None if e.len() == 2 => segment_pieces(c, &e[0], &e[1]),
-        None => decompose(c, e, false, true).1,
+        None if e.len() == 2 => (segment_pieces(&cycle, &e[0], &e[1]), false),
+        None => match decompose(c, e, false, true) {
+            Ok((_, p)) => (p, false),
+            Err(_) => (region_pieces(e), true),
+        },
+    };
+    // From the exact region's own pieces (a candidate beyond the
+    // decomposition's limits: a long, tangled loop), a split costs a few
+    // corners measured against every edge, so the splits are bounded by
+    // work too: at most `REGION_WORK / edges`.
+    let budget = if from_region {
+        budget.min(REGION_WORK / c.len().max(1))
+    } else {
+        budget
     };
     // The search runs on certified binary64 bounds: the exact distance is
     // evaluated only at the end, at the corner that gave the best lower
@@ -445,6 +481,7 @@ fn exact_to_candidate_with(
     let method = HausdorffMethod::Subdivision {
         splits,
         budget_exhausted: exhausted,
+        region_pieces: from_region,
     };
     // The upper bound: the largest piece bound. The pieces whose binary64
     // bound exceeds the exact lower bound (usually a few, within rounding
@@ -619,14 +656,14 @@ mod tests {
         let m = floor_metric();
         let e = square8();
         for c in tangled_loops(60) {
-            let (areas, shared) = decompose(&c, &e, true, true);
-            let (none, alone) = decompose(&c, &e, false, true);
+            let (areas, shared) = decompose(&c, &e, true, true).unwrap();
+            let (none, alone) = decompose(&c, &e, false, true).unwrap();
             assert!(areas.is_some() && none.is_none());
             assert_eq!(shared.len(), alone.len());
             for (a, b) in shared.iter().zip(&alone) {
                 assert_eq!((&a.corners, &a.hints), (&b.corners, &b.hints));
             }
-            let with = exact_to_candidate(&m, &c, false, &e, 300, Some(shared));
+            let with = exact_to_candidate(&m, &c, false, &e, 300, Some((shared, false)));
             let without = exact_to_candidate(&m, &c, false, &e, 300, None);
             assert_eq!((&with.lower, &with.upper), (&without.lower, &without.upper));
             assert_eq!(with.method, without.method);
@@ -657,9 +694,17 @@ mod tests {
             assert!(reference.lower <= reference.upper);
             assert!(floor <= reference.upper, "{c:?}");
             for (budget, eager) in [(0, 0), (3, 1), (20, 2), (200, 5), (2000, 1000)] {
-                let pieces = decompose(&c, &e, false, true).1;
+                let pieces = decompose(&c, &e, false, true).unwrap().1;
                 let lazy = pieces.len() > eager;
-                let d = exact_to_candidate_with(&m, &c, false, &e, budget, Some(pieces), eager);
+                let d = exact_to_candidate_with(
+                    &m,
+                    &c,
+                    false,
+                    &e,
+                    budget,
+                    Some((pieces, false)),
+                    eager,
+                );
                 assert!(d.lower <= d.upper, "{c:?}");
                 assert!(floor <= d.upper, "{c:?} {budget} {eager}");
                 assert!(d.lower <= reference.upper && reference.lower <= d.upper);
@@ -671,6 +716,35 @@ mod tests {
             }
         }
         assert!(lazy_runs > 30 && widened > 3, "{lazy_runs} {widened}");
+    }
+
+    #[test]
+    fn pieces_of_the_exact_region_alone_give_intervals_containing_the_distance() {
+        // What a candidate beyond the crossing limit gets: the subdivision
+        // from the exact region's own trapezoids. Its interval must contain
+        // the value found from the decomposition's pieces (when that one is
+        // exact), whatever the budget.
+        let m = floor_metric();
+        let e = square8();
+        let (mut exact_refs, mut checked) = (0, 0);
+        for c in tangled_loops(40) {
+            let reference = exact_to_candidate(&m, &c, false, &e, 3000, None);
+            for budget in [0, 10, 300, 3000] {
+                let d =
+                    exact_to_candidate(&m, &c, false, &e, budget, Some((region_pieces(&e), true)));
+                assert!(d.lower <= d.upper, "{c:?}");
+                assert!(
+                    d.lower <= reference.upper && reference.lower <= d.upper,
+                    "{c:?}"
+                );
+                if reference.lower == reference.upper {
+                    assert!(d.lower <= reference.lower && reference.lower <= d.upper);
+                }
+                checked += 1;
+            }
+            exact_refs += usize::from(reference.lower == reference.upper);
+        }
+        assert!(checked > 100 && exact_refs > 5, "{checked} {exact_refs}");
     }
 
     #[test]

@@ -14,7 +14,9 @@
 //!   convexity, the distance of its vertices from the receiver plane;
 //! * the areas of the candidate region, of its intersection with the exact
 //!   region and of their symmetric difference, by a slab decomposition that
-//!   is exact for any loop (non-convex, self-intersecting, clockwise);
+//!   is exact for any loop (non-convex, self-intersecting, clockwise), and
+//!   reported as not computed beyond its work bounds (a badly tangled
+//!   loop);
 //! * the Hausdorff distance between the two closed regions, exact or as a
 //!   certified interval ([`HausdorffMethod`]);
 //! * the worst vertex deviation (the Hausdorff distance of the vertex sets);
@@ -317,21 +319,44 @@ pub struct LoopReport {
     /// |shoelace area| of the projected loop (the winding-number integral;
     /// its sign is `orientation`).
     pub shoelace_area: Measure,
-    /// Area of the candidate region (points of nonzero winding number).
-    pub candidate_area: Measure,
+    /// Area of the candidate region (points of nonzero winding number);
+    /// `None` when not computed ([`LoopReport::areas_not_computed`]).
+    pub candidate_area: Option<Measure>,
     /// Area of the exact region.
     pub exact_area: Measure,
-    /// Area of their intersection.
-    pub intersection_area: Measure,
-    /// Area of their symmetric difference.
-    pub sym_diff: Measure,
+    /// Area of their intersection (`None`: not computed).
+    pub intersection_area: Option<Measure>,
+    /// Area of their symmetric difference (`None`: not computed).
+    pub sym_diff: Option<Measure>,
     /// `sym_diff / exact_area` (chart-independent, exact); `None` when the
-    /// exact area is zero and the symmetric difference is not (infinite).
+    /// exact area is zero and the symmetric difference is not (infinite),
+    /// or when the areas are not computed.
     pub sym_diff_rel: Option<Ratio>,
+    /// Set when the three areas above are not computed: the loop's edges
+    /// cross (each other or the exact loop's) more often than the slab
+    /// decomposition's work bound.
+    pub areas_not_computed: Option<AreasNotComputed>,
     /// `None` when exactly one of the regions is empty (infinite distance).
     pub hausdorff: Option<Hausdorff>,
     /// `None` when one of the loops has no vertex.
     pub vertex_deviation: Option<VertexDeviation>,
+}
+
+/// Why the areas of a loop were not computed: its edges cross (each other
+/// or the exact loop's) `crossings` times, more than the `limit` the slab
+/// decomposition takes on; or, within that, its slabs would hold
+/// `slab_edges` edge pieces, more than the decomposition computes. A
+/// crossing is a pair of edges each of whose ends lie strictly on both
+/// sides of the other's line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct AreasNotComputed {
+    /// Crossing pairs of edges found.
+    pub crossings: usize,
+    /// The most crossings the decomposition computes.
+    pub limit: usize,
+    /// With the crossings within the limit: the edge pieces (an edge in
+    /// one slab) the slabs would hold, beyond their limit.
+    pub slab_edges: Option<usize>,
 }
 
 /// A reason for a pair (or the document) to fail the check.
@@ -566,6 +591,14 @@ pub enum Note {
     },
     /// The candidate's pairs are not in scene order (receivers major).
     OrderDiffers,
+    /// The loop's areas are not computed: its edges cross more often than
+    /// the slab decomposition takes on ([`AreasNotComputed`]).
+    AreasNotComputed {
+        /// Which loop.
+        region: Region,
+        /// Why.
+        why: AreasNotComputed,
+    },
 }
 
 impl Note {
@@ -580,6 +613,7 @@ impl Note {
             Note::AreaSqUnreadable { .. } => "area-sq-unreadable",
             Note::NotJudged { .. } => "not-judged",
             Note::OrderDiffers => "order-differs",
+            Note::AreasNotComputed { .. } => "areas-not-computed",
         }
     }
 }
@@ -793,6 +827,21 @@ impl fmt::Display for Note {
                 write!(f, "not judged: the exact pair is unsupported ({reason})")
             }
             Note::OrderDiffers => write!(f, "the candidate's pairs are not in scene order"),
+            Note::AreasNotComputed { region, why } => match why.slab_edges {
+                None => write!(
+                    f,
+                    "{}: sym-diff not computed beyond {} crossings (the edges cross {} times)",
+                    region.as_str(),
+                    why.limit,
+                    why.crossings
+                ),
+                Some(k) => write!(
+                    f,
+                    "{}: sym-diff not computed beyond {} edge pieces in the slabs ({k} here)",
+                    region.as_str(),
+                    slabs::SLAB_EDGE_LIMIT
+                ),
+            },
         }
     }
 }
@@ -1233,20 +1282,40 @@ fn compare_loop(
     );
     // A simple candidate (the usual case) has its areas from one clipping;
     // any other, from the slab decomposition (the same values), which also
-    // gives the Hausdorff subdivision its pieces when it needs them.
+    // gives the Hausdorff subdivision its pieces when it needs them. A
+    // decomposition beyond its crossing limit gives neither: the areas are
+    // not computed, and the subdivision starts from the exact region's own
+    // trapezoids.
     let mut pieces = None;
+    let mut not_computed = None;
     let areas = if a.simple && a.cycle.len() >= 3 && e_chart.len() >= 3 {
-        slabs::simple_areas(
+        Some(slabs::simple_areas(
             &approx::Cycle::new(a.cycle.clone()),
             &approx::Cycle::new(e_chart.to_vec()),
-        )
+        ))
     } else {
         let want = hausdorff::needs_pieces(&a.cycle, a.convex_region, e_chart);
-        let (areas, p) = slabs::decompose(&a.cycle, e_chart, true, want);
-        if want {
-            pieces = Some(p);
+        match slabs::decompose(&a.cycle, e_chart, true, want) {
+            Ok((areas, p)) => {
+                if want {
+                    pieces = Some((p, false));
+                }
+                Some(areas.expect("asked for"))
+            }
+            Err(t) => {
+                if want {
+                    pieces = Some((slabs::region_pieces(e_chart), true));
+                }
+                let why = AreasNotComputed {
+                    crossings: t.crossings,
+                    limit: t.limit,
+                    slab_edges: t.slab_edges,
+                };
+                found.notes.push(Note::AreasNotComputed { region, why });
+                not_computed = Some(why);
+                None
+            }
         }
-        areas.expect("asked for")
     };
     let half = Rational::new(1.into(), 2.into());
     let exact_chart_area = if e_chart.len() >= 3 {
@@ -1260,20 +1329,22 @@ fn compare_loop(
             &metric.area_scale_sq,
         ))
     };
-    let sym_diff_rel = if exact_chart_area.is_zero() {
-        areas.sym_diff.is_zero().then(|| Ratio {
-            exact: Rational::zero(),
-            value: 0.0,
-        })
-    } else {
-        let q = geom::div_lowest(&areas.sym_diff, &exact_chart_area);
-        Some(Ratio {
-            value: approx(&q),
-            exact: q,
-        })
-    };
-    let sym_diff = plane_area(&areas.sym_diff);
-    if !areas.sym_diff.is_zero() {
+    let sym_diff_rel = areas.as_ref().and_then(|areas| {
+        if exact_chart_area.is_zero() {
+            areas.sym_diff.is_zero().then(|| Ratio {
+                exact: Rational::zero(),
+                value: 0.0,
+            })
+        } else {
+            let q = geom::div_lowest(&areas.sym_diff, &exact_chart_area);
+            Some(Ratio {
+                value: approx(&q),
+                exact: q,
+            })
+        }
+    });
+    let sym_diff = areas.as_ref().map(|areas| plane_area(&areas.sym_diff));
+    if let Some(sym_diff) = sym_diff.as_ref().filter(|m| !m.is_zero()) {
         let abs_ok = sq(tolerance(tol.area_abs)).is_none_or(|t| sym_diff.squared <= t);
         let rel_ok = match (tolerance(tol.area_rel), &sym_diff_rel) {
             (None, _) => true,
@@ -1388,11 +1459,12 @@ fn compare_loop(
         orientation: a.orientation,
         off_plane: a.off_plane.map(|(d, i)| (Measure::of_square(d), i)),
         shoelace_area: plane_area(&(a.twice_area.abs() * &half)),
-        candidate_area: plane_area(&areas.candidate),
+        candidate_area: areas.as_ref().map(|a| plane_area(&a.candidate)),
         exact_area: plane_area(&exact_chart_area),
-        intersection_area: plane_area(&areas.intersection),
+        intersection_area: areas.as_ref().map(|a| plane_area(&a.intersection)),
         sym_diff,
         sym_diff_rel,
+        areas_not_computed: not_computed,
         hausdorff,
         vertex_deviation,
     };
