@@ -666,9 +666,9 @@ fn run_classify(
     // whole document pretty-printed.
     use penumbra::io::pretty::{to_pretty_at, ListWriter};
     use rayon::prelude::*;
-    let result = penumbra::io::files::write_streamed(out.unwrap_or("-"), |w| {
-        let io =
-            |e: std::io::Error| StreamError::Output(format!("{}: {e}", shown(out.unwrap_or("-"))));
+    let path = out.unwrap_or("-");
+    let result = penumbra::io::files::write_streamed(path, |w| {
+        let io = |e: std::io::Error| StreamError::Output(format!("{}: {e}", shown(path)));
         let fields = [("format", &serde_json::json!(report::CLASSIFY_FORMAT))];
         let mut doc = ListWriter::begin(w, &fields, "points").map_err(io)?;
         for chunk in todo.chunks(CLASSIFY_CHUNK) {

@@ -269,14 +269,10 @@ pub(crate) struct ProbePlane {
 impl ProbePlane {
     /// The plane through `a`, `b`, `c` (in that order).
     pub(crate) fn through(a: &Point3<Probe>, b: &Point3<Probe>, c: &Point3<Probe>) -> ProbePlane {
-        let (u, v) = (b.sub(a), c.sub(a));
+        let n = b.sub(a).cross(&c.sub(a));
         ProbePlane {
             a: [a.x, a.y, a.z],
-            n: [
-                u.y * v.z - u.z * v.y,
-                u.z * v.x - u.x * v.z,
-                u.x * v.y - u.y * v.x,
-            ],
+            n: [n.x, n.y, n.z],
         }
     }
 

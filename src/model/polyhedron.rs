@@ -441,17 +441,24 @@ impl<N: Scalar> ConvexPolyhedron<N> {
     /// conversion to another kernel's numbers, such as enclosures of the
     /// same values, both are the plane of the mapped polyhedron.)
     pub fn map<M: Scalar>(&self, mut f: impl FnMut(&N) -> M) -> ConvexPolyhedron<M> {
-        let vertices: Arc<[Point3<M>]> = self.vertices.iter().map(|v| v.map(&mut f)).collect();
-        let faces = self
-            .faces
-            .iter()
-            .map(|face| match face.plane.get() {
-                Some(plane) => {
-                    Face::with_plane(Arc::clone(&face.vertices), face.triple, plane.map(&mut f))
-                }
-                None => face.lazy(PlaneFrom::Own(Arc::clone(&vertices))),
-            })
-            .collect();
+        let vertices = self.vertices.iter().map(|v| v.map(&mut f)).collect();
+        self.with_faces(vertices, |face, vertices| match face.plane.get() {
+            Some(plane) => {
+                Face::with_plane(Arc::clone(&face.vertices), face.triple, plane.map(&mut f))
+            }
+            None => face.lazy(PlaneFrom::Own(Arc::clone(vertices))),
+        })
+    }
+
+    /// The same topology on `vertices`, each face made by `face` from this
+    /// one's face and the new vertices: what [`ConvexPolyhedron::map`],
+    /// `with_vertices` and the exact twin of validation share.
+    fn with_faces<M: Scalar>(
+        &self,
+        vertices: Arc<[Point3<M>]>,
+        mut face: impl FnMut(&Face<N>, &Arc<[Point3<M>]>) -> Face<M>,
+    ) -> ConvexPolyhedron<M> {
+        let faces = self.faces.iter().map(|f| face(f, &vertices)).collect();
         ConvexPolyhedron {
             vertices,
             faces,
@@ -471,17 +478,9 @@ impl<N: Scalar> ConvexPolyhedron<N> {
     /// guarantees that the positions keep the polyhedron valid (a conversion
     /// or a positive scaling of valid positions).
     fn with_vertices<M: Scalar>(&self, vertices: Vec<Point3<M>>) -> ConvexPolyhedron<M> {
-        let vertices: Arc<[Point3<M>]> = vertices.into();
-        let faces = self
-            .faces
-            .iter()
-            .map(|face| face.lazy(PlaneFrom::Own(Arc::clone(&vertices))))
-            .collect();
-        ConvexPolyhedron {
-            vertices,
-            faces,
-            edge_face: Arc::clone(&self.edge_face),
-        }
+        self.with_faces(vertices.into(), |face, vertices| {
+            face.lazy(PlaneFrom::Own(Arc::clone(vertices)))
+        })
     }
 
     /// The vertices.
@@ -732,17 +731,9 @@ fn exact_twin<M: Scalar>(
     fast: &ConvexPolyhedron<M>,
     vertices: Vec<Point3<Rational>>,
 ) -> ConvexPolyhedron<Rational> {
-    let vertices: Arc<[Point3<Rational>]> = vertices.into();
-    let faces = fast
-        .faces
-        .iter()
-        .map(|face| face.lazy(PlaneFrom::Exact(Arc::clone(&vertices))))
-        .collect();
-    ConvexPolyhedron {
-        vertices,
-        faces,
-        edge_face: Arc::clone(&fast.edge_face),
-    }
+    fast.with_faces(vertices.into(), |face, vertices| {
+        face.lazy(PlaneFrom::Exact(Arc::clone(vertices)))
+    })
 }
 
 /// Every rule but the last (convexity), decided on the numbers of `N`.
