@@ -6,6 +6,14 @@
 //! file to a temporary name beside its final one and renames them all only
 //! once every write has succeeded ([`write_all`]). A failure leaves no new
 //! file behind and the old files untouched.
+//!
+//! Only regular files (and new paths) are replaced this way. A path that
+//! names something else, such as `/dev/null`, a FIFO or a terminal, is
+//! opened and written in place: renaming over it would replace the device
+//! itself with a regular file (as root, `/dev/null` would stop discarding
+//! for every program on the machine). A symbolic link to a regular file is
+//! kept: the temporary goes beside the file it points to, which is the one
+//! replaced.
 
 use std::path::{Path, PathBuf};
 
@@ -39,7 +47,7 @@ pub fn check_output_paths(paths: &[&str]) -> Result<(), String> {
             .canonicalize()
             .unwrap_or(parent)
             .join(path.file_name().unwrap_or_default());
-        if seen.contains(&key) {
+        if seen.contains(&key) && !is_special(path) {
             return Err(format!("{p}: given for two outputs"));
         }
         seen.push(key);
@@ -53,14 +61,48 @@ fn temporary(path: &Path) -> PathBuf {
     path.with_file_name(name)
 }
 
+/// How an output path is written.
+#[derive(Debug, PartialEq, Eq)]
+enum Target {
+    /// A regular file or a new path: written to `tmp`, then renamed onto
+    /// `path` (a symbolic link's target, the link itself kept).
+    Replace { tmp: PathBuf, path: PathBuf },
+    /// Anything else that exists (a device, a FIFO, a socket, a dangling
+    /// link): opened and written as it is.
+    InPlace,
+}
+
+fn target(path: &Path) -> Target {
+    let replace = |path: PathBuf| Target::Replace {
+        tmp: temporary(&path),
+        path,
+    };
+    if std::fs::symlink_metadata(path).is_err() {
+        return replace(path.to_path_buf());
+    }
+    match std::fs::metadata(path) {
+        Ok(m) if m.file_type().is_file() => {
+            replace(std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf()))
+        }
+        _ => Target::InPlace,
+    }
+}
+
+/// Whether `path` exists and is not a regular file (`/dev/null`, a FIFO):
+/// such a path may be given for several outputs.
+fn is_special(path: &Path) -> bool {
+    target(path) == Target::InPlace
+}
+
 /// Writes every `(path, bytes)` (the path `-` is standard output, written
 /// last), all or nothing: each file goes to a temporary name first, and the
 /// temporary files are renamed only when all were written; on failure they
-/// are removed. The message names the path at fault.
+/// are removed. Paths that are not regular files (`/dev/null`) are written
+/// in place after the renames. The message names the path at fault.
 pub fn write_all(files: &[(&str, &[u8])]) -> Result<(), String> {
-    let mut written: Vec<(PathBuf, &Path)> = Vec::new();
-    let cleanup = |written: &[(PathBuf, &Path)]| {
-        for (t, _) in written {
+    let mut written: Vec<(PathBuf, PathBuf, &str)> = Vec::new();
+    let cleanup = |written: &[(PathBuf, PathBuf, &str)]| {
+        for (t, _, _) in written {
             let _ = std::fs::remove_file(t);
         }
     };
@@ -68,19 +110,25 @@ pub fn write_all(files: &[(&str, &[u8])]) -> Result<(), String> {
         if p == "-" {
             continue;
         }
-        let path = Path::new(p);
-        let tmp = temporary(path);
+        let Target::Replace { tmp, path } = target(Path::new(p)) else {
+            continue;
+        };
         if let Err(e) = std::fs::write(&tmp, bytes) {
             let _ = std::fs::remove_file(&tmp);
             cleanup(&written);
             return Err(format!("{p}: {e}"));
         }
-        written.push((tmp, path));
+        written.push((tmp, path, p));
     }
-    for (i, (tmp, path)) in written.iter().enumerate() {
+    for (i, (tmp, path, p)) in written.iter().enumerate() {
         if let Err(e) = std::fs::rename(tmp, path) {
             cleanup(&written[i..]);
-            return Err(format!("{}: {e}", path.display()));
+            return Err(format!("{p}: {e}"));
+        }
+    }
+    for &(p, bytes) in files {
+        if p != "-" && is_special(Path::new(p)) {
+            std::fs::write(p, bytes).map_err(|e| format!("{p}: {e}"))?;
         }
     }
     for &(p, bytes) in files {
@@ -100,7 +148,8 @@ pub fn write_all(files: &[(&str, &[u8])]) -> Result<(), String> {
 /// succeeded (on failure it is removed, and the path is left as it was);
 /// standard output (`-`) is written through a buffer as it comes, so a
 /// failure part way leaves a truncated document there (the caller reports
-/// it and exits non-zero). `write`'s error passes through unchanged; an
+/// it and exits non-zero). So does a path that is not a regular file
+/// (`/dev/null`, a FIFO), which is written in place. `write`'s error passes through unchanged; an
 /// error of the output itself names the path.
 pub fn write_streamed<E: From<String>>(
     path: &str,
@@ -114,14 +163,26 @@ pub fn write_streamed<E: From<String>>(
             .flush()
             .map_err(|e| E::from(format!("standard output: {e}")));
     }
-    let target = Path::new(path);
-    let tmp = temporary(target);
+    let (tmp, target) = match target(Path::new(path)) {
+        Target::Replace { tmp, path } => (tmp, path),
+        Target::InPlace => {
+            let file = std::fs::OpenOptions::new()
+                .write(true)
+                .create(true)
+                .truncate(true)
+                .open(path)
+                .map_err(|e| E::from(format!("{path}: {e}")))?;
+            let mut out = std::io::BufWriter::with_capacity(1 << 16, file);
+            write(&mut out)?;
+            return out.flush().map_err(|e| E::from(format!("{path}: {e}")));
+        }
+    };
     let result = (|| {
         let file = std::fs::File::create(&tmp).map_err(|e| E::from(format!("{path}: {e}")))?;
         let mut out = std::io::BufWriter::with_capacity(1 << 16, file);
         write(&mut out)?;
         out.flush().map_err(|e| E::from(format!("{path}: {e}")))?;
-        std::fs::rename(&tmp, target).map_err(|e| E::from(format!("{path}: {e}")))
+        std::fs::rename(&tmp, &target).map_err(|e| E::from(format!("{path}: {e}")))
     })();
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
@@ -186,6 +247,72 @@ mod tests {
         let missing = dir.join("no/such/b.json");
         let e = write_streamed(missing.to_str().unwrap(), |_| Ok::<(), String>(())).unwrap_err();
         assert!(e.contains("b.json"), "{e}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    /// `/dev/null` is written in place, never renamed over: as root, the
+    /// rename would replace the device with a regular file for the whole
+    /// machine. The classification alone, so the test cannot harm it.
+    #[cfg(unix)]
+    #[test]
+    fn devices_are_written_in_place() {
+        assert_eq!(target(Path::new("/dev/null")), Target::InPlace);
+        assert!(check_output_paths(&["/dev/null", "/dev/null"]).is_ok());
+        let (dir, a) = fresh_dir("kinds");
+        assert!(matches!(target(Path::new(&a)), Target::Replace { .. }));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    /// Both writers write a FIFO in place (a reader sees the bytes, and the
+    /// FIFO is still there afterwards) and keep a symbolic link, replacing
+    /// the file it points to.
+    #[cfg(unix)]
+    #[test]
+    fn fifos_and_links_are_kept() {
+        use std::os::unix::fs::FileTypeExt;
+        let (dir, _) = fresh_dir("fifo");
+        let fifo = dir.join("pipe");
+        let status = std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .expect("mkfifo runs");
+        assert!(status.success());
+        let fifo_str = fifo.to_str().unwrap().to_string();
+        for streamed in [false, true] {
+            let (send, receive) = std::sync::mpsc::channel();
+            let reader = fifo.clone();
+            std::thread::spawn(move || {
+                let _ = send.send(std::fs::read(reader).map_err(|e| e.to_string()));
+            });
+            if streamed {
+                write_streamed(&fifo_str, |w| {
+                    w.write_all(b"streamed").map_err(|e| e.to_string())
+                })
+                .unwrap();
+            } else {
+                write_all(&[(fifo_str.as_str(), b"whole")]).unwrap();
+            }
+            let got = receive
+                .recv_timeout(std::time::Duration::from_secs(20))
+                .expect("the reader of the FIFO got the bytes")
+                .unwrap();
+            assert_eq!(got, if streamed { &b"streamed"[..] } else { &b"whole"[..] });
+            let kind = std::fs::symlink_metadata(&fifo).unwrap().file_type();
+            assert!(kind.is_fifo(), "the FIFO was replaced");
+        }
+        let real = dir.join("real.json");
+        let link = dir.join("link.json");
+        std::fs::write(&real, b"old").unwrap();
+        std::os::unix::fs::symlink(&real, &link).unwrap();
+        let link_str = link.to_str().unwrap();
+        write_all(&[(link_str, b"whole")]).unwrap();
+        assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+        assert_eq!(std::fs::read(&real).unwrap(), b"whole");
+        write_streamed(link_str, |w| w.write_all(b"streamed").map_err(|e| e.to_string())).unwrap();
+        assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+        assert_eq!(std::fs::read(&real).unwrap(), b"streamed");
+        // Nothing else was left in the directory (no temporaries).
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 3);
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
