@@ -46,6 +46,16 @@ impl PointClass {
 
 /// Whether the closed segment `[a, b]` meets the closed polyhedron.
 pub fn segment_meets<N: Scalar>(poly: &ConvexPolyhedron<N>, a: &Point3<N>, b: &Point3<N>) -> bool {
+    !boxes_apart(poly, a, b) && segment_meets_by_planes(poly, a, b)
+}
+
+/// [`segment_meets`] without the bounding-box test: the segment clipped
+/// by every face plane.
+fn segment_meets_by_planes<N: Scalar>(
+    poly: &ConvexPolyhedron<N>,
+    a: &Point3<N>,
+    b: &Point3<N>,
+) -> bool {
     if a == b {
         return (0..poly.faces().len()).all(|f| poly.face_side(f, a) != Sign::Positive);
     }
@@ -56,6 +66,24 @@ pub fn segment_meets<N: Scalar>(poly: &ConvexPolyhedron<N>, a: &Point3<N>, b: &P
                 && hi.is_none_or(|h| h.sign() != Sign::Negative)
         }
     }
+}
+
+/// Whether some axis separates the bounding box of the segment `[a, b]`
+/// from the polyhedron's vertices: every vertex strictly below both ends,
+/// or strictly above both. The polyhedron, the hull of its vertices, then
+/// lies in an open half-space the segment does not reach, so they are
+/// disjoint. Exact comparisons of coordinates only, no plane is needed: in
+/// a large scene this decides the light against almost every occluder.
+fn boxes_apart<N: Scalar>(poly: &ConvexPolyhedron<N>, a: &Point3<N>, b: &Point3<N>) -> bool {
+    let verts = poly.vertices();
+    (0..3).any(|i| {
+        let (lo, hi) = match a.coord(i).cmp_to(b.coord(i)) {
+            Ordering::Greater => (b.coord(i), a.coord(i)),
+            _ => (a.coord(i), b.coord(i)),
+        };
+        verts.iter().all(|v| v.coord(i).cmp_to(lo) == Ordering::Less)
+            || verts.iter().all(|v| v.coord(i).cmp_to(hi) == Ordering::Greater)
+    })
 }
 
 /// Whether the closed triangle `(a, b, c)` meets the closed polyhedron.
@@ -379,4 +407,68 @@ fn undirected_edges<N: Scalar>(poly: &ConvexPolyhedron<N>) -> Vec<(usize, usize)
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kernel::Filtered;
+
+    /// The bounding-box test never changes the answer: on segments of a
+    /// small lattice around a tetrahedron and a box (ends on faces, edges
+    /// and vertices, segments along the faces' planes, points), in the
+    /// exact and the filtered kernel, `segment_meets` agrees with the
+    /// clipping by the face planes alone, and both answers occur.
+    #[test]
+    fn box_test_agrees_with_the_face_planes() {
+        let tetra = ConvexPolyhedron::from_f64(
+            &[[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 2.0]],
+            vec![vec![0, 2, 1], vec![0, 1, 3], vec![0, 3, 2], vec![1, 2, 3]],
+        )
+        .unwrap();
+        let cube = ConvexPolyhedron::from_f64(
+            &[
+                [0.0, 0.0, 0.0],
+                [2.0, 0.0, 0.0],
+                [2.0, 2.0, 0.0],
+                [0.0, 2.0, 0.0],
+                [0.0, 0.0, 2.0],
+                [2.0, 0.0, 2.0],
+                [2.0, 2.0, 2.0],
+                [0.0, 2.0, 2.0],
+            ],
+            vec![
+                vec![0, 3, 2, 1],
+                vec![4, 5, 6, 7],
+                vec![0, 1, 5, 4],
+                vec![1, 2, 6, 5],
+                vec![2, 3, 7, 6],
+                vec![3, 0, 4, 7],
+            ],
+        )
+        .unwrap();
+        let mut next = crate::rng::small_ints(17);
+        let mut met = [0usize; 2];
+        for poly in [&tetra, &cube] {
+            let fast: ConvexPolyhedron<Filtered> = poly.convert();
+            for _ in 0..3000 {
+                // coordinates in {-1, -1/2, ..., 3}
+                let mut c = || Rational::new((next(9) - 2).into(), 2.into());
+                let a = Point3::new(c(), c(), c());
+                let b = Point3::new(c(), c(), c());
+                // one segment in eight is a point
+                let b = if b.x == Rational::from_integer((-1).into()) {
+                    a.clone()
+                } else {
+                    b
+                };
+                let exact = segment_meets(poly, &a, &b);
+                assert_eq!(exact, segment_meets_by_planes(poly, &a, &b), "{a:?} {b:?}");
+                let (fa, fb) = (a.map(Filtered::from_rational), b.map(Filtered::from_rational));
+                assert_eq!(exact, segment_meets(&fast, &fa, &fb), "{a:?} {b:?}");
+                met[usize::from(exact)] += 1;
+            }
+        }
+        assert!(met[0] > 100 && met[1] > 100, "{met:?}");
+    }
 }
