@@ -494,11 +494,25 @@ pub fn nearest_f64(q: &Rational) -> f64 {
 /// [`to_exact_string`] of a rational known to be in lowest terms (every
 /// `Rational` but those built by `new_raw`): no gcd.
 pub(crate) fn reduced_string(q: &Rational) -> String {
-    if q.denom().is_one() {
-        q.numer().to_string()
-    } else {
-        format!("{}/{}", q.numer(), q.denom())
+    let mut out = String::with_capacity(48);
+    push_decimal(q.numer(), &mut out);
+    if !q.denom().is_one() {
+        out.push('/');
+        push_decimal(q.denom(), &mut out);
     }
+    out
+}
+
+/// Appends the decimal digits of `n`, as its `Display` writes them; an
+/// integer of at most 127 bits goes through `i128`, without the big
+/// integer's radix conversion (most coordinates of an output are such).
+fn push_decimal(n: &BigInt, out: &mut String) {
+    use num_traits::ToPrimitive;
+    use std::fmt::Write;
+    let _ = match n.to_i128() {
+        Some(v) => write!(out, "{v}"),
+        None => write!(out, "{n}"),
+    };
 }
 
 /// Writes `q` exactly: `"p/q"` in lowest terms, or `"p"` when the denominator
@@ -978,6 +992,31 @@ mod tests {
     /// writes, and parsing (which reduces by the crate's own gcd, or by
     /// shifts for powers of two) gives reduced values: numerator and
     /// denominator are compared with num-rational's own reduction.
+    #[test]
+    fn reduced_strings_are_display_digits_at_every_size() {
+        // both sides of the i128 limits, and sizes far beyond them
+        let two = BigInt::from(2);
+        let mut values: Vec<BigInt> = vec![BigInt::zero(), BigInt::one()];
+        for bits in [1u32, 62, 63, 64, 65, 100, 126, 127, 128, 129, 200, 400] {
+            let p = two.pow(bits);
+            for d in [-1i32, 0, 1] {
+                values.push(&p + BigInt::from(d));
+                values.push(-(&p + BigInt::from(d)));
+            }
+        }
+        for n in &values {
+            for d in values.iter().filter(|d| d.sign() == Sign::Plus) {
+                let q = Rational::new(n.clone(), d.clone());
+                let display = if q.denom().is_one() {
+                    q.numer().to_string()
+                } else {
+                    format!("{}/{}", q.numer(), q.denom())
+                };
+                assert_eq!(reduced_string(&q), display);
+            }
+        }
+    }
+
     #[test]
     fn reduced_strings_and_parsed_fractions_are_in_lowest_terms() {
         let mut rng = crate::rng::SplitMix64(3);

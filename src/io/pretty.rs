@@ -19,9 +19,38 @@ pub fn to_pretty_at(value: &Value, indent: usize) -> String {
     out
 }
 
-fn scalar(v: &Value) -> String {
-    // serde_json cannot fail on a Value.
-    serde_json::to_string(v).unwrap_or_default()
+/// Appends `v` (not an array or object) as serde_json writes it: numbers by
+/// their `Display` (serde_json's own digits), strings that need no escape
+/// as they are, anything else through serde_json.
+fn push_scalar(v: &Value, out: &mut String) {
+    use std::fmt::Write;
+    match v {
+        Value::Null => out.push_str("null"),
+        Value::Bool(b) => out.push_str(if *b { "true" } else { "false" }),
+        Value::Number(n) => {
+            let _ = write!(out, "{n}");
+        }
+        Value::String(s) => push_string(s, out),
+        // serde_json cannot fail on a Value.
+        _ => out.push_str(&serde_json::to_string(v).unwrap_or_default()),
+    }
+}
+
+/// Appends `s` as a JSON string, as serde_json writes it.
+fn push_string(s: &str, out: &mut String) {
+    if s.bytes().all(|b| b >= 0x20 && b != b'"' && b != b'\\') {
+        out.push('"');
+        out.push_str(s);
+        out.push('"');
+    } else {
+        out.push_str(&serde_json::to_string(s).unwrap_or_default());
+    }
+}
+
+fn pad(n: usize, out: &mut String) {
+    for _ in 0..n {
+        out.push_str("  ");
+    }
 }
 
 fn is_flat(v: &Value) -> bool {
@@ -34,38 +63,42 @@ fn is_flat(v: &Value) -> bool {
 }
 
 fn write(v: &Value, indent: usize, out: &mut String) {
-    let pad = |n: usize| "  ".repeat(n);
     match v {
         Value::Array(a) if a.is_empty() => out.push_str("[]"),
         Value::Array(a) if is_flat(v) => {
             out.push('[');
-            out.push_str(&a.iter().map(scalar).collect::<Vec<_>>().join(", "));
+            for (i, x) in a.iter().enumerate() {
+                if i > 0 {
+                    out.push_str(", ");
+                }
+                push_scalar(x, out);
+            }
             out.push(']');
         }
         Value::Array(a) => {
             out.push_str("[\n");
             for (i, x) in a.iter().enumerate() {
-                out.push_str(&pad(indent + 1));
+                pad(indent + 1, out);
                 write(x, indent + 1, out);
                 out.push_str(if i + 1 < a.len() { ",\n" } else { "\n" });
             }
-            out.push_str(&pad(indent));
+            pad(indent, out);
             out.push(']');
         }
         Value::Object(m) if m.is_empty() => out.push_str("{}"),
         Value::Object(m) => {
             out.push_str("{\n");
             for (i, (k, x)) in m.iter().enumerate() {
-                out.push_str(&pad(indent + 1));
-                out.push_str(&scalar(&Value::String(k.clone())));
+                pad(indent + 1, out);
+                push_string(k, out);
                 out.push_str(": ");
                 write(x, indent + 1, out);
                 out.push_str(if i + 1 < m.len() { ",\n" } else { "\n" });
             }
-            out.push_str(&pad(indent));
+            pad(indent, out);
             out.push('}');
         }
-        _ => out.push_str(&scalar(v)),
+        _ => push_scalar(v, out),
     }
 }
 
@@ -87,10 +120,13 @@ impl<W: std::io::Write> ListWriter<W> {
     pub fn begin(mut out: W, fields: &[(&str, &Value)], key: &str) -> std::io::Result<Self> {
         out.write_all(b"{\n")?;
         for (name, value) in fields {
-            let name = scalar(&Value::String((*name).to_owned()));
-            writeln!(out, "  {name}: {},", to_pretty_at(value, 1))?;
+            let mut quoted = String::new();
+            push_string(name, &mut quoted);
+            writeln!(out, "  {quoted}: {},", to_pretty_at(value, 1))?;
         }
-        write!(out, "  {}: ", scalar(&Value::String(key.to_owned())))?;
+        let mut quoted = String::new();
+        push_string(key, &mut quoted);
+        write!(out, "  {quoted}: ")?;
         Ok(ListWriter { out, written: 0 })
     }
 
@@ -156,6 +192,48 @@ mod tests {
                     "{n} items, chunks of {chunk}"
                 );
             }
+        }
+    }
+
+    /// The scalars are written as serde_json writes them: strings with and
+    /// without characters to escape (quotes, backslashes, every control
+    /// character, DEL, non-ASCII), integers, binary64 values of every
+    /// kind, booleans and null.
+    #[test]
+    fn scalars_are_serde_jsons_bytes() {
+        let mut strings: Vec<String> = vec![
+            "".into(),
+            "-12/7".into(),
+            "a\"b".into(),
+            "back\\slash".into(),
+            "\u{7f}é→".into(),
+        ];
+        strings.extend((0u8..0x20).map(|c| format!("x{}y", c as char)));
+        let mut values: Vec<Value> = strings.iter().map(|s| Value::from(s.as_str())).collect();
+        for v in [
+            0.0,
+            -0.0,
+            1.5,
+            0.1,
+            1e300,
+            5e-324,
+            -2.5e-8,
+            123456789.0,
+            f64::MAX,
+        ] {
+            values.push(Value::from(v));
+        }
+        values.extend([Value::from(0), Value::from(-7i64), Value::from(u64::MAX)]);
+        values.extend([Value::Bool(true), Value::Bool(false), Value::Null]);
+        for v in &values {
+            let mut out = String::new();
+            push_scalar(v, &mut out);
+            assert_eq!(out, serde_json::to_string(v).unwrap(), "{v:?}");
+        }
+        for s in &strings {
+            let mut out = String::new();
+            push_string(s, &mut out);
+            assert_eq!(out, serde_json::to_string(s).unwrap(), "{s:?}");
         }
     }
 
