@@ -744,6 +744,55 @@ fn light_segment_through_occluder() {
     );
 }
 
+/// A scene with more occluders than validate one by one (150; the scene
+/// validates them in parallel from 64 on): the problems are those of the
+/// occluders alone, in the occluders' order, each naming its own index.
+/// Cubes `i` sit at x = 2i, below the light; cube 3 has three faces, cube
+/// 70 is lifted to z = 9.5 .. 10.5 across the light segment (y = 0.5, z =
+/// 10, x from 0 to 300), cube 140 has a face index out of range; the
+/// messages are those of the single-occluder tests above.
+#[test]
+fn many_occluders_report_their_problems_in_order() {
+    let shifted = |i: usize, dz: f64| -> Vec<V> {
+        cube_vertices()
+            .iter()
+            .map(|v| [v[0] + 2.0 * i as f64, v[1], v[2] + dz])
+            .collect()
+    };
+    let occluders: Vec<String> = (0..150)
+        .map(|i| {
+            let name = format!("c{i}");
+            let mut faces = cube_faces();
+            match i {
+                3 => {
+                    faces.truncate(3);
+                    occluder(&name, &shifted(i, 0.0), &faces)
+                }
+                70 => occluder(&name, &shifted(i, 8.5), &faces),
+                140 => {
+                    faces[3] = vec![1, 2, 6, 8];
+                    occluder(&name, &shifted(i, 0.0), &faces)
+                }
+                _ => occluder(&name, &shifted(i, 0.0), &faces),
+            }
+        })
+        .collect();
+    let json = scene(
+        ([0.0, 0.5, 10.0], [300.0, 0.5, 10.0]),
+        &occluders,
+        &[receiver("floor", &floor_vertices())],
+    );
+    expect_problems(
+        "many-occluders",
+        &json,
+        &[
+            r#"occluders[3] ("c3"): a polyhedron needs at least 4 faces, got 3"#,
+            r#"light: the light segment passes through occluders[70] ("c70"); the light must not meet any occluder"#,
+            r#"occluders[140] ("c140"): face 3, position 3: vertex index 8 is out of range (there are 8 vertices)"#,
+        ],
+    );
+}
+
 // ---------------------------------------------------------------------------
 // JSON-level errors (SceneErrorKind, NumberError).
 

@@ -6,13 +6,15 @@
 
 use crate::io::number::nearest_f64;
 use crate::io::scene::{
-    parse_scene_all, CameraDesc, OpticsDesc, PerFace, SceneDesc, SceneError, SurfaceDesc,
+    parse_scene_all, CameraDesc, OccluderDesc, OpticsDesc, PerFace, SceneDesc, SceneError,
+    SurfaceDesc,
 };
 use crate::kernel::constructions::{Chart, Plane};
 use crate::kernel::{certified, orient2d, Filtered, Point2, Point3, Rational, Scalar, Sign};
 use crate::light::illuminance::Distribution;
 use crate::model::polyhedron::{ConvexPolyhedron, PolyhedronError, Twin};
 use crate::shadow::silhouette::{silhouette, SilhouetteError};
+use rayon::prelude::*;
 
 /// The linear light source: the segment from `q1` to `q2` (a point if equal).
 #[derive(Debug, Clone)]
@@ -582,6 +584,82 @@ fn light_rules<N: Scalar>(poly: &ConvexPolyhedron<N>, light: &[Point3<N>; 2]) ->
     LightRules { inside, through }
 }
 
+/// Scenes with at least this many occluders validate them in parallel.
+const PARALLEL_OCCLUDERS: usize = 64;
+
+/// Validates occluder `index` of a scene: the polyhedron (or the hull of its
+/// points) and the light's rules against it, decided on the fast twins.
+fn occluder_from_desc(
+    index: usize,
+    o: OccluderDesc,
+    fast_light: &[Point3<Filtered>; 2],
+) -> (Option<Occluder<Rational>>, Vec<SceneProblem>) {
+    let mut problems = Vec::new();
+    let verts: Vec<Point3<Rational>> = o.vertices.into_iter().map(point).collect();
+    let built = if o.hull {
+        // the exact hull of the points, validated by the builder
+        match crate::model::hull3d::convex_hull_both(
+            &verts,
+            crate::model::hull3d::HullFaces::Merged,
+        ) {
+            Ok(both) => Ok(both),
+            Err(error) => {
+                problems.push(SceneProblem::Hull {
+                    index,
+                    name: o.name.clone(),
+                    error,
+                });
+                return (None, problems);
+            }
+        }
+    } else {
+        ConvexPolyhedron::validated(verts, o.faces)
+    };
+    match built {
+        Ok((polyhedron, twin)) => {
+            let rules = match &twin {
+                Twin::Probe(probe) => {
+                    let light = fast_light.clone().map(|q| q.map(|x| x.to_probe()));
+                    match certified(|| light_rules(probe, &light)) {
+                        (rules, true) => rules,
+                        (_, false) => light_rules(&polyhedron.convert(), fast_light),
+                    }
+                }
+                Twin::Filtered(fast) => light_rules(fast, fast_light),
+            };
+            for (endpoint, what) in rules.inside {
+                problems.push(SceneProblem::LightInOccluder {
+                    endpoint,
+                    what,
+                    index,
+                    name: o.name.clone(),
+                });
+            }
+            if rules.through {
+                problems.push(SceneProblem::LightThroughOccluder {
+                    index,
+                    name: o.name.clone(),
+                });
+            }
+            (
+                Some(Occluder {
+                    name: o.name,
+                    polyhedron,
+                }),
+                problems,
+            )
+        }
+        Err(error) => {
+            problems.push(SceneProblem::Occluder {
+                index,
+                name: o.name,
+                error,
+            });
+            (None, problems)
+        }
+    }
+}
+
 impl Scene<Rational> {
     /// Parses and validates a scene from JSON text.
     pub fn from_json(text: &str) -> Result<Self, Vec<SceneProblem>> {
@@ -620,66 +698,24 @@ impl Scene<Rational> {
         };
         // the light's rules are decided on the fast twins (exact signs)
         let fast_light = [&light.q1, &light.q2].map(|q| q.map(Filtered::from_rational));
-        let mut occluders = Vec::new();
         let receiver_count = receiver_descs.len();
-        for (index, o) in occluder_descs.into_iter().enumerate() {
-            let verts: Vec<Point3<Rational>> = o.vertices.into_iter().map(point).collect();
-            let built = if o.hull {
-                // the exact hull of the points, validated by the builder
-                match crate::model::hull3d::convex_hull_both(
-                    &verts,
-                    crate::model::hull3d::HullFaces::Merged,
-                ) {
-                    Ok(both) => Ok(both),
-                    Err(error) => {
-                        problems.push(SceneProblem::Hull {
-                            index,
-                            name: o.name.clone(),
-                            error,
-                        });
-                        continue;
-                    }
-                }
+        // Occluders are validated independently (in parallel when there are
+        // many); their problems keep the occluders' order.
+        let check = |(index, o): (usize, OccluderDesc)| occluder_from_desc(index, o, &fast_light);
+        let checked: Vec<(Option<Occluder<Rational>>, Vec<SceneProblem>)> =
+            if occluder_descs.len() >= PARALLEL_OCCLUDERS {
+                occluder_descs
+                    .into_par_iter()
+                    .enumerate()
+                    .map(check)
+                    .collect()
             } else {
-                ConvexPolyhedron::validated(verts, o.faces)
+                occluder_descs.into_iter().enumerate().map(check).collect()
             };
-            match built {
-                Ok((polyhedron, twin)) => {
-                    let rules = match &twin {
-                        Twin::Probe(probe) => {
-                            let light = fast_light.clone().map(|q| q.map(|x| x.to_probe()));
-                            match certified(|| light_rules(probe, &light)) {
-                                (rules, true) => rules,
-                                (_, false) => light_rules(&polyhedron.convert(), &fast_light),
-                            }
-                        }
-                        Twin::Filtered(fast) => light_rules(fast, &fast_light),
-                    };
-                    for (endpoint, what) in rules.inside {
-                        problems.push(SceneProblem::LightInOccluder {
-                            endpoint,
-                            what,
-                            index,
-                            name: o.name.clone(),
-                        });
-                    }
-                    if rules.through {
-                        problems.push(SceneProblem::LightThroughOccluder {
-                            index,
-                            name: o.name.clone(),
-                        });
-                    }
-                    occluders.push(Occluder {
-                        name: o.name,
-                        polyhedron,
-                    });
-                }
-                Err(error) => problems.push(SceneProblem::Occluder {
-                    index,
-                    name: o.name,
-                    error,
-                }),
-            }
+        let mut occluders = Vec::with_capacity(checked.len());
+        for (occluder, found) in checked {
+            problems.extend(found);
+            occluders.extend(occluder);
         }
         let mut receivers = Vec::new();
         for (index, r) in receiver_descs.into_iter().enumerate() {

@@ -81,8 +81,12 @@ fn boxes_apart<N: Scalar>(poly: &ConvexPolyhedron<N>, a: &Point3<N>, b: &Point3<
             Ordering::Greater => (b.coord(i), a.coord(i)),
             _ => (a.coord(i), b.coord(i)),
         };
-        verts.iter().all(|v| v.coord(i).cmp_to(lo) == Ordering::Less)
-            || verts.iter().all(|v| v.coord(i).cmp_to(hi) == Ordering::Greater)
+        verts
+            .iter()
+            .all(|v| v.coord(i).cmp_to(lo) == Ordering::Less)
+            || verts
+                .iter()
+                .all(|v| v.coord(i).cmp_to(hi) == Ordering::Greater)
     })
 }
 
@@ -422,7 +426,12 @@ mod tests {
     #[test]
     fn box_test_agrees_with_the_face_planes() {
         let tetra = ConvexPolyhedron::from_f64(
-            &[[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 2.0]],
+            &[
+                [0.0, 0.0, 0.0],
+                [2.0, 0.0, 0.0],
+                [0.0, 2.0, 0.0],
+                [0.0, 0.0, 2.0],
+            ],
             vec![vec![0, 2, 1], vec![0, 1, 3], vec![0, 3, 2], vec![1, 2, 3]],
         )
         .unwrap();
@@ -464,7 +473,10 @@ mod tests {
                 };
                 let exact = segment_meets(poly, &a, &b);
                 assert_eq!(exact, segment_meets_by_planes(poly, &a, &b), "{a:?} {b:?}");
-                let (fa, fb) = (a.map(Filtered::from_rational), b.map(Filtered::from_rational));
+                let (fa, fb) = (
+                    a.map(Filtered::from_rational),
+                    b.map(Filtered::from_rational),
+                );
                 assert_eq!(exact, segment_meets(&fast, &fa, &fb), "{a:?} {b:?}");
                 met[usize::from(exact)] += 1;
             }
