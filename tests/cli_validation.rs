@@ -744,9 +744,8 @@ fn light_segment_through_occluder() {
     );
 }
 
-/// A scene with more occluders than validate one by one (150; the scene
-/// validates them in parallel from 64 on): the problems are those of the
-/// occluders alone, in the occluders' order, each naming its own index.
+/// A scene of 150 occluders, three of them bad: the problems are those of
+/// the occluders alone, in the occluders' order, each naming its own index.
 /// Cubes `i` sit at x = 2i, below the light; cube 3 has three faces, cube
 /// 70 is lifted to z = 9.5 .. 10.5 across the light segment (y = 0.5, z =
 /// 10, x from 0 to 300), cube 140 has a face index out of range; the

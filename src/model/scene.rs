@@ -14,7 +14,6 @@ use crate::kernel::{certified, orient2d, Filtered, Point2, Point3, Rational, Sca
 use crate::light::illuminance::Distribution;
 use crate::model::polyhedron::{ConvexPolyhedron, PolyhedronError, Twin};
 use crate::shadow::silhouette::{silhouette, SilhouetteError};
-use rayon::prelude::*;
 
 /// The linear light source: the segment from `q1` to `q2` (a point if equal).
 #[derive(Debug, Clone)]
@@ -584,9 +583,6 @@ fn light_rules<N: Scalar>(poly: &ConvexPolyhedron<N>, light: &[Point3<N>; 2]) ->
     LightRules { inside, through }
 }
 
-/// Scenes with at least this many occluders validate them in parallel.
-const PARALLEL_OCCLUDERS: usize = 64;
-
 /// Validates occluder `index` of a scene: the polyhedron (or the hull of its
 /// points) and the light's rules against it, decided on the fast twins.
 fn occluder_from_desc(
@@ -699,21 +695,9 @@ impl Scene<Rational> {
         // the light's rules are decided on the fast twins (exact signs)
         let fast_light = [&light.q1, &light.q2].map(|q| q.map(Filtered::from_rational));
         let receiver_count = receiver_descs.len();
-        // Occluders are validated independently (in parallel when there are
-        // many); their problems keep the occluders' order.
-        let check = |(index, o): (usize, OccluderDesc)| occluder_from_desc(index, o, &fast_light);
-        let checked: Vec<(Option<Occluder<Rational>>, Vec<SceneProblem>)> =
-            if occluder_descs.len() >= PARALLEL_OCCLUDERS {
-                occluder_descs
-                    .into_par_iter()
-                    .enumerate()
-                    .map(check)
-                    .collect()
-            } else {
-                occluder_descs.into_iter().enumerate().map(check).collect()
-            };
-        let mut occluders = Vec::with_capacity(checked.len());
-        for (occluder, found) in checked {
+        let mut occluders = Vec::with_capacity(occluder_descs.len());
+        for (index, o) in occluder_descs.into_iter().enumerate() {
+            let (occluder, found) = occluder_from_desc(index, o, &fast_light);
             problems.extend(found);
             occluders.extend(occluder);
         }
