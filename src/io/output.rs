@@ -199,9 +199,18 @@ pub fn region_json<N: Scalar>(pts: &[Point3<N>]) -> Value {
             .map(|p| json!([exact_string(&p.x), exact_string(&p.y), exact_string(&p.z)]))
             .collect(),
     };
-    let vertices_f64: Vec<Value> = pts
+    // (from the rationals when there are: the same nearest binary64 values,
+    // without taking each exact value out of the kernel a second time)
+    let f64s: Vec<[f64; 3]> = match &exact {
+        Some(e) => e
+            .iter()
+            .map(|p| [nearest_f64(&p.x), nearest_f64(&p.y), nearest_f64(&p.z)])
+            .collect(),
+        None => pts.iter().map(Point3::to_f64).collect(),
+    };
+    let vertices_f64: Vec<Value> = f64s
         .iter()
-        .map(|p| Value::Array(p.to_f64().iter().map(|&v| f64_value(v)).collect()))
+        .map(|p| Value::Array(p.iter().map(|&v| f64_value(v)).collect()))
         .collect();
     let a2 = match &exact {
         Some(e) => Some(area_squared_exact(e)),
