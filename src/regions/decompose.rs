@@ -425,6 +425,9 @@ struct Ctx<'a> {
     /// nothing, as edge inequalities `c0 x + c1 y + c2 >= 0`, exact
     /// and rounded to binary64 (empty for fewer than three vertices).
     clip_lines: ClipLines,
+    /// Per occluder, whether it may be alone (`line_clips`): in a
+    /// trapezoid inside its penumbra and no other's, the class is constant.
+    alone: Vec<bool>,
     /// The meets of two curves (`(i, i)`: a conic's vertical tangents),
     /// with enclosures, computed once.
     meets: HashMap<(usize, usize), Meets>,
@@ -776,19 +779,36 @@ pub fn scene_regions(
         if only.is_some_and(|o| o != ri) {
             continue;
         }
+        let pair_of = |oi: usize| {
+            pairs
+                .as_ref()?
+                .iter()
+                .find(|p| p.receiver == ri && p.occluder == oi)
+        };
         let clips: Vec<Option<Vec<Point2<Rational>>>> = (0..scene.occluders.len())
             .map(|oi| {
-                let pair = pairs
-                    .as_ref()?
-                    .iter()
-                    .find(|p| p.receiver == ri && p.occluder == oi)?;
+                let pair = pair_of(oi)?;
                 match pair.case {
                     crate::shadow::Case::Unsupported => None,
                     _ => Some(pair.penumbra_chart.clone()),
                 }
             })
             .collect();
-        out.push(receiver_regions(scene, &fast, &clips, ri)?);
+        // The umbra loops of the pairs in the projection regime's cases
+        // (the closed set where the pair hides the whole light).
+        let umbras: Vec<Option<Vec<Point2<Rational>>>> = (0..scene.occluders.len())
+            .map(|oi| {
+                use crate::shadow::Case;
+                let pair = pair_of(oi)?;
+                match pair.case {
+                    Case::Point | Case::Nested | Case::Separate | Case::Crossing => {
+                        Some(pair.umbra_chart.clone())
+                    }
+                    _ => None,
+                }
+            })
+            .collect();
+        out.push(receiver_regions(scene, &fast, &clips, &umbras, ri)?);
     }
     Ok(out)
 }
@@ -812,15 +832,21 @@ fn shears() -> Vec<Rational> {
 /// The regions of one receiver; `clips[o]`, when given, is a convex
 /// polygon of the receiver's chart outside which occluder `o` hides
 /// nothing (its closed penumbra on the receiver; empty: nowhere).
+/// `umbras[o]`, when given (with `clips[o]`), is the convex polygon where
+/// occluder `o` alone hides the whole light (its pair's closed umbra,
+/// possibly empty): where `o` is the only occluder that hides anything,
+/// the class is then that of the two loops, and `o`'s other lines are
+/// left out there (see "Where an occluder is alone", docs/regions.md).
 pub fn receiver_regions(
     scene: &Scene<Rational>,
     fast: &Scene<Filtered>,
     clips: &[Option<Vec<Point2<Rational>>>],
+    umbras: &[Option<Vec<Point2<Rational>>>],
     ri: usize,
 ) -> Result<ReceiverRegions, RegionsError> {
     let name = scene.receivers[ri].name.clone();
     for k in shears() {
-        match attempt(scene, fast, clips, ri, k) {
+        match attempt(scene, fast, clips, umbras, ri, k) {
             Ok(r) => return Ok(r),
             Err(Fail::Retry) => continue,
             Err(Fail::Unsupported(what)) => {
@@ -837,36 +863,111 @@ pub fn receiver_regions(
     })
 }
 
+/// Where a first-level line is needed (inside the receiver).
+#[derive(Clone)]
+enum Need<'a> {
+    /// On the whole receiver.
+    Everywhere,
+    /// In the union of these convex polygons (sheared chart).
+    Inside(&'a Vec<Vec<(Rational, Rational)>>),
+    /// Over this x-range (a polygon's edge).
+    Span(Rational, Rational),
+}
+
+/// A convex polygon of the chart in the sheared chart, counter-clockwise;
+/// empty when it has no area.
+fn sheared_polygon(pts: &[Point2<Rational>], shear: &Rational) -> Vec<(Rational, Rational)> {
+    let mut v: Vec<(Rational, Rational)> = pts
+        .iter()
+        .map(|p| (&p.x + shear * &p.y, p.y.clone()))
+        .collect();
+    let mut a2 = q(0);
+    for i in 0..v.len() {
+        let (a, b) = (&v[i], &v[(i + 1) % v.len()]);
+        a2 += &a.0 * &b.1 - &b.0 * &a.1;
+    }
+    if a2.is_negative() {
+        v.reverse();
+    }
+    if !a2.is_positive() {
+        v.clear(); // no area: nothing hidden on a set of positive measure
+    }
+    v
+}
+
+/// Where each occluder's own lines (face, pencil and `D_e = 0` lines) are
+/// needed, as convex polygons of the sheared chart whose union it is
+/// (`None`: everywhere), and whether each occluder may be *alone*: where
+/// it is the only occluder whose closed penumbra holds a point, the class
+/// is that of its pair's loops, so its lines are needed only where another
+/// occluder may hide something too. That holds when the receiver's back
+/// side hides nothing and the pair's umbra loop is known.
+fn line_clips(
+    chart_clips: &[Option<Vec<Point2<Rational>>>],
+    clips: &[Option<Vec<(Rational, Rational)>>],
+    umbras: &[Option<Vec<Point2<Rational>>>],
+    back: bool,
+    shear: &Rational,
+) -> (Vec<Option<Vec<Vec<(Rational, Rational)>>>>, Vec<bool>) {
+    let n = clips.len();
+    let alone: Vec<bool> = (0..n)
+        .map(|oi| {
+            !back
+                && umbras.get(oi).is_some_and(|u| u.is_some())
+                && clips[oi].as_ref().is_some_and(|c| !c.is_empty())
+        })
+        .collect();
+    let regions = (0..n)
+        .map(|oi| {
+            let own = clips[oi].as_ref()?;
+            if !alone[oi] {
+                return Some(vec![own.clone()]);
+            }
+            let mut v = Vec::new();
+            for j in (0..n).filter(|&j| j != oi) {
+                match (&chart_clips[oi], &chart_clips[j]) {
+                    // an occluder that may hide something anywhere
+                    (_, None) => return Some(vec![own.clone()]),
+                    (Some(a), Some(b)) => {
+                        // the clipper counter-clockwise, with an area
+                        let mut b = b.clone();
+                        let mut a2 = q(0);
+                        for i in 0..b.len() {
+                            let (p, r) = (&b[i], &b[(i + 1) % b.len()]);
+                            a2 += &p.x * &r.y - &r.x * &p.y;
+                        }
+                        if a2.is_zero() || a.len() < 3 {
+                            continue;
+                        }
+                        if a2.is_negative() {
+                            b.reverse();
+                        }
+                        let both = sheared_polygon(&crate::shadow::intersect_convex(a, &b), shear);
+                        if !both.is_empty() {
+                            v.push(both);
+                        }
+                    }
+                    (None, Some(_)) => {}
+                }
+            }
+            Some(v)
+        })
+        .collect();
+    (regions, alone)
+}
+
 fn attempt(
     scene: &Scene<Rational>,
     fast: &Scene<Filtered>,
     chart_clips: &[Option<Vec<Point2<Rational>>>],
+    umbras: &[Option<Vec<Point2<Rational>>>],
     ri: usize,
     shear: Rational,
 ) -> R<ReceiverRegions> {
     let rec = &scene.receivers[ri];
     let clips: Vec<Option<Vec<(Rational, Rational)>>> = chart_clips
         .iter()
-        .map(|c| {
-            c.as_ref().map(|pts| {
-                let mut v: Vec<(Rational, Rational)> = pts
-                    .iter()
-                    .map(|p| (&p.x + &shear * &p.y, p.y.clone()))
-                    .collect();
-                let mut a2 = q(0);
-                for i in 0..v.len() {
-                    let (a, b) = (&v[i], &v[(i + 1) % v.len()]);
-                    a2 += &a.0 * &b.1 - &b.0 * &a.1;
-                }
-                if a2.is_negative() {
-                    v.reverse();
-                }
-                if !a2.is_positive() {
-                    v.clear(); // no area: nothing hidden on a set of positive measure
-                }
-                v
-            })
-        })
+        .map(|c| c.as_ref().map(|pts| sheared_polygon(pts, &shear)))
         .collect();
     let chart = &rec.chart;
     let lift_uv = |u: Rational, v: Rational| chart.lift(&Point2::new(u, v));
@@ -901,6 +1002,7 @@ fn attempt(
         curves: Vec::new(),
         index: HashMap::new(),
         clip_lines: clip_lines(&clips),
+        alone: Vec::new(),
         meets: HashMap::new(),
         ratios: std::cell::RefCell::new(HashMap::new()),
     };
@@ -910,8 +1012,32 @@ fn attempt(
         .iter()
         .map(|p| (&p.x + &shear * &p.y, p.y.clone()))
         .collect();
-    // First-level lines.
-    let mut lines: Vec<(usize, Curve)> = Vec::new();
+    // First-level lines, each with where it is needed: occluder oi's own
+    // lines in the convex polygons `own[oi]` (`None`: the whole receiver),
+    // the edges of its closed penumbra and umbra as the edges' segments.
+    let (own, alone) = line_clips(chart_clips, &clips, umbras, ctx.back.is_some(), &shear);
+    ctx.alone = alone;
+    let mut lines: Vec<(Need, Curve)> = Vec::new();
+    // the lines along a polygon's edges, with the edges' x-ranges
+    let edge_lines = |poly: &[(Rational, Rational)]| -> R<Vec<(Need, Curve)>> {
+        let mut out = Vec::new();
+        for i in 0..poly.len() {
+            let (a, b) = (&poly[i], &poly[(i + 1) % poly.len()]);
+            let (dx, dy) = (&b.0 - &a.0, &b.1 - &a.1);
+            if dx.is_zero() {
+                if dy.is_zero() {
+                    continue;
+                }
+                return Err(Fail::Retry);
+            }
+            let span = Need::Span(a.0.clone().min(b.0.clone()), a.0.clone().max(b.0.clone()));
+            out.push((
+                span,
+                Curve::line(dy.clone(), -dx.clone(), &dx * &a.1 - &dy * &a.0),
+            ));
+        }
+        Ok(out)
+    };
     for (oi, occ) in scene.occluders.iter().enumerate() {
         let ph = &occ.polyhedron;
         if clips[oi].as_ref().is_some_and(|c| c.is_empty()) {
@@ -919,28 +1045,25 @@ fn attempt(
         }
         if let Some(clip) = &clips[oi] {
             // the closed penumbra's edges
-            for i in 0..clip.len() {
-                let (a, b) = (&clip[i], &clip[(i + 1) % clip.len()]);
-                let (dx, dy) = (&b.0 - &a.0, &b.1 - &a.1);
-                if dx.is_zero() {
-                    if dy.is_zero() {
-                        continue;
-                    }
-                    return Err(Fail::Retry);
-                }
-                lines.push((
-                    usize::MAX, // not clipped to the penumbra (its own boundary)
-                    Curve::line(dy.clone(), -dx.clone(), &dx * &a.1 - &dy * &a.0),
-                ));
+            lines.extend(edge_lines(clip)?);
+        }
+        if ctx.alone[oi] {
+            // the closed umbra's edges
+            if let Some(u) = &umbras[oi] {
+                lines.extend(edge_lines(&sheared_polygon(u, &shear))?);
             }
         }
+        let own = match own[oi].as_ref() {
+            None => Need::Everywhere,
+            Some(polys) => Need::Inside(polys),
+        };
         for f in ph.faces() {
-            lines.push((oi, ctx.aff_of(|p| f.plane().eval(p)).curve()));
+            lines.push((own.clone(), ctx.aff_of(|p| f.plane().eval(p)).curve()));
         }
         for v in ph.vertices() {
             let pl =
                 crate::kernel::constructions::Plane::through(&scene.light.q1, &scene.light.q2, v);
-            lines.push((oi, ctx.aff_of(|p| pl.eval(p)).curve()));
+            lines.push((own.clone(), ctx.aff_of(|p| pl.eval(p)).curve()));
         }
         for f in ph.faces() {
             let n = f.vertices.len();
@@ -948,7 +1071,7 @@ fn attempt(
                 let (a, b) = (f.vertices[i], f.vertices[(i + 1) % n]);
                 if a < b {
                     let (_, d) = ctx.edge_ratio(&ph.vertices()[a], &ph.vertices()[b]);
-                    lines.push((oi, d.curve()));
+                    lines.push((own.clone(), d.curve()));
                 }
             }
         }
@@ -988,7 +1111,7 @@ fn attempt(
     // per curve: two occluders may share a line (the faces of two table
     // legs in one plane), and each one's range counts.
     let mut ranges: Vec<(usize, Vec<(Rational, Rational)>)> = Vec::new();
-    for (owner, l) in lines {
+    for (needed, l) in lines {
         if !l.is_line() || (l.c[3].is_zero() && l.c[4].is_zero()) {
             continue;
         }
@@ -1000,18 +1123,35 @@ fn attempt(
             continue; // a receiver edge, already whole
         }
         let (m, c) = ctx.curves[id].slope_intercept();
-        let mut range = clip_line(&m, &c, &poly);
-        if let (Some((a, b)), Some(Some(clip))) = (&range, clips.get(owner)) {
-            range = clip_line(&m, &c, clip).and_then(|(p, q)| {
-                let (lo, hi) = (a.max(&p).clone(), b.min(&q).clone());
-                (lo < hi).then_some((lo, hi))
-            });
-        }
-        if let Some(r) = range {
-            match ranges.iter_mut().find(|(i, _)| *i == id) {
-                Some((_, v)) => v.push(r),
-                None => ranges.push((id, vec![r])),
+        let Some((a, b)) = clip_line(&m, &c, &poly) else {
+            continue;
+        };
+        let parts: Vec<(Rational, Rational)> = match needed {
+            Need::Everywhere => vec![(a, b)],
+            Need::Span(p, q) => {
+                let (lo, hi) = (a.max(p), b.min(q));
+                if lo < hi {
+                    vec![(lo, hi)]
+                } else {
+                    vec![]
+                }
             }
+            Need::Inside(polys) => polys
+                .iter()
+                .filter_map(|clip| {
+                    clip_line(&m, &c, clip).and_then(|(p, q)| {
+                        let (lo, hi) = ((&a).max(&p).clone(), (&b).min(&q).clone());
+                        (lo < hi).then_some((lo, hi))
+                    })
+                })
+                .collect(),
+        };
+        if parts.is_empty() {
+            continue;
+        }
+        match ranges.iter_mut().find(|(i, _)| *i == id) {
+            Some((_, v)) => v.extend(parts),
+            None => ranges.push((id, parts)),
         }
     }
     for (id, v) in ranges {
@@ -1345,9 +1485,29 @@ fn trapezoid(
     let mid = (x0 + x1) * half();
     let yb = |x: &Rational| &bottom.m * x + &bottom.c;
     let yt = |x: &Rational| &top.m * x + &top.c;
+    // Where one occluder alone may hide something and its loops' edges
+    // are first-level lines (`Ctx::alone`), the class is constant on the
+    // trapezoid: no local curves. (The trapezoid lies wholly inside or
+    // outside each closed penumbra, whose edges are first-level lines.)
+    let single = {
+        let x = &mid;
+        let y = (yb(x) + yt(x)) * half();
+        let (xf, yf) = (
+            crate::io::number::nearest_f64(x),
+            crate::io::number::nearest_f64(&y),
+        );
+        let mut inside = (0..ctx.polys_f.len()).filter(|&i| ctx.in_clip(i, x, &y, xf, yf));
+        match (inside.next(), inside.next()) {
+            (Some(i), None) => ctx.alone[i],
+            _ => false,
+        }
+    };
     // a generic sample: try a few interior points
-    let mut occs = None;
+    let mut occs = if single { Some(Vec::new()) } else { None };
     for (fx, fy) in [(1, 2), (1, 3), (2, 3), (3, 7), (5, 11), (7, 13)] {
+        if occs.is_some() {
+            break;
+        }
         let tx = Rational::new(BigInt::from(fx), BigInt::from(fy + 1));
         let ty = Rational::new(BigInt::from(fy), BigInt::from(fy + fx + 2));
         let x = x0 + (x1 - x0) * &tx;
@@ -1919,17 +2079,29 @@ impl ReceiverRegions {
             }
         }
         let mut touched: Vec<usize> = Vec::new();
-        for slab in &self.slabs {
-            if x < slab.x0 || x > slab.x1 {
-                continue;
-            }
-            for t in &slab.traps {
-                let yb = self.curves[t.bottom].branch_at(0, &x).expect("line");
-                let yt = self.curves[t.top].branch_at(0, &x).expect("line");
-                if yb.cmp_rational(&y) == Ordering::Greater || yt.cmp_rational(&y) == Ordering::Less
-                {
+        // The slabs are consecutive and sorted: the first one whose right
+        // side is at or after x, and the next one when x is on their
+        // common side.
+        let first = self.slabs.partition_point(|s| s.x1 < x);
+        for slab in self.slabs[first..].iter().take_while(|s| s.x0 <= x) {
+            // The trapezoids of a slab are sorted upwards and their sides do
+            // not cross inside it, so at x their tops (and bottoms) are in
+            // order: the first whose top is at or above y, then those whose
+            // bottom is at or below y.
+            let line_at = |c: usize| {
+                let (m, q) = self.curves[c].slope_intercept();
+                m * &x + q
+            };
+            let start = slab.traps.partition_point(|t| line_at(t.top) < y);
+            for t in &slab.traps[start..] {
+                let (yb, yt) = (line_at(t.bottom), line_at(t.top));
+                if yb > y {
+                    break;
+                }
+                if yt < y {
                     continue;
                 }
+                let (yb, yt) = (Quad::rational(yb), Quad::rational(yt));
                 for (k, s) in t.subs.iter().enumerate() {
                     if t.xs[k].cmp_rational(&x) == Ordering::Greater
                         || t.xs[k + 1].cmp_rational(&x) == Ordering::Less
