@@ -721,3 +721,81 @@ fn occluder_touching_the_receiver_has_generic_sample_points() {
     assert!(n > 1000 && hits > 30, "{n} points, {hits} umbra");
     check_boundary_points(&scene, r, 1);
 }
+
+/// The multi-occluder scene families (`testing::families::boxes_scene` and
+/// `hulls_scene`; every family of `penumbra gen` has one occluder): on
+/// every receiver, point location agrees with `penumbra classify`'s
+/// per-point path (`shadow::PointClassifier`) on random points of the
+/// receiver and of the shadows' window, at and one ulp around every end of
+/// every boundary piece and on the pieces, and the certified penumbra and
+/// umbra areas hold the Monte Carlo estimate of `classify` within four
+/// standard deviations (`testing::regions_check`; the first 40 pieces of
+/// each receiver here, all of them in the runs of
+/// examples/regions_families.rs, docs/regions.md). The floors of
+/// `boxes_scene(6, 1)` and `boxes_scene(8, 2)` have overlapping penumbrae
+/// (the combined computation); elsewhere each occluder is alone, and the
+/// one-hull scene has few cells: there the regions are the pair's loops
+/// (the first version cut the hull's penumbra by all of its lines: 18373
+/// cells).
+#[test]
+fn locate_agrees_with_classify_on_every_multi_occluder_family() {
+    use penumbra::shadow::PointClassifier;
+    use penumbra::testing::families::{boxes_scene, hulls_scene};
+    use penumbra::testing::regions_check::{check_receiver, CheckOptions};
+    let scenes = [
+        ("boxes(3, 1)", boxes_scene(3, 1)),
+        ("boxes(6, 1)", boxes_scene(6, 1)),
+        ("boxes(8, 2)", boxes_scene(8, 2)),
+        ("hulls(1, 1)", hulls_scene(1, 1)),
+        ("hulls(2, 3)", hulls_scene(2, 3)),
+    ];
+    let mut overlapping = 0;
+    for (name, desc) in scenes {
+        let scene = Scene::from_desc(&desc).expect("valid");
+        let regions = scene_regions(&scene, None).expect("regions");
+        let classifier = PointClassifier::new(&scene);
+        let pairs = penumbra::scene_shadows(&scene, PairOptions::loops(Construction::default()))
+            .expect("pairs");
+        for r in &regions {
+            let opts = CheckOptions {
+                random: 200,
+                monte_carlo: 1000,
+                seed: 5,
+                max_pieces: 40,
+            };
+            let rep = check_receiver(&scene, &classifier, r, opts).expect("classify");
+            eprintln!(
+                "{name} {}: {} cells; {rep}",
+                scene.receivers[r.receiver].name,
+                r.cells.len()
+            );
+            assert!(
+                rep.passed(4.0),
+                "{name}: {rep}: {:?}",
+                rep.mismatches.first()
+            );
+            // pairs of occluders whose closed penumbrae overlap here
+            let pens: Vec<Vec<Point2<Rational>>> = pairs
+                .iter()
+                .filter(|p| p.receiver == r.receiver && p.penumbra_chart.len() >= 3)
+                .map(|p| {
+                    let mut v = p.penumbra_chart.clone();
+                    if area2(&v) < q(0, 1) {
+                        v.reverse();
+                    }
+                    v
+                })
+                .collect();
+            for (i, a) in pens.iter().enumerate() {
+                for b in &pens[i + 1..] {
+                    let both = penumbra::shadow::intersect_convex(a, b);
+                    overlapping += usize::from(both.len() >= 3 && area2(&both) > q(0, 1));
+                }
+            }
+        }
+        if name == "hulls(1, 1)" {
+            assert!(regions[0].cells.len() < 200, "{}", regions[0].cells.len());
+        }
+    }
+    assert!(overlapping >= 2, "{overlapping} overlapping penumbrae");
+}

@@ -863,6 +863,9 @@ pub fn receiver_regions(
     })
 }
 
+/// A polygon of the sheared chart.
+type ShearedPolygon = Vec<(Rational, Rational)>;
+
 /// Where a first-level line is needed (inside the receiver).
 #[derive(Clone)]
 enum Need<'a> {
@@ -908,7 +911,7 @@ fn line_clips(
     umbras: &[Option<Vec<Point2<Rational>>>],
     back: bool,
     shear: &Rational,
-) -> (Vec<Option<Vec<Vec<(Rational, Rational)>>>>, Vec<bool>) {
+) -> (Vec<Option<Vec<ShearedPolygon>>>, Vec<bool>) {
     let n = clips.len();
     let alone: Vec<bool> = (0..n)
         .map(|oi| {

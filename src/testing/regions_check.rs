@@ -218,6 +218,22 @@ impl Mix {
     }
 }
 
+/// The next binary64 value above a finite `x`.
+fn up(x: f64) -> f64 {
+    if x == 0.0 {
+        f64::from_bits(1)
+    } else if x > 0.0 {
+        f64::from_bits(x.to_bits() + 1)
+    } else {
+        f64::from_bits(x.to_bits() - 1)
+    }
+}
+
+/// The next binary64 value below a finite `x`.
+fn down(x: f64) -> f64 {
+    -up(-x)
+}
+
 fn rat(v: f64) -> Rational {
     Rational::from_float(v).unwrap_or_default()
 }
@@ -308,7 +324,7 @@ impl Checker<'_> {
             return Ok(0);
         }
         let mut n = 0;
-        let steps = |x: f64| [x.next_down(), x, x.next_up()];
+        let steps = |x: f64| [down(x), x, up(x)];
         for pu in steps(u) {
             for pv in steps(v) {
                 self.check(Point2::new(rat(pu), rat(pv)), kind)?;
@@ -404,12 +420,7 @@ impl Checker<'_> {
                 self.check(c.clone(), "on a piece")?;
                 self.report.on_pieces += 1;
                 let (u, v) = (nearest_f64(&c.x), nearest_f64(&c.y));
-                for (pu, pv) in [
-                    (u, v.next_down()),
-                    (u, v.next_up()),
-                    (u.next_down(), v),
-                    (u.next_up(), v),
-                ] {
+                for (pu, pv) in [(u, down(v)), (u, up(v)), (down(u), v), (up(u), v)] {
                     if pu.is_finite() && pv.is_finite() {
                         self.check(Point2::new(rat(pu), rat(pv)), "next to a piece")?;
                         self.report.on_pieces += 1;
@@ -429,8 +440,8 @@ fn bounding_box(poly: &[Point2<Rational>]) -> Window {
     };
     for p in poly {
         let (u, v) = (nearest_f64(&p.x), nearest_f64(&p.y));
-        w.u = (w.u.0.min(u.next_down()), w.u.1.max(u.next_up()));
-        w.v = (w.v.0.min(v.next_down()), w.v.1.max(v.next_up()));
+        w.u = (w.u.0.min(down(u)), w.u.1.max(up(u)));
+        w.v = (w.v.0.min(down(v)), w.v.1.max(up(v)));
     }
     w
 }
