@@ -799,3 +799,75 @@ fn locate_agrees_with_classify_on_every_multi_occluder_family() {
     }
     assert!(overlapping >= 2, "{overlapping} overlapping penumbrae");
 }
+
+/// Classes that live on a set of no area, on a curve of the
+/// decomposition, where the cells around have a lighter class: point
+/// location decides such points by the per-point definition. The first
+/// version located them by the cells around only, and disagreed with
+/// `classify`:
+///
+/// * the `tall` family's second scene (seed 1), tile: the light's end q1
+///   lies in the plane y = 0 of a face of the box standing on the floor,
+///   so every point of the tile on that line sees q1 along the face and is
+///   umbra (the closed box hides the segment), with penumbra on both sides
+///   (the first version: penumbra at (1/2, 0), found by
+///   examples/regions_families.rs);
+/// * a critical umbra of one segment ([`critical_umbra_segment_agrees_with_classify`]):
+///   the unit box [0, 1]^2 x [1, 2] under the light (-9/2, 1/2, 10) -
+///   (11/2, 1/2, 10), whose endpoint shadows meet only on x = 1/2, y in
+///   [-1/18, 19/18] (the segment from such a point to the light's point t
+///   meets the plane z = 1 at x = t).
+#[test]
+fn zero_area_classes_on_curves_agree_with_classify() {
+    use penumbra::shadow::PointClassifier;
+    let desc = penumbra::testing::families::sample(penumbra::testing::families::Family::Tall, 2, 1)
+        .remove(1)
+        .desc;
+    let scene = Scene::from_desc(&desc).expect("valid");
+    let tile = receiver_index(&scene, "tile");
+    let classifier = PointClassifier::new(&scene);
+    let regions = scene_regions(&scene, Some(tile)).expect("regions");
+    let r = &regions[0];
+    let rec = &scene.receivers[tile];
+    let mut umbra = 0;
+    for k in 0..=16 {
+        let c = Point2::new(q(k, 16), q(0, 1));
+        if !contains(&rec.polygon, &c) {
+            continue;
+        }
+        let want = classifier
+            .classify(&rec.chart.lift(&c), Some(tile))
+            .expect("classify")
+            .shadow
+            .class();
+        umbra += usize::from(want == PointClass::Umbra);
+        assert_located(r.locate(&c), &c, want);
+    }
+    assert!(umbra > 0, "no umbra point on y = 0");
+}
+
+/// The critical umbra of [`zero_area_classes_on_curves_agree_with_classify`].
+#[test]
+fn critical_umbra_segment_agrees_with_classify() {
+    use penumbra::shadow::PointClassifier;
+    let text = floor_scene(
+        &[cuboid("box", ["0", "0", "1"], ["1", "1", "2"])],
+        (["-4.5", "0.5", "10"], ["5.5", "0.5", "10"]),
+    );
+    let scene = scene_of(&text);
+    let classifier = PointClassifier::new(&scene);
+    let regions = scene_regions(&scene, None).expect("regions");
+    let r = &regions[0];
+    let rec = &scene.receivers[0];
+    for k in -2..=20 {
+        let c = Point2::new(q(1, 2), q(k, 18));
+        let want = classifier
+            .classify(&rec.chart.lift(&c), Some(0))
+            .expect("classify")
+            .shadow
+            .class();
+        let inside = (-1..=19).contains(&k);
+        assert_eq!(want == PointClass::Umbra, inside, "classify at {c:?}");
+        assert_located(r.locate(&c), &c, want);
+    }
+}

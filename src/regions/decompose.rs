@@ -263,6 +263,22 @@ pub struct ReceiverRegions {
     pub pieces: Vec<Piece>,
     slabs: Vec<Slab>,
     polygon: Vec<(Rational, Rational)>,
+    point: PointData,
+}
+
+/// What the per-point definition needs at a point of the receiver: point
+/// location answers a point on a curve of the decomposition by it, since a
+/// class may live there on a set of no area (which no cell represents).
+#[derive(Debug, Clone)]
+struct PointData {
+    polys: Vec<ConvexPolyhedron<Filtered>>,
+    q1: Point3<Filtered>,
+    q2: Point3<Filtered>,
+    back: Option<Hidden<Rational>>,
+    /// lift(x, y) = p0 + x px + y py (sheared chart)
+    p0: Point3<Rational>,
+    px: Point3<Rational>,
+    py: Point3<Rational>,
 }
 
 impl ReceiverRegions {
@@ -1051,9 +1067,15 @@ fn attempt(
             lines.extend(edge_lines(clip)?);
         }
         if ctx.alone[oi] {
-            // the closed umbra's edges
+            // the closed umbra's edges (also of an umbra of no area, a
+            // segment: point location decides points on it by the
+            // per-point definition)
             if let Some(u) = &umbras[oi] {
-                lines.extend(edge_lines(&sheared_polygon(u, &shear))?);
+                let u: Vec<(Rational, Rational)> = u
+                    .iter()
+                    .map(|p| (&p.x + &shear * &p.y, p.y.clone()))
+                    .collect();
+                lines.extend(edge_lines(&u)?);
             }
         }
         let own = match own[oi].as_ref() {
@@ -1369,6 +1391,15 @@ fn attempt(
         pieces: out_pieces,
         slabs,
         polygon: poly,
+        point: PointData {
+            polys: ctx.polys_f.iter().map(|p| (*p).clone()).collect(),
+            q1: ctx.q1f.clone(),
+            q2: ctx.q2f.clone(),
+            back: ctx.back.clone(),
+            p0: ctx.p0.clone(),
+            px: ctx.px.clone(),
+            py: ctx.py.clone(),
+        },
     })
 }
 
@@ -2082,6 +2113,7 @@ impl ReceiverRegions {
             }
         }
         let mut touched: Vec<usize> = Vec::new();
+        let mut on_curve = false;
         // The slabs are consecutive and sorted: the first one whose right
         // side is at or after x, and the next one when x is on their
         // common side.
@@ -2104,6 +2136,7 @@ impl ReceiverRegions {
                 if yt < y {
                     continue;
                 }
+                on_curve |= yb == y || yt == y;
                 let (yb, yt) = (Quad::rational(yb), Quad::rational(yt));
                 for (k, s) in t.subs.iter().enumerate() {
                     if t.xs[k].cmp_rational(&x) == Ordering::Greater
@@ -2119,6 +2152,9 @@ impl ReceiverRegions {
                         }
                     }
                     ys.push(yt.clone());
+                    on_curve |= ys[1..ys.len() - 1]
+                        .iter()
+                        .any(|v| v.cmp_rational(&y) == Ordering::Equal);
                     for (j, &ci) in s.cells.iter().enumerate() {
                         if ys[j].cmp_rational(&y) != Ordering::Greater
                             && ys[j + 1].cmp_rational(&y) != Ordering::Less
@@ -2130,6 +2166,18 @@ impl ReceiverRegions {
             }
         }
         let mut classes: Vec<PointClass> = touched.iter().map(|&c| self.cells[c].class).collect();
+        if on_curve && !touched.is_empty() {
+            // On a curve a darker class than the cells' around may hold on
+            // a set of no area (a face plane through a light end, a
+            // critical umbra of one segment): the per-point definition
+            // decides the point itself. It is never lighter than the cells
+            // around (the umbra and the union of umbra and penumbra are
+            // closed), so the darkest class listed is the point's.
+            let d = &self.point;
+            let p = add3(&add3(&d.p0, &scale3(&d.px, &x)), &scale3(&d.py, &y));
+            let polys: Vec<&ConvexPolyhedron<Filtered>> = d.polys.iter().collect();
+            classes.push(class_at(&polys, &d.q1, &d.q2, &d.back, &p));
+        }
         classes.sort_by_key(|c| class_rank(*c));
         classes.dedup();
         match classes.len() {
