@@ -296,14 +296,7 @@ mod tests {
                 .recv_timeout(std::time::Duration::from_secs(20))
                 .expect("the reader of the FIFO got the bytes")
                 .unwrap();
-            assert_eq!(
-                got,
-                if streamed {
-                    &b"streamed"[..]
-                } else {
-                    &b"whole"[..]
-                }
-            );
+            assert_eq!(got, if streamed { &b"streamed"[..] } else { &b"whole"[..] });
             let kind = std::fs::symlink_metadata(&fifo).unwrap().file_type();
             assert!(kind.is_fifo(), "the FIFO was replaced");
         }
@@ -313,19 +306,10 @@ mod tests {
         std::os::unix::fs::symlink(&real, &link).unwrap();
         let link_str = link.to_str().unwrap();
         write_all(&[(link_str, b"whole")]).unwrap();
-        assert!(std::fs::symlink_metadata(&link)
-            .unwrap()
-            .file_type()
-            .is_symlink());
+        assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
         assert_eq!(std::fs::read(&real).unwrap(), b"whole");
-        write_streamed(link_str, |w| {
-            w.write_all(b"streamed").map_err(|e| e.to_string())
-        })
-        .unwrap();
-        assert!(std::fs::symlink_metadata(&link)
-            .unwrap()
-            .file_type()
-            .is_symlink());
+        write_streamed(link_str, |w| w.write_all(b"streamed").map_err(|e| e.to_string())).unwrap();
+        assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
         assert_eq!(std::fs::read(&real).unwrap(), b"streamed");
         // Nothing else was left in the directory (no temporaries).
         assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 3);
