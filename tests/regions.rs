@@ -721,3 +721,153 @@ fn occluder_touching_the_receiver_has_generic_sample_points() {
     assert!(n > 1000 && hits > 30, "{n} points, {hits} umbra");
     check_boundary_points(&scene, r, 1);
 }
+
+/// The multi-occluder scene families (`testing::families::boxes_scene` and
+/// `hulls_scene`; every family of `penumbra gen` has one occluder): on
+/// every receiver, point location agrees with `penumbra classify`'s
+/// per-point path (`shadow::PointClassifier`) on random points of the
+/// receiver and of the shadows' window, at and one ulp around every end of
+/// every boundary piece and on the pieces, and the certified penumbra and
+/// umbra areas hold the Monte Carlo estimate of `classify` within four
+/// standard deviations (`testing::regions_check`; the first 40 pieces of
+/// each receiver here, all of them in the runs of
+/// examples/regions_families.rs, docs/regions.md). The floors of
+/// `boxes_scene(6, 1)` and `boxes_scene(8, 2)` have overlapping penumbrae
+/// (the combined computation); elsewhere each occluder is alone, and the
+/// one-hull scene has few cells: there the regions are the pair's loops
+/// (the first version cut the hull's penumbra by all of its lines: 18373
+/// cells).
+#[test]
+fn locate_agrees_with_classify_on_every_multi_occluder_family() {
+    use penumbra::shadow::PointClassifier;
+    use penumbra::testing::families::{boxes_scene, hulls_scene};
+    use penumbra::testing::regions_check::{check_receiver, CheckOptions};
+    let scenes = [
+        ("boxes(3, 1)", boxes_scene(3, 1)),
+        ("boxes(6, 1)", boxes_scene(6, 1)),
+        ("boxes(8, 2)", boxes_scene(8, 2)),
+        ("hulls(1, 1)", hulls_scene(1, 1)),
+        ("hulls(2, 3)", hulls_scene(2, 3)),
+    ];
+    let mut overlapping = 0;
+    for (name, desc) in scenes {
+        let scene = Scene::from_desc(&desc).expect("valid");
+        let regions = scene_regions(&scene, None).expect("regions");
+        let classifier = PointClassifier::new(&scene);
+        let pairs = penumbra::scene_shadows(&scene, PairOptions::loops(Construction::default()))
+            .expect("pairs");
+        for r in &regions {
+            let opts = CheckOptions {
+                random: 200,
+                monte_carlo: 1000,
+                seed: 5,
+                max_pieces: 40,
+            };
+            let rep = check_receiver(&scene, &classifier, r, opts).expect("classify");
+            eprintln!(
+                "{name} {}: {} cells; {rep}",
+                scene.receivers[r.receiver].name,
+                r.cells.len()
+            );
+            assert!(
+                rep.passed(4.0),
+                "{name}: {rep}: {:?}",
+                rep.mismatches.first()
+            );
+            // pairs of occluders whose closed penumbrae overlap here
+            let pens: Vec<Vec<Point2<Rational>>> = pairs
+                .iter()
+                .filter(|p| p.receiver == r.receiver && p.penumbra_chart.len() >= 3)
+                .map(|p| {
+                    let mut v = p.penumbra_chart.clone();
+                    if area2(&v) < q(0, 1) {
+                        v.reverse();
+                    }
+                    v
+                })
+                .collect();
+            for (i, a) in pens.iter().enumerate() {
+                for b in &pens[i + 1..] {
+                    let both = penumbra::shadow::intersect_convex(a, b);
+                    overlapping += usize::from(both.len() >= 3 && area2(&both) > q(0, 1));
+                }
+            }
+        }
+        if name == "hulls(1, 1)" {
+            assert!(regions[0].cells.len() < 200, "{}", regions[0].cells.len());
+        }
+    }
+    assert!(overlapping >= 2, "{overlapping} overlapping penumbrae");
+}
+
+/// Classes that live on a set of no area, on a curve of the
+/// decomposition, where the cells around have a lighter class: point
+/// location decides such points by the per-point definition. The first
+/// version located them by the cells around only, and disagreed with
+/// `classify`:
+///
+/// * the `tall` family's second scene (seed 1), tile: the light's end q1
+///   lies in the plane y = 0 of a face of the box standing on the floor,
+///   so every point of the tile on that line sees q1 along the face and is
+///   umbra (the closed box hides the segment), with penumbra on both sides
+///   (the first version: penumbra at (1/2, 0), found by
+///   examples/regions_families.rs);
+/// * a critical umbra of one segment ([`critical_umbra_segment_agrees_with_classify`]):
+///   the unit box [0, 1]^2 x [1, 2] under the light (-9/2, 1/2, 10) -
+///   (11/2, 1/2, 10), whose endpoint shadows meet only on x = 1/2, y in
+///   [-1/18, 19/18] (the segment from such a point to the light's point t
+///   meets the plane z = 1 at x = t).
+#[test]
+fn zero_area_classes_on_curves_agree_with_classify() {
+    use penumbra::shadow::PointClassifier;
+    let desc = penumbra::testing::families::sample(penumbra::testing::families::Family::Tall, 2, 1)
+        .remove(1)
+        .desc;
+    let scene = Scene::from_desc(&desc).expect("valid");
+    let tile = receiver_index(&scene, "tile");
+    let classifier = PointClassifier::new(&scene);
+    let regions = scene_regions(&scene, Some(tile)).expect("regions");
+    let r = &regions[0];
+    let rec = &scene.receivers[tile];
+    let mut umbra = 0;
+    for k in 0..=16 {
+        let c = Point2::new(q(k, 16), q(0, 1));
+        if !contains(&rec.polygon, &c) {
+            continue;
+        }
+        let want = classifier
+            .classify(&rec.chart.lift(&c), Some(tile))
+            .expect("classify")
+            .shadow
+            .class();
+        umbra += usize::from(want == PointClass::Umbra);
+        assert_located(r.locate(&c), &c, want);
+    }
+    assert!(umbra > 0, "no umbra point on y = 0");
+}
+
+/// The critical umbra of [`zero_area_classes_on_curves_agree_with_classify`].
+#[test]
+fn critical_umbra_segment_agrees_with_classify() {
+    use penumbra::shadow::PointClassifier;
+    let text = floor_scene(
+        &[cuboid("box", ["0", "0", "1"], ["1", "1", "2"])],
+        (["-4.5", "0.5", "10"], ["5.5", "0.5", "10"]),
+    );
+    let scene = scene_of(&text);
+    let classifier = PointClassifier::new(&scene);
+    let regions = scene_regions(&scene, None).expect("regions");
+    let r = &regions[0];
+    let rec = &scene.receivers[0];
+    for k in -2..=20 {
+        let c = Point2::new(q(1, 2), q(k, 18));
+        let want = classifier
+            .classify(&rec.chart.lift(&c), Some(0))
+            .expect("classify")
+            .shadow
+            .class();
+        let inside = (-1..=19).contains(&k);
+        assert_eq!(want == PointClass::Umbra, inside, "classify at {c:?}");
+        assert_located(r.locate(&c), &c, want);
+    }
+}
