@@ -24,6 +24,7 @@
 //! So every answer is the exact one, bit for bit, whatever the filters
 //! decide; the filters only choose which exact computations are needed.
 
+use super::edge_index::EdgeIndex;
 use super::geom::{fr2, Fr2, Metric, P2, P3};
 use crate::kernel::{Fraction, Interval, Rational, Sign};
 use std::cmp::Ordering;
@@ -64,6 +65,32 @@ impl EdgeBox {
         }
     }
 
+    /// The smallest box holding both.
+    pub(crate) fn union(&self, o: &EdgeBox) -> EdgeBox {
+        EdgeBox {
+            lo: [self.lo[0].min(o.lo[0]), self.lo[1].min(o.lo[1])],
+            hi: [self.hi[0].max(o.hi[0]), self.hi[1].max(o.hi[1])],
+        }
+    }
+
+    /// The box holding nothing (the neutral element of [`EdgeBox::union`]).
+    pub(crate) fn empty() -> EdgeBox {
+        EdgeBox {
+            lo: [f64::INFINITY; 2],
+            hi: [f64::NEG_INFINITY; 2],
+        }
+    }
+
+    /// The low end along axis `k` (0: x, 1: y).
+    pub(crate) fn lo_k(&self, k: usize) -> f64 {
+        self.lo[k & 1]
+    }
+
+    /// The high end along axis `k` (0: x, 1: y).
+    pub(crate) fn hi_k(&self, k: usize) -> f64 {
+        self.hi[k & 1]
+    }
+
     /// True only when the two segments certainly have no common point.
     pub(crate) fn apart(&self, o: &EdgeBox) -> bool {
         self.hi[0] < o.lo[0] || o.hi[0] < self.lo[0] || self.hi[1] < o.lo[1] || o.hi[1] < self.lo[1]
@@ -100,21 +127,36 @@ pub(crate) struct Cycle {
     pub boxes: Vec<EdgeBox>,
     /// The points as unreduced fractions, for exact distances.
     pub fr: Vec<Fr2>,
+    /// The hierarchy of the edge boxes, for the local queries.
+    index: EdgeIndex,
+    /// Per edge: the enclosure of its chart direction `b - a`, and an upper
+    /// bound of its squared chart length (for [`Cycle::line_lower`]).
+    lines: Vec<(Interval, Interval, f64)>,
 }
 
 impl Cycle {
     pub(crate) fn new(pts: Vec<P2>) -> Cycle {
         let apx = approx_all(&pts);
         let n = apx.len();
-        let boxes = (0..n)
+        let boxes: Vec<EdgeBox> = (0..n)
             .map(|i| EdgeBox::of(&apx[i], &apx[(i + 1) % n]))
             .collect();
         let fr = pts.iter().map(fr2).collect();
+        let index = EdgeIndex::new(&boxes);
+        let lines = (0..n)
+            .map(|i| {
+                let (a, b) = (&apx[i], &apx[(i + 1) % n]);
+                let (dx, dy) = (b.x.sub(a.x), b.y.sub(a.y));
+                (dx, dy, dx.mul(dx).add(dy.mul(dy)).hi)
+            })
+            .collect();
         Cycle {
             pts,
             apx,
             boxes,
             fr,
+            index,
+            lines,
         }
     }
 
@@ -192,51 +234,70 @@ impl Cycle {
             )
     }
 
-    /// The winding number around `p` (as `geom::winding`), filtered.
+    /// The winding number around `p` (as `geom::winding`), filtered. Only
+    /// the edges whose boxes the rightward ray from `p` can meet are
+    /// examined (through the edge index); the others count nothing.
     pub(crate) fn winding(&self, p: &P2, pa: &Approx) -> i64 {
-        let n = self.len();
-        let mut w = 0;
+        // An edge wholly above or below p, or wholly left of it, counts
+        // nothing under the exact rule below (it needs one end at or
+        // below p and the other above, and p on the edge's left when it
+        // rises, on its right when it falls); so does every edge of a node
+        // whose box is so.
+        let off_ray = |bx: &EdgeBox| bx.lo[1] > pa.y.hi || bx.hi[1] < pa.y.lo || bx.hi[0] < pa.x.lo;
         let py = (&p.y, pa.y);
-        for i in 0..n {
-            let bx = &self.boxes[i];
-            // An edge wholly above or below p, or wholly left of it, counts
-            // nothing under the exact rule below (it needs one end at or
-            // below p and the other above, and p on the edge's left when it
-            // rises, on its right when it falls).
-            if bx.lo[1] > pa.y.hi || bx.hi[1] < pa.y.lo || bx.hi[0] < pa.x.lo {
-                continue;
-            }
-            let j = self.next(i);
-            let (a, b) = (self.at(i), self.at(j));
-            let ay = (&a.0.y, a.1.y);
-            let by = (&b.0.y, b.1.y);
-            if cmp_f(ay, py) != Ordering::Greater {
-                if cmp_f(by, py) == Ordering::Greater && orient2d_f(a, b, (p, pa)) == Sign::Positive
-                {
-                    w += 1;
+        let mut w = 0i64;
+        self.index.search(
+            &mut w,
+            |_, bx| (!off_ray(bx)).then_some(0.0),
+            |w, i| {
+                if off_ray(&self.boxes[i]) {
+                    return;
                 }
-            } else if cmp_f(by, py) != Ordering::Greater
-                && orient2d_f(a, b, (p, pa)) == Sign::Negative
-            {
-                w -= 1;
-            }
-        }
+                let j = self.next(i);
+                let (a, b) = (self.at(i), self.at(j));
+                let ay = (&a.0.y, a.1.y);
+                let by = (&b.0.y, b.1.y);
+                if cmp_f(ay, py) != Ordering::Greater {
+                    if cmp_f(by, py) == Ordering::Greater
+                        && orient2d_f(a, b, (p, pa)) == Sign::Positive
+                    {
+                        *w += 1;
+                    }
+                } else if cmp_f(by, py) != Ordering::Greater
+                    && orient2d_f(a, b, (p, pa)) == Sign::Negative
+                {
+                    *w -= 1;
+                }
+            },
+        );
         w
     }
 
-    /// Whether `p` lies on the trace (as `geom::on_trace`).
+    /// Whether `p` lies on the trace (as `geom::on_trace`); only the edges
+    /// whose boxes hold `p` are examined.
     pub(crate) fn on_trace(&self, p: &P2, pa: &Approx) -> bool {
+        let outside = |bx: &EdgeBox| {
+            bx.hi[0] < pa.x.lo || bx.lo[0] > pa.x.hi || bx.hi[1] < pa.y.lo || bx.lo[1] > pa.y.hi
+        };
         match self.len() {
             0 => false,
             1 => &self.pts[0] == p,
-            n => (0..n).any(|i| {
-                let bx = &self.boxes[i];
-                let outside = bx.hi[0] < pa.x.lo
-                    || bx.lo[0] > pa.x.hi
-                    || bx.hi[1] < pa.y.lo
-                    || bx.lo[1] > pa.y.hi;
-                !outside && on_segment_f(self.at(i), self.at(self.next(i)), (p, pa))
-            }),
+            _ => {
+                let mut found = false;
+                self.index.search(
+                    &mut found,
+                    |found, bx| (!*found && !outside(bx)).then_some(0.0),
+                    |found, i| {
+                        if !*found
+                            && !outside(&self.boxes[i])
+                            && on_segment_f(self.at(i), self.at(self.next(i)), (p, pa))
+                        {
+                            *found = true;
+                        }
+                    },
+                );
+                found
+            }
         }
     }
 
@@ -257,7 +318,10 @@ impl Cycle {
 
     /// The smallest exact squared distance from `p` to an edge of the cycle,
     /// with the first edge attaining it. Only the edges the enclosures
-    /// cannot rule out are measured exactly.
+    /// cannot rule out are measured exactly: those whose lower bound
+    /// ([`Cycle::nearest_bounds`]) does not exceed the smallest upper bound;
+    /// every edge at the exact minimum is among them, so the answer is the
+    /// one of an exact scan over every edge.
     pub(crate) fn nearest_edge(
         &self,
         m: &Metric,
@@ -265,101 +329,189 @@ impl Cycle {
         p: &P2,
         pa: &Approx,
     ) -> Option<(Rational, usize)> {
-        let edges = self.len();
-        if edges == 0 {
+        if self.is_empty() {
             return None;
         }
-        let bounds = self.edge_bounds(mf, pa, None);
-        let best_hi = bounds.iter().map(|b| b.1).fold(f64::INFINITY, f64::min);
+        let best_hi = self.nearest_bounds(mf, pa, &[]).1;
         // exact distances on unreduced fractions; the nearest one reduced
         let pf = fr2(p);
         let mut best: Option<(crate::kernel::Fraction, usize)> = None;
-        for (i, b) in bounds.iter().enumerate() {
-            if b.0 > best_hi {
-                continue; // certainly farther than some other edge
-            }
-            let d = m.seg_dist2_fr(&pf, &self.fr[i], &self.fr[self.next(i)]);
-            if best
-                .as_ref()
-                .is_none_or(|(bd, _)| d.cmp(bd) == Ordering::Less)
-            {
-                best = Some((d, i));
-            }
-        }
+        self.index.search(
+            &mut best,
+            |_, bx| (bx.dist2_lower(pa) <= best_hi).then_some(0.0),
+            |best, i| {
+                if self.boxes[i].dist2_lower(pa) > best_hi {
+                    return; // certainly farther than some other edge
+                }
+                let bl = self.edge_lower(i, pa);
+                if bl > best_hi {
+                    return;
+                }
+                let lo = mf.seg_dist2(pa, &self.apx[i], &self.apx[self.next(i)]).0;
+                if lo.max(bl) > best_hi {
+                    return;
+                }
+                let d = m.seg_dist2_fr(&pf, &self.fr[i], &self.fr[self.next(i)]);
+                let better = best.as_ref().is_none_or(|(bd, bi)| match d.cmp(bd) {
+                    Ordering::Less => true,
+                    Ordering::Equal => i < *bi,
+                    Ordering::Greater => false,
+                });
+                if better {
+                    *best = Some((d, i));
+                }
+            },
+        );
         best.map(|(d, i)| (d.to_rational(), i))
     }
-}
 
-impl Cycle {
-    /// Bounds `(lower, upper)` on the squared distance from `p` to each edge,
-    /// with `(inf, inf)` for the edges whose box is farther than the
-    /// smallest upper bound (they cannot be the nearest). The edges of
-    /// `first` (likely near ones) are measured first, so the others are
-    /// mostly ruled out by their boxes alone.
-    pub(crate) fn edge_bounds(
-        &self,
-        mf: &MetricF,
-        pa: &Approx,
-        first: Option<&[usize]>,
-    ) -> Vec<(f64, f64)> {
-        let n = self.len();
-        let mut bounds = vec![(f64::INFINITY, f64::INFINITY); n];
-        let mut best_hi = f64::INFINITY;
-        let measure = |i: usize, bounds: &mut Vec<(f64, f64)>, best_hi: &mut f64| {
-            if bounds[i].0 != f64::INFINITY || self.boxes[i].dist2_lower(pa) > *best_hi {
-                return;
-            }
-            let b = mf.seg_dist2(pa, &self.apx[i], &self.apx[self.next(i)]);
-            *best_hi = best_hi.min(b.1);
-            bounds[i] = b;
+    /// A lower bound of the squared *chart* distance from `p` to the line
+    /// of edge `i` (0 when the enclosures cannot tell it from 0): the
+    /// cross product `(b - a) x (p - a)` away from zero, squared, over an
+    /// upper bound of `|b - a|^2`, every step rounded down. Cheaper than
+    /// [`MetricF::seg_dist2`], and like [`EdgeBox::dist2_lower`] a lower
+    /// bound of the squared plane distance to the segment too (the line is
+    /// nearer than the segment, the chart shorter than the plane).
+    pub(crate) fn line_lower(&self, i: usize, pa: &Approx) -> f64 {
+        let (dx, dy, len2) = self.lines[i];
+        if !(len2 > 0.0 && len2.is_finite()) {
+            return 0.0;
+        }
+        let a = &self.apx[i];
+        let c = dx.mul(pa.y.sub(a.y)).sub(dy.mul(pa.x.sub(a.x)));
+        let m = if !c.is_finite() {
+            return 0.0;
+        } else if c.lo > 0.0 {
+            c.lo
+        } else if c.hi < 0.0 {
+            -c.hi
+        } else {
+            return 0.0;
         };
-        for &i in first.unwrap_or(&[]) {
-            measure(i, &mut bounds, &mut best_hi);
+        let q = below(below(m * m) / len2);
+        if q.is_finite() {
+            q
+        } else {
+            0.0
         }
-        for i in 0..n {
-            measure(i, &mut bounds, &mut best_hi);
-        }
-        bounds
     }
-}
 
-impl Cycle {
-    /// What [`Cycle::edge_bounds`] gives, summarised without allocating:
-    /// the smallest lower bound over the measured edges, and the smallest
-    /// upper bound with the first edge (by index) attaining it (`None` when
-    /// every upper bound is infinite). The same edges are measured, so the
-    /// figures are the same bit for bit.
+    /// The cheap lower bound of the squared distance from `p` to edge `i`:
+    /// the larger of its box's and its line's.
+    pub(crate) fn edge_lower(&self, i: usize, pa: &Approx) -> f64 {
+        self.boxes[i].dist2_lower(pa).max(self.line_lower(i, pa))
+    }
+
+    /// Whether the cycle has no point.
+    pub(crate) fn is_empty(&self) -> bool {
+        self.pts.is_empty()
+    }
+
+    /// Certified binary64 bounds on the squared distance from `p` to the
+    /// nearest edge, and that edge:
+    ///
+    /// * `lower = min over every edge e of max(box(e), line(e))`, where
+    ///   `box(e)` is [`Cycle::edge_lower`] (the lower bounds of the
+    ///   distances to e's box and to its line in the chart) and `line(e)`
+    ///   the lower bound of [`MetricF::seg_dist2`];
+    /// * `upper = min over every edge of its upper bound`, with the first
+    ///   edge (by index) attaining it (`None` when every upper bound is
+    ///   infinite).
+    ///
+    /// Both are minima over every edge, whatever the order the edges are
+    /// measured in: the edges of `first` (likely near ones) are measured
+    /// first, then the index is searched nearest box first, and an edge or
+    /// node whose box lies beyond the smallest upper bound found is skipped
+    /// (its bounds are at least its box's, so it could attain neither
+    /// minimum). Near the query only a few leaves are visited.
     pub(crate) fn nearest_bounds(
         &self,
         mf: &MetricF,
         pa: &Approx,
         first: &[usize],
     ) -> (f64, f64, Option<usize>) {
-        let n = self.len();
-        let (mut lo_min, mut best_hi, mut best) = (f64::INFINITY, f64::INFINITY, None);
-        let mut take = |i: usize, (lo, hi): (f64, f64), best_hi: &mut f64| {
-            lo_min = lo_min.min(lo);
-            let earlier = best.is_some_and(|b| i < b);
-            if hi < *best_hi || (hi == *best_hi && earlier) {
-                *best_hi = hi;
-                best = Some(i);
+        struct Best {
+            lo: f64,
+            hi: f64,
+            edge: Option<usize>,
+        }
+        let mut best = Best {
+            lo: f64::INFINITY,
+            hi: f64::INFINITY,
+            edge: None,
+        };
+        let measure = |b: &mut Best, i: usize| {
+            if self.boxes[i].dist2_lower(pa) > b.hi {
+                return;
+            }
+            let bl = self.edge_lower(i, pa);
+            if bl > b.hi {
+                return;
+            }
+            let (lo, hi) = mf.seg_dist2(pa, &self.apx[i], &self.apx[self.next(i)]);
+            b.lo = b.lo.min(lo.max(bl));
+            let earlier = b.edge.is_some_and(|e| i < e);
+            if hi < b.hi || (hi == b.hi && earlier) {
+                b.hi = hi;
+                b.edge = Some(i);
             }
         };
-        for (k, &i) in first.iter().enumerate() {
-            if first[..k].contains(&i) || self.boxes[i].dist2_lower(pa) > best_hi {
-                continue;
+        for &i in first {
+            if i < self.len() {
+                measure(&mut best, i);
             }
-            let b = mf.seg_dist2(pa, &self.apx[i], &self.apx[self.next(i)]);
-            take(i, b, &mut best_hi);
         }
-        for i in 0..n {
-            if self.boxes[i].dist2_lower(pa) > best_hi || first.contains(&i) {
-                continue;
-            }
-            let b = mf.seg_dist2(pa, &self.apx[i], &self.apx[self.next(i)]);
-            take(i, b, &mut best_hi);
-        }
-        (lo_min, best_hi, best)
+        self.index.search(
+            &mut best,
+            |b, bx| {
+                let d = bx.dist2_lower(pa);
+                (d <= b.hi).then_some(d)
+            },
+            measure,
+        );
+        (best.lo, best.hi, best.edge)
+    }
+
+    /// `min over every edge s of max over the corners of d(corner, s)^2`,
+    /// on enclosures (the upper ends): a certified upper bound of the
+    /// squared distance to the cycle's trace over a convex piece with
+    /// these corners (infinite with no edge). The same value as a scan
+    /// over every edge: the index skips the nodes whose boxes are farther
+    /// from some corner than the best value found (each of their edges
+    /// would give more).
+    pub(crate) fn min_max_dist2_all(&self, mf: &MetricF, corners: &[Approx]) -> f64 {
+        let far = |bx: &EdgeBox| {
+            corners
+                .iter()
+                .map(|p| bx.dist2_lower(p))
+                .fold(0.0f64, f64::max)
+        };
+        let far_edge = |i: usize| {
+            corners
+                .iter()
+                .map(|p| self.edge_lower(i, p))
+                .fold(0.0f64, f64::max)
+        };
+        let mut best = f64::INFINITY;
+        self.index.search(
+            &mut best,
+            |b, bx| {
+                let d = far(bx);
+                (d <= *b).then_some(d)
+            },
+            |b, i| {
+                if far(&self.boxes[i]) > *b || far_edge(i) > *b {
+                    return;
+                }
+                let (a, c) = (&self.apx[i], &self.apx[self.next(i)]);
+                let v = corners
+                    .iter()
+                    .map(|p| mf.seg_dist2(p, a, c).1)
+                    .fold(0.0f64, f64::max);
+                *b = b.min(v);
+            },
+        );
+        best
     }
 }
 
@@ -526,6 +678,9 @@ mod tests {
                     // the chart box bound never exceeds the plane distance
                     let bl = Rational::from_float(cycle.boxes[i].dist2_lower(&qa)).unwrap();
                     assert!(bl <= exact);
+                    // and neither does the line's chart bound
+                    let ll = Rational::from_float(cycle.line_lower(i, &qa)).unwrap();
+                    assert!(ll <= exact, "{ll} <= {exact}");
                 }
             }
             for i in 0..6 {
@@ -538,11 +693,27 @@ mod tests {
         }
     }
 
+    /// The definition of [`Cycle::nearest_bounds`], by a scan over every
+    /// edge (no index, no pruning).
+    fn nearest_bounds_by_scan(c: &Cycle, mf: &MetricF, pa: &Approx) -> (f64, f64, Option<usize>) {
+        let mut want = (f64::INFINITY, f64::INFINITY, None);
+        for i in 0..c.len() {
+            let (lo, hi) = mf.seg_dist2(pa, &c.apx[i], &c.apx[c.next(i)]);
+            want.0 = want.0.min(lo.max(c.edge_lower(i, pa)));
+            if hi < want.1 {
+                want.1 = hi;
+                want.2 = Some(i);
+            }
+        }
+        want
+    }
+
     #[test]
-    fn nearest_bounds_summarise_edge_bounds() {
-        // the allocation-free summary against the per-edge bounds it
-        // replaces, with hints first (some repeated, some far away)
-        let mf = MetricF::of(&tilted_metric());
+    fn indexed_queries_are_the_scans_over_every_edge() {
+        // the index's answers against scans over every edge, with hints
+        // first (some repeated, some far away)
+        let m = tilted_metric();
+        let mf = MetricF::of(&m);
         let mut checked = 0;
         for seed in 1..80 {
             let pts = points(seed, 40);
@@ -551,20 +722,20 @@ mod tests {
                 let qa = Approx::of(q);
                 let hints: Vec<usize> =
                     [k % 30, (k * 7) % 30, k % 30, (k * 13 + 5) % 30][..k % 5].to_vec();
-                let bounds = cycle.edge_bounds(&mf, &qa, Some(&hints));
-                let mut want = (f64::INFINITY, f64::INFINITY, None);
-                for (i, &(lo, hi)) in bounds.iter().enumerate() {
-                    want.0 = want.0.min(lo);
-                    if hi < want.1 {
-                        want.1 = hi;
-                        want.2 = Some(i);
-                    }
-                }
+                let want = nearest_bounds_by_scan(&cycle, &mf, &qa);
                 let got = cycle.nearest_bounds(&mf, &qa, &hints);
                 assert_eq!(
                     (got.0.to_bits(), got.1.to_bits(), got.2),
                     (want.0.to_bits(), want.1.to_bits(), want.2)
                 );
+                let corners = [qa, Approx::of(&pts[(k + 3) % 40]), Approx::of(&pts[(k + 11) % 40])];
+                let scan = (0..30)
+                    .map(|i| {
+                        let (a, b) = (&cycle.apx[i], &cycle.apx[(i + 1) % 30]);
+                        corners.iter().map(|p| mf.seg_dist2(p, a, b).1).fold(0.0f64, f64::max)
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                assert_eq!(cycle.min_max_dist2_all(&mf, &corners).to_bits(), scan.to_bits());
                 checked += 1;
             }
         }

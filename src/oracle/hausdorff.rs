@@ -204,7 +204,11 @@ fn evaluate(g: &Dist<'_>, c: &Cycle, piece: &mut Piece) -> (f64, usize, f64) {
             corner = k;
         }
     }
-    let ub = min_max_dist2(g, c, &bound_edges(piece, c.len()), &corners);
+    let ub = if piece.hints.is_empty() {
+        c.min_max_dist2_all(&g.mf, &corners)
+    } else {
+        min_max_dist2(g, c, &piece.hints, &corners)
+    };
     (
         lower,
         corner,
@@ -525,34 +529,45 @@ fn exact_to_candidate_with(
     }
 }
 
-/// The edges of C a piece's upper bounds are taken over: its hint edges,
-/// or all `n` of them when it has none.
-fn bound_edges(piece: &Piece, n: usize) -> std::borrow::Cow<'_, [usize]> {
-    if piece.hints.is_empty() {
-        std::borrow::Cow::Owned((0..n).collect())
-    } else {
-        std::borrow::Cow::Borrowed(&piece.hints)
-    }
-}
-
 /// The exact counterpart of a piece's upper bound (`min over its hint
 /// edges, or all edges, of max over corners of d(corner, s)`), on unreduced
 /// fractions (compared without reducing; the caller reduces the one kept).
+/// Over all edges, only those whose certified lower bound (the largest
+/// over the corners of [`Cycle::nearest_bounds`]' per-edge lower bound) is
+/// at most the binary64 upper bound of the minimum are measured exactly:
+/// the others are certainly above it, so the minimum is the same.
 fn exact_upper(g: &Dist<'_>, c: &Cycle, piece: &Piece) -> Fraction {
-    let edges = bound_edges(piece, c.len());
     let corners: Vec<Fr2> = piece.corners.iter().map(fr2).collect();
     let max = |a: Fraction, b: Fraction| if b.cmp(&a) == Ordering::Greater { b } else { a };
     let min = |a: Fraction, b: Fraction| if b.cmp(&a) == Ordering::Less { b } else { a };
-    edges
-        .iter()
-        .map(|&i| {
-            let (a, b) = (&c.fr[i], &c.fr[c.next(i)]);
-            corners
+    let measure = |i: usize| {
+        let (a, b) = (&c.fr[i], &c.fr[c.next(i)]);
+        corners
+            .iter()
+            .map(|p| g.m.seg_dist2_fr(p, a, b))
+            .reduce(max)
+            .unwrap_or_else(Fraction::zero)
+    };
+    if !piece.hints.is_empty() {
+        return piece
+            .hints
+            .iter()
+            .map(|&i| measure(i))
+            .reduce(min)
+            .unwrap_or_else(Fraction::zero);
+    }
+    let apx: Vec<Approx> = piece.corners.iter().map(Approx::of).collect();
+    let ub = c.min_max_dist2_all(&g.mf, &apx);
+    (0..c.len())
+        .filter(|&i| {
+            let (a, b) = (&c.apx[i], &c.apx[c.next(i)]);
+            let lower = apx
                 .iter()
-                .map(|p| g.m.seg_dist2_fr(p, a, b))
-                .reduce(max)
-                .unwrap_or_else(Fraction::zero)
+                .map(|p| g.mf.seg_dist2(p, a, b).0.max(c.edge_lower(i, p)))
+                .fold(0.0f64, f64::max);
+            !(lower > ub)
         })
+        .map(measure)
         .reduce(min)
         .unwrap_or_else(Fraction::zero)
 }

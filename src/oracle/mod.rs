@@ -40,6 +40,7 @@
 //! ```
 
 mod approx;
+mod edge_index;
 pub mod cli;
 pub mod corpus;
 mod geom;
