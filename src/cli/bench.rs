@@ -1545,6 +1545,32 @@ fn summary(
 
 // ------------------------------------------------------------ entry point
 
+/// `penumbra bench --check-only`: the check series alone (its sizes of the
+/// full or the quick run), its markdown table on standard output. Exit
+/// code 0, or 3 if a run failed or a verdict is not the expected one.
+pub fn run_check_series(quick: bool) -> ExitCode {
+    let cfg = Config::new(quick, 1);
+    let checks = match crate::check_series::check_runs(&cfg.check, |what| eprintln!("{what}")) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: check series: {e}");
+            return ExitCode::from(3);
+        }
+    };
+    print!("{}", crate::check_series::table(&checks));
+    let wrong: Vec<usize> = checks
+        .iter()
+        .filter(|r| !r.convex.1 || r.crossed.1 || r.shuffled.1)
+        .map(|r| r.sides)
+        .collect();
+    if wrong.is_empty() {
+        ExitCode::SUCCESS
+    } else {
+        eprintln!("BUG: check series, sides {wrong:?}: the f64 loops should pass and the self-intersecting and shuffled ones fail");
+        ExitCode::from(3)
+    }
+}
+
 /// Runs every workload (see the module docs); writes the markdown report and
 /// an SVG plot beside it when `report` is given, else prints a summary.
 /// Exit code 0, 2 if the report cannot be written, 3 if the filtered kernel

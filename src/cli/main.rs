@@ -371,6 +371,10 @@ enum Command {
         /// Seed of the generated workloads.
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// Run only the check series (`penumbra check` against the
+        /// candidate's size) and print its table.
+        #[arg(long)]
+        check_only: bool,
     },
     /// Print the embedded default scene.
     DefaultScene,
@@ -861,7 +865,14 @@ fn main() -> ExitCode {
             report,
             quick,
             seed,
-        } => bench::run(report.as_deref(), quick, seed),
+            check_only,
+        } => {
+            if check_only {
+                bench::run_check_series(quick)
+            } else {
+                bench::run(report.as_deref(), quick, seed)
+            }
+        }
         Command::Volumes { scene } => match load(scene.as_deref()) {
             Ok(s) => run_volumes(&s),
             Err(code) => code,

@@ -317,11 +317,10 @@ impl Cycle {
     }
 
     /// The smallest exact squared distance from `p` to an edge of the cycle,
-    /// with the first edge attaining it. Only the edges the enclosures
-    /// cannot rule out are measured exactly: those whose lower bound
-    /// ([`Cycle::nearest_bounds`]) does not exceed the smallest upper bound;
-    /// every edge at the exact minimum is among them, so the answer is the
-    /// one of an exact scan over every edge.
+    /// with the first edge attaining it: every candidate of
+    /// [`Cycle::near_candidates`] measured exactly (the reference of
+    /// [`Cycle::nearest_dist2`] in the tests).
+    #[cfg(test)]
     pub(crate) fn nearest_edge(
         &self,
         m: &Metric,
@@ -329,40 +328,13 @@ impl Cycle {
         p: &P2,
         pa: &Approx,
     ) -> Option<(Rational, usize)> {
-        if self.is_empty() {
-            return None;
-        }
-        let best_hi = self.nearest_bounds(mf, pa, &[]).1;
-        // exact distances on unreduced fractions; the nearest one reduced
         let pf = fr2(p);
-        let mut best: Option<(crate::kernel::Fraction, usize)> = None;
-        self.index.search(
-            &mut best,
-            |_, bx| (bx.dist2_lower(pa) <= best_hi).then_some(0.0),
-            |best, i| {
-                if self.boxes[i].dist2_lower(pa) > best_hi {
-                    return; // certainly farther than some other edge
-                }
-                let bl = self.edge_lower(i, pa);
-                if bl > best_hi {
-                    return;
-                }
-                let lo = mf.seg_dist2(pa, &self.apx[i], &self.apx[self.next(i)]).0;
-                if lo.max(bl) > best_hi {
-                    return;
-                }
-                let d = m.seg_dist2_fr(&pf, &self.fr[i], &self.fr[self.next(i)]);
-                let better = best.as_ref().is_none_or(|(bd, bi)| match d.cmp(bd) {
-                    Ordering::Less => true,
-                    Ordering::Equal => i < *bi,
-                    Ordering::Greater => false,
-                });
-                if better {
-                    *best = Some((d, i));
-                }
-            },
-        );
-        best.map(|(d, i)| (d.to_rational(), i))
+        let mut near = self.near_candidates(mf, pa);
+        near.sort_unstable();
+        near.into_iter()
+            .map(|i| (m.seg_dist2_fr(&pf, &self.fr[i], &self.fr[self.next(i)]), i))
+            .reduce(|a, b| if b.0.cmp(&a.0) == Ordering::Less { b } else { a })
+            .map(|(d, i)| (d.to_rational(), i))
     }
 
     /// A lower bound of the squared *chart* distance from `p` to the line
@@ -402,9 +374,84 @@ impl Cycle {
         self.boxes[i].dist2_lower(pa).max(self.line_lower(i, pa))
     }
 
-    /// Whether the cycle has no point.
-    pub(crate) fn is_empty(&self) -> bool {
-        self.pts.is_empty()
+    /// The edges that may be the nearest to `p`: those whose lower bound
+    /// (the larger of [`Cycle::edge_lower`] and [`MetricF::seg_dist2`]'s)
+    /// does not exceed the smallest upper bound over every edge. Every edge
+    /// at the exact minimum distance is among them.
+    fn near_candidates(&self, mf: &MetricF, pa: &Approx) -> Vec<usize> {
+        let best_hi = self.nearest_bounds(mf, pa, &[]).1;
+        let mut out = Vec::new();
+        self.index.search(
+            &mut out,
+            |_, bx| (bx.dist2_lower(pa) <= best_hi).then_some(0.0),
+            |out, i| {
+                if self.boxes[i].dist2_lower(pa) > best_hi {
+                    return;
+                }
+                let bl = self.edge_lower(i, pa);
+                if bl > best_hi {
+                    return;
+                }
+                let lo = mf.seg_dist2(pa, &self.apx[i], &self.apx[self.next(i)]).0;
+                if lo.max(bl) <= best_hi {
+                    out.push(i);
+                }
+            },
+        );
+        out
+    }
+
+    /// The smallest exact squared distance from `p` to an edge of the
+    /// cycle (the value of [`Cycle::nearest_edge`], without the edge),
+    /// measuring exactly fewer edges when `p` is far. Of the candidates
+    /// the enclosures leave, an edge whose projection parameter is
+    /// certainly beyond its end `b` (`t > l`) is at the distance of `b`,
+    /// so no nearer than the next edge, which starts at `b`; one certainly
+    /// before its start is no nearer than the previous edge. Such an edge
+    /// is left out unless its neighbour is dominated the other way (then
+    /// the two share the nearest vertex). An edge at the minimum left out
+    /// has its dominating neighbour at the minimum too (so a candidate),
+    /// along a chain in one direction that ends at an edge kept; so the
+    /// minimum over the edges kept is the minimum over all (and every
+    /// candidate is measured if none is kept). Seen from afar, where the
+    /// enclosures cannot order the distances of most edges, only the one or
+    /// two edges facing `p` are measured exactly.
+    pub(crate) fn nearest_dist2(
+        &self,
+        m: &Metric,
+        mf: &MetricF,
+        p: &P2,
+        pa: &Approx,
+    ) -> Option<Rational> {
+        let n = self.len();
+        if n == 0 {
+            return None;
+        }
+        let near = self.near_candidates(mf, pa);
+        let along = |i: usize| mf.along(pa, &self.apx[i], &self.apx[self.next(i)]);
+        let beyond = |i: usize| {
+            let (t, l) = along(i);
+            t.is_finite() && l.is_finite() && t.lo > l.hi
+        };
+        let before = |i: usize| {
+            let (t, _) = along(i);
+            t.is_finite() && t.hi < 0.0
+        };
+        let kept: Vec<usize> = near
+            .iter()
+            .copied()
+            .filter(|&i| {
+                let (next, prev) = (self.next(i), (i + n - 1) % n);
+                !((beyond(i) && !before(next)) || (before(i) && !beyond(prev)))
+            })
+            .collect();
+        let measured = if kept.is_empty() { near } else { kept };
+        let pf = fr2(p);
+        measured
+            .iter()
+            .map(|&i| m.seg_dist2_fr(&pf, &self.fr[i], &self.fr[self.next(i)]))
+            .reduce(|a, b| if b.cmp(&a) == Ordering::Less { b } else { a })
+            .map(|d| d.to_rational())
     }
 
     /// Certified binary64 bounds on the squared distance from `p` to the
@@ -537,6 +584,14 @@ impl MetricF {
             .add(self.g22.mul(a.1.mul(b.1)))
     }
 
+    /// Enclosures of `t = (p - a) . (b - a)` and `l = |b - a|^2`: the
+    /// projection of `p` on the segment's line is `a + (t / l) (b - a)`.
+    pub(crate) fn along(&self, p: &Approx, a: &Approx, b: &Approx) -> (Interval, Interval) {
+        let ab = (b.x.sub(a.x), b.y.sub(a.y));
+        let ap = (p.x.sub(a.x), p.y.sub(a.y));
+        (self.dot(ap, ab), self.dot(ab, ab))
+    }
+
     /// Bounds `(lower, upper)` on the squared distance from `p` to the
     /// closed segment `a b`. The upper bound is the one of the case the
     /// enclosures decide, else the smaller squared endpoint distance (never
@@ -612,6 +667,100 @@ pub(crate) fn nearest_point3(p: &P3, pa: &Approx3, to: &[P3], ta: &[Approx3]) ->
         .map(|d| d.to_rational())
 }
 
+/// Points in space sorted by the low ends of their x enclosures, for
+/// [`nearest_point3_sorted`]: a sweep outward from the query's abscissa
+/// meets the near points first and stops where the x gap alone exceeds
+/// the nearest upper bound.
+pub(crate) struct SortedPoints3 {
+    order: Vec<usize>,
+    /// `x.lo` of the points, in `order`.
+    xlo: Vec<f64>,
+    /// The widest x enclosure.
+    width: f64,
+}
+
+impl SortedPoints3 {
+    pub(crate) fn new(ta: &[Approx3]) -> SortedPoints3 {
+        let mut order: Vec<usize> = (0..ta.len()).collect();
+        order.sort_by(|&a, &b| ta[a][0].lo.total_cmp(&ta[b][0].lo).then(a.cmp(&b)));
+        let xlo = order.iter().map(|&i| ta[i][0].lo).collect();
+        let width = ta
+            .iter()
+            .map(|q| q[0].hi - q[0].lo)
+            .fold(0.0f64, |w, d| if d > w { d } else { w });
+        SortedPoints3 { order, xlo, width }
+    }
+}
+
+/// [`nearest_point3`] by a sweep over `sorted` (the points of `to`): the
+/// same value, measuring only the points whose x gap to `p` does not
+/// already exceed the nearest upper bound found. A point left out is
+/// certainly farther than that bound, so it is not the nearest and the
+/// exact minimum over the points measured is the one over all.
+pub(crate) fn nearest_point3_sorted(
+    p: &P3,
+    pa: &Approx3,
+    to: &[P3],
+    ta: &[Approx3],
+    sorted: &SortedPoints3,
+) -> Option<Rational> {
+    let n = to.len();
+    if n == 0 || !(sorted.width.is_finite() && pa[0].is_finite()) {
+        return nearest_point3(p, pa, to, ta);
+    }
+    let bound = |q: &Approx3| {
+        let d = [0, 1, 2].map(|k| pa[k].sub(q[k]));
+        d[0].mul(d[0]).add(d[1].mul(d[1])).add(d[2].mul(d[2]))
+    };
+    // a lower bound of the squared x gap, from a lower bound of the gap
+    let gap2 = |g: f64| if g > 0.0 { below(below(g) * below(g)) } else { 0.0 };
+    let start = sorted.xlo.partition_point(|&x| x < pa[0].lo);
+    let mut best_hi = f64::INFINITY;
+    let mut seen: Vec<(usize, f64)> = Vec::new();
+    let (mut left, mut right) = (start, start);
+    let (mut left_open, mut right_open) = (true, true);
+    while left_open || right_open {
+        if right_open {
+            if right < n && !(gap2(sorted.xlo[right] - pa[0].hi) > best_hi) {
+                let i = sorted.order[right];
+                let b = bound(&ta[i]);
+                best_hi = best_hi.min(b.hi);
+                seen.push((i, b.lo));
+                right += 1;
+            } else {
+                right_open = false;
+            }
+        }
+        if left_open {
+            // each subtraction rounded down (`below`): a lower bound of the gap
+            let g = (left > 0)
+                .then(|| pa[0].lo - sorted.xlo[left - 1])
+                .map_or(0.0, |g| if g > 0.0 { below(g) - sorted.width } else { 0.0 });
+            if left > 0 && !(gap2(g) > best_hi) {
+                left -= 1;
+                let i = sorted.order[left];
+                let b = bound(&ta[i]);
+                best_hi = best_hi.min(b.hi);
+                seen.push((i, b.lo));
+            } else {
+                left_open = false;
+            }
+        }
+    }
+    let fr3 = |q: &P3| [&q.x, &q.y, &q.z].map(Fraction::from_rational);
+    let pf = fr3(p);
+    seen.iter()
+        .filter(|(_, lo)| *lo <= best_hi)
+        .map(|&(i, _)| {
+            let d = pf.iter().zip(fr3(&to[i])).map(|(a, b)| a.sub(&b));
+            d.map(|c| c.mul(&c))
+                .reduce(|a, b| a.add(&b))
+                .unwrap_or_else(Fraction::zero)
+        })
+        .reduce(|a, b| if b.cmp(&a) == Ordering::Less { b } else { a })
+        .map(|d| d.to_rational())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -666,6 +815,7 @@ mod tests {
                     .map(|i| (m.seg_dist2(q, &cycle.pts[i], &cycle.pts[(i + 1) % 6]), i))
                     .min_by(|a, b| a.0.cmp(&b.0).then(a.1.cmp(&b.1)));
                 assert_eq!(cycle.nearest_edge(&m, &mf, q, &qa), brute);
+                assert_eq!(cycle.nearest_dist2(&m, &mf, q, &qa), brute.map(|b| b.0));
                 for i in 0..6 {
                     let (a, b) = (&cycle.pts[i], &cycle.pts[(i + 1) % 6]);
                     let exact = m.seg_dist2(q, a, b);
@@ -760,6 +910,8 @@ mod tests {
                 let want = to.iter().map(|q| dist2_3(p, q)).min().unwrap();
                 let got = nearest_point3(p, &pa, to, &ta).unwrap();
                 assert_eq!((got.numer(), got.denom()), (want.numer(), want.denom()));
+                let swept = nearest_point3_sorted(p, &pa, to, &ta, &SortedPoints3::new(&ta));
+                assert_eq!(swept, Some(want));
                 checked += 1;
             }
             assert_eq!(

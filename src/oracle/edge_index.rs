@@ -27,6 +27,23 @@ use super::approx::EdgeBox;
 /// The most edges of a leaf.
 pub(crate) const LEAF: usize = 4;
 
+#[cfg(test)]
+thread_local! {
+    /// Tests only: when set, [`EdgeIndex::search`] visits every edge in
+    /// index order without pruning (a scan), the reference the indexed
+    /// answers must equal.
+    static SCAN: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Tests only: runs `f` with every search of this thread a plain scan.
+#[cfg(test)]
+pub(crate) fn scanning<T>(f: impl FnOnce() -> T) -> T {
+    SCAN.with(|s| s.set(true));
+    let out = f();
+    SCAN.with(|s| s.set(false));
+    out
+}
+
 #[derive(Debug, Clone)]
 struct Node {
     bx: EdgeBox,
@@ -118,6 +135,14 @@ impl EdgeIndex {
         mut leaf: impl FnMut(&mut S, usize),
     ) {
         if self.nodes.is_empty() {
+            return;
+        }
+        #[cfg(test)]
+        if SCAN.with(|s| s.get()) {
+            // the tests' reference: every edge, in index order, no pruning
+            for e in 0..self.order.len() {
+                leaf(state, e);
+            }
             return;
         }
         // Median splits keep the depth below log2(n) + 1, so the stack

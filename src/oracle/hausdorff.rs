@@ -101,28 +101,24 @@ pub(crate) fn d2_exact(g: &Dist<'_>, e: &Cycle, p: &P2) -> Rational {
             if e.contains(p, &pa) {
                 return Rational::zero();
             }
-            e.nearest_edge(g.m, &g.mf, p, &pa)
-                .map(|(d, _)| d)
+            e.nearest_dist2(g.m, &g.mf, p, &pa)
                 .unwrap_or_else(Rational::zero)
         }
     }
 }
 
-/// Exact squared distance from `p` to the candidate region, and the first
-/// candidate edge attaining it when `p` is outside.
-pub(crate) fn d2_candidate(g: &Dist<'_>, c: &Cycle, p: &P2) -> (Rational, Option<usize>) {
+/// Exact squared distance from `p` to the candidate region.
+pub(crate) fn d2_candidate(g: &Dist<'_>, c: &Cycle, p: &P2) -> Rational {
     let n = c.len();
     if n == 1 {
-        return (g.m.dist2(&c.pts[0], p), None);
+        return g.m.dist2(&c.pts[0], p);
     }
     let pa = Approx::of(p);
     if n >= 3 && c.winding(p, &pa) != 0 {
-        return (Rational::zero(), None);
+        return Rational::zero();
     }
-    match c.nearest_edge(g.m, &g.mf, p, &pa) {
-        Some((d, i)) => (d, Some(i)),
-        None => (Rational::zero(), None),
-    }
+    c.nearest_dist2(g.m, &g.mf, p, &pa)
+        .unwrap_or_else(Rational::zero)
 }
 
 /// C -> E, both non-empty: exact.
@@ -166,15 +162,21 @@ impl Ord for Item {
 /// candidate region, and the candidate edge with the smallest upper bound
 /// when `p` is outside. Inside (a nonzero winding number, decided exactly)
 /// the distance is zero.
+///
+/// `off_interior`: `p` is known to be no interior point of C, only
+/// possibly on its trace (a point of a piece of E minus C: see
+/// [`exact_to_candidate`]); then the winding number is not needed, the
+/// distance being the one to the nearest edge.
 fn d2_candidate_bounds(
     g: &Dist<'_>,
     c: &Cycle,
     p: &P2,
     pa: &Approx,
     hints: &[usize],
+    off_interior: bool,
 ) -> ((f64, f64), Option<usize>) {
     let n = c.len();
-    if n >= 3 && c.winding(p, pa) != 0 {
+    if !off_interior && n >= 3 && c.winding(p, pa) != 0 {
         return ((0.0, 0.0), None);
     }
     // An edge left out by its box is farther than the nearest upper bound,
@@ -188,12 +190,12 @@ fn d2_candidate_bounds(
 /// it), `ub` an upper bound of the distance to C over the whole piece
 /// (`min over edges s of max over corners of d(corner, s)`, on enclosures).
 /// Edges attaining the corners' distances become hints.
-fn evaluate(g: &Dist<'_>, c: &Cycle, piece: &mut Piece) -> (f64, usize, f64) {
+fn evaluate(g: &Dist<'_>, c: &Cycle, piece: &mut Piece, off_interior: bool) -> (f64, usize, f64) {
     let corners: Vec<Approx> = piece.corners.iter().map(Approx::of).collect();
     let (mut lower, mut corner) = (0.0f64, 0);
     let hints = piece.hints.clone();
     for (k, (p, pa)) in piece.corners.iter().zip(&corners).enumerate() {
-        let ((lo, _), edge) = d2_candidate_bounds(g, c, p, pa, &hints);
+        let ((lo, _), edge) = d2_candidate_bounds(g, c, p, pa, &hints, off_interior);
         if let Some(i) = edge {
             if !piece.hints.contains(&i) {
                 piece.hints.push(i);
@@ -378,7 +380,7 @@ fn exact_to_candidate_with(
     let cycle = Cycle::new(c.to_vec());
     let lower = e
         .iter()
-        .map(|p| d2_candidate(&g, &cycle, p).0)
+        .map(|p| d2_candidate(&g, &cycle, p))
         .max()
         .unwrap_or_else(Rational::zero);
     if candidate_convex || e.len() == 1 || c.len() <= 2 {
@@ -413,11 +415,20 @@ fn exact_to_candidate_with(
     // [`quick_upper`] and are evaluated only when they reach the top of
     // the queue, at most that many times; a queue left with unevaluated
     // pieces reports their certified bounds (a wider interval).
+    //
+    // The pieces of E minus C (from the decomposition, or a segment E's
+    // pieces) and their parts lie in the closure of the points of winding
+    // number zero off the trace, where the winding number is locally
+    // constant: so each of their points is either on the trace or of
+    // winding number zero, and its distance to C is the distance to the
+    // nearest edge (0 on the trace). Their corners are measured without the
+    // winding number; the exact region's own pieces (`from_region`) can
+    // reach into C and are not.
     let lower_exact = lower;
     let mut heap = BinaryHeap::new();
     let mut best: (f64, Option<P2>) = (0.0, None);
     let push = |mut piece: Piece, best: &mut (f64, Option<P2>), heap: &mut BinaryHeap<Item>| {
-        let (lo, k, ub) = evaluate(&g, &cycle, &mut piece);
+        let (lo, k, ub) = evaluate(&g, &cycle, &mut piece, !from_region);
         if lo > best.0 {
             *best = (lo, Some(piece.corners[k].clone()));
         }
@@ -453,7 +464,7 @@ fn exact_to_candidate_with(
         if !close && !top.evaluated && evaluations < eager {
             evaluations += 1;
             let mut piece = top.piece;
-            let (lo, k, ub) = evaluate(&g, &cycle, &mut piece);
+            let (lo, k, ub) = evaluate(&g, &cycle, &mut piece, !from_region);
             if lo > best.0 {
                 best = (lo, Some(piece.corners[k].clone()));
             }
@@ -477,7 +488,7 @@ fn exact_to_candidate_with(
     // the vertices' maximum found above.
     let mut lower = lower_exact;
     if let Some(p) = &best.1 {
-        let d = d2_candidate(&g, &cycle, p).0;
+        let d = d2_candidate(&g, &cycle, p);
         if d > lower {
             lower = d;
         }
@@ -702,7 +713,7 @@ mod tests {
             let cycle = Cycle::new(c.clone());
             let floor = grid
                 .iter()
-                .map(|q| d2_candidate(&g, &cycle, q).0)
+                .map(|q| d2_candidate(&g, &cycle, q))
                 .max()
                 .unwrap();
             let reference = exact_to_candidate(&m, &c, false, &e, 1500, None);
@@ -760,6 +771,121 @@ mod tests {
             exact_refs += usize::from(reference.lower == reference.upper);
         }
         assert!(checked > 100 && exact_refs > 5, "{checked} {exact_refs}");
+    }
+
+    /// Random loops for the property tests: `n` points on integer
+    /// coordinates scaled by `1/s`, with every `k`-th point pushed out by
+    /// `far` (spikes) when `far > 1`.
+    #[cfg(feature = "proptest")]
+    fn loop_of(raw: &[(i32, i32)], s: i32, k: usize, far: i64) -> Vec<P2> {
+        let mut pts: Vec<P2> = raw
+            .iter()
+            .enumerate()
+            .map(|(i, &(x, y))| {
+                let f = if far > 1 && k > 0 && i % k == 0 { far } else { 1 };
+                P2::new(
+                    Rational::new((i64::from(x) * f).into(), i64::from(s).into()),
+                    Rational::new((i64::from(y) * f).into(), i64::from(s).into()),
+                )
+            })
+            .collect();
+        pts.dedup();
+        while pts.len() > 1 && pts.first() == pts.last() {
+            pts.pop();
+        }
+        pts
+    }
+
+    #[cfg(feature = "proptest")]
+    mod property {
+        use super::*;
+        use crate::oracle::edge_index::scanning;
+        use crate::oracle::geom::{in_candidate, winding};
+        use proptest::prelude::*;
+
+        fn tilted() -> Metric {
+            use crate::kernel::constructions::{Chart, Plane};
+            use crate::kernel::Point3;
+            let q = |x: i64, y: i64| {
+                Point3::new(rat(x), rat(y), Rational::new((2 * x - 3 * y).into(), 7.into()))
+            };
+            Metric::of(&Chart::new(Plane::through(&q(0, 0), &q(1, 0), &q(0, 1))).unwrap())
+        }
+
+        fn pts() -> impl Strategy<Value = Vec<(i32, i32)>> {
+            proptest::collection::vec((-40i32..40, -40i32..40), 3..60)
+        }
+
+        proptest! {
+            #![proptest_config(ProptestConfig {
+                cases: 96,
+                failure_persistence: None,
+                ..ProptestConfig::default()
+            })]
+
+            /// The indexed queries against independent exact scans: the
+            /// winding number, membership and the distance to the candidate
+            /// region, each computed from the rationals over every edge
+            /// (`geom`, no filter, no index).
+            #[test]
+            fn indexed_distances_are_the_exact_scans(
+                raw in pts(), s in 1i32..9, k in 0usize..5, far in 1i64..1_000_000_000,
+                probes in proptest::collection::vec((-90i32..90, -90i32..90), 1..12),
+            ) {
+                let m = tilted();
+                let g = Dist::new(&m);
+                let c = loop_of(&raw, s, k, far);
+                prop_assume!(c.len() >= 3);
+                let cycle = Cycle::new(c.clone());
+                for &(x, y) in &probes {
+                    let q = P2::new(Rational::new(x.into(), 3.into()), Rational::new(y.into(), 2.into()));
+                    let qa = Approx::of(&q);
+                    prop_assert_eq!(cycle.winding(&q, &qa), winding(&c, &q));
+                    prop_assert_eq!(cycle.in_candidate(&q, &qa), in_candidate(&c, &q));
+                    let want = if winding(&c, &q) != 0 {
+                        Rational::zero()
+                    } else {
+                        (0..c.len())
+                            .map(|i| m.seg_dist2(&q, &c[i], &c[(i + 1) % c.len()]))
+                            .min()
+                            .unwrap()
+                    };
+                    prop_assert_eq!(d2_candidate(&g, &cycle, &q), want);
+                }
+            }
+
+            /// The whole E -> C search with the index and with every
+            /// query a plain scan: the same certified interval, the same
+            /// splits; and it contains the distance at the exact region's
+            /// vertices (a lower estimate) and the farthest probe points.
+            #[test]
+            fn indexed_search_is_the_scanned_search(
+                raw in pts(), s in 1i32..9, k in 0usize..5, far in 1i64..1000,
+                budget in 0usize..400,
+            ) {
+                let m = tilted();
+                let g = Dist::new(&m);
+                let e = square8();
+                let c = loop_of(&raw, s, k, far);
+                prop_assume!(c.len() >= 3);
+                let indexed = exact_to_candidate(&m, &c, false, &e, budget, None);
+                let scanned = scanning(|| exact_to_candidate(&m, &c, false, &e, budget, None));
+                prop_assert_eq!(&indexed.lower, &scanned.lower);
+                prop_assert_eq!(&indexed.upper, &scanned.upper);
+                prop_assert_eq!(indexed.method, scanned.method);
+                prop_assert!(indexed.lower <= indexed.upper);
+                let cycle = Cycle::new(c.clone());
+                for i in 0..=8 {
+                    for j in 0..=8 {
+                        let q = P2::new(rat(i), rat(j));
+                        prop_assert!(d2_candidate(&g, &cycle, &q) <= indexed.upper);
+                    }
+                }
+                let ce = candidate_to_exact(&m, &c, &e);
+                let ce_scan = scanning(|| candidate_to_exact(&m, &c, &e));
+                prop_assert_eq!(ce.lower, ce_scan.lower);
+            }
+        }
     }
 
     #[test]

@@ -1475,10 +1475,13 @@ fn compare_loop(
 fn vertex_deviation(cand: &[P3], exact: &[P3]) -> Option<VertexDeviation> {
     let (ca, ea) = (approx::approx3_all(cand), approx::approx3_all(exact));
     let directed = |from: &[P3], fa: &[approx::Approx3], to: &[P3], ta: &[approx::Approx3]| {
+        let sorted = approx::SortedPoints3::new(ta);
         from.iter()
             .zip(fa)
             .enumerate()
-            .filter_map(|(i, (p, pa))| approx::nearest_point3(p, pa, to, ta).map(|d| (d, i)))
+            .filter_map(|(i, (p, pa))| {
+                approx::nearest_point3_sorted(p, pa, to, ta, &sorted).map(|d| (d, i))
+            })
             .max_by(|a, b| a.0.cmp(&b.0))
     };
     let (ce, ci) = directed(cand, &ca, exact, &ea)?;

@@ -144,7 +144,8 @@ pub(crate) const SLAB_EDGE_LIMIT: usize = 200_000;
 /// A decomposition not done: the candidate's edges cross each other or the
 /// exact region's edges `crossings` times, more than `limit`; or, within
 /// that, the slabs would hold `slab_edges` edge pieces, more than
-/// [`SLAB_EDGE_LIMIT`].
+/// [`SLAB_EDGE_LIMIT`] (for a decomposition without areas, possibly a
+/// lower bound of them, found before the crossings are counted).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Tangled {
     pub crossings: usize,
@@ -191,6 +192,32 @@ pub(crate) fn decompose_within(
     let consecutive = |e: &Edge<'_>, f: &Edge<'_>| {
         e.candidate && f.candidate && ((e.index + 1) % n == f.index || (f.index + 1) % n == e.index)
     };
+    // For the pieces alone (the areas' decomposition reports its exact
+    // figures, so it does not take this shortcut): the edge pieces counted
+    // on the vertices' abscissae alone are at most the real ones (the
+    // crossings only add boundaries), so a loop already beyond the limit
+    // by them stops here, before its crossings and their exact meets
+    // (`crossings` then 0: not counted).
+    if !areas {
+        let mut vx: Vec<&Rational> = candidate.iter().chain(exact).map(|p| &p.x).collect();
+        vx.sort_unstable();
+        vx.dedup();
+        let at = |x: &Rational| vx.partition_point(|v| *v < x);
+        let lower: usize = edges
+            .iter()
+            .map(|e| {
+                let (lo, hi) = e.x_range();
+                at(hi) - at(lo)
+            })
+            .sum();
+        if lower > slab_edge_limit {
+            return Err(Tangled {
+                crossings: 0,
+                limit,
+                slab_edges: Some(lower),
+            });
+        }
+    }
     // The crossings first, on the filters alone; the exact meets only
     // within the limit. A pair of edges that meets without crossing
     // strictly (an end of one on the other, a common vertex, collinear
@@ -368,6 +395,32 @@ pub(crate) fn region_pieces(exact: &[P2]) -> Vec<Piece> {
     }
 }
 
+/// The order in which [`simple_areas`] clips by the exact region's `m`
+/// edge lines: by repeated halving (0, m/2, m/4, 3m/4, m/8, ...,
+/// breadth first), so that every prefix is spread around the region. The
+/// clipped area does not depend on the order, but the work does: a
+/// candidate reaching far outside (a spike) is cut down to a circumscribed
+/// polygon of the region by the first few lines, instead of being cut again
+/// by every one of hundreds of nearly parallel neighbouring lines, each cut
+/// making new vertices.
+fn clip_order(m: usize) -> Vec<usize> {
+    let mut order = Vec::with_capacity(m);
+    if m == 0 {
+        return order;
+    }
+    order.push(0);
+    let mut queue = std::collections::VecDeque::from([(0, m)]);
+    while let Some((lo, hi)) = queue.pop_front() {
+        let mid = lo + (hi - lo) / 2;
+        if mid > lo {
+            order.push(mid);
+            queue.push_back((lo, mid));
+            queue.push_back((mid, hi));
+        }
+    }
+    order
+}
+
 /// The areas for a *simple* candidate cycle `c` (of either orientation,
 /// at least three points) and an exact convex polygon `e` (counter-clockwise,
 /// at least three points), the same values [`decompose`] gives, computed
@@ -408,7 +461,7 @@ pub(crate) fn simple_areas(c: &Cycle, e: &Cycle) -> Areas {
             line: Line::Candidate(i),
         })
         .collect();
-    for j in 0..e.len() {
+    for j in clip_order(e.len()) {
         if cur.is_empty() {
             break;
         }
@@ -476,6 +529,71 @@ pub(crate) fn simple_areas(c: &Cycle, e: &Cycle) -> Areas {
 mod tests {
     use super::*;
     use crate::kernel::constructions::line_intersection;
+
+    #[test]
+    fn pieces_alone_stop_early_only_beyond_the_limit() {
+        // the shortcut of a decomposition without areas (edge pieces
+        // counted on the vertices' abscissae) stops exactly the loops the
+        // full count stops, and changes nothing else
+        let mut seed = 0x51ab_u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % 23) as i64 - 6
+        };
+        let square = vec![
+            P2::new(rat(0), rat(0)),
+            P2::new(rat(8), rat(0)),
+            P2::new(rat(8), rat(8)),
+            P2::new(rat(0), rat(8)),
+        ];
+        let (mut stopped, mut kept) = (0, 0);
+        for k in 0..60 {
+            let mut c: Vec<P2> = (0..5 + k % 20).map(|_| P2::new(rat(next()), rat(next()))).collect();
+            c.dedup();
+            if c.len() < 3 {
+                continue;
+            }
+            for limit in [0, 3, 10, 40, 150, usize::MAX] {
+                let with = decompose_within(&c, &square, true, true, (usize::MAX, limit));
+                let without = decompose_within(&c, &square, false, true, (usize::MAX, limit));
+                assert_eq!(with.is_ok(), without.is_ok(), "{c:?} {limit}");
+                match (with, without) {
+                    (Ok((_, a)), Ok((_, b))) => {
+                        kept += 1;
+                        assert_eq!(a.len(), b.len());
+                        for (x, y) in a.iter().zip(&b) {
+                            assert_eq!((&x.corners, &x.hints), (&y.corners, &y.hints));
+                        }
+                    }
+                    (Err(w), Err(o)) => {
+                        stopped += 1;
+                        // a lower bound of the real count, still beyond the limit
+                        if let (Some(ws), Some(os)) = (w.slab_edges, o.slab_edges) {
+                            assert!(os <= ws && os > limit);
+                        }
+                    }
+                    _ => unreachable!(),
+                }
+            }
+        }
+        assert!(stopped > 20 && kept > 20, "{stopped} {kept}");
+    }
+
+    #[test]
+    fn clip_order_is_a_permutation_spread_around() {
+        for m in 0..300 {
+            let order = clip_order(m);
+            let mut sorted = order.clone();
+            sorted.sort_unstable();
+            assert_eq!(sorted, (0..m).collect::<Vec<_>>());
+            if m >= 4 {
+                // the first lines are spread around: 0, m/2, m/4, 3m/4
+                assert_eq!(order[..4], [0, m / 2, m / 4, m / 2 + (m - m / 2) / 2], "{m}");
+            }
+        }
+    }
     use crate::oracle::geom::rat;
     use crate::oracle::geom::twice_area;
 
