@@ -333,7 +333,13 @@ impl Cycle {
         near.sort_unstable();
         near.into_iter()
             .map(|i| (m.seg_dist2_fr(&pf, &self.fr[i], &self.fr[self.next(i)]), i))
-            .reduce(|a, b| if b.0.cmp(&a.0) == Ordering::Less { b } else { a })
+            .reduce(|a, b| {
+                if b.0.cmp(&a.0) == Ordering::Less {
+                    b
+                } else {
+                    a
+                }
+            })
             .map(|(d, i)| (d.to_rational(), i))
     }
 
@@ -713,7 +719,13 @@ pub(crate) fn nearest_point3_sorted(
         d[0].mul(d[0]).add(d[1].mul(d[1])).add(d[2].mul(d[2]))
     };
     // a lower bound of the squared x gap, from a lower bound of the gap
-    let gap2 = |g: f64| if g > 0.0 { below(below(g) * below(g)) } else { 0.0 };
+    let gap2 = |g: f64| {
+        if g > 0.0 {
+            below(below(g) * below(g))
+        } else {
+            0.0
+        }
+    };
     let start = sorted.xlo.partition_point(|&x| x < pa[0].lo);
     let mut best_hi = f64::INFINITY;
     let mut seen: Vec<(usize, f64)> = Vec::new();
@@ -735,7 +747,13 @@ pub(crate) fn nearest_point3_sorted(
             // each subtraction rounded down (`below`): a lower bound of the gap
             let g = (left > 0)
                 .then(|| pa[0].lo - sorted.xlo[left - 1])
-                .map_or(0.0, |g| if g > 0.0 { below(g) - sorted.width } else { 0.0 });
+                .map_or(0.0, |g| {
+                    if g > 0.0 {
+                        below(g) - sorted.width
+                    } else {
+                        0.0
+                    }
+                });
             if left > 0 && !(gap2(g) > best_hi) {
                 left -= 1;
                 let i = sorted.order[left];
@@ -878,14 +896,24 @@ mod tests {
                     (got.0.to_bits(), got.1.to_bits(), got.2),
                     (want.0.to_bits(), want.1.to_bits(), want.2)
                 );
-                let corners = [qa, Approx::of(&pts[(k + 3) % 40]), Approx::of(&pts[(k + 11) % 40])];
+                let corners = [
+                    qa,
+                    Approx::of(&pts[(k + 3) % 40]),
+                    Approx::of(&pts[(k + 11) % 40]),
+                ];
                 let scan = (0..30)
                     .map(|i| {
                         let (a, b) = (&cycle.apx[i], &cycle.apx[(i + 1) % 30]);
-                        corners.iter().map(|p| mf.seg_dist2(p, a, b).1).fold(0.0f64, f64::max)
+                        corners
+                            .iter()
+                            .map(|p| mf.seg_dist2(p, a, b).1)
+                            .fold(0.0f64, f64::max)
                     })
                     .fold(f64::INFINITY, f64::min);
-                assert_eq!(cycle.min_max_dist2_all(&mf, &corners).to_bits(), scan.to_bits());
+                assert_eq!(
+                    cycle.min_max_dist2_all(&mf, &corners).to_bits(),
+                    scan.to_bits()
+                );
                 checked += 1;
             }
         }

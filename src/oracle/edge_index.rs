@@ -101,10 +101,12 @@ impl EdgeIndex {
             b.lo_k(k) + b.hi_k(k)
         };
         let spread = |k: usize| {
-            let (lo, hi) = order.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &i| {
-                let c = centre(i, k);
-                (l.min(c), h.max(c))
-            });
+            let (lo, hi) = order
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &i| {
+                    let c = centre(i, k);
+                    (l.min(c), h.max(c))
+                });
             hi - lo
         };
         let axis = usize::from(spread(1) > spread(0));
@@ -218,13 +220,19 @@ mod tests {
     #[test]
     fn every_edge_is_visited_once_when_nothing_is_pruned() {
         for n in [0, 1, 2, 3, 4, 5, 9, 64, 257, 1000] {
-            let pts: Vec<(i64, i64)> = (0..n as i64).map(|i| ((i * 37) % 101, (i * 59) % 103)).collect();
+            let pts: Vec<(i64, i64)> = (0..n as i64)
+                .map(|i| ((i * 37) % 101, (i * 59) % 103))
+                .collect();
             let ix = EdgeIndex::new(&boxes(&pts));
             let mut seen = vec![0usize; n];
             ix.search(&mut seen, |_, _| Some(0.0), |s, e| s[e] += 1);
             assert!(seen.iter().all(|&k| k == 1), "{n}");
             // median splits: the depth is logarithmic
-            let bound = if n == 0 { 0 } else { 2 + (n as f64).log2().ceil() as usize };
+            let bound = if n == 0 {
+                0
+            } else {
+                2 + (n as f64).log2().ceil() as usize
+            };
             assert!(ix.depth() <= bound, "{n}: {}", ix.depth());
         }
     }
@@ -232,7 +240,9 @@ mod tests {
     #[test]
     fn a_pruned_node_holds_no_edge_the_query_accepts() {
         // the edges whose boxes meet a query box, by the index and by a scan
-        let pts: Vec<(i64, i64)> = (0..300i64).map(|i| ((i * 7919) % 211, (i * 104_729) % 197)).collect();
+        let pts: Vec<(i64, i64)> = (0..300i64)
+            .map(|i| ((i * 7919) % 211, (i * 104_729) % 197))
+            .collect();
         let bx = boxes(&pts);
         let ix = EdgeIndex::new(&bx);
         for q in 0..40i64 {

@@ -782,7 +782,11 @@ mod tests {
             .iter()
             .enumerate()
             .map(|(i, &(x, y))| {
-                let f = if far > 1 && k > 0 && i % k == 0 { far } else { 1 };
+                let f = if far > 1 && k > 0 && i % k == 0 {
+                    far
+                } else {
+                    1
+                };
                 P2::new(
                     Rational::new((i64::from(x) * f).into(), i64::from(s).into()),
                     Rational::new((i64::from(y) * f).into(), i64::from(s).into()),
@@ -807,7 +811,11 @@ mod tests {
             use crate::kernel::constructions::{Chart, Plane};
             use crate::kernel::Point3;
             let q = |x: i64, y: i64| {
-                Point3::new(rat(x), rat(y), Rational::new((2 * x - 3 * y).into(), 7.into()))
+                Point3::new(
+                    rat(x),
+                    rat(y),
+                    Rational::new((2 * x - 3 * y).into(), 7.into()),
+                )
             };
             Metric::of(&Chart::new(Plane::through(&q(0, 0), &q(1, 0), &q(0, 1))).unwrap())
         }

@@ -40,9 +40,9 @@
 //! ```
 
 mod approx;
-mod edge_index;
 pub mod cli;
 pub mod corpus;
+mod edge_index;
 mod geom;
 mod hausdorff;
 mod report;

@@ -550,7 +550,9 @@ mod tests {
         ];
         let (mut stopped, mut kept) = (0, 0);
         for k in 0..60 {
-            let mut c: Vec<P2> = (0..5 + k % 20).map(|_| P2::new(rat(next()), rat(next()))).collect();
+            let mut c: Vec<P2> = (0..5 + k % 20)
+                .map(|_| P2::new(rat(next()), rat(next())))
+                .collect();
             c.dedup();
             if c.len() < 3 {
                 continue;
@@ -590,7 +592,11 @@ mod tests {
             assert_eq!(sorted, (0..m).collect::<Vec<_>>());
             if m >= 4 {
                 // the first lines are spread around: 0, m/2, m/4, 3m/4
-                assert_eq!(order[..4], [0, m / 2, m / 4, m / 2 + (m - m / 2) / 2], "{m}");
+                assert_eq!(
+                    order[..4],
+                    [0, m / 2, m / 4, m / 2 + (m - m / 2) / 2],
+                    "{m}"
+                );
             }
         }
     }
