@@ -443,14 +443,11 @@ impl Cycle {
             let (t, _) = along(i);
             t.is_finite() && t.hi < 0.0
         };
-        let kept: Vec<usize> = near
-            .iter()
-            .copied()
-            .filter(|&i| {
-                let (next, prev) = (self.next(i), (i + n - 1) % n);
-                !((beyond(i) && !before(next)) || (before(i) && !beyond(prev)))
-            })
-            .collect();
+        let dominated = |i: usize| {
+            let (next, prev) = (self.next(i), (i + n - 1) % n);
+            (beyond(i) && !before(next)) || (before(i) && !beyond(prev))
+        };
+        let kept: Vec<usize> = near.iter().copied().filter(|&i| !dominated(i)).collect();
         let measured = if kept.is_empty() { near } else { kept };
         let pf = fr2(p);
         measured
@@ -673,6 +670,12 @@ pub(crate) fn nearest_point3(p: &P3, pa: &Approx3, to: &[P3], ta: &[Approx3]) ->
         .map(|d| d.to_rational())
 }
 
+/// `!(x > y)`: true also when either is NaN (the bound then prunes
+/// nothing).
+pub(crate) fn not_above(x: f64, y: f64) -> bool {
+    x.partial_cmp(&y) != Some(Ordering::Greater)
+}
+
 /// Points in space sorted by the low ends of their x enclosures, for
 /// [`nearest_point3_sorted`]: a sweep outward from the query's abscissa
 /// meets the near points first and stops where the x gap alone exceeds
@@ -733,7 +736,7 @@ pub(crate) fn nearest_point3_sorted(
     let (mut left_open, mut right_open) = (true, true);
     while left_open || right_open {
         if right_open {
-            if right < n && !(gap2(sorted.xlo[right] - pa[0].hi) > best_hi) {
+            if right < n && not_above(gap2(sorted.xlo[right] - pa[0].hi), best_hi) {
                 let i = sorted.order[right];
                 let b = bound(&ta[i]);
                 best_hi = best_hi.min(b.hi);
@@ -754,7 +757,7 @@ pub(crate) fn nearest_point3_sorted(
                         0.0
                     }
                 });
-            if left > 0 && !(gap2(g) > best_hi) {
+            if left > 0 && not_above(gap2(g), best_hi) {
                 left -= 1;
                 let i = sorted.order[left];
                 let b = bound(&ta[i]);

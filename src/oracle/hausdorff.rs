@@ -576,7 +576,7 @@ fn exact_upper(g: &Dist<'_>, c: &Cycle, piece: &Piece) -> Fraction {
                 .iter()
                 .map(|p| g.mf.seg_dist2(p, a, b).0.max(c.edge_lower(i, p)))
                 .fold(0.0f64, f64::max);
-            !(lower > ub)
+            super::approx::not_above(lower, ub)
         })
         .map(measure)
         .reduce(min)
