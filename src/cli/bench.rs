@@ -447,6 +447,8 @@ struct Config {
     /// Occluder counts of the regions series (`crate::regions_series`),
     /// and its repetitions.
     regions_k: Vec<usize>,
+    /// Points per hull of the regions series against the vertices.
+    regions_m: Vec<usize>,
     regions_reps: usize,
     /// Target wall time of the repetitions of one workload.
     budget: Duration,
@@ -468,6 +470,7 @@ impl Config {
                 whole: vec![1, 10, 100],
                 check: vec![10, 100],
                 regions_k: vec![1, 2, 3],
+                regions_m: vec![6, 12],
                 regions_reps: 1,
                 budget: Duration::from_millis(150),
                 min_reps: 3,
@@ -485,6 +488,7 @@ impl Config {
                 whole: vec![1, 10, 100, 400, 1000, 10000],
                 check: vec![10, 32, 100, 316, 1000],
                 regions_k: vec![1, 2, 3, 4, 6, 8],
+                regions_m: vec![6, 10, 16, 22, 32],
                 regions_reps: 3,
                 budget: Duration::from_secs(4),
                 min_reps: 3,
@@ -1408,11 +1412,17 @@ fn regions_section(o: &mut String, runs: &[crate::regions_series::RegionsRun]) {
          against the number of occluders k (the total complexity is n = 8 k). Demouth et al. (SoCG 2007) bound the \
          umbra's complexity by O(n k^3) and its components from below by Omega(n k^2 + k^4) in the worst case.\n\n",
     );
+    o.push_str(
+        "The series \"vertices\" keeps k fixed and grows n: two hulls of m points each \
+         (`testing::families::hulls_scene_of`, the same places, sizes and light for every m).\n\n",
+    );
     o.push_str(&table(runs));
     let _ = writeln!(
         o,
-        "\nScaling exponent of the time against k (and n = 8 k): {:.2}.\n",
-        exponent(runs, "occluders")
+        "\nScaling exponent of the time against k (and n = 8 k): {:.2}; against n at k = {}: {:.2}.\n",
+        exponent(runs, "occluders"),
+        crate::regions_series::VERTICES_K,
+        exponent(runs, "vertices")
     );
 }
 
@@ -1529,8 +1539,10 @@ fn summary(
     if !regions.is_empty() {
         let _ = writeln!(
             o,
-            "regions exponent: {:.2} against k (n = 8 k)",
-            crate::regions_series::exponent(regions, "occluders")
+            "regions exponent: {:.2} against k (n = 8 k); {:.2} against n at k = {}",
+            crate::regions_series::exponent(regions, "occluders"),
+            crate::regions_series::exponent(regions, "vertices"),
+            crate::regions_series::VERTICES_K
         );
     }
     for (_, short, ok, (worst, at)) in v.targets() {
@@ -1629,10 +1641,13 @@ pub fn run(report: Option<&str>, quick: bool, seed: u64) -> ExitCode {
     progress.step("whole runs");
     let checks = crate::check_series::check_runs(&cfg.check, |what| progress.show(0.0, what));
     progress.step("check series");
-    let regions =
-        crate::regions_series::regions_runs(&cfg.regions_k, seed, cfg.regions_reps, |what| {
-            progress.show(0.0, what)
-        });
+    let regions = crate::regions_series::regions_runs(
+        &cfg.regions_k,
+        &cfg.regions_m,
+        seed,
+        cfg.regions_reps,
+        |what| progress.show(0.0, what),
+    );
     progress.step("regions series");
     progress.show(0.0, "probes");
     let pred = classroom_predicate();

@@ -1,9 +1,13 @@
 //! `penumbra bench`, the regions series: the time of `penumbra regions`
 //! (`penumbra::regions::scene_regions`, the floor) against the number of
-//! occluders k, with the fitted exponent. The workload is the bench's boxes
-//! family (`testing::families::boxes_scene`: k axis-aligned boxes of random
-//! size over a floor, a diagonal segment light), so the total complexity
-//! is n = 8 k and this series measures k and n together.
+//! occluders k and against the number of vertices n at a fixed k, with the
+//! fitted exponents. The series against k ("occluders") is the bench's
+//! boxes family (`testing::families::boxes_scene`: k axis-aligned boxes of
+//! random size over a floor, a diagonal segment light), so the total
+//! complexity is n = 8 k and it measures k and n together. The series
+//! against n ("vertices") is [`VERTICES_K`] hulls of m points each
+//! (`testing::families::hulls_scene_of`: the same positions, sizes and
+//! light for every m), n = k m.
 //!
 //! Each run is timed on the bench's thread as the least of `reps` runs. A
 //! run that fails (a configuration the method does not support) is listed
@@ -15,9 +19,12 @@ use penumbra::shadow::PointClass;
 use penumbra::Scene;
 use std::time::{Duration, Instant};
 
+/// The occluder count of the series against the vertices.
+pub const VERTICES_K: usize = 2;
+
 /// One run of the series.
 pub struct RegionsRun {
-    /// The workload ("occluders").
+    /// The workload ("occluders" or "vertices").
     pub series: &'static str,
     /// Occluders k.
     pub occluders: usize,
@@ -76,19 +83,26 @@ fn run(
     }
 }
 
-/// Boxes scenes of `ks` occluders (from `seed`), each timed as the least
-/// of `reps` runs.
+/// Boxes scenes of `ks` occluders, then [`VERTICES_K`] hulls of each of
+/// `points` points (all from `seed`), each timed as the least of `reps`
+/// runs.
 pub fn regions_runs(
     ks: &[usize],
+    points: &[usize],
     seed: u64,
     reps: usize,
     mut show: impl FnMut(&str),
 ) -> Result<Vec<RegionsRun>, String> {
+    use penumbra::testing::families::{boxes_scene, hulls_scene_of};
     let mut out = Vec::new();
     for &k in ks {
-        let desc = penumbra::testing::families::boxes_scene(k, seed);
-        let scene = Scene::from_desc(&desc).map_err(|p| format!("{p:?}"))?;
+        let scene = Scene::from_desc(&boxes_scene(k, seed)).map_err(|p| format!("{p:?}"))?;
         out.push(run("occluders", &scene, reps, &mut show));
+    }
+    for &m in points {
+        let desc = hulls_scene_of(VERTICES_K, m, seed);
+        let scene = Scene::from_desc(&desc).map_err(|p| format!("{p:?}"))?;
+        out.push(run("vertices", &scene, reps, &mut show));
     }
     Ok(out)
 }

@@ -35,8 +35,9 @@ thread_local! {
     static SCAN: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
 }
 
-/// Tests only: runs `f` with every search of this thread a plain scan.
-#[cfg(test)]
+/// Tests only: runs `f` with every search of this thread a plain scan
+/// (used by the property tests).
+#[cfg(all(test, feature = "proptest"))]
 pub(crate) fn scanning<T>(f: impl FnOnce() -> T) -> T {
     SCAN.with(|s| s.set(true));
     let out = f();

@@ -596,6 +596,14 @@ pub fn boxes_scene(n: usize, seed: u64) -> SceneDesc {
 /// coordinates); y and z stay binary64. The light spans the grid from
 /// above.
 pub fn hulls_scene(n: usize, seed: u64) -> SceneDesc {
+    hulls_scene_of(n, 22, seed)
+}
+
+/// [`hulls_scene`] with hulls of `points` points each (at least 4; the
+/// same occluder positions, sizes and light for every `points`): the
+/// regions bench's series against the vertices at a fixed occluder count.
+pub fn hulls_scene_of(n: usize, points: usize, seed: u64) -> SceneDesc {
+    let points = points.max(4);
     let mut r = Rng::new(seed, "hulls");
     let side = (n as f64).sqrt().ceil().max(1.0) as i64;
     let half = side; // cells 2 apart: the grid spans [-side, side]
@@ -608,9 +616,9 @@ pub fn hulls_scene(n: usize, seed: u64) -> SceneDesc {
             let radius = r.unit(0.4, 0.7);
             let turn = r.unit(0.0, std::f64::consts::TAU);
             let z0 = r.unit(2.0, 4.0);
-            let pts: Vec<P3> = (0..22)
+            let pts: Vec<P3> = (0..points)
                 .map(|k| {
-                    let z = 1.0 - (2.0 * k as f64 + 1.0) / 22.0;
+                    let z = 1.0 - (2.0 * k as f64 + 1.0) / points as f64;
                     let ring = (1.0 - z * z).sqrt();
                     let phi = turn + k as f64 * 2.399_963_229_728_653;
                     let (x, y) = (radius * ring * phi.cos(), radius * ring * phi.sin());
@@ -810,6 +818,31 @@ fn distinct_light(l: (P3, P3)) -> (P3, P3) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every point of a `hulls_scene_of` hull is a vertex of it (points of
+    /// a sphere, all extreme), the occluders sit where `hulls_scene` puts
+    /// them whatever the point count, and 22 points is `hulls_scene`.
+    #[test]
+    fn hulls_of_m_points_have_m_vertices_in_the_same_places() {
+        let centre = |d: &SceneDesc, i: usize| {
+            let vs = &d.occluders[i].vertices;
+            let n = Rational::from_integer((vs.len() as i64).into());
+            let sum = |k: usize| vs.iter().map(|v| v[k].clone()).sum::<Rational>() / &n;
+            (sum(0).round(), sum(1).round())
+        };
+        let base = hulls_scene(3, 5);
+        for m in [4, 6, 12, 32] {
+            let d = hulls_scene_of(3, m, 5);
+            assert_eq!(d.occluders.len(), 3);
+            assert_eq!(d.light.q1, base.light.q1);
+            for (i, o) in d.occluders.iter().enumerate() {
+                assert_eq!(o.vertices.len(), m, "{m} points, hull {i}");
+                assert_eq!(centre(&d, i), centre(&base, i), "{m} points, hull {i}");
+            }
+        }
+        let d22 = hulls_scene_of(3, 22, 5);
+        assert_eq!(d22.occluders[2].vertices, base.occluders[2].vertices);
+    }
 
     #[test]
     fn names_are_unique_and_found() {
