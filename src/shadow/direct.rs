@@ -435,27 +435,15 @@ mod tests {
             vec![vec![0, 2, 1], vec![0, 1, 3], vec![0, 3, 2], vec![1, 2, 3]],
         )
         .unwrap();
-        let cube = ConvexPolyhedron::from_f64(
-            &[
-                [0.0, 0.0, 0.0],
-                [2.0, 0.0, 0.0],
-                [2.0, 2.0, 0.0],
-                [0.0, 2.0, 0.0],
-                [0.0, 0.0, 2.0],
-                [2.0, 0.0, 2.0],
-                [2.0, 2.0, 2.0],
-                [0.0, 2.0, 2.0],
-            ],
-            vec![
-                vec![0, 3, 2, 1],
-                vec![4, 5, 6, 7],
-                vec![0, 1, 5, 4],
-                vec![1, 2, 6, 5],
-                vec![2, 3, 7, 6],
-                vec![3, 0, 4, 7],
-            ],
-        )
-        .unwrap();
+        let two = || Rational::from_integer(2.into());
+        let zero = || Rational::from_integer(0.into());
+        let desc =
+            crate::testing::families::cuboid([zero(), zero(), zero()], [two(), two(), two()]);
+        let corners = desc
+            .vertices
+            .iter()
+            .map(|v| Point3::new(v[0].clone(), v[1].clone(), v[2].clone()));
+        let cube = ConvexPolyhedron::new(corners.collect(), desc.faces).unwrap();
         let mut next = crate::rng::small_ints(17);
         let mut met = [0usize; 2];
         for poly in [&tetra, &cube] {

@@ -29,11 +29,12 @@
 //! area must lie within four standard deviations of the certified area.
 
 use crate::io::number::nearest_f64;
-use crate::kernel::{Point2, Rational};
+use crate::kernel::{next_down as down, next_up as up, Point2, Rational};
 use crate::model::contains;
 use crate::model::scene::Scene;
 use crate::regions::algebraic::Real;
 use crate::regions::{closure_class, Location, ReceiverRegions};
+use crate::rng::SplitMix64;
 use crate::shadow::{PointClass, PointClassifier};
 use std::collections::HashSet;
 use std::fmt;
@@ -199,39 +200,13 @@ impl fmt::Display for CheckReport {
     }
 }
 
-/// A small splitmix generator (deterministic).
-struct Mix(u64);
+/// The crate's generator, with draws of binary64 values in `[lo, hi]`.
+struct Mix(SplitMix64);
 
 impl Mix {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-
-    /// A binary64 value in [lo, hi].
     fn unit(&mut self, lo: f64, hi: f64) -> f64 {
-        let t = (self.next() >> 11) as f64 / (1u64 << 53) as f64;
-        (lo + (hi - lo) * t).clamp(lo, hi)
+        (lo + (hi - lo) * self.0.next_f64()).clamp(lo, hi)
     }
-}
-
-/// The next binary64 value above a finite `x`.
-fn up(x: f64) -> f64 {
-    if x == 0.0 {
-        f64::from_bits(1)
-    } else if x > 0.0 {
-        f64::from_bits(x.to_bits() + 1)
-    } else {
-        f64::from_bits(x.to_bits() - 1)
-    }
-}
-
-/// The next binary64 value below a finite `x`.
-fn down(x: f64) -> f64 {
-    -up(-x)
 }
 
 fn rat(v: f64) -> Rational {
@@ -509,7 +484,9 @@ pub fn check_receiver(
     };
     let bbox = bounding_box(&rec.polygon);
     let window = shadow_window(r, bbox);
-    let mut rng = Mix(opts.seed ^ (r.receiver as u64).wrapping_mul(0x1234_5678_9abc_def1));
+    let mut rng = Mix(SplitMix64(
+        opts.seed ^ (r.receiver as u64).wrapping_mul(0x1234_5678_9abc_def1),
+    ));
     for w in [Some(bbox), window].into_iter().flatten() {
         for _ in 0..opts.random {
             let c = Point2::new(rat(rng.unit(w.u.0, w.u.1)), rat(rng.unit(w.v.0, w.v.1)));
