@@ -793,13 +793,8 @@ mod tests {
     /// enclosures are not points), with many exact ties: collinear
     /// triples, repeated points, touching segments.
     fn points(seed: u64, n: usize) -> Vec<P2> {
-        let mut s = seed.max(1);
-        let mut next = move || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s % 7) as i64 - 3
-        };
+        let mut draw = crate::rng::small_ints(seed);
+        let mut next = move || draw(7) - 3;
         (0..n)
             .map(|_| P2::new(Rational::new(next().into(), 3.into()), rat(next())))
             .collect()

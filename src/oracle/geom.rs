@@ -517,13 +517,8 @@ mod tests {
     fn lowest_terms_products_agree_with_the_library() {
         // numerators and denominators compared, not only values: the
         // results are built with `new_raw` and must already be reduced
-        let mut seed = 0x5eed_u64;
-        let mut next = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            seed
-        };
+        let mut rng = crate::rng::SplitMix64(0x5eed);
+        let mut next = || rng.next_u64();
         let big = |k: u64| num_bigint::BigInt::from(3u32).pow(40 + (k % 60) as u32);
         let mut values = vec![rat(0), rat(1), rat(-7), Rational::new(6.into(), 35.into())];
         for _ in 0..30 {

@@ -655,19 +655,11 @@ mod tests {
     /// Self-intersecting loops: integer points around the square
     /// [0,8]^2, in a shuffled order.
     fn tangled_loops(count: usize) -> Vec<Vec<P2>> {
-        let mut seed = 0x7a9e_u64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            seed
-        };
+        let mut next = crate::rng::small_ints(0x7a9e);
         (0..count)
             .map(|k| {
                 let n = 4 + k % 9;
-                let mut pts: Vec<P2> = (0..n)
-                    .map(|_| p((next() % 13) as i64 - 2, (next() % 13) as i64 - 2))
-                    .collect();
+                let mut pts: Vec<P2> = (0..n).map(|_| p(next(13) - 2, next(13) - 2)).collect();
                 pts.dedup();
                 pts
             })

@@ -535,13 +535,8 @@ mod tests {
         // the shortcut of a decomposition without areas (edge pieces
         // counted on the vertices' abscissae) stops exactly the loops the
         // full count stops, and changes nothing else
-        let mut seed = 0x51ab_u64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed % 23) as i64 - 6
-        };
+        let mut draw = crate::rng::small_ints(0x51ab);
+        let mut next = move || draw(23) - 6;
         let square = vec![
             P2::new(rat(0), rat(0)),
             P2::new(rat(8), rat(0)),
@@ -713,16 +708,9 @@ mod tests {
             vec![p(30, 30), p(40, 30), p(35, 40)],            // disjoint
             vec![p(-5, -5), p(30, -5), p(30, 30), p(-5, 30)], // contains E
         ];
-        let mut seed = 7u64;
+        let mut draw = crate::rng::small_ints(7);
         for k in 0..40 {
-            let radii: Vec<i64> = (0..(5 + k % 9))
-                .map(|_| {
-                    seed ^= seed << 13;
-                    seed ^= seed >> 7;
-                    seed ^= seed << 17;
-                    2 + (seed % 9) as i64
-                })
-                .collect();
+            let radii: Vec<i64> = (0..(5 + k % 9)).map(|_| 2 + draw(9)).collect();
             cands.push(star((k % 7 - 1, k / 7), &radii, k % 3 == 0));
         }
         let simple = |c: &[P2]| {
@@ -757,19 +745,11 @@ mod tests {
     /// Self-intersecting loops of integer points in [-2, 10]^2, in a
     /// scrambled order.
     fn scrambled(count: usize, seed: u64) -> Vec<Vec<P2>> {
-        let mut s = seed;
-        let mut next = move || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            s
-        };
+        let mut next = crate::rng::small_ints(seed);
         (0..count)
             .map(|k| {
                 let n = 5 + k % 11;
-                let mut v: Vec<P2> = (0..n)
-                    .map(|_| p((next() % 13) as i64 - 2, (next() % 13) as i64 - 2))
-                    .collect();
+                let mut v: Vec<P2> = (0..n).map(|_| p(next(13) - 2, next(13) - 2)).collect();
                 v.dedup();
                 v
             })
