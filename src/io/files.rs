@@ -101,6 +101,7 @@ fn is_special(path: &Path) -> bool {
 /// in place after the renames. The message names the path at fault.
 pub fn write_all(files: &[(&str, &[u8])]) -> Result<(), String> {
     let mut written: Vec<(PathBuf, PathBuf, &str)> = Vec::new();
+    let mut in_place: Vec<(&str, &[u8])> = Vec::new();
     let cleanup = |written: &[(PathBuf, PathBuf, &str)]| {
         for (t, _, _) in written {
             let _ = std::fs::remove_file(t);
@@ -111,6 +112,7 @@ pub fn write_all(files: &[(&str, &[u8])]) -> Result<(), String> {
             continue;
         }
         let Target::Replace { tmp, path } = target(Path::new(p)) else {
+            in_place.push((p, bytes));
             continue;
         };
         if let Err(e) = std::fs::write(&tmp, bytes) {
@@ -126,10 +128,8 @@ pub fn write_all(files: &[(&str, &[u8])]) -> Result<(), String> {
             return Err(format!("{p}: {e}"));
         }
     }
-    for &(p, bytes) in files {
-        if p != "-" && is_special(Path::new(p)) {
-            std::fs::write(p, bytes).map_err(|e| format!("{p}: {e}"))?;
-        }
+    for (p, bytes) in in_place {
+        std::fs::write(p, bytes).map_err(|e| format!("{p}: {e}"))?;
     }
     for &(p, bytes) in files {
         if p == "-" {
