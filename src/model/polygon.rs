@@ -33,40 +33,59 @@ pub fn twice_signed_area<N: Scalar>(pts: &[Point2<N>]) -> N {
 /// degenerate) into the canonical shape described in the module docs,
 /// starting at its lexicographically smallest chart point.
 pub fn simplify_convex<N: Scalar>(pts: &[Point2<N>]) -> Vec<Point2<N>> {
-    let mut v: Vec<Point2<N>> = Vec::with_capacity(pts.len());
-    for p in pts {
-        if v.last() != Some(p) {
-            v.push(p.clone());
+    simplified_indices(pts)
+        .into_iter()
+        .map(|i| pts[i].clone())
+        .collect()
+}
+
+/// [`simplify_convex`] as the indices into `pts` of the points it keeps, in
+/// its order (of equal points, the first of a run is kept): the shadow
+/// pipeline follows its vertices through it to know where each comes from
+/// (`crate::shadow::origins`).
+pub fn simplified_indices<N: Scalar>(pts: &[Point2<N>]) -> Vec<usize> {
+    let mut v: Vec<usize> = Vec::with_capacity(pts.len());
+    for (i, p) in pts.iter().enumerate() {
+        if v.last().map(|&j| &pts[j]) != Some(p) {
+            v.push(i);
         }
     }
-    while v.len() > 1 && v.first() == v.last() {
+    while v.len() > 1 && pts[v[0]] == pts[v[v.len() - 1]] {
         v.pop();
     }
+    let lex = |a: usize, b: usize| pts[a].lex_cmp(&pts[b]);
     if v.len() <= 2 {
-        v.sort_by(|a, b| a.lex_cmp(b));
+        v.sort_by(|&a, &b| lex(a, b));
         return v;
     }
     // The orientation of a convex cycle is the sign of any turn that is not
     // straight (all turns of a convex cycle agree or are zero); it equals the
     // sign of the area, which would be a long sum of products to decide.
     let n = v.len();
+    let turn = |v: &[usize], i: usize| {
+        let n = v.len();
+        orient2d(&pts[v[(i + n - 1) % n]], &pts[v[i]], &pts[v[(i + 1) % n]])
+    };
     let area = (0..n)
-        .map(|i| orient2d(&v[(i + n - 1) % n], &v[i], &v[(i + 1) % n]))
+        .map(|i| turn(&v, i))
         .find(|&s| s != Sign::Zero)
         .unwrap_or(Sign::Zero);
     if area == Sign::Zero {
         // All collinear (a convex cycle of zero area): keep the extremes.
-        let mut lo = v[0].clone();
-        let mut hi = v[0].clone();
-        for p in &v {
-            if p.lex_cmp(&lo).is_lt() {
-                lo = p.clone();
+        let (mut lo, mut hi) = (v[0], v[0]);
+        for &p in &v {
+            if lex(p, lo).is_lt() {
+                lo = p;
             }
-            if p.lex_cmp(&hi).is_gt() {
-                hi = p.clone();
+            if lex(p, hi).is_gt() {
+                hi = p;
             }
         }
-        return if lo == hi { vec![lo] } else { vec![lo, hi] };
+        return if pts[lo] == pts[hi] {
+            vec![lo]
+        } else {
+            vec![lo, hi]
+        };
     }
     if area == Sign::Negative {
         v.reverse();
@@ -75,24 +94,16 @@ pub fn simplify_convex<N: Scalar>(pts: &[Point2<N>]) -> Vec<Point2<N>> {
     let mut changed = true;
     while changed && v.len() >= 3 {
         changed = false;
-        let n = v.len();
-        let mut keep = Vec::with_capacity(n);
-        for i in 0..n {
-            let prev = &v[(i + n - 1) % n];
-            let next = &v[(i + 1) % n];
-            if orient2d(prev, &v[i], next) == Sign::Zero {
+        for i in 0..v.len() {
+            if turn(&v, i) == Sign::Zero {
                 changed = true;
                 // drop v[i]; the next test sees the reduced cycle
-                keep.extend(v[i + 1..].iter().cloned());
+                v.remove(i);
                 break;
             }
-            keep.push(v[i].clone());
-        }
-        if changed {
-            v = keep;
         }
     }
-    if let Some(k) = (0..v.len()).min_by(|&a, &b| v[a].lex_cmp(&v[b])) {
+    if let Some(k) = (0..v.len()).min_by(|&a, &b| lex(v[a], v[b])) {
         v.rotate_left(k);
     }
     v

@@ -17,7 +17,7 @@
 
 use crate::kernel::constructions::line_intersection;
 use crate::kernel::{orient2d, Point2, Scalar, Sign};
-use crate::model::polygon::simplify_convex;
+use crate::model::polygon::{simplified_indices, simplify_convex};
 
 /// Clips `subject` to the closed half-plane left of the directed line `a -> b`.
 pub fn clip_half_plane<N: Scalar>(
@@ -47,12 +47,22 @@ pub fn clip_half_plane<N: Scalar>(
 }
 
 /// The original line an edge of the working polygon lies on.
-#[derive(Clone, Copy)]
-enum Line {
-    /// Edge `i -> i + 1` of the (simplified) subject.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Line {
+    /// Edge `i -> i + 1` of the (canonical) subject.
     Subject(usize),
     /// Edge `i -> i + 1` of the clipper.
     Clipper(usize),
+}
+
+/// Where a vertex of [`intersect_traced`]'s result comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ClipVertex {
+    /// Vertex `i` of the subject.
+    Subject(usize),
+    /// `line_intersection(p, q, a, b)` of the line's ends `p, q` and the
+    /// clipper's edge `a = clipper[i], b = clipper[i + 1]`.
+    Meet(Line, usize),
 }
 
 /// The intersection of two convex regions; `clipper` must be a polygon with at
@@ -73,12 +83,24 @@ pub fn intersect_convex<N: Scalar>(subject: &[Point2<N>], clipper: &[Point2<N>])
 /// (as [`simplify_convex`], the convex hull and the intersections return
 /// it), which saves simplifying it again.
 pub fn intersect_canonical<N: Scalar>(base: &[Point2<N>], clipper: &[Point2<N>]) -> Vec<Point2<N>> {
+    intersect_traced(base, clipper).0
+}
+
+/// [`intersect_canonical`], with where each vertex of the result comes from
+/// (a vertex of `base`, or the meet of an original line with a clipper
+/// edge): the pipeline rebuilds its output loops from that record
+/// (`crate::shadow::origins`).
+pub fn intersect_traced<N: Scalar>(
+    base: &[Point2<N>],
+    clipper: &[Point2<N>],
+) -> (Vec<Point2<N>>, Vec<ClipVertex>) {
     let (nb, m) = (base.len(), clipper.len());
     let ends = |l: Line| match l {
         Line::Subject(i) => (&base[i], &base[(i + 1) % nb]),
         Line::Clipper(i) => (&clipper[i], &clipper[(i + 1) % m]),
     };
     let mut verts: Vec<Point2<N>> = base.to_vec();
+    let mut from: Vec<ClipVertex> = (0..nb).map(ClipVertex::Subject).collect();
     let mut lines: Vec<Line> = (0..nb).map(Line::Subject).collect();
     for i in 0..m {
         if verts.is_empty() {
@@ -91,11 +113,13 @@ pub fn intersect_canonical<N: Scalar>(base: &[Point2<N>], clipper: &[Point2<N>])
         let n = verts.len();
         let signs: Vec<Sign> = verts.iter().map(|v| orient2d(a, b, v)).collect();
         let mut next_verts = Vec::with_capacity(n + 1);
+        let mut next_from = Vec::with_capacity(n + 1);
         let mut next_lines = Vec::with_capacity(n + 1);
         for k in 0..n {
             let (sc, sn) = (signs[k], signs[(k + 1) % n]);
             if sc != Sign::Negative {
                 next_verts.push(verts[k].clone());
+                next_from.push(from[k]);
                 // Leaving a kept vertex: along the edge's line, unless the
                 // edge leaves the half-plane right here (then along the
                 // clipping line).
@@ -111,6 +135,7 @@ pub fn intersect_canonical<N: Scalar>(base: &[Point2<N>], clipper: &[Point2<N>])
                 let (p, q) = ends(lines[k]);
                 if let Some(x) = line_intersection(p, q, a, b) {
                     next_verts.push(x);
+                    next_from.push(ClipVertex::Meet(lines[k], i));
                     // Leaving the half-plane: along the clipping line;
                     // entering it: along the edge's line.
                     next_lines.push(if sc == Sign::Positive {
@@ -122,9 +147,12 @@ pub fn intersect_canonical<N: Scalar>(base: &[Point2<N>], clipper: &[Point2<N>])
             }
         }
         verts = next_verts;
+        from = next_from;
         lines = next_lines;
     }
-    simplify_convex(&verts)
+    let kept = simplified_indices(&verts);
+    let points = kept.iter().map(|&k| verts[k].clone()).collect();
+    (points, kept.into_iter().map(|k| from[k]).collect())
 }
 
 #[cfg(test)]

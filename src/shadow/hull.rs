@@ -12,31 +12,47 @@ use crate::kernel::{orient2d, Point2, Scalar, Sign};
 
 /// The convex hull of `points`.
 pub fn convex_hull<N: Scalar>(points: &[Point2<N>]) -> Vec<Point2<N>> {
-    let mut pts: Vec<Point2<N>> = points.to_vec();
-    pts.sort_by(|a, b| a.lex_cmp(b));
-    pts.dedup();
+    hull_indices(points)
+        .into_iter()
+        .map(|i| points[i].clone())
+        .collect()
+}
+
+/// [`convex_hull`] as indices into `points` (of equal points, the one that
+/// comes first in `points` stands for all): the pipeline follows the hull's
+/// vertices back to the occluder vertices they are images of
+/// (`crate::shadow::origins`).
+pub fn hull_indices<N: Scalar>(points: &[Point2<N>]) -> Vec<usize> {
+    let mut pts: Vec<usize> = (0..points.len()).collect();
+    // (a stable sort: equal points keep their order, so dedup keeps the first)
+    pts.sort_by(|&a, &b| points[a].lex_cmp(&points[b]));
+    pts.dedup_by(|a, b| points[*a] == points[*b]);
     if pts.len() <= 2 {
         return pts;
     }
-    let mut hull: Vec<Point2<N>> = Vec::with_capacity(2 * pts.len());
+    let mut hull: Vec<usize> = Vec::with_capacity(2 * pts.len());
     for pass in 0..2 {
         let start = hull.len();
-        let iter: Box<dyn Iterator<Item = &Point2<N>>> = if pass == 0 {
+        let iter: Box<dyn Iterator<Item = &usize>> = if pass == 0 {
             Box::new(pts.iter())
         } else {
             Box::new(pts.iter().rev())
         };
-        for p in iter {
+        for &p in iter {
             while hull.len() >= start + 2
-                && orient2d(&hull[hull.len() - 2], &hull[hull.len() - 1], p) != Sign::Positive
+                && orient2d(
+                    &points[hull[hull.len() - 2]],
+                    &points[hull[hull.len() - 1]],
+                    &points[p],
+                ) != Sign::Positive
             {
                 hull.pop();
             }
-            hull.push(p.clone());
+            hull.push(p);
         }
         hull.pop(); // the last point starts the other chain
     }
-    if hull.len() == 2 && hull[0] == hull[1] {
+    if hull.len() == 2 && points[hull[0]] == points[hull[1]] {
         hull.pop();
     }
     hull

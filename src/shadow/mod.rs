@@ -26,6 +26,7 @@ pub(crate) mod clip;
 pub(crate) mod direct;
 pub(crate) mod halfplanes;
 pub(crate) mod hull;
+pub(crate) mod origins;
 pub(crate) mod pipeline;
 pub(crate) mod projection;
 pub(crate) mod silhouette;

@@ -32,12 +32,14 @@
 //! the lexicographically smallest vertex.
 
 use crate::kernel::{Homogeneous2, Point2, Point3, Scalar, Sign};
+use crate::model::polygon::simplified_indices;
 use crate::model::polygon::{region_contains, simplify_convex};
 use crate::model::polyhedron::ConvexPolyhedron;
 use crate::model::scene::{Light, Receiver, Scene};
-use crate::shadow::clip::{intersect_canonical, intersect_convex};
+use crate::shadow::clip::{intersect_traced, ClipVertex};
 use crate::shadow::halfplanes::{arrangement_box, clip_all, traces, HalfPlane};
-use crate::shadow::hull::convex_hull;
+use crate::shadow::hull::hull_indices;
+use crate::shadow::origins::{through_clip, LoopOrigins, Origin};
 use crate::shadow::projection::{project_contour, regime, ProjectedContour, Regime};
 use crate::shadow::silhouette::{silhouette, Silhouette, SilhouetteError};
 use crate::shadow::strings::{string_loops, StringError, StringInput};
@@ -362,7 +364,22 @@ pub fn pair_shadow<N: Scalar>(
     view: &OccluderView<N>,
     options: impl Into<PairOptions>,
 ) -> Result<PairShadow<N>, ShadowError> {
-    let options = options.into();
+    pair_shadow_traced(scene, ri, oi, view, options.into(), false).map(|(p, _)| p)
+}
+
+/// [`pair_shadow`], and with `trace`, where the vertices of its clipped
+/// loops come from when the pair took the common path (the projection
+/// regime, both light ends lit, [`Construction::HullIntersection`], no
+/// detail; `None` otherwise): `crate::shadow::origins`.
+pub(crate) fn pair_shadow_traced<N: Scalar>(
+    scene: &Scene<N>,
+    ri: usize,
+    oi: usize,
+    view: &OccluderView<N>,
+    options: PairOptions,
+    trace: bool,
+) -> Result<(PairShadow<N>, Option<LoopOrigins>), ShadowError> {
+    let untraced = |p: PairShadow<N>| (p, None);
     let rec = &scene.receivers[ri];
     let poly = &scene.occluders[oi].polyhedron;
     let (q1, q2) = (&scene.light.q1, &scene.light.q2);
@@ -370,28 +387,28 @@ pub fn pair_shadow<N: Scalar>(
     let (h1, h2) = (plane.eval(q1), plane.eval(q2));
     let lit = |h: &N| h.sign() == Sign::Positive;
     if !lit(&h1) && !lit(&h2) {
-        return Ok(empty_pair(ri, oi, Case::FacingAway, None));
+        return Ok(untraced(empty_pair(ri, oi, Case::FacingAway, None)));
     }
     if let Some(bp) = separating(&view.volumes.penumbra, &rec.vertices) {
         let reason = format!(
             "the receiver lies outside the penumbra volume plane {:?}",
             bp.source
         );
-        return Ok(empty_pair(ri, oi, Case::None, Some(reason)));
+        return Ok(untraced(empty_pair(ri, oi, Case::None, Some(reason))));
     }
     if !lit(&h1) || !lit(&h2) {
-        return clipped_light_pair(scene, ri, oi, &h1, &h2);
+        return clipped_light_pair(scene, ri, oi, &h1, &h2).map(untraced);
     }
     match regime(&rec.chart, poly, q1, q2) {
         Regime::Behind => {
             let reason = "the occluder lies strictly behind the receiver plane".to_string();
-            Ok(empty_pair(ri, oi, Case::None, Some(reason)))
+            Ok(untraced(empty_pair(ri, oi, Case::None, Some(reason))))
         }
-        Regime::Outside(_) => Ok(volume_pair(rec, ri, oi, &view.volumes, q1 == q2)),
+        Regime::Outside(_) => Ok(untraced(volume_pair(rec, ri, oi, &view.volumes, q1 == q2))),
         Regime::Projection if options.construction == Construction::Volumes => {
-            Ok(volume_pair(rec, ri, oi, &view.volumes, q1 == q2))
+            Ok(untraced(volume_pair(rec, ri, oi, &view.volumes, q1 == q2)))
         }
-        Regime::Projection => projection_pair(scene, ri, oi, view, options, &h1, &h2),
+        Regime::Projection => projection_pair(scene, ri, oi, view, options, &h1, &h2, trace),
     }
 }
 
@@ -447,7 +464,7 @@ pub(crate) fn pair_shadow_recomputed<N: Scalar>(
             penumbra: Vec::new(),
         },
     };
-    projection_pair(scene, ri, oi, &view, options, &h1, &h2)
+    projection_pair(scene, ri, oi, &view, options, &h1, &h2, false).map(|(p, _)| p)
 }
 
 /// A pair whose light segment reaches the receiver plane: the light is
@@ -552,7 +569,7 @@ fn pair_case(
 
 /// A pair with its clipped chart loops (dropped when the case is `None`)
 /// lifted to space, without the unclipped detail.
-fn loops_pair<N: Scalar>(
+pub(crate) fn loops_pair<N: Scalar>(
     rec: &Receiver<N>,
     ri: usize,
     oi: usize,
@@ -578,7 +595,10 @@ fn loops_pair<N: Scalar>(
     }
 }
 
-/// Loops by the seed's projection method (inside the projection regime).
+/// Loops by the seed's projection method (inside the projection regime);
+/// with `trace`, and on the hull-and-intersection construction without the
+/// detail, also where each vertex of the clipped loops comes from.
+#[allow(clippy::too_many_arguments)]
 fn projection_pair<N: Scalar>(
     scene: &Scene<N>,
     ri: usize,
@@ -587,7 +607,8 @@ fn projection_pair<N: Scalar>(
     options: PairOptions,
     h1: &N,
     h2: &N,
-) -> Result<PairShadow<N>, ShadowError> {
+    trace: bool,
+) -> Result<(PairShadow<N>, Option<LoopOrigins>), ShadowError> {
     let construction = options.construction;
     let rec = &scene.receivers[ri];
     let poly = &scene.occluders[oi].polyhedron;
@@ -599,6 +620,10 @@ fn projection_pair<N: Scalar>(
     let c1 = project_contour(&rec.chart, poly, &view.sil1, q1).ok_or_else(proj_err)?;
     let c2 = project_contour(&rec.chart, poly, &view.sil2, q2).ok_or_else(proj_err)?;
     let point_light = q1 == q2;
+    let hull_path = !point_light && construction == Construction::HullIntersection;
+    // (the hull's and the intersection's vertices by where they come from:
+    // hull indices into C1' then C2'; C1' as the intersection's subject)
+    let mut traced: Option<(Vec<usize>, Vec<usize>, Vec<ClipVertex>)> = None;
     let (pen, umb) = if point_light {
         (c1.points.clone(), c1.points.clone())
     } else if construction == Construction::Strings {
@@ -618,18 +643,55 @@ fn projection_pair<N: Scalar>(
     } else {
         let mut all = c1.points.clone();
         all.extend(c2.points.iter().cloned());
-        (convex_hull(&all), intersect_convex(&c1.points, &c2.points))
+        let hull = hull_indices(&all);
+        let pen = hull.iter().map(|&i| all[i].clone()).collect();
+        let subject = simplified_indices(&c1.points);
+        let base: Vec<Point2<N>> = subject.iter().map(|&i| c1.points[i].clone()).collect();
+        let (umb, umb_from) = intersect_traced(&base, &c2.points);
+        traced = Some((hull, subject, umb_from));
+        (pen, umb)
     };
     // The loops in canonical shape: the hull and the intersection have it
     // already; the other constructions' loops are simplified (once).
     let umb_len = umb.len();
-    let (pen, umb) = if !point_light && construction == Construction::HullIntersection {
+    let (pen, umb) = if hull_path {
         (pen, umb)
     } else {
         (simplify_convex(&pen), simplify_convex(&umb))
     };
-    let pen_clip = intersect_canonical(&pen, &rec.polygon);
-    let umb_clip = intersect_canonical(&umb, &rec.polygon);
+    let (pen_clip, pen_from) = intersect_traced(&pen, &rec.polygon);
+    let (umb_clip, umb_from) = intersect_traced(&umb, &rec.polygon);
+    let origins = match traced {
+        Some((hull, subject, umb_from0)) if trace && !options.detail => {
+            let image = |end: u8, k: usize| {
+                let c = if end == 0 { &c1 } else { &c2 };
+                Origin::Image {
+                    end,
+                    vertex: c.sources[k],
+                }
+            };
+            let n1 = c1.points.len();
+            let pen_o: Vec<Origin> = hull
+                .iter()
+                .map(|&i| {
+                    if i < n1 {
+                        image(0, i)
+                    } else {
+                        image(1, i - n1)
+                    }
+                })
+                .collect();
+            let base_o: Vec<Origin> = subject.iter().map(|&i| image(0, i)).collect();
+            let umb_o = through_clip(&umb_from0, &base_o, c2.points.len(), |i| image(1, i));
+            let m = rec.polygon.len();
+            let receiver = Origin::Receiver;
+            Some(LoopOrigins {
+                penumbra: through_clip(&pen_from, &pen_o, m, receiver),
+                umbra: through_clip(&umb_from, &umb_o, m, receiver),
+            })
+        }
+        _ => None,
+    };
     let case = pair_case(pen_clip.is_empty(), point_light, || {
         (
             region_contains(&c1.points, &c2.points) || region_contains(&c2.points, &c1.points),
@@ -643,7 +705,7 @@ fn projection_pair<N: Scalar>(
         penumbra: pen,
         umbra: umb,
     });
-    Ok(pair)
+    Ok((pair, origins))
 }
 
 /// O, where the light's line meets the receiver plane, in homogeneous chart

@@ -17,9 +17,10 @@
 
 use crate::kernel::{certified, Deferred, Scalar};
 use crate::model::scene::Scene;
+use crate::shadow::origins::{rebuild, LoopOrigins};
 use crate::shadow::pipeline::{
-    occluder_view, pair_shadow, pair_shadow_recomputed, OccluderView, PairOptions, PairShadow,
-    ShadowError,
+    occluder_view, pair_shadow, pair_shadow_recomputed, pair_shadow_traced, OccluderView,
+    PairOptions, PairShadow, ShadowError,
 };
 use crate::shadow::silhouette::Silhouette;
 use std::cell::Cell;
@@ -163,12 +164,15 @@ fn block_pairs<N: Scalar, E: From<ShadowError>>(
             View::Own(v) => v,
             View::Probe(pv) => {
                 if own_views[oi].get().is_none() {
-                    let p = first_pass(|| pair_shadow(&probe, ri, oi, pv, options));
+                    let p = first_pass(|| pair_shadow_traced(&probe, ri, oi, pv, options, true));
                     count_pair(matches!(p, Some(Ok(_))));
-                    if let Some(Ok(p)) = &p {
+                    if let Some(Ok((p, origins))) = p {
                         let shared = || shared.get_or_init(|| Arc::new(scene.geometry()));
-                        let sils = (pv.sil1.clone(), pv.sil2.clone());
-                        return Ok(deferred_pair(p, shared, ri, oi, options, sils));
+                        let redo = match origins {
+                            Some(o) => Redo::Origins(o),
+                            None => Redo::Pair(pv.sil1.clone(), pv.sil2.clone()),
+                        };
+                        return Ok(deferred_pair(&p, shared, ri, oi, options, redo));
                     }
                 }
                 match own_views[oi].get_or_init(|| own_view(oi)) {
@@ -212,28 +216,46 @@ fn indexed<T: Send, E: Send>(
     }
 }
 
+/// How the exact values of a certified first-pass pair are computed.
+enum Redo {
+    /// From where its loops' vertices come from (`crate::shadow::origins`):
+    /// only the output vertices are constructed.
+    Origins(LoopOrigins),
+    /// By running the pair again, with the first pass's silhouettes of the
+    /// occluder (certified, combinatorial: the exact ones).
+    Pair(Silhouette, Silhouette),
+}
+
 /// A certified first-pass pair in the kernel's scalar: the probe's
-/// enclosures, with exact values deferred to a recomputation of the pair
-/// (on the copy of the scene that `scene` gives). A pair without numbers
-/// (no loops: most rejected pairs) needs no recomputation, nor the copy.
-/// `sils` are the first pass's silhouettes of the occluder (certified,
-/// combinatorial: the exact ones), which the recomputation reuses.
+/// enclosures, with exact values deferred to `redo` (on the copy of the
+/// scene that `scene` gives). A pair without numbers (no loops: most
+/// rejected pairs) needs no recomputation, nor the copy.
 fn deferred_pair<'a, N: Scalar>(
     p: &PairShadow<N::Probe>,
     scene: impl FnOnce() -> &'a Arc<Scene<N>>,
     ri: usize,
     oi: usize,
     options: PairOptions,
-    sils: (Silhouette, Silhouette),
+    redo: Redo,
 ) -> PairShadow<N> {
     if p.has_no_numbers() {
         // (no number to map: the closure is never called)
         return p.map(|_| N::zero());
     }
     let scene = Arc::clone(scene());
+    let case = p.case;
     let later = Arc::new(Deferred::new(move || {
         let s = &*scene;
-        let pair = pair_shadow_recomputed(s, ri, oi, options, Some(sils.clone()));
+        let pair = match &redo {
+            Redo::Origins(o) => match rebuild(s, ri, oi, case, o) {
+                Some(pair) => Ok(pair),
+                // (excluded by the certified first pass; see `rebuild`)
+                None => pair_shadow_recomputed(s, ri, oi, options, None),
+            },
+            Redo::Pair(s1, s2) => {
+                pair_shadow_recomputed(s, ri, oi, options, Some((s1.clone(), s2.clone())))
+            }
+        };
         let mut values = Vec::new();
         if let Ok(pair) = pair {
             pair.map(|v| {
