@@ -477,7 +477,7 @@ fn stream_shadow<N: Scalar>(scene: &Scene<N>, construction: Construction, out: &
             scene,
             PairOptions::loops(construction),
             SHADOW_CHUNK,
-            |pairs| doc.pairs(scene, &pairs).map_err(io),
+            |pairs| doc.pairs_owned(scene, pairs).map_err(io),
         )?;
         doc.finish().and_then(|w| w.write_all(b"\n")).map_err(io)
     });

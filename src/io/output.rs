@@ -174,57 +174,74 @@ fn f64_value(v: f64) -> Value {
         .unwrap_or(Value::Null)
 }
 
+/// The numbers of a region as the format writes them: each vertex's exact
+/// coordinates, their nearest binary64 values, the exact squared area and
+/// its nearest square root. (Exact kernels: each coordinate's rational is
+/// taken once, for its string, its binary64 value and the area; the f64
+/// kernel's area is its own rounded arithmetic.)
+struct RegionNumbers {
+    /// The exact strings (`"NaN"` where a scalar has no value).
+    exact: Vec<[String; 3]>,
+    vertices_f64: Vec<[f64; 3]>,
+    area_sq: String,
+    /// `area` as written (0 for a NaN area).
+    area: f64,
+}
+
+impl RegionNumbers {
+    fn of<N: Scalar>(pts: &[Point3<N>]) -> RegionNumbers {
+        let rationals: Option<Vec<Point3<Rational>>> = if N::EXACT {
+            pts.iter().map(Point3::to_rational).collect()
+        } else {
+            None
+        };
+        let (exact, vertices_f64) = match &rationals {
+            Some(e) => (
+                e.iter()
+                    .map(|p| [&p.x, &p.y, &p.z].map(reduced_string))
+                    .collect(),
+                e.iter()
+                    .map(|p| [nearest_f64(&p.x), nearest_f64(&p.y), nearest_f64(&p.z)])
+                    .collect(),
+            ),
+            None => (
+                pts.iter()
+                    .map(|p| [&p.x, &p.y, &p.z].map(exact_string))
+                    .collect(),
+                pts.iter().map(Point3::to_f64).collect(),
+            ),
+        };
+        let a2 = match &rationals {
+            Some(e) => Some(area_squared_exact(e)),
+            None => area_squared(pts).to_rational(),
+        };
+        let (area_sq, area) = match a2 {
+            Some(q) => (reduced_string(&q), sqrt_nearest(&q)),
+            None => ("NaN".to_string(), f64::NAN),
+        };
+        RegionNumbers {
+            exact,
+            vertices_f64,
+            area_sq,
+            area: if area.is_nan() { 0.0 } else { area },
+        }
+    }
+}
+
 /// A region as the format's object.
 pub fn region_json<N: Scalar>(pts: &[Point3<N>]) -> Value {
-    // Exact kernels: each coordinate's rational once, for its string and
-    // for the area. (The f64 kernel's area is its own rounded arithmetic.)
-    let exact: Option<Vec<Point3<Rational>>> = if N::EXACT {
-        pts.iter().map(Point3::to_rational).collect()
-    } else {
-        None
-    };
-    let vertices: Vec<Value> = match &exact {
-        Some(e) => e
-            .iter()
-            .map(|p| {
-                json!([
-                    reduced_string(&p.x),
-                    reduced_string(&p.y),
-                    reduced_string(&p.z)
-                ])
-            })
-            .collect(),
-        None => pts
-            .iter()
-            .map(|p| json!([exact_string(&p.x), exact_string(&p.y), exact_string(&p.z)]))
-            .collect(),
-    };
-    // (from the rationals when there are: the same nearest binary64 values,
-    // without taking each exact value out of the kernel a second time)
-    let f64s: Vec<[f64; 3]> = match &exact {
-        Some(e) => e
-            .iter()
-            .map(|p| [nearest_f64(&p.x), nearest_f64(&p.y), nearest_f64(&p.z)])
-            .collect(),
-        None => pts.iter().map(Point3::to_f64).collect(),
-    };
-    let vertices_f64: Vec<Value> = f64s
+    let r = RegionNumbers::of(pts);
+    let vertices: Vec<Value> = r.exact.iter().map(|c| json!(c)).collect();
+    let vertices_f64: Vec<Value> = r
+        .vertices_f64
         .iter()
         .map(|p| Value::Array(p.iter().map(|&v| f64_value(v)).collect()))
         .collect();
-    let a2 = match &exact {
-        Some(e) => Some(area_squared_exact(e)),
-        None => area_squared(pts).to_rational(),
-    };
-    let (a2s, area) = match a2 {
-        Some(q) => (reduced_string(&q), sqrt_nearest(&q)),
-        None => ("NaN".to_string(), f64::NAN),
-    };
     json!({
         "vertices": vertices,
         "vertices_f64": vertices_f64,
-        "area_sq": a2s,
-        "area": f64_value(if area.is_nan() { 0.0 } else { area }),
+        "area_sq": r.area_sq,
+        "area": f64_value(r.area),
     })
 }
 
@@ -240,6 +257,96 @@ pub fn pair_json<N: Scalar>(scene: &Scene<N>, p: &PairShadow<N>) -> Value {
     m.insert("penumbra".into(), region_json(&p.penumbra));
     m.insert("umbra".into(), region_json(&p.umbra));
     Value::Object(m)
+}
+
+/// The text `pretty::to_pretty_at(&pair_json(scene, p), 2)` gives, written
+/// directly (no value tree, no string per number).
+pub fn pair_text<N: Scalar>(scene: &Scene<N>, p: &PairShadow<N>) -> String {
+    use super::pretty::push_string;
+    let mut out = String::with_capacity(256 + 160 * (p.penumbra.len() + p.umbra.len()));
+    let mut scratch = Vec::with_capacity(32);
+    let (p3, p4, p5) = ("      ", "        ", "          ");
+    out.push_str("{\n");
+    key(&mut out, p3, "receiver");
+    push_string(&scene.receivers[p.receiver].name, &mut out);
+    out.push_str(",\n");
+    key(&mut out, p3, "occluder");
+    push_string(&scene.occluders[p.occluder].name, &mut out);
+    out.push_str(",\n");
+    key(&mut out, p3, "case");
+    push_string(p.case.as_str(), &mut out);
+    out.push_str(",\n");
+    if p.case == Case::Unsupported {
+        key(&mut out, p3, "reason");
+        push_string(p.reason.as_deref().unwrap_or_default(), &mut out);
+        out.push_str(",\n");
+    }
+    let mut number = |v: f64, out: &mut String| {
+        scratch.clear();
+        // (serde_json writes a binary64 as its Number does, `null` if not
+        // finite; writing to memory cannot fail)
+        let _ = serde_json::to_writer(&mut scratch, &v);
+        out.push_str(std::str::from_utf8(&scratch).unwrap_or("null"));
+    };
+    for (name, pts, last) in [("penumbra", &p.penumbra, false), ("umbra", &p.umbra, true)] {
+        let r = RegionNumbers::of(pts);
+        key(&mut out, p3, name);
+        out.push_str("{\n");
+        key(&mut out, p4, "vertices");
+        push_rows(&mut out, p4, p5, &r.exact, |c, out| push_string(c, out));
+        out.push_str(",\n");
+        key(&mut out, p4, "vertices_f64");
+        push_rows(&mut out, p4, p5, &r.vertices_f64, |&v, out| number(v, out));
+        out.push_str(",\n");
+        key(&mut out, p4, "area_sq");
+        push_string(&r.area_sq, &mut out);
+        out.push_str(",\n");
+        key(&mut out, p4, "area");
+        number(r.area, &mut out);
+        out.push('\n');
+        out.push_str(p3);
+        out.push('}');
+        out.push_str(if last { "\n" } else { ",\n" });
+    }
+    out.push_str("    }");
+    out
+}
+
+/// A key of an object whose keys are padded by `pad`.
+fn key(out: &mut String, pad: &str, k: &str) {
+    out.push_str(pad);
+    super::pretty::push_string(k, out);
+    out.push_str(": ");
+}
+
+/// A list of points, as the pretty printer writes an array of flat arrays
+/// whose key is padded by `pad` (rows padded by `row_pad`).
+fn push_rows<T>(
+    out: &mut String,
+    pad: &str,
+    row_pad: &str,
+    rows: &[[T; 3]],
+    mut scalar: impl FnMut(&T, &mut String),
+) {
+    if rows.is_empty() {
+        out.push_str("[]");
+        return;
+    }
+    out.push_str("[\n");
+    for (i, row) in rows.iter().enumerate() {
+        out.push_str(row_pad);
+        out.push('[');
+        for (j, v) in row.iter().enumerate() {
+            if j > 0 {
+                out.push_str(", ");
+            }
+            scalar(v, out);
+        }
+        out.push(']');
+        out.push_str(if i + 1 < rows.len() { ",\n" } else { "\n" });
+    }
+    out.push_str(pad);
+    out.push(']');
 }
 
 /// The whole document as the text `pretty::to_pretty(&shadows_json(..))`
@@ -272,10 +379,21 @@ impl<W: std::io::Write> ShadowsWriter<W> {
         scene: &Scene<N>,
         pairs: &[PairShadow<N>],
     ) -> std::io::Result<()> {
-        use super::pretty::to_pretty_at;
+        let parts: Vec<String> = pairs.par_iter().map(|p| pair_text(scene, p)).collect();
+        self.0.items(&parts)
+    }
+
+    /// [`ShadowsWriter::pairs`] of pairs handed over: each is dropped on
+    /// the thread that wrote its text, so freeing them (their exact values
+    /// and deferred computations) is not left to the writing thread.
+    pub fn pairs_owned<N: Scalar>(
+        &mut self,
+        scene: &Scene<N>,
+        pairs: Vec<PairShadow<N>>,
+    ) -> std::io::Result<()> {
         let parts: Vec<String> = pairs
-            .par_iter()
-            .map(|p| to_pretty_at(&pair_json(scene, p), 2))
+            .into_par_iter()
+            .map(|p| pair_text(scene, &p))
             .collect();
         self.0.items(&parts)
     }
@@ -379,25 +497,40 @@ mod tests {
     /// to binary64; and, by construction, just above and below the squares
     /// of midpoints between neighbouring binary64 values (where the answer
     /// is the neighbour on that side).
-    /// The text built pair by pair is the pretty-printed document, on
-    /// scenes of every family (and on an empty list of pairs).
+    /// The text written directly, pair by pair ([`pair_text`]), is the
+    /// pretty-printed value tree ([`shadows_json`]), on scenes of every
+    /// family in the three kernels, on a scene whose names need escapes and
+    /// whose pair is `unsupported` (with its reason), and on an empty list
+    /// of pairs.
     #[test]
     fn shadows_text_is_the_pretty_document() {
+        use crate::kernel::Filtered;
+        use crate::shadow::{scene_shadows, PairOptions};
         use crate::testing::families::{sample, Family};
+        use std::collections::BTreeSet;
+        fn compare<N: Scalar>(scene: &Scene<N>, what: &str, cases: &mut BTreeSet<&'static str>) {
+            let Ok(pairs) = scene_shadows(scene, PairOptions::loops(Default::default())) else {
+                return;
+            };
+            let want = super::super::pretty::to_pretty(&shadows_json(scene, &pairs, N::NAME));
+            assert_eq!(
+                shadows_text(scene, &pairs, N::NAME),
+                want,
+                "{what} ({})",
+                N::NAME
+            );
+            cases.extend(pairs.iter().map(|p| p.case.as_str()));
+        }
+        let mut cases = BTreeSet::new();
         let mut compared = 0;
         for &f in Family::ALL {
             for g in sample(f, 1, 3) {
                 let Ok(scene) = Scene::from_desc(&g.desc) else {
                     continue;
                 };
-                let Ok(pairs) = crate::shadow::scene_shadows(
-                    &scene,
-                    crate::shadow::PairOptions::loops(Default::default()),
-                ) else {
-                    continue;
-                };
-                let want = super::super::pretty::to_pretty(&shadows_json(&scene, &pairs, "exact"));
-                assert_eq!(shadows_text(&scene, &pairs, "exact"), want, "{}", f.name());
+                compare(&scene, f.name(), &mut cases);
+                compare(&scene.convert::<Filtered>(), f.name(), &mut cases);
+                compare(&scene.convert::<f64>(), f.name(), &mut cases);
                 assert_eq!(
                     shadows_text(&scene, &[], "f64"),
                     super::super::pretty::to_pretty(&shadows_json(&scene, &[], "f64"))
@@ -406,6 +539,18 @@ mod tests {
             }
         }
         assert!(compared > 5, "{compared}");
+        // The light crosses the floor's plane beside the floor, and the box
+        // rests on it: `unsupported`, with a reason.
+        let odd = r#"{"format": "penumbra-scene/1",
+            "light": {"q1": [50, 0.5, 10], "q2": [50, 0.5, -1]},
+            "occluders": [{"name": "box \"a\"\n\u0007", "vertices": [[0,0,0],[1,0,0],[1,1,0],[0,1,0],[0,0,1],[1,0,1],[1,1,1],[0,1,1]],
+              "faces": [[0,3,2,1],[4,5,6,7],[0,1,5,4],[1,2,6,5],[2,3,7,6],[3,0,4,7]]}],
+            "receivers": [{"name": "fl\\oor \u00e9", "vertices": [[-20,-20,0],[20,-20,0],[20,20,0],[-20,20,0]]}]}"#;
+        let scene = Scene::<Rational>::from_json(odd).expect("the odd scene");
+        compare(&scene, "odd names", &mut cases);
+        compare(&scene.convert::<f64>(), "odd names", &mut cases);
+        assert!(cases.contains("unsupported"), "{cases:?}");
+        assert!(cases.len() >= 4, "{cases:?}");
     }
 
     #[test]

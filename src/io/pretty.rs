@@ -37,7 +37,7 @@ fn push_scalar(v: &Value, out: &mut String) {
 }
 
 /// Appends `s` as a JSON string, as serde_json writes it.
-fn push_string(s: &str, out: &mut String) {
+pub(crate) fn push_string(s: &str, out: &mut String) {
     if s.bytes().all(|b| b >= 0x20 && b != b'"' && b != b'\\') {
         out.push('"');
         out.push_str(s);
