@@ -1654,3 +1654,59 @@ fn help_and_usage_texts_say_what_users_need() {
         top.stdout
     );
 }
+
+/// `bench --only regions --quick`: the regions section alone (a few hundred
+/// milliseconds in a release build), its markdown on standard output and
+/// the progress on standard error.
+#[test]
+fn bench_only_regions_quick_prints_its_section() {
+    let r = run(&["bench", "--only", "regions", "--quick", "--seed", "1"]);
+    assert_eq!(r.code, 0, "stderr:\n{}", r.stderr);
+    assert!(
+        r.stdout.starts_with("## Combined regions\n"),
+        "stdout:\n{}",
+        r.stdout
+    );
+    for needle in [
+        "| series | occluders k | vertices n |",
+        "| occluders | 3 | 24 |",
+        "| vertices | 2 | 24 |",
+        "Scaling exponent of the time against k",
+    ] {
+        assert!(r.stdout.contains(needle), "no {needle:?}:\n{}", r.stdout);
+    }
+    assert!(!r.stdout.contains("## Whole runs"), "{}", r.stdout);
+    assert!(
+        r.stderr.contains("regions series, occluders"),
+        "{}",
+        r.stderr
+    );
+}
+
+/// The arguments of `bench --only`, checked before anything runs: an unknown
+/// section, `--only` with `--report`, and the hidden `--check-only` (the
+/// same as `--only check`, so it conflicts with both).
+#[test]
+fn bench_only_arguments() {
+    let r = run(&["bench", "--only", "everything"]);
+    assert_eq!(r.code, 2, "stderr:\n{}", r.stderr);
+    assert!(
+        r.stderr.contains("check, whole, regions"),
+        "stderr:\n{}",
+        r.stderr
+    );
+    for args in [
+        &["bench", "--only", "whole", "--report", "x.md"][..],
+        &["bench", "--check-only", "--report", "x.md"],
+        &["bench", "--check-only", "--only", "regions"],
+    ] {
+        let r = run(args);
+        assert_eq!(r.code, 2, "{args:?}: stderr:\n{}", r.stderr);
+        assert!(r.stdout.is_empty(), "{args:?}: {}", r.stdout);
+        assert!(r.stderr.contains("cannot be used with"), "{}", r.stderr);
+    }
+    let h = run(&["bench", "--help"]);
+    assert_eq!(h.code, 0);
+    assert!(h.stdout.contains("--only <SECTION>"), "{}", h.stdout);
+    assert!(!h.stdout.contains("--check-only"), "{}", h.stdout);
+}

@@ -1379,27 +1379,26 @@ fn report_markdown(
 /// The check section: `check` against the candidate's size.
 fn check_section(o: &mut String, checks: &[crate::check_series::CheckRun]) {
     use crate::check_series::{exponent, table, Candidate};
+    o.push_str("## Check runs\n\n");
     o.push_str(
-        "## Check runs
-
-",
-    );
-    o.push_str(
-        "`penumbra check` of one pair, from the texts to the verdict (the exact pairs on the filtered kernel, the          candidate's parsing, every measure, 1000 samples), after the scene is read and validated (its own column): a          tilted prism of n sides (a hull of binary64 points) over a floor, with the f64 kernel's loops as the          candidate, the same loops with two vertices swapped (self-intersecting: the slab decomposition and the          Hausdorff branch and bound, default budget), and the same loops shuffled (badly tangled: beyond the          decomposition's crossing limit the areas are not computed and the Hausdorff interval comes from the          bounded subdivision of the exact region).
-
-",
+        "`penumbra check` of one pair, from the texts to the verdict (the exact pairs on the filtered kernel, the \
+         candidate's parsing, every measure, 1000 samples), after the scene is read and validated (its own column): a \
+         tilted prism of n sides (a hull of binary64 points) over a floor, with the f64 kernel's loops as the \
+         candidate, the same loops with two vertices swapped (self-intersecting: the slab decomposition and the \
+         Hausdorff branch and bound, default budget), and the same loops shuffled (badly tangled: beyond the \
+         decomposition's crossing limit the areas are not computed and the Hausdorff interval comes from the \
+         bounded subdivision of the exact region).\n\n",
     );
     o.push_str(&table(checks));
     if checks.len() >= 2 {
-        o.push_str(&format!(
-            "
-Scaling exponents of the check time against the exact loops' vertices: f64 loops {:.2},              self-intersecting {:.2}, shuffled {:.2}.
-
-",
+        let _ = writeln!(
+            o,
+            "\nScaling exponents of the check time against the exact loops' vertices: f64 loops {:.2}, \
+             self-intersecting {:.2}, shuffled {:.2}.\n",
             exponent(checks, Candidate::Convex),
             exponent(checks, Candidate::Crossed),
             exponent(checks, Candidate::Shuffled)
-        ));
+        );
     }
 }
 
@@ -1557,29 +1556,99 @@ fn summary(
 
 // ------------------------------------------------------------ entry point
 
-/// `penumbra bench --check-only`: the check series alone (its sizes of the
-/// full or the quick run), its markdown table on standard output. Exit
-/// code 0, or 3 if a run failed or a verdict is not the expected one.
-pub fn run_check_series(quick: bool) -> ExitCode {
-    let cfg = Config::new(quick, 1);
-    let checks = match crate::check_series::check_runs(&cfg.check, |what| eprintln!("{what}")) {
-        Ok(c) => c,
-        Err(e) => {
-            eprintln!("error: check series: {e}");
-            return ExitCode::from(3);
-        }
-    };
-    print!("{}", crate::check_series::table(&checks));
-    let wrong: Vec<usize> = checks
+/// A section of the bench run alone (`penumbra bench --only SECTION`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Section {
+    /// The check series: `penumbra check` against the candidate's size.
+    Check,
+    /// The whole runs: `penumbra shadow` end to end, per kernel.
+    Whole,
+    /// The regions series: `penumbra regions` against k and against n.
+    Regions,
+}
+
+/// The check runs whose verdicts are not the expected ones (the f64 loops
+/// pass, the self-intersecting and the shuffled loops fail).
+fn check_bugs(checks: &[crate::check_series::CheckRun]) -> Vec<String> {
+    checks
         .iter()
         .filter(|r| !r.convex.1 || r.crossed.1 || r.shuffled.1)
-        .map(|r| r.sides)
-        .collect();
-    if wrong.is_empty() {
-        ExitCode::SUCCESS
-    } else {
-        eprintln!("BUG: check series, sides {wrong:?}: the f64 loops should pass and the self-intersecting and shuffled ones fail");
-        ExitCode::from(3)
+        .map(|r| {
+            format!(
+                "check series, {} sides: the f64 loops should pass and the self-intersecting and shuffled ones fail",
+                r.sides
+            )
+        })
+        .collect()
+}
+
+/// The whole runs whose filtered output differs from the exact one.
+fn whole_bugs(whole: &[crate::whole::WholeRun]) -> Vec<String> {
+    whole
+        .iter()
+        .filter(|r| !r.identical[1])
+        .map(|r| {
+            format!(
+                "whole run of {} occluders: filtered output differs from exact",
+                r.occluders
+            )
+        })
+        .collect()
+}
+
+/// `penumbra bench --only SECTION`: one section alone, with the sizes of
+/// the full or the quick run and the workloads drawn from `seed` (the check
+/// series does not use it), its markdown (as in the full report) on
+/// standard output and the progress on standard error. Exit code 0, or 3
+/// under the full run's rules for that section: the series could not run,
+/// a check verdict is not the expected one, or the filtered output of a
+/// whole run differs from the exact one.
+pub fn run_section(section: Section, quick: bool, seed: u64) -> ExitCode {
+    let cfg = Config::new(quick, seed);
+    let show = |what: &str| eprintln!("{what}");
+    let mut o = String::new();
+    let bugs = match section {
+        Section::Check => crate::check_series::check_runs(&cfg.check, show)
+            .map_err(|e| format!("check series: {e}"))
+            .map(|c| {
+                check_section(&mut o, &c);
+                check_bugs(&c)
+            }),
+        Section::Whole => crate::whole::whole_runs(&cfg.whole, seed, show)
+            .map_err(|e| format!("whole run: {e}"))
+            .map(|w| {
+                whole_section(&mut o, &w);
+                whole_bugs(&w)
+            }),
+        Section::Regions => crate::regions_series::regions_runs(
+            &cfg.regions_k,
+            &cfg.regions_m,
+            seed,
+            cfg.regions_reps,
+            show,
+        )
+        .map_err(|e| format!("regions series: {e}"))
+        .map(|r| {
+            regions_section(&mut o, &r);
+            Vec::new()
+        }),
+    };
+    match bugs {
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(3)
+        }
+        Ok(bugs) => {
+            print!("{o}");
+            for b in &bugs {
+                eprintln!("BUG: {b}");
+            }
+            if bugs.is_empty() {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(3)
+            }
+        }
     }
 }
 
@@ -1678,22 +1747,8 @@ pub fn run(report: Option<&str>, quick: bool, seed: u64) -> ExitCode {
             Vec::new()
         }
     };
-    for r in &checks {
-        if !r.convex.1 || r.crossed.1 || r.shuffled.1 {
-            v.bugs.push(format!(
-                "check series, {} sides: the f64 loops should pass and the self-intersecting and shuffled ones fail",
-                r.sides
-            ));
-        }
-    }
-    for r in &whole {
-        if !r.identical[1] {
-            v.bugs.push(format!(
-                "whole run of {} occluders: filtered output differs from exact",
-                r.occluders
-            ));
-        }
-    }
+    v.bugs.extend(check_bugs(&checks));
+    v.bugs.extend(whole_bugs(&whole));
     let code = if v.bugs.is_empty() {
         ExitCode::SUCCESS
     } else {

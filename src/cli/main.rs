@@ -359,8 +359,10 @@ enum Command {
     Hunt(commands::hunt::HuntArgs),
     /// Measure speed against error of the three kernels (f64, filtered,
     /// exact) on sphere hulls of growing size, growing occluder counts and the
-    /// hard families; with `--report FILE`, write the markdown report (and an
-    /// SVG plot beside it), as docs/speed-vs-error.md was made.
+    /// hard families, then the whole runs, the check series and the regions
+    /// series; with `--report FILE`, write the markdown report (and an SVG
+    /// plot beside it), as docs/speed-vs-error.md was made. With `--only
+    /// SECTION`, run that section alone and print its markdown.
     Bench {
         /// Write the markdown report here.
         #[arg(long, value_name = "FILE")]
@@ -371,9 +373,13 @@ enum Command {
         /// Seed of the generated workloads.
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        /// Run only the check series (`penumbra check` against the
-        /// candidate's size) and print its table.
-        #[arg(long)]
+        /// Run only this section (with the sizes of the full run, or of
+        /// `--quick`) and print its markdown, as the report has it, on
+        /// standard output; exit code 3 if it failed.
+        #[arg(long, value_name = "SECTION", value_enum, conflicts_with = "report")]
+        only: Option<bench::Section>,
+        /// The same as `--only check` (kept for old scripts).
+        #[arg(long, hide = true, conflicts_with_all = ["report", "only"])]
         check_only: bool,
     },
     /// Print the embedded default scene.
@@ -865,14 +871,12 @@ fn main() -> ExitCode {
             report,
             quick,
             seed,
+            only,
             check_only,
-        } => {
-            if check_only {
-                bench::run_check_series(quick)
-            } else {
-                bench::run(report.as_deref(), quick, seed)
-            }
-        }
+        } => match only.or(check_only.then_some(bench::Section::Check)) {
+            Some(section) => bench::run_section(section, quick, seed),
+            None => bench::run(report.as_deref(), quick, seed),
+        },
         Command::Volumes { scene } => match load(scene.as_deref()) {
             Ok(s) => run_volumes(&s),
             Err(code) => code,
