@@ -134,7 +134,7 @@ enum Op {
 }
 
 /// What a [`Construction`] computes.
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, PartialEq, Eq)]
 enum ConstructionKind {
     /// [`constructions::line_intersection`] of lines `a b` and `c d`; inputs
     /// `[ax, ay, bx, by, cx, cy, dx, dy]`.
@@ -190,6 +190,16 @@ impl Construction {
             // q + t (x - q), q = inputs 4..7, x = inputs 7..10
             ConstructionKind::Projection => (4 + i, 7 + i),
         };
+        if self.kind == ConstructionKind::Projection {
+            // dyadic inputs and an axis-aligned plane: in machine integers
+            let parts: Option<Vec<(i128, i64)>> =
+                self.inputs.iter().map(Filtered::dyadic).collect();
+            if let Some(Ok(inputs)) = parts.map(<[(i128, i64); 10]>::try_from) {
+                if let Some(q) = super::wide::projected_coordinate(&inputs, i) {
+                    return q;
+                }
+            }
+        }
         let (b, e) = (&self.inputs[base], &self.inputs[end]);
         let v = Filtered::mul_add(b, &(e.clone() - b.clone()), self.t());
         v.exact().into_owned()
@@ -377,6 +387,17 @@ impl Filtered {
         Filtered {
             interval,
             lazy: Lazy::Node(Arc::new(Node::known(Fraction::from_rational(&q)))),
+        }
+    }
+
+    /// The exact value as `(m, e)`, for `m 2^e` with `m` odd or zero, when
+    /// it is known without evaluating anything and dyadic with
+    /// `|m| < 2^100` (a binary64 value, or a dyadic leaf).
+    fn dyadic(&self) -> Option<(i128, i64)> {
+        match &self.lazy {
+            Lazy::Point => super::wide::parts(self.interval.lo),
+            Lazy::Node(n) if matches!(n.op, Op::Known) => n.exact.get()?.dyadic_parts(),
+            _ => None,
         }
     }
 

@@ -64,6 +64,21 @@ impl Fraction {
         Fraction { num, exp, den }
     }
 
+    /// `num 2^exp / den` (`den` non-zero) as a fraction.
+    pub(crate) fn from_parts(num: BigInt, exp: i64, den: BigInt) -> Fraction {
+        Fraction::normalized(num, exp, den)
+    }
+
+    /// `(m, e)` with the value `m 2^e` (`m` odd, or zero) when the value is
+    /// dyadic and `|m| < 2^100`.
+    pub(crate) fn dyadic_parts(&self) -> Option<(i128, i64)> {
+        use num_traits::ToPrimitive;
+        if !self.den.is_one() || self.num.bits() > 100 {
+            return None;
+        }
+        Some((self.num.to_i128()?, self.exp))
+    }
+
     /// The exact value of a finite binary64 number (0 for a non-finite one).
     pub(crate) fn from_f64(v: f64) -> Fraction {
         if !v.is_finite() || v == 0.0 {

@@ -26,6 +26,7 @@ mod point;
 mod predicates;
 mod probe;
 mod small;
+mod wide;
 
 pub use exact::Rational;
 pub use filtered::Filtered;
