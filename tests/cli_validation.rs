@@ -1710,3 +1710,79 @@ fn bench_only_arguments() {
     assert!(h.stdout.contains("--only <SECTION>"), "{}", h.stdout);
     assert!(!h.stdout.contains("--check-only"), "{}", h.stdout);
 }
+
+/// The two commands that give a point's class in the combined shadow agree
+/// through the binary: `regions --locate` (point location in the computed
+/// regions) and `classify --points` (the per-point definition), on the
+/// four-umbra scene, at every component's sample point (each class met),
+/// on a 24 x 12 grid over the floor (rational points, off the curves'
+/// exact endpoints) and at a point on no receiver. A point `regions` puts on
+/// a boundary is only counted (the grid's few).
+#[test]
+fn regions_locate_agrees_with_classify_through_the_binary() {
+    let scene = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/scenes/two-blades.json"
+    );
+    let doc = run(&["regions", scene]);
+    assert_eq!(doc.code, 0, "{}", doc.stderr);
+    let doc: serde_json::Value = serde_json::from_str(&doc.stdout).expect("regions JSON");
+    let mut points: Vec<serde_json::Value> = Vec::new();
+    let mut sampled = std::collections::BTreeMap::new();
+    for (class, comps) in doc["receivers"][0]["classes"].as_object().expect("classes") {
+        for c in comps.as_array().expect("components") {
+            points.push(c["sample"].clone());
+            *sampled.entry(class.clone()).or_insert(0) += 1;
+        }
+    }
+    assert_eq!(sampled.get("umbra"), Some(&4), "{sampled:?}");
+    // the floor is [-8, 8] x [-4, 4] at z = 0
+    for i in 0..24 {
+        for j in 0..12 {
+            let x = format!("{}/7", -55 + 110 * i / 23);
+            let y = format!("{}/11", -43 + 86 * j / 11);
+            points.push(serde_json::json!([x, y, "0"]));
+        }
+    }
+    points.push(serde_json::json!([100, 100, 100]));
+    let dir = TempDir::new("locate");
+    let file = dir.write(
+        "points.json",
+        &serde_json::Value::Array(points.clone()).to_string(),
+    );
+    let (located, classified) = (
+        run(&["regions", scene, "--locate", &file]),
+        run(&["classify", scene, "--points", &file]),
+    );
+    assert_eq!(
+        (located.code, classified.code),
+        (0, 0),
+        "{}{}",
+        located.stderr,
+        classified.stderr
+    );
+    let located: serde_json::Value = serde_json::from_str(&located.stdout).expect("locate JSON");
+    let classified: serde_json::Value =
+        serde_json::from_str(&classified.stdout).expect("classify JSON");
+    let (a, b) = (
+        located["points"].as_array().expect("located points"),
+        classified["points"].as_array().expect("classified points"),
+    );
+    assert_eq!((a.len(), b.len()), (points.len(), points.len()));
+    let mut boundary = 0;
+    let mut seen = std::collections::BTreeSet::new();
+    for (k, (l, c)) in a.iter().zip(b).enumerate() {
+        let (lc, cc) = (l["class"].as_str().unwrap(), c["class"].as_str().unwrap());
+        match lc {
+            "boundary" => boundary += 1,
+            "off" => assert!(c["receiver"].is_null(), "point {}: {c}", points[k]),
+            _ => {
+                assert_eq!(lc, cc, "point {}", points[k]);
+                assert_eq!(l["receiver"], c["receiver"], "point {}", points[k]);
+                seen.insert(lc.to_string());
+            }
+        }
+    }
+    assert_eq!(seen.len(), 3, "{seen:?}");
+    assert!(boundary <= 8, "{boundary} grid points on a boundary");
+}
