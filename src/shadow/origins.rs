@@ -28,8 +28,8 @@ use crate::model::scene::Scene;
 use crate::shadow::clip::{ClipVertex, Line};
 use crate::shadow::pipeline::{loops_pair, Case, PairShadow};
 
-/// Where one vertex of a chart loop comes from.
-#[derive(Debug, Clone, PartialEq, Eq)]
+/// Where one point comes from: a node of [`LoopOrigins`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Origin {
     /// The image of occluder vertex `vertex` from the light's end `end`
     /// (0: Q1, 1: Q2) on the receiver plane, in the chart.
@@ -41,49 +41,68 @@ pub enum Origin {
     },
     /// Vertex `i` of the receiver polygon.
     Receiver(usize),
-    /// `line_intersection(p, q, a, b)` of the four points, in that order.
-    Meet(Box<[Origin; 4]>),
+    /// `line_intersection(p, q, a, b)` of the four points, nodes of the same
+    /// record, in that order.
+    Meet([usize; 4]),
 }
 
-/// The origins of a pair's two clipped chart loops, vertex by vertex.
-#[derive(Debug, Clone, PartialEq, Eq)]
+/// The origins of a pair's two clipped chart loops: the nodes (each point
+/// once; a meet names earlier nodes) and each loop's vertices as nodes.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub struct LoopOrigins {
+    /// The points the loops are built from.
+    pub nodes: Vec<Origin>,
     /// The clipped penumbra's vertices.
-    pub penumbra: Vec<Origin>,
+    pub penumbra: Vec<usize>,
     /// The clipped umbra's vertices.
-    pub umbra: Vec<Origin>,
+    pub umbra: Vec<usize>,
 }
 
-/// The origins of the vertices of a clip's result ([`ClipVertex`]), given
-/// those of its subject (`base`) and of its clipper (`clipper(i)`, `m`
-/// vertices), as `crate::shadow::clip::intersect_traced` built them.
-pub fn through_clip(
-    from: &[ClipVertex],
-    base: &[Origin],
-    m: usize,
-    clipper: impl Fn(usize) -> Origin,
-) -> Vec<Origin> {
-    let nb = base.len();
-    let ends = |l: Line| match l {
-        Line::Subject(j) => [base[j].clone(), base[(j + 1) % nb].clone()],
-        Line::Clipper(j) => [clipper(j), clipper((j + 1) % m)],
-    };
-    from.iter()
-        .map(|v| match *v {
-            ClipVertex::Subject(i) => base[i].clone(),
-            ClipVertex::Meet(line, i) => {
-                let [p, q] = ends(line);
-                Origin::Meet(Box::new([p, q, clipper(i), clipper((i + 1) % m)]))
-            }
-        })
-        .collect()
+impl LoopOrigins {
+    /// A record whose first nodes are `nodes` (the points the clips start
+    /// from), with empty loops.
+    pub fn starting_with(nodes: Vec<Origin>) -> LoopOrigins {
+        LoopOrigins {
+            nodes,
+            ..LoopOrigins::default()
+        }
+    }
+
+    /// The nodes of the vertices of a clip's result ([`ClipVertex`]), given
+    /// those of its subject (`base`) and of its clipper (`clipper(i)`, `m`
+    /// vertices), as `crate::shadow::clip::intersect_traced` built them;
+    /// each meet is added as a node.
+    pub fn through_clip(
+        &mut self,
+        from: &[ClipVertex],
+        base: &[usize],
+        m: usize,
+        clipper: impl Fn(usize) -> usize,
+    ) -> Vec<usize> {
+        let nb = base.len();
+        let ends = |l: Line| match l {
+            Line::Subject(j) => [base[j], base[(j + 1) % nb]],
+            Line::Clipper(j) => [clipper(j), clipper((j + 1) % m)],
+        };
+        from.iter()
+            .map(|v| match *v {
+                ClipVertex::Subject(i) => base[i],
+                ClipVertex::Meet(line, i) => {
+                    let [p, q] = ends(line);
+                    self.nodes
+                        .push(Origin::Meet([p, q, clipper(i), clipper((i + 1) % m)]));
+                    self.nodes.len() - 1
+                }
+            })
+            .collect()
+    }
 }
 
 /// The pair `(ri, oi)` of `scene` with case `case`, its clipped chart loops
 /// built from `origins` and lifted as the pipeline lifts them
 /// (`loops_pair`), without the unclipped detail. `None` if a construction
-/// fails, which a certified first pass excludes (the caller then runs the
-/// pair again).
+/// fails or the record is malformed, which a certified first pass excludes
+/// (the caller then runs the pair again).
 pub fn rebuild<N: Scalar>(
     scene: &Scene<N>,
     ri: usize,
@@ -95,45 +114,48 @@ pub fn rebuild<N: Scalar>(
     let poly = &scene.occluders[oi].polyhedron;
     let plane = rec.chart.plane();
     let ends = [&scene.light.q1, &scene.light.q2];
-    // Each image once (a meet's lines share their ends with the loops).
-    let mut images: Vec<(u8, usize, Point2<N>)> = Vec::new();
-    let mut image = |end: u8, vertex: usize| -> Option<Point2<N>> {
-        if let Some((_, _, p)) = images.iter().find(|(e, v, _)| (*e, *v) == (end, vertex)) {
-            return Some(p.clone());
+    // each node at most once, only when a loop needs it
+    let mut points: Vec<Option<Point2<N>>> = vec![None; origins.nodes.len()];
+    let mut point = |node: usize| -> Option<Point2<N>> {
+        // (an explicit stack: a meet's points are earlier nodes)
+        let mut stack = vec![node];
+        while let Some(&k) = stack.last() {
+            if points.get(k)?.is_some() {
+                stack.pop();
+                continue;
+            }
+            let p = match origins.nodes[k] {
+                Origin::Image { end, vertex } => {
+                    let x = poly.vertices().get(vertex)?;
+                    let q = ends.get(end as usize)?;
+                    rec.chart.to_chart(&central_projection(plane, q, x)?)
+                }
+                Origin::Receiver(i) => rec.polygon.get(i)?.clone(),
+                Origin::Meet(m) => {
+                    let missing: Vec<usize> = m
+                        .iter()
+                        .copied()
+                        .filter(|&j| points.get(j).is_some_and(|p| p.is_none()))
+                        .collect();
+                    if !missing.is_empty() {
+                        if missing.iter().any(|&j| j >= k) {
+                            return None; // not an earlier node
+                        }
+                        stack.extend(missing);
+                        continue;
+                    }
+                    let [p, q, a, b] = m.map(|j| points.get(j).cloned().flatten());
+                    line_intersection(&p?, &q?, &a?, &b?)?
+                }
+            };
+            points[k] = Some(p);
+            stack.pop();
         }
-        let x = poly.vertices().get(vertex)?;
-        let q = ends.get(end as usize)?;
-        let p = rec.chart.to_chart(&central_projection(plane, q, x)?);
-        images.push((end, vertex, p.clone()));
-        Some(p)
+        points[node].clone()
     };
-    let mut loop_of = |os: &[Origin]| -> Option<Vec<Point2<N>>> {
-        os.iter()
-            .map(|o| eval(o, &mut image, &rec.polygon))
-            .collect()
-    };
-    let pen = loop_of(&origins.penumbra)?;
-    let umb = loop_of(&origins.umbra)?;
-    Some(loops_pair(rec, ri, oi, case, pen, umb))
-}
-
-/// The point an origin stands for: images by `image(end, vertex)`, receiver
-/// vertices from `polygon`, meets by `line_intersection`.
-fn eval<N: Scalar>(
-    o: &Origin,
-    image: &mut impl FnMut(u8, usize) -> Option<Point2<N>>,
-    polygon: &[Point2<N>],
-) -> Option<Point2<N>> {
-    match o {
-        Origin::Image { end, vertex } => image(*end, *vertex),
-        Origin::Receiver(i) => polygon.get(*i).cloned(),
-        Origin::Meet(m) => {
-            let [p, q, a, b] = &**m;
-            let (p, q) = (eval(p, image, polygon)?, eval(q, image, polygon)?);
-            let (a, b) = (eval(a, image, polygon)?, eval(b, image, polygon)?);
-            line_intersection(&p, &q, &a, &b)
-        }
-    }
+    let pen: Option<Vec<Point2<N>>> = origins.penumbra.iter().map(|&k| point(k)).collect();
+    let umb: Option<Vec<Point2<N>>> = origins.umbra.iter().map(|&k| point(k)).collect();
+    Some(loops_pair(rec, ri, oi, case, pen?, umb?))
 }
 
 #[cfg(test)]
@@ -143,16 +165,21 @@ mod tests {
     use crate::shadow::pipeline::{occluder_view, pair_shadow_traced, Construction, PairOptions};
     use crate::testing::families::{sample, Family};
 
-    /// Counts of the kinds of origin in a loop, recursively: images,
-    /// receiver vertices, meets.
-    fn kinds(os: &[Origin], k: &mut [usize; 3]) {
-        for o in os {
-            match o {
+    /// Counts of the kinds of origin reached from a loop's vertices:
+    /// images, receiver vertices, meets (each node once).
+    fn kinds(o: &LoopOrigins, roots: &[usize], k: &mut [usize; 3]) {
+        let mut seen = vec![false; o.nodes.len()];
+        let mut todo: Vec<usize> = roots.to_vec();
+        while let Some(n) = todo.pop() {
+            if std::mem::replace(&mut seen[n], true) {
+                continue;
+            }
+            match o.nodes[n] {
                 Origin::Image { .. } => k[0] += 1,
                 Origin::Receiver(_) => k[1] += 1,
                 Origin::Meet(m) => {
                     k[2] += 1;
-                    kinds(&m[..], k);
+                    todo.extend(m);
                 }
             }
         }
@@ -187,11 +214,11 @@ mod tests {
                         };
                         let Some(origins) = origins else { continue };
                         traced += 1;
-                        kinds(&origins.penumbra, &mut seen);
-                        kinds(&origins.umbra, &mut seen);
-                        for o in origins.penumbra.iter().chain(&origins.umbra) {
-                            if let Origin::Image { end, .. } = o {
-                                ends[*end as usize] = true;
+                        kinds(&origins, &origins.penumbra, &mut seen);
+                        kinds(&origins, &origins.umbra, &mut seen);
+                        for &n in origins.penumbra.iter().chain(&origins.umbra) {
+                            if let Origin::Image { end, .. } = origins.nodes[n] {
+                                ends[end as usize] = true;
                             }
                         }
                         let what = format!("{} occluder {oi} receiver {ri}", family.name());

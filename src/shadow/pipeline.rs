@@ -39,7 +39,7 @@ use crate::model::scene::{Light, Receiver, Scene};
 use crate::shadow::clip::{intersect_traced, ClipVertex};
 use crate::shadow::halfplanes::{arrangement_box, clip_all, traces, HalfPlane};
 use crate::shadow::hull::hull_indices;
-use crate::shadow::origins::{through_clip, LoopOrigins, Origin};
+use crate::shadow::origins::{LoopOrigins, Origin};
 use crate::shadow::projection::{project_contour, regime, ProjectedContour, Regime};
 use crate::shadow::silhouette::{silhouette, Silhouette, SilhouetteError};
 use crate::shadow::strings::{string_loops, StringError, StringInput};
@@ -663,32 +663,23 @@ fn projection_pair<N: Scalar>(
     let (umb_clip, umb_from) = intersect_traced(&umb, &rec.polygon);
     let origins = match traced {
         Some((hull, subject, umb_from0)) if trace && !options.detail => {
-            let image = |end: u8, k: usize| {
-                let c = if end == 0 { &c1 } else { &c2 };
-                Origin::Image {
-                    end,
-                    vertex: c.sources[k],
-                }
+            // nodes: C1' (0..n1), C2' (n1..n1 + n2), the receiver's corners
+            let (n1, n2, m) = (c1.points.len(), c2.points.len(), rec.polygon.len());
+            let images = |end: u8, sources: &[usize]| -> Vec<Origin> {
+                sources
+                    .iter()
+                    .map(|&vertex| Origin::Image { end, vertex })
+                    .collect()
             };
-            let n1 = c1.points.len();
-            let pen_o: Vec<Origin> = hull
-                .iter()
-                .map(|&i| {
-                    if i < n1 {
-                        image(0, i)
-                    } else {
-                        image(1, i - n1)
-                    }
-                })
-                .collect();
-            let base_o: Vec<Origin> = subject.iter().map(|&i| image(0, i)).collect();
-            let umb_o = through_clip(&umb_from0, &base_o, c2.points.len(), |i| image(1, i));
-            let m = rec.polygon.len();
-            let receiver = Origin::Receiver;
-            Some(LoopOrigins {
-                penumbra: through_clip(&pen_from, &pen_o, m, receiver),
-                umbra: through_clip(&umb_from, &umb_o, m, receiver),
-            })
+            let mut nodes = images(0, &c1.sources);
+            nodes.extend(images(1, &c2.sources));
+            nodes.extend((0..m).map(Origin::Receiver));
+            let mut o = LoopOrigins::starting_with(nodes);
+            let umb_o = o.through_clip(&umb_from0, &subject, n2, |i| n1 + i);
+            let receiver = |i: usize| n1 + n2 + i;
+            o.penumbra = o.through_clip(&pen_from, &hull, m, receiver);
+            o.umbra = o.through_clip(&umb_from, &umb_o, m, receiver);
+            Some(o)
         }
         _ => None,
     };
