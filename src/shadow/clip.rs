@@ -102,6 +102,11 @@ pub fn intersect_traced<N: Scalar>(
     let mut verts: Vec<Point2<N>> = base.to_vec();
     let mut from: Vec<ClipVertex> = (0..nb).map(ClipVertex::Subject).collect();
     let mut lines: Vec<Line> = (0..nb).map(Line::Subject).collect();
+    // (the next polygon's lists, swapped with the current ones each step)
+    let mut next_verts = Vec::with_capacity(nb + m);
+    let mut next_from = Vec::with_capacity(nb + m);
+    let mut next_lines = Vec::with_capacity(nb + m);
+    let mut signs = Vec::with_capacity(nb + m);
     for i in 0..m {
         if verts.is_empty() {
             break;
@@ -111,10 +116,11 @@ pub fn intersect_traced<N: Scalar>(
             continue;
         }
         let n = verts.len();
-        let signs: Vec<Sign> = verts.iter().map(|v| orient2d(a, b, v)).collect();
-        let mut next_verts = Vec::with_capacity(n + 1);
-        let mut next_from = Vec::with_capacity(n + 1);
-        let mut next_lines = Vec::with_capacity(n + 1);
+        signs.clear();
+        signs.extend(verts.iter().map(|v| orient2d(a, b, v)));
+        next_verts.clear();
+        next_from.clear();
+        next_lines.clear();
         for k in 0..n {
             let (sc, sn) = (signs[k], signs[(k + 1) % n]);
             if sc != Sign::Negative {
@@ -146,9 +152,9 @@ pub fn intersect_traced<N: Scalar>(
                 }
             }
         }
-        verts = next_verts;
-        from = next_from;
-        lines = next_lines;
+        std::mem::swap(&mut verts, &mut next_verts);
+        std::mem::swap(&mut from, &mut next_from);
+        std::mem::swap(&mut lines, &mut next_lines);
     }
     let kept = simplified_indices(&verts);
     let points = kept.iter().map(|&k| verts[k].clone()).collect();
