@@ -335,14 +335,7 @@ fn push_rows<T>(
     out.push_str("[\n");
     for (i, row) in rows.iter().enumerate() {
         out.push_str(row_pad);
-        out.push('[');
-        for (j, v) in row.iter().enumerate() {
-            if j > 0 {
-                out.push_str(", ");
-            }
-            scalar(v, out);
-        }
-        out.push(']');
+        super::pretty::push_flat(row, out, &mut scalar);
         out.push_str(if i + 1 < rows.len() { ",\n" } else { "\n" });
     }
     out.push_str(pad);

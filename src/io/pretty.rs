@@ -47,6 +47,19 @@ pub(crate) fn push_string(s: &str, out: &mut String) {
     }
 }
 
+/// Appends an array of scalars on one line, `[a, b, ...]`, each item
+/// written by `scalar`.
+pub(crate) fn push_flat<T>(items: &[T], out: &mut String, mut scalar: impl FnMut(&T, &mut String)) {
+    out.push('[');
+    for (i, x) in items.iter().enumerate() {
+        if i > 0 {
+            out.push_str(", ");
+        }
+        scalar(x, out);
+    }
+    out.push(']');
+}
+
 fn pad(n: usize, out: &mut String) {
     for _ in 0..n {
         out.push_str("  ");
@@ -65,16 +78,7 @@ fn is_flat(v: &Value) -> bool {
 fn write(v: &Value, indent: usize, out: &mut String) {
     match v {
         Value::Array(a) if a.is_empty() => out.push_str("[]"),
-        Value::Array(a) if is_flat(v) => {
-            out.push('[');
-            for (i, x) in a.iter().enumerate() {
-                if i > 0 {
-                    out.push_str(", ");
-                }
-                push_scalar(x, out);
-            }
-            out.push(']');
-        }
+        Value::Array(a) if is_flat(v) => push_flat(a, out, push_scalar),
         Value::Array(a) => {
             out.push_str("[\n");
             for (i, x) in a.iter().enumerate() {

@@ -192,12 +192,18 @@ impl Construction {
         };
         if self.kind == ConstructionKind::Projection {
             // dyadic inputs and an axis-aligned plane: in machine integers
-            let parts: Option<Vec<(i128, i64)>> =
-                self.inputs.iter().map(Filtered::dyadic).collect();
-            if let Some(Ok(inputs)) = parts.map(<[(i128, i64); 10]>::try_from) {
-                if let Some(q) = super::wide::projected_coordinate(&inputs, i) {
-                    return q;
+            let fast = || {
+                let mut parts = [(0i128, 0i64); 10];
+                if self.inputs.len() != parts.len() {
+                    return None;
                 }
+                for (p, v) in parts.iter_mut().zip(&self.inputs) {
+                    *p = v.dyadic()?;
+                }
+                super::wide::projected_coordinate(&parts, i)
+            };
+            if let Some(q) = fast() {
+                return q;
             }
         }
         let (b, e) = (&self.inputs[base], &self.inputs[end]);
