@@ -300,32 +300,13 @@ pub fn from_json_number(text: &str) -> Result<Rational, NumberError> {
 ///
 /// Infinities and NaN give zero; callers pass finite values only.
 fn f64_to_rational(x: f64) -> Rational {
-    if !x.is_finite() || x == 0.0 {
-        return Rational::zero();
-    }
-    let bits = x.to_bits();
-    let negative = bits >> 63 == 1;
-    let biased = ((bits >> 52) & 0x7ff) as i64;
-    let fraction = bits & ((1u64 << 52) - 1);
-    // x = mantissa * 2^exponent
-    let (mantissa, exponent) = if biased == 0 {
-        (fraction, -1074)
-    } else {
-        (fraction | (1u64 << 52), biased - 1075)
-    };
-    let sign = if negative { Sign::Minus } else { Sign::Plus };
-    let numer = BigInt::from_biguint(sign, BigUint::from(mantissa));
-    if exponent >= 0 {
-        Rational::from_integer(numer << exponent as usize)
-    } else {
-        // lowest terms by shifting out the common factors of two (no gcd)
-        let shift = mantissa
-            .trailing_zeros()
-            .min(exponent.unsigned_abs() as u32);
-        Rational::new_raw(
-            numer >> shift,
-            BigInt::one() << (exponent.unsigned_abs() as usize - shift as usize),
-        )
+    // x = m 2^e with m odd, so m / 2^-e is in lowest terms
+    match crate::kernel::binary64_parts(x) {
+        Some((m, e)) if m != 0 && e >= 0 => Rational::from_integer(BigInt::from(m) << e as usize),
+        Some((m, e)) if m != 0 => {
+            Rational::new_raw(BigInt::from(m), BigInt::one() << e.unsigned_abs() as usize)
+        }
+        _ => Rational::zero(),
     }
 }
 

@@ -81,23 +81,10 @@ impl Fraction {
 
     /// The exact value of a finite binary64 number (0 for a non-finite one).
     pub(crate) fn from_f64(v: f64) -> Fraction {
-        if !v.is_finite() || v == 0.0 {
-            return Fraction::zero();
+        match super::binary64_parts(v) {
+            Some((m, e)) if m != 0 => Fraction::normalized(BigInt::from(m), e, BigInt::one()),
+            _ => Fraction::zero(),
         }
-        let bits = v.to_bits();
-        let biased = ((bits >> 52) & 0x7ff) as i64;
-        let frac = bits & ((1u64 << 52) - 1);
-        let (mantissa, exp) = if biased == 0 {
-            (frac, -1074) // subnormal
-        } else {
-            (frac | (1u64 << 52), biased - 1075)
-        };
-        let num = if v < 0.0 {
-            -BigInt::from(mantissa)
-        } else {
-            BigInt::from(mantissa)
-        };
-        Fraction::normalized(num, exp, BigInt::one())
     }
 
     pub(crate) fn from_rational(q: &Rational) -> Fraction {

@@ -27,6 +27,7 @@ mod predicates;
 mod probe;
 mod small;
 mod wide;
+pub(crate) use wide::parts as binary64_parts;
 
 pub use exact::Rational;
 pub use filtered::Filtered;

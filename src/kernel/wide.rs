@@ -26,7 +26,8 @@
 use super::fraction::Fraction;
 use num_bigint::{BigInt, BigUint, Sign as BigSign};
 
-/// A binary64 value as `m 2^e` (`m` odd, or zero), `None` if not finite.
+/// A binary64 value as `m 2^e` (`m` odd, or zero), `None` if not finite:
+/// the crate's one decoding of a binary64 value (`kernel::binary64_parts`).
 pub(crate) fn parts(v: f64) -> Option<(i128, i64)> {
     if !v.is_finite() {
         return None;
