@@ -29,6 +29,7 @@ mod small;
 mod wide;
 pub(crate) use wide::parts as binary64_parts;
 
+pub(crate) use exact::cmp_rational;
 pub use exact::Rational;
 pub use filtered::Filtered;
 pub(crate) use interval::Interval;

@@ -229,8 +229,14 @@ const REDUCE_BITS: u64 = 4096;
 /// Twice the signed chart area of a cycle, on unreduced fractions (one
 /// reduction at the end).
 pub(crate) fn twice_area_fr(pts: &[&P2]) -> Rational {
-    let n = pts.len();
     let f: Vec<Fr2> = pts.iter().map(|p| fr2(p)).collect();
+    twice_area_of(&f)
+}
+
+/// Twice the signed chart area of a cycle of points given as unreduced
+/// fractions (one reduction at the end).
+pub(crate) fn twice_area_of(f: &[Fr2]) -> Rational {
+    let n = f.len();
     let terms: Vec<Fraction> = (0..n)
         .map(|i| {
             let (p, q) = (&f[i], &f[(i + 1) % n]);

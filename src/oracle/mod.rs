@@ -1289,11 +1289,9 @@ fn compare_loop(
     // trapezoids.
     let mut pieces = None;
     let mut not_computed = None;
+    let e_cycle = approx::Cycle::new(e_chart.to_vec());
     let areas = if a.simple && a.cycle.len() >= 3 && e_chart.len() >= 3 {
-        Some(slabs::simple_areas(
-            &approx::Cycle::new(a.cycle.clone()),
-            &approx::Cycle::new(e_chart.to_vec()),
-        ))
+        Some(slabs::simple_areas(&a.filtered, &e_cycle))
     } else {
         let want = hausdorff::needs_pieces(&a.cycle, a.convex_region, e_chart);
         match slabs::decompose(&a.cycle, e_chart, true, want) {
@@ -1320,7 +1318,7 @@ fn compare_loop(
     };
     let half = Rational::new(1.into(), 2.into());
     let exact_chart_area = if e_chart.len() >= 3 {
-        geom::twice_area(e_chart).abs() * &half
+        geom::twice_area_of(&e_cycle.fr).abs() * &half
     } else {
         Rational::zero()
     };

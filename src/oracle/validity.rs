@@ -4,11 +4,11 @@
 //! segment predicates), orientation, convexity, the canonical start vertex,
 //! and the exact distance of every vertex as written from the receiver plane.
 
-use super::approx::Cycle;
-use super::geom::{point3, twice_area, Metric, P2, P3};
+use super::approx::{orient2d_f, Cycle};
+use super::geom::{point3, twice_area_of, Metric, P2, P3};
 use super::{Defect, Findings, Note, Orientation, Region};
 use crate::io::output::area_squared_exact;
-use crate::kernel::{orient2d, Rational, Sign};
+use crate::kernel::{cmp_rational, Rational, Sign};
 use crate::model::scene::Receiver;
 use num_traits::{Signed, Zero};
 
@@ -19,6 +19,8 @@ pub(crate) struct Analysis {
     pub raw: Vec<P3>,
     /// The chart cycle (consecutive repeated vertices removed).
     pub cycle: Vec<P2>,
+    /// The same cycle with its enclosures, for filtered predicates.
+    pub filtered: Cycle,
     /// For each cycle vertex, the index of the written vertex.
     pub raw_index: Vec<usize>,
     /// Simple polygon (or a degenerate region of at most two points).
@@ -44,7 +46,7 @@ pub(crate) fn analyse(
     dist_sq: Option<&Rational>,
     found: &mut Findings,
 ) -> Analysis {
-    let beyond = |d: &Rational| dist_sq.is_some_and(|t| d > t);
+    let beyond = |d: &Rational| dist_sq.is_some_and(|t| cmp_rational(d, t).is_gt());
     let raw: Vec<P3> = vertices.iter().map(point3).collect();
     let plane = rec.chart.plane();
     let nn = plane.normal.dot(&plane.normal);
@@ -52,7 +54,10 @@ pub(crate) fn analyse(
     for (i, p) in raw.iter().enumerate() {
         let e = plane.eval(p);
         let d = &e * &e / &nn;
-        if off_plane.as_ref().is_none_or(|(m, _)| &d > m) {
+        if off_plane
+            .as_ref()
+            .is_none_or(|(m, _)| cmp_rational(&d, m).is_gt())
+        {
             off_plane = Some((d, i));
         }
     }
@@ -98,10 +103,15 @@ pub(crate) fn analyse(
         }
     }
     let n = cycle.len();
-    let ta = twice_area(&cycle);
+    // The exact signs below are filtered by the points' enclosures (the
+    // cycle's own), with the exact fallback on unreduced fractions; the
+    // area is summed on those fractions and reduced once.
+    let filtered = Cycle::new(cycle.clone());
+    let ta = twice_area_of(&filtered.fr);
     let mut out = Analysis {
         raw,
         cycle,
+        filtered,
         raw_index,
         simple: true,
         convex_region: true,
@@ -113,26 +123,29 @@ pub(crate) fn analyse(
         return out;
     }
     let c = &out.cycle;
-    if out.twice_area.is_zero() && (2..n).all(|k| orient2d(&c[0], &c[1], &c[k]) == Sign::Zero) {
+    let f = &out.filtered;
+    let at = |k: usize| (&f.pts[k], &f.apx[k]);
+    let orient = |i: usize, j: usize, k: usize| orient2d_f(at(i), at(j), at(k));
+    if out.twice_area.is_zero() && (2..n).all(|k| orient(0, 1, k) == Sign::Zero) {
         found.defects.push(Defect::Degenerate { region });
         out.simple = false;
         return out; // the trace is a segment: still a convex set
     }
-    let filtered = Cycle::new(c.clone());
     'pairs: for i in 0..n {
         for j in i + 1..n {
             let adjacent = j == i + 1 || (i == 0 && j == n - 1);
             let meets = if adjacent {
                 // the two edges a -> b -> c share b; they overlap when they
                 // fold back on each other
-                let (a, b, cc) = if j == i + 1 {
-                    (&c[i], &c[j], &c[(j + 1) % n])
+                let (ia, ib, ic) = if j == i + 1 {
+                    (i, j, (j + 1) % n)
                 } else {
-                    (&c[n - 1], &c[0], &c[1])
+                    (n - 1, 0, 1)
                 };
-                orient2d(a, b, cc) == Sign::Zero && b.sub(a).dot(&cc.sub(b)).is_negative()
+                let (a, b, cc) = (&c[ia], &c[ib], &c[ic]);
+                orient(ia, ib, ic) == Sign::Zero && b.sub(a).dot(&cc.sub(b)).is_negative()
             } else {
-                filtered.edges_meet(i, j)
+                f.edges_meet(i, j)
             };
             if meets {
                 found.defects.push(Defect::SelfIntersecting {
@@ -157,8 +170,9 @@ pub(crate) fn analyse(
         _ => Sign::Positive,
     };
     for k in 0..n {
-        let (prev, cur, next) = (&c[(k + n - 1) % n], &c[k], &c[(k + 1) % n]);
-        let t = orient2d(prev, cur, next);
+        let (ip, inext) = ((k + n - 1) % n, (k + 1) % n);
+        let (prev, cur, next) = (&c[ip], &c[k], &c[inext]);
+        let t = orient(ip, k, inext);
         let vertex = out.raw_index[k];
         if t == Sign::Zero {
             found.notes.push(Note::CollinearVertex { region, vertex });
