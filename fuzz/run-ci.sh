@@ -17,6 +17,9 @@
 #                   unsafe code, and address sanitizer costs 3-8x throughput)
 #   FUZZ_TIMEOUT    libFuzzer per-input timeout in seconds (default 60)
 #   FUZZ_KEEP       if set, keep the work directory (corpus copies, logs)
+#   FUZZ_TRACED     the targets built with libFuzzer's comparison tracing
+#                   (default scene_json; the others are built with
+#                   --no-trace-compares, see flags_for below)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export CARGO_TERM_COLOR=never
@@ -57,9 +60,26 @@ SKIP="${FUZZ_SKIP-differential}"
 ALL_TARGETS="$("${CARGO[@]}" fuzz list | grep -vxF -e "${SKIP:-}" || true)"
 TARGETS="${FUZZ_TARGETS:-$ALL_TARGETS}"
 FLAGS=(-O -s "$SANITIZER")
+# The structured targets decode their bytes into small integers in ranges
+# (fuzz/src/inputs.rs), so the operands of the comparisons they run are
+# computed values, not input bytes, and libFuzzer's comparison tracing buys
+# them no coverage while costing half of their time (docs/fuzzing.md,
+# "Build flags"); they are built without it, in a target directory of their
+# own so that the two builds do not rebuild each other. `scene_json` parses
+# text, where comparison operands are input bytes: it keeps the tracing.
+TRACED="${FUZZ_TRACED:-scene_json}"
+NOTRACE_DIR="fuzz/target/no-trace-compares"
+flags_for() {
+  if printf '%s\n' $TRACED | grep -qxF -e "$1"; then
+    echo "${FLAGS[*]}"
+  else
+    echo "${FLAGS[*]} --no-trace-compares --target-dir $NOTRACE_DIR"
+  fi
+}
 
 echo "fuzz: building targets: $(echo $ALL_TARGETS)"
 "${CARGO[@]}" fuzz build "${FLAGS[@]}"
+"${CARGO[@]}" fuzz build "${FLAGS[@]}" --no-trace-compares --target-dir "$NOTRACE_DIR"
 
 WORK="$(mktemp -d "${TMPDIR:-/tmp}/penumbra-fuzz.XXXXXX")"
 cleanup() {
@@ -85,7 +105,8 @@ for t in $TARGETS; do
   log="$WORK/$t.log"
   echo "fuzz: running $t for ${SECONDS_PER_TARGET}s"
   rc=0
-  "${CARGO[@]}" fuzz run "${FLAGS[@]}" "$t" "$WORK/corpus/$t" -- \
+  read -r -a tflags <<<"$(flags_for "$t")"
+  "${CARGO[@]}" fuzz run "${tflags[@]}" "$t" "$WORK/corpus/$t" -- \
     -max_total_time="$SECONDS_PER_TARGET" -timeout="$TIMEOUT" -rss_limit_mb=4096 \
     -print_final_stats=1 -artifact_prefix="$WORK/artifacts/$t/" "${extra[@]}" \
     >"$log" 2>&1 || rc=$?
@@ -106,7 +127,7 @@ for t in $TARGETS; do
       echo "fuzz: crashing input $f ($(wc -c <"$f") bytes), hex:"
       od -An -tx1 -v "$f" | tr -d ' \n' | fold -w 120
       echo
-      echo "fuzz: replay with: cargo fuzz run ${FLAGS[*]} $t <file>; save it as fuzz/regressions/$t-<name>"
+      echo "fuzz: replay with: cargo fuzz run ${tflags[*]} $t <file>; save it as fuzz/regressions/$t-<name>"
     done
   else
     summary+=("$t: ok, ${runs:-?} runs, exec/s ${execs:-?}")
