@@ -1652,6 +1652,20 @@ pub fn run_section(section: Section, quick: bool, seed: u64) -> ExitCode {
     }
 }
 
+/// Runs one of the series after the workloads with its panics caught (the
+/// hook is silenced in `run`): a panic becomes the series' error, with the
+/// panic's message and place, which the verdict reports as a bug (exit 3)
+/// instead of the whole run ending with no report.
+fn guarded<T>(series: impl FnOnce() -> Result<T, String>) -> Result<T, String> {
+    match catch_unwind(AssertUnwindSafe(series)) {
+        Ok(r) => r,
+        Err(_) => {
+            let m = PANIC_MESSAGE.lock().map(|mut g| g.take()).ok().flatten();
+            Err(format!("panicked: {}", m.unwrap_or_else(|| "panic".into())))
+        }
+    }
+}
+
 /// Runs every workload (see the module docs); writes the markdown report and
 /// an SVG plot beside it when `report` is given, else prints a summary.
 /// Exit code 0, 2 if the report cannot be written, 3 if the filtered kernel
@@ -1706,17 +1720,21 @@ pub fn run(report: Option<&str>, quick: bool, seed: u64) -> ExitCode {
         });
         ms.push(measure(w, &cfg, &mut progress));
     }
-    let whole = crate::whole::whole_runs(&cfg.whole, seed, |what| progress.show(0.0, what));
+    let whole =
+        guarded(|| crate::whole::whole_runs(&cfg.whole, seed, |what| progress.show(0.0, what)));
     progress.step("whole runs");
-    let checks = crate::check_series::check_runs(&cfg.check, |what| progress.show(0.0, what));
+    let checks =
+        guarded(|| crate::check_series::check_runs(&cfg.check, |what| progress.show(0.0, what)));
     progress.step("check series");
-    let regions = crate::regions_series::regions_runs(
-        &cfg.regions_k,
-        &cfg.regions_m,
-        seed,
-        cfg.regions_reps,
-        |what| progress.show(0.0, what),
-    );
+    let regions = guarded(|| {
+        crate::regions_series::regions_runs(
+            &cfg.regions_k,
+            &cfg.regions_m,
+            seed,
+            cfg.regions_reps,
+            |what| progress.show(0.0, what),
+        )
+    });
     progress.step("regions series");
     progress.show(0.0, "probes");
     let pred = classroom_predicate();
@@ -1802,6 +1820,22 @@ mod tests {
             .iter()
             .map(|&(x, y)| Point2::new(q(x, 1), q(y, 1)))
             .collect()
+    }
+
+    /// A series that panics becomes an error (the run goes on to its
+    /// report); one that returns passes its result through unchanged.
+    #[test]
+    fn a_panicking_series_is_an_error_not_the_end_of_the_run() {
+        let r: Result<u32, String> = guarded(|| panic!("a series broke"));
+        assert!(
+            r.as_ref().is_err_and(|e| e.starts_with("panicked")),
+            "{r:?}"
+        );
+        assert_eq!(guarded(|| Ok::<u32, String>(7)), Ok(7));
+        assert_eq!(
+            guarded(|| Err::<u32, String>("no scene".into())),
+            Err("no scene".to_string())
+        );
     }
 
     #[test]
