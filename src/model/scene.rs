@@ -10,7 +10,7 @@ use crate::io::scene::{
     SurfaceDesc,
 };
 use crate::kernel::constructions::{Chart, Plane};
-use crate::kernel::{certified, orient2d, Filtered, Point2, Point3, Rational, Scalar, Sign};
+use crate::kernel::{certified, orient2d, Filtered, Point2, Point3, Probe, Rational, Scalar, Sign};
 use crate::light::illuminance::Distribution;
 use crate::model::polyhedron::{ConvexPolyhedron, PolyhedronError, Twin};
 use crate::shadow::silhouette::{silhouette, SilhouetteError};
@@ -334,11 +334,57 @@ fn project_onto_plane_through(
     Ok(vertices)
 }
 
-/// Validates a receiver polygon (exactly).
+/// Validates a receiver polygon (exactly): at least three vertices, no two
+/// equal, a nonzero Newell normal, every vertex on the plane of that normal
+/// through the first, and every vertex on or left of every edge in the
+/// plane's chart. The rules are decided first on interval probes of the
+/// vertices; when every decision there is certain (almost always), that is
+/// the verdict and the exact receiver is only built (its plane, chart and
+/// chart polygon), without deciding the rules again on rationals; otherwise
+/// the rules run on the rationals. Either way the first broken rule, in the
+/// order above, is the one reported.
 pub fn validate_receiver(
     name: &str,
     vertices: Vec<Point3<Rational>>,
 ) -> Result<Receiver<Rational>, ReceiverError> {
+    let probes: Vec<Point3<Probe>> = vertices
+        .iter()
+        .map(|p| p.map(Probe::from_rational))
+        .collect();
+    let (verdict, sure) = certified(|| receiver_rules(&probes).map(|_| ()));
+    let (chart, polygon) = if sure {
+        verdict?;
+        let plane = Plane::with_normal(newell_normal(&vertices), &vertices[0]);
+        let chart = Chart::new(plane).ok_or(ReceiverError::ZeroArea)?;
+        let polygon = vertices.iter().map(|p| chart.to_chart(p)).collect();
+        (chart, polygon)
+    } else {
+        receiver_rules(&vertices)?
+    };
+    Ok(Receiver {
+        name: name.to_string(),
+        vertices,
+        chart,
+        polygon,
+    })
+}
+
+/// The Newell normal of a closed polygon: the sum of the cross products of
+/// consecutive vertices (twice the vector area).
+fn newell_normal<N: Scalar>(vertices: &[Point3<N>]) -> Point3<N> {
+    let n = vertices.len();
+    let mut newell = Point3::new(N::zero(), N::zero(), N::zero());
+    for i in 0..n {
+        newell = newell.add(&vertices[i].cross(&vertices[(i + 1) % n]));
+    }
+    newell
+}
+
+/// The receiver rules of [`validate_receiver`] in any kernel, returning the
+/// chart of the receiver's plane and the polygon in it.
+fn receiver_rules<N: Scalar>(
+    vertices: &[Point3<N>],
+) -> Result<(Chart<N>, Vec<Point2<N>>), ReceiverError> {
     use ReceiverError as E;
     let n = vertices.len();
     if n < 3 {
@@ -354,14 +400,7 @@ pub fn validate_receiver(
             }
         }
     }
-    let mut newell = Point3::new(
-        <Rational as Scalar>::zero(),
-        <Rational as Scalar>::zero(),
-        <Rational as Scalar>::zero(),
-    );
-    for i in 0..n {
-        newell = newell.add(&vertices[i].cross(&vertices[(i + 1) % n]));
-    }
+    let newell = newell_normal(vertices);
     if newell.is_zero() {
         return Err(E::ZeroArea);
     }
@@ -370,7 +409,7 @@ pub fn validate_receiver(
         return Err(E::NonPlanar { vertex: v });
     }
     let chart = Chart::new(plane).ok_or(E::ZeroArea)?;
-    let polygon: Vec<Point2<Rational>> = vertices.iter().map(|p| chart.to_chart(p)).collect();
+    let polygon: Vec<Point2<N>> = vertices.iter().map(|p| chart.to_chart(p)).collect();
     for k in 0..n {
         for m in 0..n {
             if orient2d(&polygon[k], &polygon[(k + 1) % n], &polygon[m]) == Sign::Negative {
@@ -382,12 +421,7 @@ pub fn validate_receiver(
             }
         }
     }
-    Ok(Receiver {
-        name: name.to_string(),
-        vertices,
-        chart,
-        polygon,
-    })
+    Ok((chart, polygon))
 }
 
 impl<N: Scalar> Receiver<N> {
@@ -783,5 +817,125 @@ impl Scene<Rational> {
                 .collect(),
             optics: self.optics.clone(),
         }
+    }
+}
+
+#[cfg(test)]
+mod receiver_tests {
+    use super::*;
+
+    fn q(n: i64, d: i64) -> Rational {
+        Rational::new(n.into(), d.into())
+    }
+
+    fn p(x: Rational, y: Rational, z: Rational) -> Point3<Rational> {
+        Point3::new(x, y, z)
+    }
+
+    /// `validate_receiver` (the probe pass, then only the construction when
+    /// it is sure) gives what the rules give on the rationals alone: the same
+    /// plane and chart polygon, or the same first error, on valid receivers
+    /// and on every rule broken clearly and by 2^-80 (where the probes
+    /// cannot decide and the rules run on the rationals). Both paths are
+    /// reached.
+    #[test]
+    fn probe_first_validation_is_the_exact_rules() {
+        let tiny = q(1, 1) / Rational::from_integer(num_bigint::BigInt::from(2).pow(80));
+        let (zero, one, two) = (q(0, 1), q(1, 1), q(2, 1));
+        let square = |z: Rational| {
+            vec![
+                p(zero.clone(), zero.clone(), z.clone()),
+                p(two.clone(), zero.clone(), z.clone()),
+                p(two.clone(), two.clone(), z.clone()),
+                p(zero.clone(), two.clone(), z),
+            ]
+        };
+        let tilted = vec![
+            p(q(0, 1), q(0, 1), q(0, 1)),
+            p(q(3, 1), q(0, 1), q(1, 1)),
+            p(q(3, 1), q(2, 1), q(3, 1)),
+            p(q(0, 1), q(2, 1), q(2, 1)),
+        ];
+        let mut cases: Vec<Vec<Point3<Rational>>> = vec![
+            square(zero.clone()),
+            square(q(-7, 3)),
+            tilted.clone(),
+            {
+                let mut t = tilted.clone();
+                // the other way round: the Newell normal turns over with
+                // it, so the chart polygon is counter-clockwise again
+                t.reverse();
+                t
+            },
+            vec![p(zero.clone(), zero.clone(), zero.clone())],
+            square(zero.clone())[..2].to_vec(),
+        ];
+        // a duplicate vertex, exact and off by 2^-80
+        let mut dup = square(zero.clone());
+        dup[2] = dup[0].clone();
+        cases.push(dup);
+        let mut near_dup = square(zero.clone());
+        near_dup.insert(1, p(tiny.clone(), zero.clone(), zero.clone()));
+        cases.push(near_dup);
+        // collinear: zero area, exactly and nearly
+        cases.push(vec![
+            p(zero.clone(), zero.clone(), zero.clone()),
+            p(one.clone(), one.clone(), zero.clone()),
+            p(two.clone(), two.clone(), zero.clone()),
+        ]);
+        cases.push(vec![
+            p(zero.clone(), zero.clone(), zero.clone()),
+            p(one.clone(), &one + &tiny, zero.clone()),
+            p(two.clone(), two.clone(), zero.clone()),
+        ]);
+        // one vertex off the plane, clearly and by 2^-80
+        for off in [q(1, 10), tiny.clone(), -tiny.clone()] {
+            let mut s = square(zero.clone());
+            s[2].z = off.clone();
+            cases.push(s);
+            let mut t = tilted.clone();
+            t[3].z = &t[3].z + &off;
+            cases.push(t);
+        }
+        // a reflex vertex, clearly and by 2^-80, and a point exactly on an edge
+        for dent in [q(1, 2), tiny.clone(), q(0, 1), -tiny.clone()] {
+            let mut s = square(zero.clone());
+            s.insert(2, p(&q(1, 1) + &zero, &two - &dent, zero.clone()));
+            s.swap(1, 2);
+            cases.push(s.clone());
+            let mut s = square(zero.clone());
+            s.insert(3, p(q(1, 1), &two - &dent, zero.clone()));
+            cases.push(s);
+        }
+        // clockwise
+        let mut cw = square(zero.clone());
+        cw.reverse();
+        cases.push(cw);
+        let (mut sure_seen, mut unsure_seen) = (false, false);
+        for (i, v) in cases.into_iter().enumerate() {
+            let probes: Vec<Point3<Probe>> =
+                v.iter().map(|x| x.map(Probe::from_rational)).collect();
+            let (_, sure) = certified(|| receiver_rules(&probes).map(|_| ()));
+            sure_seen |= sure;
+            unsure_seen |= !sure;
+            let exact = receiver_rules(&v);
+            let got = validate_receiver("r", v);
+            match (&got, &exact) {
+                (Ok(r), Ok((chart, polygon))) => {
+                    assert_eq!(r.chart.plane(), chart.plane(), "case {i}: plane");
+                    assert_eq!(&r.polygon, polygon, "case {i}: chart polygon");
+                }
+                (Err(a), Err(b)) => assert_eq!(a, b, "case {i}: error"),
+                _ => panic!(
+                    "case {i}: {:?} against {:?}",
+                    got.as_ref().err(),
+                    exact.as_ref().err()
+                ),
+            }
+        }
+        assert!(
+            sure_seen && unsure_seen,
+            "both paths: {sure_seen} {unsure_seen}"
+        );
     }
 }
