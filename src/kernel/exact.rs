@@ -13,8 +13,6 @@ pub type Rational = num_rational::BigRational;
 /// it the exact kernel evaluates the determinant in rationals instead.
 const ROBUST_EXP: i64 = 150;
 
-/// The binary64 value of `q` if `q` is exactly such a value with magnitude in
-/// the safe range of the adaptive predicates.
 /// The order of two rationals in lowest terms (positive denominators), by
 /// their signs, then their numerators when the denominators are equal, and
 /// otherwise one cross multiplication. The same answer as their `Ord`,
@@ -39,6 +37,8 @@ pub(crate) fn cmp_rational(a: &Rational, b: &Rational) -> std::cmp::Ordering {
     (a.numer() * b.denom()).cmp(&(b.numer() * a.denom()))
 }
 
+/// The binary64 value of `q` if `q` is exactly such a value with magnitude in
+/// the safe range of the adaptive predicates.
 pub(crate) fn robust_safe_f64(q: &Rational) -> Option<f64> {
     if q.is_zero() {
         return Some(0.0);

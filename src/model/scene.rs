@@ -897,12 +897,13 @@ mod receiver_tests {
             t[3].z = &t[3].z + &off;
             cases.push(t);
         }
-        // a reflex vertex, clearly and by 2^-80, and a point exactly on an edge
+        // a fifth vertex on the top edge moved in (reflex: clearly and by
+        // 2^-80), left on it, and moved out (convex again); and the same
+        // vertex put second, which makes the loop cross itself
         for dent in [q(1, 2), tiny.clone(), q(0, 1), -tiny.clone()] {
             let mut s = square(zero.clone());
-            s.insert(2, p(&q(1, 1) + &zero, &two - &dent, zero.clone()));
-            s.swap(1, 2);
-            cases.push(s.clone());
+            s.insert(1, p(q(1, 1), &two - &dent, zero.clone()));
+            cases.push(s);
             let mut s = square(zero.clone());
             s.insert(3, p(q(1, 1), &two - &dent, zero.clone()));
             cases.push(s);

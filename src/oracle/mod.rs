@@ -1291,10 +1291,10 @@ fn compare_loop(
     let mut not_computed = None;
     let e_cycle = approx::Cycle::new(e_chart.to_vec());
     let areas = if a.simple && a.cycle.len() >= 3 && e_chart.len() >= 3 {
-        Some(slabs::simple_areas(&a.filtered, &e_cycle))
+        Some(slabs::simple_areas(&a.cycle, &e_cycle))
     } else {
-        let want = hausdorff::needs_pieces(&a.cycle, a.convex_region, e_chart);
-        match slabs::decompose(&a.cycle, e_chart, true, want) {
+        let want = hausdorff::needs_pieces(&a.cycle.pts, a.convex_region, e_chart);
+        match slabs::decompose(&a.cycle.pts, e_chart, true, want) {
             Ok((areas, p)) => {
                 if want {
                     pieces = Some((p, false));
@@ -1358,7 +1358,7 @@ fn compare_loop(
             });
         }
     }
-    let hausdorff = match (a.cycle.is_empty(), e_chart.is_empty()) {
+    let hausdorff = match (a.cycle.pts.is_empty(), e_chart.is_empty()) {
         (true, true) => {
             let zero = DirectedDistance {
                 bound: Interval::zero(),
@@ -1371,8 +1371,12 @@ fn compare_loop(
             })
         }
         (true, false) | (false, true) => {
-            let candidate_empty = a.cycle.is_empty();
-            let other: &[P2] = if candidate_empty { e_chart } else { &a.cycle };
+            let candidate_empty = a.cycle.pts.is_empty();
+            let other: &[P2] = if candidate_empty {
+                e_chart
+            } else {
+                &a.cycle.pts
+            };
             if other.len() <= 2 {
                 // The empty set against a segment or a point: distance 0+
                 // (docs/oracle.md, section 4.6), reported as 0 and judged
@@ -1396,10 +1400,10 @@ fn compare_loop(
             }
         }
         (false, false) => {
-            let ce = hausdorff::candidate_to_exact(metric, &a.cycle, e_chart);
+            let ce = hausdorff::candidate_to_exact(metric, &a.cycle.pts, e_chart);
             let ec = hausdorff::exact_to_candidate(
                 metric,
-                &a.cycle,
+                &a.cycle.pts,
                 a.convex_region,
                 e_chart,
                 tol.hausdorff_budget,
@@ -1427,7 +1431,7 @@ fn compare_loop(
             if t.is_zero() {
                 found.defects.push(Defect::Emptiness {
                     region,
-                    candidate_empty: a.cycle.is_empty(),
+                    candidate_empty: a.cycle.pts.is_empty(),
                     zero_area: true,
                 });
             }
@@ -1467,7 +1471,7 @@ fn compare_loop(
         hausdorff,
         vertex_deviation,
     };
-    (report, a.cycle)
+    (report, a.cycle.pts)
 }
 
 fn vertex_deviation(cand: &[P3], exact: &[P3]) -> Option<VertexDeviation> {

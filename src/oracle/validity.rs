@@ -17,10 +17,9 @@ use num_traits::{Signed, Zero};
 pub(crate) struct Analysis {
     /// The vertices as written.
     pub raw: Vec<P3>,
-    /// The chart cycle (consecutive repeated vertices removed).
-    pub cycle: Vec<P2>,
-    /// The same cycle with its enclosures, for filtered predicates.
-    pub filtered: Cycle,
+    /// The chart cycle (consecutive repeated vertices removed), with the
+    /// enclosures of its points and edges for filtered predicates.
+    pub cycle: Cycle,
     /// For each cycle vertex, the index of the written vertex.
     pub raw_index: Vec<usize>,
     /// Simple polygon (or a degenerate region of at most two points).
@@ -106,12 +105,11 @@ pub(crate) fn analyse(
     // The exact signs below are filtered by the points' enclosures (the
     // cycle's own), with the exact fallback on unreduced fractions; the
     // area is summed on those fractions and reduced once.
-    let filtered = Cycle::new(cycle.clone());
-    let ta = twice_area_of(&filtered.fr);
+    let cycle = Cycle::new(cycle);
+    let ta = twice_area_of(&cycle.fr);
     let mut out = Analysis {
         raw,
         cycle,
-        filtered,
         raw_index,
         simple: true,
         convex_region: true,
@@ -122,8 +120,8 @@ pub(crate) fn analyse(
     if n <= 2 {
         return out;
     }
-    let c = &out.cycle;
-    let f = &out.filtered;
+    let f = &out.cycle;
+    let c = &f.pts;
     let at = |k: usize| (&f.pts[k], &f.apx[k]);
     let orient = |i: usize, j: usize, k: usize| orient2d_f(at(i), at(j), at(k));
     if out.twice_area.is_zero() && (2..n).all(|k| orient(0, 1, k) == Sign::Zero) {
