@@ -435,6 +435,13 @@ fn write_out(path: Option<&str>, text: &str) -> Result<(), String> {
     }
 }
 
+/// Frees `value` on a thread of its own, so that the caller goes on at once
+/// (the thread is not waited for: if the process ends first, the system
+/// takes the memory back).
+fn drop_aside<T: Send + 'static>(value: T) {
+    std::thread::spawn(move || drop(value));
+}
+
 /// Pairs computed and written per chunk by the streamed `shadow` output.
 const SHADOW_CHUNK: usize = 1024;
 
@@ -815,6 +822,8 @@ fn main() -> ExitCode {
                         s.occluders.len(),
                         s.receivers.len()
                     );
+                    // not freed: the process ends here (see `shadow`)
+                    std::mem::forget(s);
                     ExitCode::SUCCESS
                 }
                 Err(problems) => {
@@ -953,20 +962,33 @@ fn main() -> ExitCode {
                 ConstructionArg::Strings => Construction::Strings,
                 ConstructionArg::Volumes => Construction::Volumes,
             };
-            // (the exact scene is dropped once converted: the run holds
-            // one copy of the scene)
+            // The exact scene is freed once converted (the run holds one
+            // copy of the scene), on a thread of its own while the pairs
+            // are computed; the scene the run used is not freed at all: the
+            // process ends with the command, and its memory goes back to
+            // the system at once instead of a few million allocations
+            // being freed one by one (a quarter of a second on 100,000
+            // occluders, docs/large-scenes.md).
             let (svg, output) = (svg.as_deref(), output.as_deref());
             match kernel {
-                KernelArg::Exact => run_shadow(&exact, construction, svg, output),
+                KernelArg::Exact => {
+                    let code = run_shadow(&exact, construction, svg, output);
+                    std::mem::forget(exact);
+                    code
+                }
                 KernelArg::Filtered => {
                     let fast = exact.convert::<penumbra::kernel::Filtered>();
-                    drop(exact);
-                    run_shadow(&fast, construction, svg, output)
+                    drop_aside(exact);
+                    let code = run_shadow(&fast, construction, svg, output);
+                    std::mem::forget(fast);
+                    code
                 }
                 KernelArg::F64 => {
                     let fast = exact.convert::<f64>();
-                    drop(exact);
-                    run_shadow(&fast, construction, svg, output)
+                    drop_aside(exact);
+                    let code = run_shadow(&fast, construction, svg, output);
+                    std::mem::forget(fast);
+                    code
                 }
             }
         }
