@@ -506,6 +506,19 @@ fn shown(path: &str) -> &str {
     }
 }
 
+/// [`run_shadow`] as the command's last work: the scene is not freed
+/// afterwards (the process ends, see the `shadow` command).
+fn run_shadow_last<N: Scalar>(
+    scene: Scene<N>,
+    construction: Construction,
+    svg_path: Option<&str>,
+    out: Option<&str>,
+) -> ExitCode {
+    let code = run_shadow(&scene, construction, svg_path, out);
+    std::mem::forget(scene);
+    code
+}
+
 fn run_shadow<N: Scalar>(
     scene: &Scene<N>,
     construction: Construction,
@@ -971,24 +984,16 @@ fn main() -> ExitCode {
             // occluders, docs/large-scenes.md).
             let (svg, output) = (svg.as_deref(), output.as_deref());
             match kernel {
-                KernelArg::Exact => {
-                    let code = run_shadow(&exact, construction, svg, output);
-                    std::mem::forget(exact);
-                    code
-                }
+                KernelArg::Exact => run_shadow_last(exact, construction, svg, output),
                 KernelArg::Filtered => {
                     let fast = exact.convert::<penumbra::kernel::Filtered>();
                     drop_aside(exact);
-                    let code = run_shadow(&fast, construction, svg, output);
-                    std::mem::forget(fast);
-                    code
+                    run_shadow_last(fast, construction, svg, output)
                 }
                 KernelArg::F64 => {
                     let fast = exact.convert::<f64>();
                     drop_aside(exact);
-                    let code = run_shadow(&fast, construction, svg, output);
-                    std::mem::forget(fast);
-                    code
+                    run_shadow_last(fast, construction, svg, output)
                 }
             }
         }
