@@ -53,8 +53,9 @@ pub use model::{
     Occluder, Optics, PolyhedronError, Receiver, ReceiverError, Scene, SceneProblem, Surface,
 };
 pub use shadow::{
-    occluder_view, pair_shadow, scene_pairs, scene_shadows, scene_shadows_each, Case, Construction,
-    OccluderView, PairDetail, PairOptions, PairShadow, ShadowError,
+    occluder_view, pair_shadow, scene_pairs, scene_shadows, scene_shadows_each,
+    scene_shadows_mapped, Case, Construction, OccluderView, PairDetail, PairOptions, PairShadow,
+    ShadowError,
 };
 
 #[doc(hidden)]

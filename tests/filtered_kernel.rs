@@ -643,10 +643,12 @@ fn two_passes_defer_exact_values_and_redo_uncertain_pairs() {
 /// with the same values, whatever the chunk size; with one receiver the
 /// occluders run in blocks on copies of their geometry, so the occluder
 /// indices are renumbered back. The text written chunk by chunk is the
-/// document `shadows_text` writes from all the pairs at once.
+/// document `shadows_text` writes from all the pairs at once, and so is
+/// the text of the pairs' texts made as they are computed
+/// (`scene_shadows_mapped`, the `shadow` command's way).
 #[test]
 fn streamed_chunks_are_the_whole_run() {
-    use penumbra::io::output::{shadows_text, ShadowsWriter};
+    use penumbra::io::output::{pair_text, shadows_text, ShadowsWriter};
     use penumbra::testing::families::{boxes_scene, hulls_scene, sample, Family};
     let _g = serial();
     let mut scenes: Vec<(String, Scene<Rational>)> = Vec::new();
@@ -725,6 +727,31 @@ fn streamed_chunks_are_the_whole_run() {
                 }
                 (Err(a), Err(b)) => assert_eq!(*a, b, "{name} ({}, chunk {chunk})", N::NAME),
                 (a, b) => panic!("{name} chunk {chunk}: {:?} vs {:?}", a.is_ok(), b.is_ok()),
+            }
+            // the texts made on the pairs' own threads, as `shadow` writes
+            let mut writer = ShadowsWriter::begin(Vec::new(), N::NAME).unwrap();
+            let mapped = penumbra::scene_shadows_mapped(
+                scene,
+                Construction::HullIntersection,
+                chunk,
+                |p| pair_text(scene, &p),
+                |texts| {
+                    assert!(texts.len() <= chunk, "{name}: {} texts", texts.len());
+                    writer.texts(&texts).unwrap();
+                    Ok::<(), penumbra::ShadowError>(())
+                },
+            );
+            match (&whole, mapped) {
+                (Ok(_), Ok(())) => {
+                    let text = String::from_utf8(writer.finish().unwrap()).unwrap();
+                    assert_eq!(
+                        Some(&text),
+                        whole_text.as_ref(),
+                        "{name} mapped, chunk {chunk}"
+                    );
+                }
+                (Err(a), Err(b)) => assert_eq!(*a, b, "{name} mapped, chunk {chunk}"),
+                (a, b) => panic!("{name} mapped {chunk}: {:?} vs {:?}", a.is_ok(), b.is_ok()),
             }
         }
     }

@@ -435,13 +435,6 @@ fn write_out(path: Option<&str>, text: &str) -> Result<(), String> {
     }
 }
 
-/// Frees `value` on a thread of its own, so that the caller goes on at once
-/// (the thread is not waited for: if the process ends first, the system
-/// takes the memory back).
-fn drop_aside<T: Send + 'static>(value: T) {
-    std::thread::spawn(move || drop(value));
-}
-
 /// Pairs computed and written per chunk by the streamed `shadow` output.
 const SHADOW_CHUNK: usize = 1024;
 
@@ -486,11 +479,14 @@ fn stream_shadow<N: Scalar>(scene: &Scene<N>, construction: Construction, out: &
     let result = penumbra::io::files::write_streamed(out, |w| {
         let io = |e: std::io::Error| StreamError::Output(format!("{}: {e}", shown(out)));
         let mut doc = output::ShadowsWriter::begin(w, N::NAME).map_err(io)?;
-        penumbra::scene_shadows_each(
+        // each pair's text is made (and the pair freed) on the thread that
+        // computed it
+        penumbra::scene_shadows_mapped(
             scene,
             PairOptions::loops(construction),
             SHADOW_CHUNK,
-            |pairs| doc.pairs_owned(scene, pairs).map_err(io),
+            |p| output::pair_text(scene, &p),
+            |texts| doc.texts(&texts).map_err(io),
         )?;
         doc.finish().and_then(|w| w.write_all(b"\n")).map_err(io)
     });
@@ -975,24 +971,25 @@ fn main() -> ExitCode {
                 ConstructionArg::Strings => Construction::Strings,
                 ConstructionArg::Volumes => Construction::Volumes,
             };
-            // The exact scene is freed once converted (the run holds one
-            // copy of the scene), on a thread of its own while the pairs
-            // are computed; the scene the run used is not freed at all: the
-            // process ends with the command, and its memory goes back to
-            // the system at once instead of a few million allocations
-            // being freed one by one (a quarter of a second on 100,000
-            // occluders, docs/large-scenes.md).
+            // Neither the exact scene (once converted) nor the scene the run
+            // used is freed: the process ends with the command, and their
+            // memory goes back to the system at once instead of a few
+            // million allocations being freed one by one (a quarter of a
+            // second on 100,000 occluders; freeing the exact scene on a
+            // thread of its own during the pairs made that thread contend
+            // with the pairs' for the allocator's locks, since intake
+            // allocates on the rayon pool: docs/large-scenes.md).
             let (svg, output) = (svg.as_deref(), output.as_deref());
             match kernel {
                 KernelArg::Exact => run_shadow_last(exact, construction, svg, output),
                 KernelArg::Filtered => {
                     let fast = exact.convert::<penumbra::kernel::Filtered>();
-                    drop_aside(exact);
+                    std::mem::forget(exact);
                     run_shadow_last(fast, construction, svg, output)
                 }
                 KernelArg::F64 => {
                     let fast = exact.convert::<f64>();
-                    drop_aside(exact);
+                    std::mem::forget(exact);
                     run_shadow_last(fast, construction, svg, output)
                 }
             }

@@ -475,7 +475,9 @@ pub fn nearest_f64(q: &Rational) -> f64 {
 /// [`to_exact_string`] of a rational known to be in lowest terms (every
 /// `Rational` but those built by `new_raw`): no gcd.
 pub(crate) fn reduced_string(q: &Rational) -> String {
-    let mut out = String::with_capacity(48);
+    // (a b-bit integer has at most 1 + b log10(2) digits: 0.302 > log10(2))
+    let digits = |n: &BigInt| 1 + n.bits() as usize * 302 / 1000;
+    let mut out = String::with_capacity(3 + digits(q.numer()) + digits(q.denom()));
     push_decimal(q.numer(), &mut out);
     if !q.denom().is_one() {
         out.push('/');

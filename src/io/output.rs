@@ -189,6 +189,14 @@ struct RegionNumbers {
 }
 
 impl RegionNumbers {
+    /// At least the length of the region's text in [`pair_text`]: the
+    /// strings as they are (quoted, escapes aside), each binary64 value at
+    /// most 24 characters, and the padding and punctuation of each row.
+    fn text_bound(&self) -> usize {
+        let strings: usize = self.exact.iter().flatten().map(String::len).sum();
+        200 + self.area_sq.len() + strings + self.exact.len() * (3 * 24 + 3 * 10 + 40)
+    }
+
     fn of<N: Scalar>(pts: &[Point3<N>]) -> RegionNumbers {
         let rationals: Option<Vec<Point3<Rational>>> = if N::EXACT {
             pts.iter().map(Point3::to_rational).collect()
@@ -263,7 +271,17 @@ pub fn pair_json<N: Scalar>(scene: &Scene<N>, p: &PairShadow<N>) -> Value {
 /// directly (no value tree, no string per number).
 pub fn pair_text<N: Scalar>(scene: &Scene<N>, p: &PairShadow<N>) -> String {
     use super::pretty::push_string;
-    let mut out = String::with_capacity(256 + 160 * (p.penumbra.len() + p.umbra.len()));
+    let regions = [&p.penumbra, &p.umbra].map(|pts| RegionNumbers::of(pts));
+    // The text's length is known to within the binary64 values' digits, so
+    // the string is allocated once (growing it, a copy per doubling, was a
+    // tenth of a large run's time: the allocator's lock is shared with
+    // the threads freeing pairs).
+    let names = scene.receivers[p.receiver].name.len()
+        + scene.occluders[p.occluder].name.len()
+        + p.reason.as_ref().map_or(0, String::len);
+    let mut out = String::with_capacity(
+        320 + 2 * names + regions.iter().map(RegionNumbers::text_bound).sum::<usize>(),
+    );
     let mut scratch = Vec::with_capacity(32);
     let (p3, p4, p5) = ("      ", "        ", "          ");
     out.push_str("{\n");
@@ -288,8 +306,10 @@ pub fn pair_text<N: Scalar>(scene: &Scene<N>, p: &PairShadow<N>) -> String {
         let _ = serde_json::to_writer(&mut scratch, &v);
         out.push_str(std::str::from_utf8(&scratch).unwrap_or("null"));
     };
-    for (name, pts, last) in [("penumbra", &p.penumbra, false), ("umbra", &p.umbra, true)] {
-        let r = RegionNumbers::of(pts);
+    for ((name, last), r) in [("penumbra", false), ("umbra", true)]
+        .into_iter()
+        .zip(regions)
+    {
         key(&mut out, p3, name);
         out.push_str("{\n");
         key(&mut out, p4, "vertices");
@@ -376,19 +396,12 @@ impl<W: std::io::Write> ShadowsWriter<W> {
         self.0.items(&parts)
     }
 
-    /// [`ShadowsWriter::pairs`] of pairs handed over: each is dropped on
-    /// the thread that wrote its text, so freeing them (their exact values
-    /// and deferred computations) is not left to the writing thread.
-    pub fn pairs_owned<N: Scalar>(
-        &mut self,
-        scene: &Scene<N>,
-        pairs: Vec<PairShadow<N>>,
-    ) -> std::io::Result<()> {
-        let parts: Vec<String> = pairs
-            .into_par_iter()
-            .map(|p| pair_text(scene, &p))
-            .collect();
-        self.0.items(&parts)
+    /// Writes the next pairs given as their texts ([`pair_text`]), as
+    /// [`ShadowsWriter::pairs`] would write those pairs. (The `shadow`
+    /// command makes each text on the thread that computed the pair:
+    /// `scene_shadows_mapped`.)
+    pub fn texts(&mut self, texts: &[String]) -> std::io::Result<()> {
+        self.0.items(texts)
     }
 
     /// Writes the document's tail and hands back the output.

@@ -635,38 +635,59 @@ impl Named for ReceiverDesc {
 /// Parses the root list `field` (required) of named objects with their
 /// surface fields, noting each name already used in `duplicates`: the
 /// objects and their surfaces, in order.
-fn parse_named_list<T: Named>(
+fn parse_named_list<T: Named + Send, O: Send>(
     map: &Object<'_>,
     root: &Path<'_>,
     field: &'static str,
-    parse_item: impl Fn(&Json<'_>, &Path<'_>) -> Result<(T, SurfaceDesc), SceneError>,
+    parse_item: impl Fn(&Json<'_>, &Path<'_>) -> Result<(T, SurfaceDesc), SceneError> + Sync,
+    each: impl Fn(usize, T) -> O + Sync,
     duplicates: &mut Vec<SceneError>,
-) -> Result<(Vec<T>, Vec<SurfaceDesc>), SceneError> {
+) -> Result<(Vec<O>, Vec<SurfaceDesc>), SceneError> {
     let v = required(map, root, field)?;
     let path = &root.field(field);
     let items = as_array(v, path)?;
+    // Each item is parsed and handed to `each` in one task, on the rayon
+    // pool for a long list: what `each` makes of the item is then freed by
+    // the thread that allocated it. The first error in list order is the
+    // one returned, as by a loop that stops at it.
+    let one = |(i, item): (usize, &Json<'_>)| {
+        let (parsed, surface) = parse_item(item, &path.index(i))?;
+        let name = parsed.name().to_owned();
+        Ok((name, each(i, parsed), surface))
+    };
+    let parsed: Vec<Result<(String, O, SurfaceDesc), SceneError>> = if items.len() >= PARALLEL_ITEMS
+    {
+        use rayon::prelude::*;
+        items.par_iter().enumerate().map(one).collect()
+    } else {
+        items.iter().enumerate().map(one).collect()
+    };
     let mut seen: HashMap<String, usize> = HashMap::with_capacity(items.len());
     let mut out = Vec::with_capacity(items.len());
-    for (i, item) in items.iter().enumerate() {
-        let item_path = path.index(i);
-        let parsed = parse_item(item, &item_path)?;
-        let name = parsed.0.name();
-        if let Some(&first) = seen.get(name) {
+    let mut surfaces = Vec::with_capacity(items.len());
+    for (i, item) in parsed.into_iter().enumerate() {
+        let (name, o, surface) = item?;
+        if let Some(&first) = seen.get(&name) {
             duplicates.push(
-                item_path
+                path.index(i)
                     .field("name")
                     .error(SceneErrorKind::DuplicateName {
-                        name: quote(name),
+                        name: quote(&name),
                         first: path.index(first).to_string(),
                     }),
             );
         } else {
-            seen.insert(name.to_owned(), i);
+            seen.insert(name, i);
         }
-        out.push(parsed);
+        out.push(o);
+        surfaces.push(surface);
     }
-    Ok(out.into_iter().unzip())
+    Ok((out, surfaces))
 }
+
+/// The length from which the items of a list are parsed in parallel
+/// (below it, waking the pool costs more than it gives).
+const PARALLEL_ITEMS: usize = 64;
 
 const ROOT_FIELDS: &[&str] = &["format", "light", "occluders", "receivers", "camera"];
 const LIGHT_FIELDS: &[&str] = &["q1", "q2", "intensity", "distribution"];
@@ -946,6 +967,23 @@ pub fn parse_scene(text: &str) -> Result<SceneDesc, SceneError> {
 /// (`penumbra validate` reports them all). A scene with such errors is not
 /// valid.
 pub fn parse_scene_all(text: &str) -> Result<(SceneDesc, Vec<SceneError>), SceneError> {
+    let (mut desc, occluders, duplicates) = parse_scene_with(text, |_| (), |_, _, o| o)?;
+    desc.occluders = occluders;
+    Ok((desc, duplicates))
+}
+
+/// [`parse_scene_all`] with each occluder handed, as soon as it is parsed,
+/// to `each(&context, index, occluder)`, where `context` is made once from
+/// the light: the description comes back without occluders, and the list
+/// of what `each` made in their place, in scene order. The occluders of a
+/// long list are parsed and handed over on the rayon pool, each on one
+/// thread (scene intake validates each occluder there). The errors are
+/// those of [`parse_scene_all`], in the same order.
+pub fn parse_scene_with<C: Sync, O: Send>(
+    text: &str,
+    context: impl FnOnce(&LightDesc) -> C,
+    each: impl Fn(&C, usize, OccluderDesc) -> O + Sync,
+) -> Result<(SceneDesc, Vec<O>, Vec<SceneError>), SceneError> {
     let mut duplicates = Vec::new();
     let root = Path::Root;
     let value = read_json(text)?;
@@ -976,10 +1014,23 @@ pub fn parse_scene_all(text: &str) -> Result<(SceneDesc, Vec<SceneError>), Scene
         }
     }
     let (light, intensity, distribution) = parse_field(map, &root, "light", parse_light)?;
-    let (occluders, occluder_surfaces) =
-        parse_named_list(map, &root, "occluders", parse_occluder, &mut duplicates)?;
-    let (receivers, receiver_surfaces) =
-        parse_named_list(map, &root, "receivers", parse_receiver, &mut duplicates)?;
+    let context = context(&light);
+    let (occluders, occluder_surfaces) = parse_named_list(
+        map,
+        &root,
+        "occluders",
+        parse_occluder,
+        |i, o| each(&context, i, o),
+        &mut duplicates,
+    )?;
+    let (receivers, receiver_surfaces) = parse_named_list(
+        map,
+        &root,
+        "receivers",
+        parse_receiver,
+        |_, r| r,
+        &mut duplicates,
+    )?;
     let camera = parse_optional(map, &root, "camera", parse_camera)?;
     // Canonical form: no trailing entries without fields, so that a scene
     // built with `OpticsDesc::default()` reads back equal.
@@ -994,7 +1045,7 @@ pub fn parse_scene_all(text: &str) -> Result<(SceneDesc, Vec<SceneError>), Scene
     Ok((
         SceneDesc {
             light,
-            occluders,
+            occluders: Vec::new(),
             receivers,
             optics: OpticsDesc {
                 intensity,
@@ -1004,6 +1055,7 @@ pub fn parse_scene_all(text: &str) -> Result<(SceneDesc, Vec<SceneError>), Scene
                 camera,
             },
         },
+        occluders,
         duplicates,
     ))
 }

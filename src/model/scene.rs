@@ -6,7 +6,7 @@
 
 use crate::io::number::nearest_f64;
 use crate::io::scene::{
-    parse_scene_all, CameraDesc, OccluderDesc, OpticsDesc, PerFace, SceneDesc, SceneError,
+    parse_scene_with, CameraDesc, OccluderDesc, OpticsDesc, PerFace, SceneDesc, SceneError,
     SurfaceDesc,
 };
 use crate::kernel::constructions::{Chart, Plane};
@@ -623,7 +623,7 @@ fn occluder_from_desc(
     index: usize,
     o: OccluderDesc,
     fast_light: &[Point3<Filtered>; 2],
-) -> (Option<Occluder<Rational>>, Vec<SceneProblem>) {
+) -> Validated {
     let mut problems = Vec::new();
     let verts: Vec<Point3<Rational>> = o.vertices.into_iter().map(point).collect();
     let built = if o.hull {
@@ -690,13 +690,33 @@ fn occluder_from_desc(
     }
 }
 
+/// What validating one occluder gives: the occluder if it is valid, and the
+/// problems found.
+type Validated = (Option<Occluder<Rational>>, Vec<SceneProblem>);
+
+/// The light's end points on the filtered kernel, against which each
+/// occluder's light rules are decided.
+fn fast_light(q1: &Point3<Rational>, q2: &Point3<Rational>) -> [Point3<Filtered>; 2] {
+    [q1, q2].map(|q| q.map(Filtered::from_rational))
+}
+
 impl Scene<Rational> {
     /// Parses and validates a scene from JSON text.
+    ///
+    /// Each occluder is validated as soon as it is parsed, on the thread
+    /// that parsed it (the occluders of a long list on the rayon pool:
+    /// `io::scene::parse_scene_with`); the problems are those of
+    /// [`Scene::from_desc`] on the parsed description, in the same order.
     pub fn from_json(text: &str) -> Result<Self, Vec<SceneProblem>> {
-        let (desc, duplicates) = parse_scene_all(text).map_err(|e| vec![SceneProblem::Parse(e)])?;
+        let (desc, validated, duplicates) = parse_scene_with(
+            text,
+            |l| fast_light(&point(l.q1.clone()), &point(l.q2.clone())),
+            |light, index, o| occluder_from_desc(index, o, light),
+        )
+        .map_err(|e| vec![SceneProblem::Parse(e)])?;
         let mut problems: Vec<SceneProblem> =
             duplicates.into_iter().map(SceneProblem::Parse).collect();
-        match Self::from_desc_owned(desc) {
+        match Self::assembled(desc, validated) {
             Ok(scene) if problems.is_empty() => Ok(scene),
             Ok(_) => Err(problems),
             Err(more) => {
@@ -714,10 +734,24 @@ impl Scene<Rational> {
     /// [`Scene::from_desc`] on a description it may take apart: the
     /// coordinates move into the scene instead of being copied (a large
     /// scene is held once, not twice, while it is validated).
-    pub fn from_desc_owned(desc: SceneDesc) -> Result<Self, Vec<SceneProblem>> {
+    pub fn from_desc_owned(mut desc: SceneDesc) -> Result<Self, Vec<SceneProblem>> {
+        let light = fast_light(&point(desc.light.q1.clone()), &point(desc.light.q2.clone()));
+        let validated = std::mem::take(&mut desc.occluders)
+            .into_iter()
+            .enumerate()
+            .map(|(index, o)| occluder_from_desc(index, o, &light))
+            .collect();
+        Self::assembled(desc, validated)
+    }
+
+    /// The scene of a description whose occluders are validated already
+    /// (`validated`, in scene order; `desc.occluders` is not read): the
+    /// receivers validated, the light's rules against them decided, and
+    /// every problem reported.
+    fn assembled(desc: SceneDesc, validated: Vec<Validated>) -> Result<Self, Vec<SceneProblem>> {
         let SceneDesc {
             light,
-            occluders: occluder_descs,
+            occluders: _,
             receivers: receiver_descs,
             optics,
         } = desc;
@@ -726,12 +760,9 @@ impl Scene<Rational> {
             q1: point(light.q1),
             q2: point(light.q2),
         };
-        // the light's rules are decided on the fast twins (exact signs)
-        let fast_light = [&light.q1, &light.q2].map(|q| q.map(Filtered::from_rational));
         let receiver_count = receiver_descs.len();
-        let mut occluders = Vec::with_capacity(occluder_descs.len());
-        for (index, o) in occluder_descs.into_iter().enumerate() {
-            let (occluder, found) = occluder_from_desc(index, o, &fast_light);
+        let mut occluders = Vec::with_capacity(validated.len());
+        for (occluder, found) in validated {
             problems.extend(found);
             occluders.extend(occluder);
         }
@@ -938,5 +969,91 @@ mod receiver_tests {
             sure_seen && unsure_seen,
             "both paths: {sure_seen} {unsure_seen}"
         );
+    }
+}
+
+#[cfg(test)]
+mod long_list_tests {
+    use super::*;
+    use crate::io::scene::{parse_scene_all, SceneErrorKind};
+    use crate::testing::families::boxes_scene;
+
+    /// A scene of 200 occluders: the lists are parsed and validated on the
+    /// rayon pool (`parse_scene_with`).
+    fn long() -> SceneDesc {
+        boxes_scene(200, 7)
+    }
+
+    fn text(desc: &SceneDesc) -> String {
+        desc.to_json().to_string()
+    }
+
+    /// The problems of a long scene read by `from_json` (each occluder
+    /// validated where it was parsed) are those of the serial rules: the
+    /// duplicate names found by hand below, then `from_desc_owned` (one
+    /// occluder after the other) on the parsed description.
+    #[test]
+    fn long_lists_report_the_serial_problems_in_order() {
+        let valid = long();
+        let scene = Scene::from_json(&text(&valid)).unwrap();
+        let names: Vec<&str> = scene.occluders.iter().map(|o| o.name.as_str()).collect();
+        let expected: Vec<&str> = valid.occluders.iter().map(|o| o.name.as_str()).collect();
+        assert_eq!(names, expected);
+
+        let mut broken = long();
+        let name3 = broken.occluders[3].name.clone();
+        let name40 = broken.occluders[40].name.clone();
+        broken.occluders[180].name = name3.clone();
+        broken.occluders[90].name = name40.clone();
+        broken.occluders[120].name = name3.clone();
+        broken.occluders[7].faces[0].reverse(); // inconsistent orientation
+        let v = broken.occluders[150].vertices[0].clone();
+        broken.occluders[150].vertices[1] = v; // a repeated vertex
+        broken.occluders[199].faces.truncate(3); // too few faces
+        let found = Scene::from_json(&text(&broken)).unwrap_err();
+        let dup = |at: usize, first: usize, name: &str| {
+            SceneProblem::Parse(SceneError {
+                path: format!("occluders[{at}].name"),
+                kind: SceneErrorKind::DuplicateName {
+                    name: name.to_string(),
+                    first: format!("occluders[{first}]"),
+                },
+            })
+        };
+        let (desc, _) = parse_scene_all(&text(&broken)).unwrap();
+        let serial = Scene::from_desc_owned(desc).unwrap_err();
+        let mut expected = vec![
+            dup(90, 40, &name40),
+            dup(120, 3, &name3),
+            dup(180, 3, &name3),
+        ];
+        expected.extend(serial.iter().cloned());
+        assert_eq!(found, expected);
+        // the serial rules name the three broken occluders, in order
+        let named: Vec<usize> = serial
+            .iter()
+            .map(|p| match p {
+                SceneProblem::Occluder { index, .. } => *index,
+                other => panic!("unexpected {other}"),
+            })
+            .collect();
+        assert_eq!(named, vec![7, 150, 199]);
+    }
+
+    /// With parse errors in several occluders of a long list, the one
+    /// reported is the first in list order.
+    #[test]
+    fn long_lists_report_their_first_parse_error() {
+        let desc = long();
+        let mut value = desc.to_json();
+        value["occluders"][150]["vertices"][2][1] = "abc".into();
+        value["occluders"][90]["faces"][1][1] = "x".into();
+        value["occluders"][120]["extra"] = 1.into();
+        let found = Scene::from_json(&value.to_string()).unwrap_err();
+        assert_eq!(found.len(), 1, "{found:?}");
+        match &found[0] {
+            SceneProblem::Parse(e) => assert_eq!(e.path, "occluders[90].faces[1][1]", "{e}"),
+            other => panic!("unexpected {other}"),
+        }
     }
 }

@@ -45,8 +45,8 @@ pub use halfplanes::{clip_to, trace, HalfPlane, Trace};
 pub use hull::convex_hull;
 pub use pipeline::{
     at_kernel_scale, lift_canonical, occluder_view, pair_shadow, pencil_centre, scene_shadows,
-    scene_shadows_each, Case, Construction, OccluderView, PairDetail, PairOptions, PairShadow,
-    ShadowError,
+    scene_shadows_each, scene_shadows_mapped, Case, Construction, OccluderView, PairDetail,
+    PairOptions, PairShadow, ShadowError,
 };
 pub use projection::{project_contour, regime, ProjectedContour, Regime};
 pub use silhouette::{classify_faces, silhouette, FaceClass, Silhouette, SilhouetteError};

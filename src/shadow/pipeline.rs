@@ -754,18 +754,31 @@ pub fn scene_shadows_each<N: Scalar, E: From<ShadowError>>(
     scene: &Scene<N>,
     options: impl Into<PairOptions>,
     chunk: usize,
-    mut sink: impl FnMut(Vec<PairShadow<N>>) -> Result<(), E>,
+    sink: impl FnMut(Vec<PairShadow<N>>) -> Result<(), E>,
 ) -> Result<(), E> {
-    use crate::shadow::two_pass::scene_pairs_each;
+    scene_shadows_mapped(scene, options, chunk, |p| p, sink)
+}
+
+/// [`scene_shadows_each`] with each pair turned into `map(pair)` on the
+/// thread that computed it, as soon as it is computed (the `shadow`
+/// command makes each pair's text there): the sink receives the mapped
+/// chunks, in pair order.
+pub fn scene_shadows_mapped<N: Scalar, T: Send, E: From<ShadowError>>(
+    scene: &Scene<N>,
+    options: impl Into<PairOptions>,
+    chunk: usize,
+    map: impl Fn(PairShadow<N>) -> T + Sync,
+    sink: impl FnMut(Vec<T>) -> Result<(), E>,
+) -> Result<(), E> {
+    use crate::shadow::two_pass::scene_pairs_mapped;
     let options = options.into();
     if N::UNIT_SCALE {
         if let Some((unit, back)) = scene.unit_scaled() {
-            return scene_pairs_each(&unit, options, true, chunk, |pairs| {
-                sink(pairs.into_iter().map(|p| p.scaled(&back)).collect())
-            });
+            let map = |p: PairShadow<N>| map(p.scaled(&back));
+            return scene_pairs_mapped(&unit, options, true, chunk, map, sink);
         }
     }
-    scene_pairs_each(scene, options, true, chunk, sink)
+    scene_pairs_mapped(scene, options, true, chunk, map, sink)
 }
 
 /// Runs `pairs` on the scene, or, for a kernel with [`Scalar::UNIT_SCALE`],

@@ -87,13 +87,30 @@ pub fn scene_pairs_each<N: Scalar, E: From<ShadowError>>(
     options: impl Into<PairOptions>,
     parallel: bool,
     chunk: usize,
-    mut sink: impl FnMut(Vec<PairShadow<N>>) -> Result<(), E>,
+    sink: impl FnMut(Vec<PairShadow<N>>) -> Result<(), E>,
+) -> Result<(), E> {
+    scene_pairs_mapped(scene, options, parallel, chunk, |p| p, sink)
+}
+
+/// [`scene_pairs_each`] with each pair turned into `map(pair)` as soon as
+/// it is computed, on the thread that computed it (the sink receives the
+/// mapped chunks). A caller that only wants each pair's text, say, makes it
+/// there and drops the pair there: the pair's memory is then freed by the
+/// thread that allocated it (handing pairs to other threads to be written
+/// and freed made the threads contend for the allocator's locks).
+pub fn scene_pairs_mapped<N: Scalar, T: Send, E: From<ShadowError>>(
+    scene: &Scene<N>,
+    options: impl Into<PairOptions>,
+    parallel: bool,
+    chunk: usize,
+    map: impl Fn(PairShadow<N>) -> T + Sync,
+    mut sink: impl FnMut(Vec<T>) -> Result<(), E>,
 ) -> Result<(), E> {
     let options = options.into();
     let chunk = chunk.max(1);
     let no = scene.occluders.len();
     if scene.receivers.len() > 1 || no <= chunk {
-        return block_pairs(scene, 0, options, parallel, chunk, &mut sink);
+        return block_pairs(scene, 0, options, parallel, chunk, &map, &mut sink);
     }
     // One receiver: the pairs of each block of `chunk` occluders are one
     // chunk, computed on a copy of the block's geometry, so that nothing
@@ -104,7 +121,7 @@ pub fn scene_pairs_each<N: Scalar, E: From<ShadowError>>(
     while o0 < no {
         let o1 = (o0 + chunk).min(no);
         let block = scene.geometry_of(o0..o1);
-        block_pairs(&block, o0, options, parallel, chunk, &mut sink)?;
+        block_pairs(&block, o0, options, parallel, chunk, &map, &mut sink)?;
         o0 = o1;
     }
     Ok(())
@@ -113,13 +130,14 @@ pub fn scene_pairs_each<N: Scalar, E: From<ShadowError>>(
 /// The pairs of `scene` in chunks, as [`scene_pairs_each`], for a scene
 /// whose occluder `i` is occluder `offset + i` of the caller's: the pairs
 /// and errors handed on are numbered the caller's way.
-fn block_pairs<N: Scalar, E: From<ShadowError>>(
+fn block_pairs<N: Scalar, T: Send, E: From<ShadowError>>(
     scene: &Scene<N>,
     offset: usize,
     options: PairOptions,
     parallel: bool,
     chunk: usize,
-    sink: &mut impl FnMut(Vec<PairShadow<N>>) -> Result<(), E>,
+    map: &(impl Fn(PairShadow<N>) -> T + Sync),
+    sink: &mut impl FnMut(Vec<T>) -> Result<(), E>,
 ) -> Result<(), E> {
     let no = scene.occluders.len();
     let total = scene.receivers.len() * no;
@@ -129,10 +147,13 @@ fn block_pairs<N: Scalar, E: From<ShadowError>>(
             let mut start = 0;
             while start < total {
                 let end = start + chunk.min(total - start);
-                let mut pairs = indexed(start..end, parallel, f).map_err(renumbered)?;
-                for p in &mut pairs {
-                    p.occluder += offset;
-                }
+                let pairs = indexed(start..end, parallel, |k| {
+                    f(k).map(|mut p| {
+                        p.occluder += offset;
+                        map(p)
+                    })
+                })
+                .map_err(renumbered)?;
                 sink(pairs)?;
                 start = end;
             }
