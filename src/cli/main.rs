@@ -9,6 +9,12 @@ mod progress;
 mod regions_series;
 mod whole;
 
+/// The binary's allocator (docs/architecture.md, "Features"): exact runs
+/// make and free millions of small blocks (big integers) on several
+/// threads, which mimalloc serves faster than the system's allocator.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use clap::{Parser, Subcommand, ValueEnum};
 use penumbra::io::{output, report, svg};
 use penumbra::kernel::{Rational, Scalar};
