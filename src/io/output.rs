@@ -34,7 +34,7 @@ pub fn area_squared<N: Scalar>(pts: &[Point3<N>]) -> N {
 /// integer vector `S = sum X_i x X_(i+1)`, so the value is
 /// `|S|^2 / (4 D^4)`. The only primes that can divide that denominator are
 /// 2 and those of `D`, so the reduction needs gcds of numbers of `D`'s size
-/// only ([`lowest_terms`]), not of the whole numerator and denominator.
+/// only (`lowest_terms`), not of the whole numerator and denominator.
 /// Term by term
 /// (as `area_squared` does on rationals, or on the filtered kernel's
 /// unreduced fractions) every sum multiplies denominators, and the output's

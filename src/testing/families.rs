@@ -6,7 +6,7 @@
 //! * [`Rng`], a small seeded generator: `penumbra gen` corpora and the
 //!   `penumbra bench` workloads ([`sample`]), the same on every machine;
 //! * [`Tape`], a fixed list of numbers: the proptest strategies of
-//!   [`crate::testing::strategies`] (feature `proptest`) draw the list, and
+//!   `testing::strategies` (feature `proptest`) draw the list, and
 //!   proptest shrinks it towards zeros, which the tape maps to the low end of
 //!   every range (small boxes, short hulls, small integers);
 //! * any other [`Draw`] a user writes (a fuzzer's bytes, say).
