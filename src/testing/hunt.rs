@@ -682,23 +682,15 @@ fn round_passes(round: usize) -> &'static [Pass; 9] {
 /// value tried, so repeating it would cost a run per coordinate a round.
 const FINAL_PASS: Pass = Pass::RoundPoints;
 
-/// Every pass in the order of [`ShrinkStats::passes`].
-const STAT_ORDER: [Pass; 10] = [
-    Pass::RemoveOccluder,
-    Pass::RemoveReceiver,
-    Pass::HullOfBox,
-    Pass::DropHullPoint,
-    Pass::DropReceiverVertex,
-    Pass::Rescale,
-    Pass::RoundGroups,
-    Pass::HalveReceivers,
-    Pass::Light,
-    Pass::RoundPoints,
-];
+/// Every pass once, in the order of [`ShrinkStats::passes`]: the first
+/// round's, then the final one.
+fn all_passes() -> impl Iterator<Item = Pass> {
+    PASSES.into_iter().chain([FINAL_PASS])
+}
 
 /// The index of `pass` in [`ShrinkStats::passes`].
 fn stat_index(pass: Pass) -> usize {
-    STAT_ORDER.iter().position(|p| *p == pass).unwrap_or(0)
+    all_passes().position(|p| p == pass).unwrap_or(0)
 }
 
 /// The fractional bits tried when rounding, short dyadics first.
@@ -1274,7 +1266,7 @@ pub fn shrink(
     let start = Instant::now();
     let jobs = config.jobs.max(1);
     let mut stats = ShrinkStats {
-        passes: STAT_ORDER.iter().map(|p| (p.name(), 0, 0)).collect(),
+        passes: all_passes().map(|p| (p.name(), 0, 0)).collect(),
         ..ShrinkStats::default()
     };
     let mut cursor = Cursor::new(scene, kind);
@@ -1522,7 +1514,7 @@ mod tests {
     fn every_candidate_of_a_generated_scene_is_no_larger() {
         let g = &sample(Family::RandomHull, 1, 3)[0];
         let size = SceneSize::of(&g.desc);
-        for pass in PASSES.into_iter().chain([FINAL_PASS]) {
+        for pass in all_passes() {
             for c in candidates(pass, &g.desc, 1) {
                 let s = SceneSize::of(&c);
                 // the shrinker filters the others out; most must pass
@@ -1630,15 +1622,8 @@ mod tests {
                 Verdict::Fail(Box::new(Failure::new(area.clone(), "planted")))
             }
         };
-        let Verdict::Fail(failure) = judge(&first, &Scene::from_desc(&first).unwrap()) else {
-            panic!("the first scene fails");
-        };
-        let config = HuntConfig {
-            jobs: 2,
-            ..HuntConfig::default()
-        };
-        let silent = &crate::progress::Silent;
-        let (m, _, stats) = shrink(&first, &failure, &area, &judge, &config, silent);
+        let failure = first_failure(&judge, &first);
+        let (m, _, stats) = shrink_with(&first, &failure, &area, &judge, 2);
         assert_eq!((m.receivers.len(), m.occluders.len()), (1, 1));
         assert_eq!(
             pairless.load(Ordering::SeqCst),
@@ -1656,13 +1641,11 @@ mod tests {
             doc.pairs.push(ghost_pair());
             Some(doc)
         });
-        let Verdict::Fail(failure) = judge(&first, &Scene::from_desc(&first).unwrap()) else {
-            panic!("the first scene fails");
-        };
+        let failure = first_failure(&judge, &first);
         let extra = failure.kind().clone();
         assert_eq!(extra.name(), "extra-pair");
         assert!(!extra.needs_pair());
-        let (m, f, stats) = shrink(&first, &failure, &extra, &judge, &config, silent);
+        let (m, f, stats) = shrink_with(&first, &failure, &extra, &judge, 2);
         assert!(m.receivers.is_empty() && m.occluders.is_empty(), "{m:?}");
         assert!(f.shows(&extra));
         assert_eq!(stats.foregone, 0);
@@ -1676,11 +1659,10 @@ mod tests {
     #[test]
     fn galloping_shrinking_is_deterministic_and_reaches_six_points() {
         let judge = |d: &SceneDesc, _s: &Scene<Rational>| {
-            if !d.receivers.is_empty() && d.occluders.iter().any(|o| o.vertices.len() >= 6) {
-                Verdict::Fail(Box::new(Failure::new(FailureKind::Crash, "six points")))
-            } else {
-                Verdict::Pass
-            }
+            crash_if(
+                !d.receivers.is_empty() && d.occluders.iter().any(|o| o.vertices.len() >= 6),
+                "six points",
+            )
         };
         // 24 points of the moment curve (t, t^2, t^3), all vertices of their
         // hull (a cyclic polytope), over two receivers
@@ -1697,23 +1679,10 @@ mod tests {
             hull.join(", ")
         );
         let first = crate::io::scene::parse_scene(&text).expect("a scene");
-        let Verdict::Fail(failure) = judge(&first, &Scene::from_desc(&first).unwrap()) else {
-            panic!("the first scene fails");
-        };
+        let failure = first_failure(&judge, &first);
         let mut minimal = None;
         for jobs in [1, 2, 3] {
-            let config = HuntConfig {
-                jobs,
-                ..HuntConfig::default()
-            };
-            let (m, f, stats) = shrink(
-                &first,
-                &failure,
-                &FailureKind::Crash,
-                &judge,
-                &config,
-                &crate::progress::Silent,
-            );
+            let (m, f, stats) = shrink_with(&first, &failure, &FailureKind::Crash, &judge, jobs);
             assert!(f.shows(&FailureKind::Crash));
             assert!(matches!(
                 judge(&m, &Scene::from_desc(&m).unwrap()),
@@ -1759,8 +1728,62 @@ mod tests {
         v
     }
 
-    fn point_json(p: &[i64; 3]) -> String {
-        format!("[{}, {}, {}]", p[0], p[1], p[2])
+    /// A scene of the light from (0, 0, 30) to (`light_x`, 0, 30), one
+    /// occluder `name` (the hull of `points`) and the floor, the square of
+    /// half-side 16 at z = 0.
+    fn hull_over_floor(light_x: i64, name: &str, points: &[[i64; 3]]) -> SceneDesc {
+        let hull: Vec<String> = points
+            .iter()
+            .map(|p| format!("[{}, {}, {}]", p[0], p[1], p[2]))
+            .collect();
+        let text = format!(
+            r#"{{"light": {{"q1": [0, 0, 30], "q2": [{light_x}, 0, 30]}},
+                "occluders": [{{"name": "{name}", "hull": [{}]}}],
+                "receivers": [{{"name": "floor", "vertices": [[-16, -16, 0], [16, -16, 0], [16, 16, 0], [-16, 16, 0]]}}]}}"#,
+            hull.join(", ")
+        );
+        crate::io::scene::parse_scene(&text).expect("a scene")
+    }
+
+    /// The failure `judge` finds on `first`, which must fail.
+    fn first_failure(judge: &Judge<'_>, first: &SceneDesc) -> Box<Failure> {
+        let Verdict::Fail(failure) = judge(first, &Scene::from_desc(first).unwrap()) else {
+            panic!("the first scene fails");
+        };
+        failure
+    }
+
+    /// A planted crash (`why`) when `holds`, else a pass: the verdict of
+    /// the judges here, which look at the scene alone.
+    fn crash_if(holds: bool, why: &str) -> Verdict {
+        if holds {
+            Verdict::Fail(Box::new(Failure::new(FailureKind::Crash, why)))
+        } else {
+            Verdict::Pass
+        }
+    }
+
+    /// `shrink` of `first`, failing with `failure`, for `kind` with `jobs`
+    /// jobs and the other settings by default, silently.
+    fn shrink_with(
+        first: &SceneDesc,
+        failure: &Failure,
+        kind: &FailureKind,
+        judge: &Judge<'_>,
+        jobs: usize,
+    ) -> (SceneDesc, Failure, ShrinkStats) {
+        let config = HuntConfig {
+            jobs,
+            ..HuntConfig::default()
+        };
+        shrink(
+            first,
+            failure,
+            kind,
+            judge,
+            &config,
+            &crate::progress::Silent,
+        )
     }
 
     fn same_point(p: &[Rational; 3], q: &[i64; 3]) -> bool {
@@ -1781,13 +1804,7 @@ mod tests {
         let mut points = sixteen_gon(5);
         points.extend(sixteen_gon(7));
         let needed: Vec<[i64; 3]> = points.iter().skip(1).step_by(2).copied().collect();
-        let text = format!(
-            r#"{{"light": {{"q1": [0, 0, 30], "q2": [1, 0, 30]}},
-                "occluders": [{{"name": "gons", "hull": [{}]}}],
-                "receivers": [{{"name": "floor", "vertices": [[-16, -16, 0], [16, -16, 0], [16, 16, 0], [-16, 16, 0]]}}]}}"#,
-            points.iter().map(point_json).collect::<Vec<_>>().join(", ")
-        );
-        let first = crate::io::scene::parse_scene(&text).expect("a scene");
+        let first = hull_over_floor(1, "gons", &points);
         let (light, receivers) = (first.light.clone(), first.receivers.clone());
         let judge = |d: &SceneDesc, _s: &Scene<Rational>| {
             let holds = d.light == light
@@ -1796,30 +1813,12 @@ mod tests {
                 && needed
                     .iter()
                     .all(|q| d.occluders[0].vertices.iter().any(|p| same_point(p, q)));
-            if holds {
-                Verdict::Fail(Box::new(Failure::new(FailureKind::Crash, "planted")))
-            } else {
-                Verdict::Pass
-            }
+            crash_if(holds, "planted")
         };
-        let Verdict::Fail(failure) = judge(&first, &Scene::from_desc(&first).unwrap()) else {
-            panic!("the first scene fails");
-        };
+        let failure = first_failure(&judge, &first);
         let mut minimal = None;
         for jobs in [1, 2, 3] {
-            let config = HuntConfig {
-                jobs,
-                ..HuntConfig::default()
-            };
-            let silent = &crate::progress::Silent;
-            let (m, _, stats) = shrink(
-                &first,
-                &failure,
-                &FailureKind::Crash,
-                &judge,
-                &config,
-                silent,
-            );
+            let (m, _, stats) = shrink_with(&first, &failure, &FailureKind::Crash, &judge, jobs);
             assert_eq!(m.occluders[0].vertices.len(), needed.len());
             if jobs == 1 {
                 assert_eq!(
@@ -1851,17 +1850,7 @@ mod tests {
         let corners: Vec<[i64; 3]> = (0..8)
             .map(|i| [2 * (i & 1) - 1, (i & 2) - 1, 5 + (i >> 2)])
             .collect();
-        let text = format!(
-            r#"{{"light": {{"q1": [0, 0, 30], "q2": [8, 0, 30]}},
-                "occluders": [{{"name": "box", "hull": [{}]}}],
-                "receivers": [{{"name": "floor", "vertices": [[-16, -16, 0], [16, -16, 0], [16, 16, 0], [-16, 16, 0]]}}]}}"#,
-            corners
-                .iter()
-                .map(point_json)
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
-        let first = crate::io::scene::parse_scene(&text).expect("a scene");
+        let first = hull_over_floor(8, "box", &corners);
         let q = |n: i64, d: i64| Rational::new(BigInt::from(n), BigInt::from(d));
         let judge = |d: &SceneDesc, _s: &Scene<Rational>| {
             let len2 = SceneSize::of(d).light_length_sq;
@@ -1877,28 +1866,10 @@ mod tests {
                     let w = if v[0] < q(0, 1) { -&v[0] } else { v[0].clone() };
                     &w * &w >= &len2 * q(4, 1)
                 });
-            if holds {
-                Verdict::Fail(Box::new(Failure::new(FailureKind::Crash, "planted")))
-            } else {
-                Verdict::Pass
-            }
+            crash_if(holds, "planted")
         };
-        let Verdict::Fail(failure) = judge(&first, &Scene::from_desc(&first).unwrap()) else {
-            panic!("the first scene fails");
-        };
-        let config = HuntConfig {
-            jobs: 1,
-            ..HuntConfig::default()
-        };
-        let silent = &crate::progress::Silent;
-        let (m, _, stats) = shrink(
-            &first,
-            &failure,
-            &FailureKind::Crash,
-            &judge,
-            &config,
-            silent,
-        );
+        let failure = first_failure(&judge, &first);
+        let (m, _, stats) = shrink_with(&first, &failure, &FailureKind::Crash, &judge, 1);
         assert_eq!(SceneSize::of(&m).light_length_sq, q(1, 1));
         assert_eq!(m.receivers[0].vertices[1][0], q(2, 1), "{m:?}");
         assert_eq!(
@@ -1920,11 +1891,7 @@ mod tests {
                 && d.occluders
                     .iter()
                     .any(|o| o.vertices.iter().any(|v| v[0] > one));
-            if bad {
-                Verdict::Fail(Box::new(Failure::new(FailureKind::Crash, "x > 1")))
-            } else {
-                Verdict::Pass
-            }
+            crash_if(bad, "x > 1")
         };
         let config = HuntConfig {
             families: vec![Family::RandomHull],
