@@ -1280,9 +1280,12 @@ fn attempt(
                 let u = &slab.traps[ti + 1];
                 let (mut i, mut j) = (0, 0);
                 while i < t.subs.len() && j < u.subs.len() {
-                    let lo = max_r(&t.xs[i], &u.xs[j]);
-                    let hi = min_r(&t.xs[i + 1], &u.xs[j + 1]);
-                    if lo.cmp_exact(&hi) == Ordering::Less {
+                    let common = common_range(
+                        (&t.xs[i], &t.xs[i + 1]),
+                        (&u.xs[j], &u.xs[j + 1]),
+                        Real::cmp_exact,
+                    );
+                    if let Some((lo, hi)) = common {
                         let ca = *t.subs[i].cells.last().expect("cells");
                         let cb = u.subs[j].cells[0];
                         if cells[ca].class == cells[cb].class {
@@ -1293,8 +1296,8 @@ fn attempt(
                                     curve: t.top,
                                     sign: 0,
                                 },
-                                lo,
-                                hi,
+                                lo.clone(),
+                                hi.clone(),
                                 Some(ca),
                                 Some(cb),
                             ));
@@ -1461,33 +1464,25 @@ fn clip_line(
     }
 }
 
-fn max_r(a: &Real, b: &Real) -> Real {
-    if a.cmp_exact(b) == Ordering::Less {
-        b.clone()
+/// The common part `(lo, hi)` of the ranges `a` and `b` (each `(low,
+/// high)`) in the exact order `cmp`, an end of `a` on a tie; `None` when it
+/// is empty or a single point.
+fn common_range<'a, T>(
+    a: (&'a T, &'a T),
+    b: (&'a T, &'a T),
+    cmp: impl Fn(&T, &T) -> Ordering,
+) -> Option<(&'a T, &'a T)> {
+    let lo = if cmp(a.0, b.0) == Ordering::Less {
+        b.0
     } else {
-        a.clone()
-    }
-}
-fn min_r(a: &Real, b: &Real) -> Real {
-    if a.cmp_exact(b) == Ordering::Greater {
-        b.clone()
+        a.0
+    };
+    let hi = if cmp(a.1, b.1) == Ordering::Greater {
+        b.1
     } else {
-        a.clone()
-    }
-}
-fn max_q(a: &Quad, b: &Quad) -> Quad {
-    if a.cmp_exact(b) == Ordering::Less {
-        b.clone()
-    } else {
-        a.clone()
-    }
-}
-fn min_q(a: &Quad, b: &Quad) -> Quad {
-    if a.cmp_exact(b) == Ordering::Greater {
-        b.clone()
-    } else {
-        a.clone()
-    }
+        a.1
+    };
+    (cmp(lo, hi) == Ordering::Less).then_some((lo, hi))
 }
 
 /// The exact order of two numbers, decided by their enclosures when these
@@ -2086,9 +2081,7 @@ fn across_slab(curves: &[Curve], left: &Slab, right: &Slab) -> R<Vec<(usize, usi
         }
         let mut j = j0;
         while j < r.len() && r[j].1.cmp_exact(hi) == Ordering::Less {
-            let a = max_q(lo, &r[j].1);
-            let b = min_q(hi, &r[j].2);
-            if a.cmp_exact(&b) == Ordering::Less {
+            if common_range((lo, hi), (&r[j].1, &r[j].2), Quad::cmp_exact).is_some() {
                 out.push((*ci, r[j].0));
             }
             j += 1;
