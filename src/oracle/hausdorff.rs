@@ -125,12 +125,16 @@ pub(crate) fn d2_candidate(g: &Dist<'_>, c: &Cycle, p: &P2) -> Rational {
 pub(crate) fn candidate_to_exact(m: &Metric, c: &[P2], e: &[P2]) -> Directed {
     let g = Dist::new(m);
     let e = Cycle::new(e.to_vec());
-    let v = c
-        .iter()
-        .map(|p| d2_exact(&g, &e, p))
-        .max()
-        .unwrap_or_else(Rational::zero);
-    exact_value(v, HausdorffMethod::Vertices)
+    exact_value(
+        largest_d2(c, |p| d2_exact(&g, &e, p)),
+        HausdorffMethod::Vertices,
+    )
+}
+
+/// The largest squared distance `d2` of the points `ps` (zero when there
+/// are none): the directed distance at the vertices.
+fn largest_d2(ps: &[P2], d2: impl Fn(&P2) -> Rational) -> Rational {
+    ps.iter().map(d2).max().unwrap_or_else(Rational::zero)
 }
 
 /// A piece in the queue, by its upper bound; `evaluated` when the bound is
@@ -336,13 +340,33 @@ fn eager_limit(budget: usize) -> usize {
     4 * budget.max(1024)
 }
 
+/// The work bounds of the E -> C search: at most `splits` splits, and
+/// the starting pieces evaluated up front when there are at most `eager`
+/// of them (beyond it, lazily, at most that many). From a split budget
+/// alone, `eager` is its [`eager_limit`].
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Work {
+    pub splits: usize,
+    pub eager: usize,
+}
+
+impl From<usize> for Work {
+    fn from(splits: usize) -> Work {
+        Work {
+            splits,
+            eager: eager_limit(splits),
+        }
+    }
+}
+
 /// Whether [`exact_to_candidate`] needs the trapezoids of E minus C (it
 /// takes them already computed, when the areas' decomposition made them).
 pub(crate) fn needs_pieces(c: &[P2], candidate_convex: bool, e: &[P2]) -> bool {
     !candidate_convex && c.len() > 2 && e.len() > 2
 }
 
-/// E -> C, both non-empty. `pieces`: the trapezoids of E minus C when the
+/// E -> C, both non-empty, within the bounds `work` (a split budget, or
+/// [`Work`] in full). `pieces`: the trapezoids of E minus C when the
 /// caller has them ([`needs_pieces`]), with `true` when they are instead
 /// the exact region's own ([`region_pieces`]: the decomposition beyond its
 /// limits); else they are computed here.
@@ -351,38 +375,16 @@ pub(crate) fn exact_to_candidate(
     c: &[P2],
     candidate_convex: bool,
     e: &[P2],
-    budget: usize,
+    work: impl Into<Work>,
     pieces: Option<(Vec<Piece>, bool)>,
 ) -> Directed {
-    exact_to_candidate_with(
-        m,
-        c,
-        candidate_convex,
-        e,
-        budget,
-        pieces,
-        eager_limit(budget),
-    )
-}
-
-/// [`exact_to_candidate`] with the number of starting pieces evaluated up
-/// front given (`eager`; beyond it they are evaluated lazily).
-fn exact_to_candidate_with(
-    m: &Metric,
-    c: &[P2],
-    candidate_convex: bool,
-    e: &[P2],
-    budget: usize,
-    pieces: Option<(Vec<Piece>, bool)>,
-    eager: usize,
-) -> Directed {
+    let Work {
+        splits: budget,
+        eager,
+    } = work.into();
     let g = Dist::new(m);
     let cycle = Cycle::new(c.to_vec());
-    let lower = e
-        .iter()
-        .map(|p| d2_candidate(&g, &cycle, p))
-        .max()
-        .unwrap_or_else(Rational::zero);
+    let lower = largest_d2(e, |p| d2_candidate(&g, &cycle, p));
     if candidate_convex || e.len() == 1 || c.len() <= 2 {
         return exact_value(lower, HausdorffMethod::Vertices);
     }
@@ -410,11 +412,12 @@ fn exact_to_candidate_with(
     //
     // The work is bounded whatever the candidate: each evaluation measures
     // a few corners against C (box-pruned), the splits are at most
-    // `budget`, and when there are more than `eager_limit(budget)` starting
-    // pieces (a tangled candidate) they start with the cheap
-    // [`quick_upper`] and are evaluated only when they reach the top of
-    // the queue, at most that many times; a queue left with unevaluated
-    // pieces reports their certified bounds (a wider interval).
+    // `budget`, and when there are more than `eager` starting pieces
+    // (`eager_limit(budget)` unless given; a tangled candidate) they start
+    // with the cheap [`quick_upper`] and are evaluated only when they
+    // reach the top of the queue, at most that many times; a queue left
+    // with unevaluated pieces reports their certified bounds (a wider
+    // interval).
     //
     // The pieces of E minus C (from the decomposition, or a segment E's
     // pieces) and their parts lie in the closure of the points of winding
@@ -703,26 +706,18 @@ mod tests {
         let (mut lazy_runs, mut widened) = (0, 0);
         for c in tangled_loops(24) {
             let cycle = Cycle::new(c.clone());
-            let floor = grid
-                .iter()
-                .map(|q| d2_candidate(&g, &cycle, q))
-                .max()
-                .unwrap();
+            let floor = largest_d2(&grid, |q| d2_candidate(&g, &cycle, q));
             let reference = exact_to_candidate(&m, &c, false, &e, 1500, None);
             assert!(reference.lower <= reference.upper);
             assert!(floor <= reference.upper, "{c:?}");
             for (budget, eager) in [(0, 0), (3, 1), (20, 2), (200, 5), (2000, 1000)] {
                 let pieces = decompose(&c, &e, false, true).unwrap().1;
                 let lazy = pieces.len() > eager;
-                let d = exact_to_candidate_with(
-                    &m,
-                    &c,
-                    false,
-                    &e,
-                    budget,
-                    Some((pieces, false)),
+                let work = Work {
+                    splits: budget,
                     eager,
-                );
+                };
+                let d = exact_to_candidate(&m, &c, false, &e, work, Some((pieces, false)));
                 assert!(d.lower <= d.upper, "{c:?}");
                 assert!(floor <= d.upper, "{c:?} {budget} {eager}");
                 assert!(d.lower <= reference.upper && reference.lower <= d.upper);
