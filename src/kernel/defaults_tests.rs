@@ -37,14 +37,7 @@ impl Neg for Plain {
 impl Scalar for Plain {
     const EXACT: bool = true;
     const NAME: &'static str = "plain";
-    type Probe = Plain;
-
-    fn to_probe(&self) -> Plain {
-        self.clone()
-    }
-    fn from_probe(p: &Plain, _later: &Arc<Deferred<Plain>>, _index: usize) -> Plain {
-        p.clone()
-    }
+    own_probe!();
     fn zero() -> Plain {
         Plain(q(0, 1))
     }

@@ -76,19 +76,7 @@ impl Scalar for Rational {
     const EXACT: bool = true;
     const NAME: &'static str = "exact";
 
-    type Probe = Rational;
-
-    fn to_probe(&self) -> Rational {
-        self.clone()
-    }
-
-    fn from_probe(
-        p: &Rational,
-        _later: &std::sync::Arc<super::Deferred<Rational>>,
-        _index: usize,
-    ) -> Rational {
-        p.clone()
-    }
+    own_probe!();
 
     fn zero() -> Self {
         Zero::zero()

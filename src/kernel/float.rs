@@ -6,15 +6,7 @@ impl Scalar for f64 {
     const EXACT: bool = false;
     const NAME: &'static str = "f64";
 
-    type Probe = f64;
-
-    fn to_probe(&self) -> f64 {
-        *self
-    }
-
-    fn from_probe(p: &f64, _later: &std::sync::Arc<super::Deferred<f64>>, _index: usize) -> f64 {
-        *p
-    }
+    own_probe!();
 
     fn zero() -> Self {
         0.0

@@ -16,6 +16,26 @@
 //! Predicates return a [`Sign`], never a raw number; constructions return new
 //! points whose exactness is a property of the scalar.
 
+/// The [`Scalar`] items of a scalar that is its own probe (no cheaper
+/// first pass): `type Probe = Self`, and both conversions are copies.
+macro_rules! own_probe {
+    () => {
+        type Probe = Self;
+
+        fn to_probe(&self) -> Self {
+            Clone::clone(self)
+        }
+
+        fn from_probe(
+            p: &Self,
+            _later: &std::sync::Arc<$crate::kernel::Deferred<Self>>,
+            _index: usize,
+        ) -> Self {
+            Clone::clone(p)
+        }
+    };
+}
+
 mod exact;
 mod filtered;
 mod float;

@@ -423,15 +423,7 @@ impl Scalar for Probe {
     const EXACT: bool = false;
     const NAME: &'static str = "probe";
 
-    type Probe = Probe;
-
-    fn to_probe(&self) -> Probe {
-        *self
-    }
-
-    fn from_probe(p: &Probe, _later: &std::sync::Arc<Deferred<Probe>>, _index: usize) -> Probe {
-        *p
-    }
+    own_probe!();
 
     fn zero() -> Self {
         Probe::of(0.0, 0.0)
