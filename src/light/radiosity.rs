@@ -470,34 +470,31 @@ fn own_occluder(site: Site) -> Option<usize> {
     }
 }
 
-/// One corner point P_i looking at rows of corner points: the seed's row
-/// test, with P_i's shadow volume of each occluder computed once.
-struct Viewer<'a> {
-    fscene: &'a Scene<Filtered>,
-    blockers: &'a [Blocker],
+/// A point P_i as it looks at the scene: where it is (in binary64 and
+/// exactly), the unit normal of its face and the occluder the face belongs
+/// to, if any.
+struct Eye<'a> {
     point: DVec3,
     exact: &'a Point3<Filtered>,
     normal: DVec3,
     own: Option<usize>,
+}
+
+/// One point P_i looking at rows of corner points: the seed's row test,
+/// with P_i's shadow volume of each occluder computed once.
+struct Viewer<'a> {
+    fscene: &'a Scene<Filtered>,
+    blockers: &'a [Blocker],
+    eye: Eye<'a>,
     volumes: Vec<Option<PointVolume<Filtered>>>,
 }
 
 impl<'a> Viewer<'a> {
-    fn new(
-        fscene: &'a Scene<Filtered>,
-        blockers: &'a [Blocker],
-        point: DVec3,
-        exact: &'a Point3<Filtered>,
-        normal: DVec3,
-        own: Option<usize>,
-    ) -> Self {
+    fn new(fscene: &'a Scene<Filtered>, blockers: &'a [Blocker], eye: Eye<'a>) -> Self {
         Viewer {
             fscene,
             blockers,
-            point,
-            exact,
-            normal,
-            own,
+            eye,
             volumes: vec![None; blockers.len()],
         }
     }
@@ -513,7 +510,7 @@ impl<'a> Viewer<'a> {
         nb: DVec3,
         own_b: Option<usize>,
     ) -> Vec<(usize, f64, bool)> {
-        let (pi, na) = (self.point, self.normal);
+        let (pi, na) = (self.eye.point, self.eye.normal);
         let mut facing = Vec::new();
         for (k, &j) in row.members.iter().enumerate() {
             let r = points[j] - pi;
@@ -530,7 +527,7 @@ impl<'a> Viewer<'a> {
         let mut hidden: Vec<(Filtered, Filtered)> = Vec::new();
         let (tlo, thi) = (pi.min(row.lo), pi.max(row.hi));
         for (o, b) in self.blockers.iter().enumerate() {
-            if Some(o) == self.own || Some(o) == own_b {
+            if Some(o) == self.eye.own || Some(o) == own_b {
                 continue;
             }
             if b.misses(tlo, thi) || b.behind(pi, na) {
@@ -539,7 +536,7 @@ impl<'a> Viewer<'a> {
             if row.members.len() == 1 && b.behind(row.lo, nb) {
                 continue;
             }
-            let (fscene, exact) = (self.fscene, self.exact);
+            let (fscene, exact) = (self.fscene, self.eye.exact);
             let vol = self.volumes[o]
                 .get_or_insert_with(|| PointVolume::new(&fscene.occluders[o].polyhedron, exact));
             if let Hidden::Interval(t0, t1) = vol.hidden(&row.a, &row.b) {
@@ -582,14 +579,13 @@ pub fn coupling(scene: &Scene<Rational>, d: &Discretisation, progress: &dyn Prog
         .map(|i| {
             let pa = d.owner[i];
             let patch = &d.patches[pa];
-            let mut viewer = Viewer::new(
-                &fscene,
-                &blockers,
-                d.points[i],
-                &d.exact[i],
-                patch.normal,
-                own_occluder(patch.site),
-            );
+            let eye = Eye {
+                point: d.points[i],
+                exact: &d.exact[i],
+                normal: patch.normal,
+                own: own_occluder(patch.site),
+            };
+            let mut viewer = Viewer::new(&fscene, &blockers, eye);
             let mut out = Vec::new();
             for pb in pa + 1..d.patches.len() {
                 let (nb, own_b) = (d.patches[pb].normal, own_occluder(d.patches[pb].site));
@@ -852,7 +848,13 @@ pub fn point_form_factor(
     let fscene: Scene<Filtered> = scene.convert();
     let blockers = blockers(scene);
     let exact = exact_point(point);
-    let mut viewer = Viewer::new(&fscene, &blockers, point, &exact, normal, None);
+    let eye = Eye {
+        point,
+        exact: &exact,
+        normal,
+        own: None,
+    };
+    let mut viewer = Viewer::new(&fscene, &blockers, eye);
     let (nb, own_b) = (d.patches[0].normal, own_occluder(d.patches[0].site));
     let mut total = 0.0;
     for row in &d.rows[0] {
