@@ -164,7 +164,9 @@ pub fn run_illuminance(
 
 pub use penumbra::model::grid_points;
 
-fn check_size(name: &str, v: f64) -> Result<f64, ExitCode> {
+/// `v` when it is positive and finite; else the usage error of option
+/// `name`.
+fn check_positive(name: &str, v: f64) -> Result<f64, ExitCode> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {
@@ -176,7 +178,7 @@ fn check_size(name: &str, v: f64) -> Result<f64, ExitCode> {
 /// The scene and the checked `--size` of the meshing commands.
 fn load_with_size(scene_path: Option<&str>, size: f64) -> Result<(Scene<Rational>, f64), ExitCode> {
     let scene = load(scene_path)?;
-    Ok((scene, check_size("--size", size)?))
+    Ok((scene, check_positive("--size", size)?))
 }
 
 /// `penumbra radiosity`.
@@ -193,13 +195,12 @@ pub fn run_radiosity(
         Err(code) => return code,
     };
     if let Some(r) = refine {
-        if let Err(c) = check_size("--refine", r) {
+        if let Err(c) = check_positive("--refine", r) {
             return c;
         }
     }
-    if !(tolerance.is_finite() && tolerance > 0.0) {
-        eprintln!("error: --tolerance must be a positive finite number, got {tolerance}");
-        return ExitCode::from(2);
+    if let Err(c) = check_positive("--tolerance", tolerance) {
+        return c;
     }
     let options = Options {
         size,
