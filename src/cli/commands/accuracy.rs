@@ -105,6 +105,31 @@ fn timed<T>(min: usize, max: usize, budget: f64, mut f: impl FnMut() -> T) -> (T
     (value, median(&mut times))
 }
 
+/// A run at each subface size `h = 1/k` of `sizes`: `run(h)` timed (3 to
+/// `max_reps` times within the plan's budget), then `row(k, its value, the
+/// time)`, with the progress shown as `label`; an error names `what` and
+/// the size.
+fn at_sizes<T, E: std::fmt::Display, R>(
+    plan: &Plan,
+    progress: &mut Steps,
+    sizes: &[u32],
+    max_reps: usize,
+    (what, label): (&str, &str),
+    mut run: impl FnMut(f64) -> Result<T, E>,
+    mut row: impl FnMut(u32, T, f64) -> R,
+) -> Result<Vec<R>, String> {
+    let mut rows = Vec::new();
+    for &k in sizes {
+        progress.show(0.0, &format!("{label}: h = 1/{k}"));
+        let h = 1.0 / k as f64;
+        let (res, time) = timed(3, max_reps, plan.budget, || run(h));
+        let value = res.map_err(|e| format!("{what}, h = 1/{k}: {e}"))?;
+        rows.push(row(k, value, time));
+        progress.step(label);
+    }
+    Ok(rows)
+}
+
 /// The sizes the order is fitted over: the finest three.
 fn fit_range(n: usize) -> std::ops::Range<usize> {
     n - 3.min(n)..n
@@ -213,23 +238,21 @@ fn pair_case(
     b: Vec<V3>,
 ) -> Result<FfCase, String> {
     let scene = scene_of(&[receiver_json("a", &a, ""), receiver_json("b", &b, "")])?;
-    let mut rows = Vec::new();
-    for &k in &plan.pair_sizes {
-        progress.show(0.0, &format!("{short}: h = 1/{k}"));
-        let h = 1.0 / k as f64;
-        let (res, time) = timed(3, plan.max_reps, plan.budget, || {
-            radiosity::patch_form_factor(&scene, 0, 1, h)
-        });
-        let f = res.map_err(|e| format!("{name}, h = 1/{k}: {e}"))?;
-        rows.push(FfRow {
+    let rows = at_sizes(
+        plan,
+        progress,
+        &plan.pair_sizes,
+        plan.max_reps,
+        (name, short),
+        |h| radiosity::patch_form_factor(&scene, 0, 1, h),
+        |k, f, time| FfRow {
             k,
             points: f.points.0 + f.points.1,
             value: f.ab,
             time,
             gap: Some((f.area_a * f.ab - f.area_b * f.ba).abs()),
-        });
-        progress.step(short);
-    }
+        },
+    )?;
     Ok(FfCase {
         name,
         short,
@@ -242,23 +265,21 @@ fn point_case(plan: &Plan, progress: &mut Steps) -> Result<FfCase, String> {
     let name = "differential element at distance 1 below a corner of a unit square";
     let short = "corner element";
     let scene = scene_of(&[receiver_json("b", &horizontal(1.0, 1.0, 1.0, false), "")])?;
-    let mut rows = Vec::new();
-    for &k in &plan.point_sizes {
-        progress.show(0.0, &format!("{short}: h = 1/{k}"));
-        let h = 1.0 / k as f64;
-        let (res, time) = timed(3, plan.max_reps, plan.budget, || {
-            radiosity::point_form_factor(&scene, DVec3::ZERO, DVec3::Z, 0, h)
-        });
-        let value = res.map_err(|e| format!("{name}, h = 1/{k}: {e}"))?;
-        rows.push(FfRow {
+    let rows = at_sizes(
+        plan,
+        progress,
+        &plan.point_sizes,
+        plan.max_reps,
+        (name, short),
+        |h| radiosity::point_form_factor(&scene, DVec3::ZERO, DVec3::Z, 0, h),
+        |k, value, time| FfRow {
             k,
             points: ((k + 1) * (k + 1)) as usize,
             value,
             time,
             gap: None,
-        });
-        progress.step(short);
-    }
+        },
+    )?;
     Ok(FfCase {
         name,
         short,
@@ -310,32 +331,33 @@ fn row_sums(plan: &Plan, progress: &mut Steps) -> Result<Vec<RowSum>, String> {
     let all = radiosity::patches(&scene);
     let a = radiosity::find_patch(&all, "z0").ok_or("no wall z0")?;
     let opposite = radiosity::find_patch(&all, "z1").ok_or("no wall z1")?;
-    let mut out = Vec::new();
-    for &k in &plan.row_sizes {
-        progress.show(0.0, &format!("box row sum: h = 1/{k}"));
-        let h = 1.0 / k as f64;
-        let (res, time) = timed(3, plan.max_reps.min(5), plan.budget, || {
+    at_sizes(
+        plan,
+        progress,
+        &plan.row_sizes,
+        plan.max_reps.min(5),
+        ("box row sum", "box row sum"),
+        |h| {
             (0..all.len())
                 .filter(|&b| b != a)
                 .map(|b| radiosity::patch_form_factor(&scene, a, b, h).map(|f| (b, f.ab)))
                 .collect::<Result<Vec<_>, _>>()
-        });
-        let fs = res.map_err(|e| format!("box row sum, h = 1/{k}: {e}"))?;
-        let get = |p: usize| fs.iter().find(|(b, _)| *b == p).map_or(f64::NAN, |x| x.1);
-        let adjacent = fs
-            .iter()
-            .find(|(b, _)| *b != opposite)
-            .map_or(f64::NAN, |x| x.1);
-        out.push(RowSum {
-            k,
-            opposite: get(opposite),
-            adjacent,
-            sum: fs.iter().map(|x| x.1).sum(),
-            time,
-        });
-        progress.step("box row sum");
-    }
-    Ok(out)
+        },
+        |k, fs, time| {
+            let get = |p: usize| fs.iter().find(|(b, _)| *b == p).map_or(f64::NAN, |x| x.1);
+            let adjacent = fs
+                .iter()
+                .find(|(b, _)| *b != opposite)
+                .map_or(f64::NAN, |x| x.1);
+            RowSum {
+                k,
+                opposite: get(opposite),
+                adjacent,
+                sum: fs.iter().map(|x| x.1).sum(),
+                time,
+            }
+        },
+    )
 }
 
 fn furnace(plan: &Plan, progress: &mut Steps) -> Result<Vec<Furnace>, String> {
@@ -345,15 +367,18 @@ fn furnace(plan: &Plan, progress: &mut Steps) -> Result<Vec<Furnace>, String> {
         .map(|(n, v)| receiver_json(n, v, &optics))
         .collect();
     let scene = scene_of(&walls)?;
-    let mut out = Vec::new();
-    for &k in &plan.furnace_sizes {
-        progress.show(0.0, &format!("furnace: h = 1/{k}"));
-        let options = Options {
-            size: 1.0 / k as f64,
-            tolerance: 1e-13,
-            ..Options::default()
-        };
-        let (res, time) = timed(3, plan.max_reps.min(5), plan.budget, || {
+    at_sizes(
+        plan,
+        progress,
+        &plan.furnace_sizes,
+        plan.max_reps.min(5),
+        ("furnace", "furnace"),
+        |h| {
+            let options = Options {
+                size: h,
+                tolerance: 1e-13,
+                ..Options::default()
+            };
             let d = Discretisation::new(&scene, &options, None)?;
             let c = radiosity::coupling(&scene, &d, &penumbra::progress::Silent);
             let direct = radiosity::direct_at_points(&scene, &d);
@@ -364,58 +389,57 @@ fn furnace(plan: &Plan, progress: &mut Steps) -> Result<Vec<Furnace>, String> {
                 radiosity::solve_with(d, &c, direct, 0.0, &options),
                 rows,
             ))
-        });
-        let (sol, rows) = res.map_err(|e| format!("furnace, h = 1/{k}: {e}"))?;
-        let d = &sol.discretisation;
-        let area: f64 = d.areas.iter().sum();
-        let mean = d
-            .areas
-            .iter()
-            .zip(&sol.radiosity)
-            .map(|(a, m)| a * m)
-            .sum::<f64>()
-            / area;
-        let mean_row = d.areas.iter().zip(&rows).map(|(a, s)| a * s).sum::<f64>() / area;
-        let mean_local = d
-            .areas
-            .iter()
-            .zip(&rows)
-            .map(|(a, s)| a * EMISSION / (1.0 - RHO * s))
-            .sum::<f64>()
-            / area;
-        let lost: f64 = (0..d.len())
-            .map(|i| d.areas[i] * sol.radiosity[i] * (1.0 - rows[i]))
-            .sum();
-        let exact = EMISSION / (1.0 - RHO);
-        let mut worst = (exact, exact, DVec3::ZERO);
-        for (i, (&p, &m)) in d.points.iter().zip(&sol.radiosity).enumerate() {
-            let n = d.patches[d.owner[i]].normal;
-            // Distance to every edge of the wall: the two in-plane coordinates.
-            let inner = (0..3)
-                .filter(|&ax| n[ax].abs() < 0.5)
-                .all(|ax| p[ax].min(1.0 - p[ax]) >= 0.25 - 1e-12);
-            if inner && (m - exact).abs() > (worst.0 - exact).abs() {
-                worst = (m, EMISSION / (1.0 - RHO * rows[i]), p);
+        },
+        |k, (sol, rows), time| {
+            let d = &sol.discretisation;
+            let area: f64 = d.areas.iter().sum();
+            let mean = d
+                .areas
+                .iter()
+                .zip(&sol.radiosity)
+                .map(|(a, m)| a * m)
+                .sum::<f64>()
+                / area;
+            let mean_row = d.areas.iter().zip(&rows).map(|(a, s)| a * s).sum::<f64>() / area;
+            let mean_local = d
+                .areas
+                .iter()
+                .zip(&rows)
+                .map(|(a, s)| a * EMISSION / (1.0 - RHO * s))
+                .sum::<f64>()
+                / area;
+            let lost: f64 = (0..d.len())
+                .map(|i| d.areas[i] * sol.radiosity[i] * (1.0 - rows[i]))
+                .sum();
+            let exact = EMISSION / (1.0 - RHO);
+            let mut worst = (exact, exact, DVec3::ZERO);
+            for (i, (&p, &m)) in d.points.iter().zip(&sol.radiosity).enumerate() {
+                let n = d.patches[d.owner[i]].normal;
+                // Distance to every edge of the wall: the two in-plane coordinates.
+                let inner = (0..3)
+                    .filter(|&ax| n[ax].abs() < 0.5)
+                    .all(|ax| p[ax].min(1.0 - p[ax]) >= 0.25 - 1e-12);
+                if inner && (m - exact).abs() > (worst.0 - exact).abs() {
+                    worst = (m, EMISSION / (1.0 - RHO * rows[i]), p);
+                }
             }
-        }
-        out.push(Furnace {
-            k,
-            points: d.len(),
-            mean,
-            mean_row,
-            mean_local,
-            lost,
-            worst: worst.0,
-            worst_pred: worst.1,
-            worst_at: worst.2,
-            iterations: sol.iterations,
-            converged: sol.converged,
-            energy: sol.energy,
-            time,
-        });
-        progress.step("furnace");
-    }
-    Ok(out)
+            Furnace {
+                k,
+                points: d.len(),
+                mean,
+                mean_row,
+                mean_local,
+                lost,
+                worst: worst.0,
+                worst_pred: worst.1,
+                worst_at: worst.2,
+                iterations: sol.iterations,
+                converged: sol.converged,
+                energy: sol.energy,
+                time,
+            }
+        },
+    )
 }
 
 // ------------------------------------------------------------ section 3
