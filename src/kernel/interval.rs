@@ -463,6 +463,13 @@ pub(super) fn orient2d_static(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> Option<S
     let detright = (a[1] - c[1]) * (b[0] - c[0]);
     let det = detleft - detright;
     let bound = (3.0 + 16.0 * HALF_ULP) * HALF_ULP * (detleft.abs() + detright.abs());
+    sign_beyond(det, bound)
+}
+
+/// The sign of the rounded determinant `det` when its magnitude exceeds
+/// the error bound `bound`, else `None` (a NaN fails both comparisons).
+#[inline(always)]
+fn sign_beyond(det: f64, bound: f64) -> Option<Sign> {
     if det > bound {
         Some(Sign::Positive)
     } else if -det > bound {
@@ -502,13 +509,7 @@ pub(super) fn orient3d_static(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]
         + (adxbdy.abs() + bdxady.abs()) * cdz.abs();
     let heights = adz.abs() + bdz.abs() + cdz.abs();
     let bound = (7.0 + 56.0 * HALF_ULP) * HALF_ULP * permanent + (heights + 1.0) * UNDERFLOW_3D;
-    if det > bound {
-        Some(Sign::Negative)
-    } else if -det > bound {
-        Some(Sign::Positive)
-    } else {
-        None
-    }
+    sign_beyond(-det, bound)
 }
 
 /// `2^-1000`: the underflow allowance of [`orient3d_static`] per unit of
@@ -649,13 +650,7 @@ pub(super) fn orient2d_centred(p: [[(f64, f64); 2]; 3]) -> Option<Sign> {
     let e2 = uy.0.abs() * vx.1 + vx.0.abs() * uy.1 + uy.1 * vx.1;
     let err = (e1 + e2 + U * (p1.abs() + p2.abs() + det.abs())) * (1.0 + 32.0 * U) + ETA;
     // NaN or infinite values fail both comparisons
-    if det > err {
-        Some(Sign::Positive)
-    } else if -det > err {
-        Some(Sign::Negative)
-    } else {
-        None
-    }
+    sign_beyond(det, err)
 }
 
 #[cfg(test)]
