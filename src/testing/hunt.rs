@@ -1249,7 +1249,7 @@ type Checked = HashMap<String, Option<Arc<Scene<Rational>>>>;
 /// each proposed by a copy of the cursor that assumes the verdicts before
 /// it (a miss, except a box turned into the hull of its corners, the same
 /// solid, and, in a galloping pass, a step after a kept step when such
-/// steps were kept more often than not so far: [`Cursor::likely_kept`]).
+/// steps were kept more often than not so far: `Cursor::likely_kept`).
 /// Whenever a run ends, the real cursor walks the verdicts known
 /// so far and a new run starts in its place; verdicts of candidates the
 /// cursor does not reach stay in the cache of verdicts (by the scene's
