@@ -273,9 +273,8 @@ pub fn pair_text<N: Scalar>(scene: &Scene<N>, p: &PairShadow<N>) -> String {
     use super::pretty::push_string;
     let regions = [&p.penumbra, &p.umbra].map(|pts| RegionNumbers::of(pts));
     // The text's length is known to within the binary64 values' digits, so
-    // the string is allocated once (growing it, a copy per doubling, was a
-    // tenth of a large run's time: the allocator's lock is shared with
-    // the threads freeing pairs).
+    // the string is allocated once instead of grown (a copy of the text at
+    // every doubling).
     let names = scene.receivers[p.receiver].name.len()
         + scene.occluders[p.occluder].name.len()
         + p.reason.as_ref().map_or(0, String::len);

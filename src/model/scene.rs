@@ -6,8 +6,8 @@
 
 use crate::io::number::nearest_f64;
 use crate::io::scene::{
-    parse_scene_with, CameraDesc, OccluderDesc, OpticsDesc, PerFace, SceneDesc, SceneError,
-    SurfaceDesc,
+    parse_scene_with, CameraDesc, LightDesc, OccluderDesc, OpticsDesc, PerFace, SceneDesc,
+    SceneError, SurfaceDesc,
 };
 use crate::kernel::constructions::{Chart, Plane};
 use crate::kernel::{certified, orient2d, Filtered, Point2, Point3, Probe, Rational, Scalar, Sign};
@@ -696,8 +696,9 @@ type Validated = (Option<Occluder<Rational>>, Vec<SceneProblem>);
 
 /// The light's end points on the filtered kernel, against which each
 /// occluder's light rules are decided.
-fn fast_light(q1: &Point3<Rational>, q2: &Point3<Rational>) -> [Point3<Filtered>; 2] {
-    [q1, q2].map(|q| q.map(Filtered::from_rational))
+fn fast_light(light: &LightDesc) -> [Point3<Filtered>; 2] {
+    let f = Filtered::from_rational;
+    [&light.q1, &light.q2].map(|[x, y, z]| Point3::new(f(x), f(y), f(z)))
 }
 
 impl Scene<Rational> {
@@ -708,12 +709,11 @@ impl Scene<Rational> {
     /// `io::scene::parse_scene_with`); the problems are those of
     /// [`Scene::from_desc`] on the parsed description, in the same order.
     pub fn from_json(text: &str) -> Result<Self, Vec<SceneProblem>> {
-        let (desc, validated, duplicates) = parse_scene_with(
-            text,
-            |l| fast_light(&point(l.q1.clone()), &point(l.q2.clone())),
-            |light, index, o| occluder_from_desc(index, o, light),
-        )
-        .map_err(|e| vec![SceneProblem::Parse(e)])?;
+        let (desc, validated, duplicates) =
+            parse_scene_with(text, fast_light, |light, index, o| {
+                occluder_from_desc(index, o, light)
+            })
+            .map_err(|e| vec![SceneProblem::Parse(e)])?;
         let mut problems: Vec<SceneProblem> =
             duplicates.into_iter().map(SceneProblem::Parse).collect();
         match Self::assembled(desc, validated) {
@@ -735,7 +735,7 @@ impl Scene<Rational> {
     /// coordinates move into the scene instead of being copied (a large
     /// scene is held once, not twice, while it is validated).
     pub fn from_desc_owned(mut desc: SceneDesc) -> Result<Self, Vec<SceneProblem>> {
-        let light = fast_light(&point(desc.light.q1.clone()), &point(desc.light.q2.clone()));
+        let light = fast_light(&desc.light);
         let validated = std::mem::take(&mut desc.occluders)
             .into_iter()
             .enumerate()
