@@ -20,6 +20,10 @@
 #   FUZZ_TRACED     the targets built with libFuzzer's comparison tracing
 #                   (default scene_json; the others are built with
 #                   --no-trace-compares, see flags_for below)
+#   FUZZ_LIBFUZZER  libFuzzer options for the untraced (structured) targets
+#                   (default "-use_counters=0 -entropic=0 -reduce_inputs=0":
+#                   edge coverage without hit counts, the plain schedule;
+#                   docs/fuzzing.md, "Build flags and libFuzzer options")
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export CARGO_TERM_COLOR=never
@@ -69,6 +73,13 @@ FLAGS=(-O -s "$SANITIZER")
 # text, where comparison operands are input bytes: it keeps the tracing.
 TRACED="${FUZZ_TRACED:-scene_json}"
 NOTRACE_DIR="fuzz/target/no-trace-compares"
+# libFuzzer's own options per target (see FUZZ_LIBFUZZER above)
+STRUCTURED_OPTIONS="${FUZZ_LIBFUZZER--use_counters=0 -entropic=0 -reduce_inputs=0}"
+options_for() {
+  if ! printf '%s\n' $TRACED | grep -qxF -e "$1"; then
+    echo "$STRUCTURED_OPTIONS"
+  fi
+}
 flags_for() {
   if printf '%s\n' $TRACED | grep -qxF -e "$1"; then
     echo "${FLAGS[*]}"
@@ -106,6 +117,10 @@ for t in $TARGETS; do
   echo "fuzz: running $t for ${SECONDS_PER_TARGET}s"
   rc=0
   read -r -a tflags <<<"$(flags_for "$t")"
+  read -r -a options <<<"$(options_for "$t")"
+  if [ "${#options[@]}" -gt 0 ]; then
+    extra+=("${options[@]}")
+  fi
   "${CARGO[@]}" fuzz run "${tflags[@]}" "$t" "$WORK/corpus/$t" -- \
     -max_total_time="$SECONDS_PER_TARGET" -timeout="$TIMEOUT" -rss_limit_mb=4096 \
     -print_final_stats=1 -artifact_prefix="$WORK/artifacts/$t/" "${extra[@]}" \
